@@ -1,0 +1,7 @@
+"""`python -m sitrobot` is the `sitrobot` command."""
+
+import sys
+
+from sitrobot.cli import main
+
+sys.exit(main())

@@ -1,0 +1,86 @@
+"""The `sitrobot` command line: `sitrobot <verb> ...`.
+
+Each verb (and each `experiment` / `bench` sub-verb) lives in its own module, named in the registries
+below and imported only when that verb runs, so `sitrobot analyze` never loads MuJoCo. A command module
+provides
+
+    def add_arguments(parser: argparse.ArgumentParser) -> None: ...
+    def run(args: argparse.Namespace) -> int: ...          # the exit status
+
+and keeps heavy imports (mujoco, dm_control, matplotlib) inside `run`. Bad input raises
+`sitrobot.errors.SitrobotError` (or ValueError); `main` prints it as one line on stderr and exits 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from sitrobot.errors import SitrobotError
+
+# verb -> (module, one-line help)
+COMMANDS: dict[str, tuple[str, str]] = {
+    "run": ("sitrobot.commands.run_spec", "run an experiment spec (tasks/*.toml)"),
+}
+
+# `sitrobot experiment NAME`: name -> (module, help)
+EXPERIMENTS: dict[str, tuple[str, str]] = {}
+
+# `sitrobot bench NAME`: name -> (module, help)
+BENCHMARKS: dict[str, tuple[str, str]] = {}
+
+
+class _OneLineParser(argparse.ArgumentParser):
+    """argparse that reports a usage error as one line on stderr and exits 2 (no usage dump)."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _add_group(sub, name: str, help_text: str, registry: dict[str, tuple[str, str]]) -> None:
+    group = sub.add_parser(name, help=help_text)
+    group_sub = group.add_subparsers(dest="sub_verb", metavar="NAME", parser_class=_OneLineParser)
+    group_sub.required = True
+    for sub_name, (module, sub_help) in registry.items():
+        parser = group_sub.add_parser(sub_name, help=sub_help)
+        parser.set_defaults(_module=module)
+        _load(module).add_arguments(parser)
+
+
+def _load(module: str):
+    return importlib.import_module(module)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _OneLineParser(prog="sitrobot", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="verb", metavar="VERB", parser_class=_OneLineParser)
+    sub.required = True
+    for verb, (module, help_text) in COMMANDS.items():
+        verb_parser = sub.add_parser(verb, help=help_text)
+        verb_parser.set_defaults(_module=module)
+        _load(module).add_arguments(verb_parser)
+    if EXPERIMENTS:
+        _add_group(sub, "experiment", "run one of the paper's experiments", EXPERIMENTS)
+    if BENCHMARKS:
+        _add_group(sub, "bench", "measure a performance or quality figure", BENCHMARKS)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(_load(args._module).run(args) or 0)
+    except (SitrobotError, ValueError, FileNotFoundError, KeyError) as error:
+        message = error.args[0] if isinstance(error, KeyError) and error.args else error
+        print(f"sitrobot {args.verb}: error: {message}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"sitrobot {args.verb}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,40 @@
+"""`sitrobot run FILE`: execute every job of an experiment spec (see sitrobot.specs)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("spec", metavar="FILE", help="a spec file, e.g. tasks/paper.toml")
+    parser.add_argument("--quick", action="store_true", help="small, fast versions of the jobs")
+    parser.add_argument("--video", metavar="PATH", help="write an MP4 for jobs that can render one")
+    parser.add_argument("--jobs", type=int, default=1, metavar="N", help="parallel worker processes")
+    parser.add_argument("--json", action="store_true", help="print the job summaries as JSON")
+
+
+def run(args: argparse.Namespace) -> int:
+    from sitrobot.errors import UsageError
+    from sitrobot.specs import RunOptions, load_spec, run_job
+
+    if args.jobs < 1:
+        raise UsageError(f"--jobs must be at least 1, got {args.jobs}")
+    jobs = load_spec(args.spec)
+    options = RunOptions(quick=args.quick, video=args.video, jobs=args.jobs)
+    summaries = []
+    for job in jobs:
+        if not args.json:
+            print(f"== {job.kind} -> {job.out}", flush=True)
+        summary = run_job(job, options)
+        summaries.append(summary)
+        if not args.json:
+            text = summary.get("text")
+            print(text if text else json.dumps(summary, indent=2, default=str), flush=True)
+    if args.json:
+        for summary in summaries:
+            summary.pop("text", None)
+        json.dump(summaries if len(summaries) > 1 else summaries[0], sys.stdout, indent=2, default=str)
+        print()
+    return 0
