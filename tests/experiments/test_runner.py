@@ -1,0 +1,112 @@
+"""The experiment runner: seeds, streaming, resume, failures, joblib and Dask backends."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from sitrobot.errors import UsageError
+from sitrobot.experiments import runner
+from sitrobot.experiments.runner import (
+    RESULTS_FILE,
+    execute,
+    plan,
+    read_results,
+    run_trials,
+)
+
+
+def draw_trial(config: dict, seed: np.random.SeedSequence) -> dict:
+    """A cheap trial: a few numbers drawn from the trial's seed (and a failure when asked for one)."""
+    rng = np.random.default_rng(seed)
+    value = int(rng.integers(0, 1_000_000))
+    if config.get("fail_when_odd") and value % 2:
+        raise RuntimeError("simulation unstable")
+    return {"value": value, "scale": config["scale"] * value, "wall_time_s": 0.0}
+
+
+CONDITIONS = {"a": {"scale": 1}, "b": {"scale": 2}}
+
+
+def _strip(records: list[dict]) -> list[dict]:
+    return [{k: v for k, v in r.items() if k != "wall_time_s"} for r in records]
+
+
+def test_plan_interleaves_conditions_and_pairs_seeds():
+    trials = plan(CONDITIONS, 3, seed=7)
+    assert [(t.condition, t.index) for t in trials] == [
+        ("a", 0), ("b", 0), ("a", 1), ("b", 1), ("a", 2), ("b", 2)
+    ]
+    # trial k of each condition sees the same seed, and it does not depend on the number of trials
+    assert trials[0].seed.spawn_key == trials[1].seed.spawn_key == (0,)
+    longer = plan(CONDITIONS, 10, seed=7)
+    assert draw_trial({"scale": 1}, longer[4].seed) == draw_trial({"scale": 1}, trials[4].seed)
+
+
+def test_plan_refuses_no_trials():
+    with pytest.raises(UsageError, match="at least 1"):
+        plan(CONDITIONS, 0, seed=1)
+
+
+def test_execute_records_a_failure_with_its_reason():
+    trials = plan({"f": {"scale": 1, "fail_when_odd": True}}, 8, seed=3)
+    records = [execute(draw_trial, t) for t in trials]
+    failed = [r for r in records if r["status"] == "error"]
+    assert failed and len(failed) < len(records)
+    assert all("RuntimeError: simulation unstable" in r["reason"] for r in failed)
+    assert all("value" in r for r in records if r["status"] == "ok")
+
+
+def test_results_are_streamed_and_a_run_resumes(tmp_path: Path):
+    trials = plan(CONDITIONS, 4, seed=11)
+    full = run_trials(draw_trial, trials, tmp_path / "full", progress=False)
+    # an interrupted run: 3 trials finished, a fourth line half-written when the process was killed
+    part = tmp_path / "part"
+    run_trials(draw_trial, trials[:3], part, progress=False)
+    with (part / RESULTS_FILE).open("a") as handle:
+        handle.write('{"condition": "b", "tri')
+    assert len(read_results(part / RESULTS_FILE)) == 3
+    resumed = run_trials(draw_trial, trials, part, progress=False)
+    assert _strip(resumed) == _strip(full)
+    lines = (part / RESULTS_FILE).read_text().splitlines()
+    assert len(lines) == len(trials)  # nothing ran twice, the broken line is gone
+    assert all(json.loads(line) for line in lines)
+
+
+def test_a_folder_of_another_experiment_is_refused(tmp_path: Path):
+    trials = plan(CONDITIONS, 2, seed=1)
+    run_trials(draw_trial, trials, tmp_path, manifest={"seed": 1}, progress=False)
+    with pytest.raises(UsageError, match="different seed"):
+        run_trials(draw_trial, trials, tmp_path, manifest={"seed": 2}, progress=False)
+
+
+def test_joblib_processes_give_the_same_results(tmp_path: Path):
+    trials = plan(CONDITIONS, 3, seed=5)
+    serial = run_trials(draw_trial, trials, tmp_path / "one", jobs=1, progress=False)
+    parallel = run_trials(draw_trial, trials, tmp_path / "two", jobs=2, progress=False)
+    assert _strip(parallel) == _strip(serial)
+
+
+def test_dask_local_cluster_runs_trials(tmp_path: Path):
+    distributed = pytest.importorskip("distributed")
+    trials = plan(CONDITIONS, 2, seed=9)
+    serial = run_trials(draw_trial, trials, tmp_path / "one", progress=False)
+    with distributed.LocalCluster(
+        n_workers=1, threads_per_worker=2, processes=False, protocol="tcp", host="127.0.0.1",
+        dashboard_address=None,
+    ) as cluster:
+        remote = run_trials(
+            draw_trial, trials, tmp_path / "dask", scheduler=cluster.scheduler_address, progress=False
+        )
+    assert _strip(remote) == _strip(serial)
+    assert len(read_results(tmp_path / "dask" / RESULTS_FILE)) == len(trials)
+
+
+def test_an_unreachable_scheduler_is_one_clear_error(tmp_path: Path, monkeypatch):
+    pytest.importorskip("distributed")
+    monkeypatch.setattr(runner, "SCHEDULER_TIMEOUT_S", 1.0)
+    with pytest.raises(UsageError, match="cannot reach the Dask scheduler"):
+        run_trials(draw_trial, plan(CONDITIONS, 1, seed=1), tmp_path, scheduler="tcp://127.0.0.1:9")
