@@ -1,0 +1,177 @@
+"""Arm inverse kinematics with mink on a robot-only model.
+
+The full scene (two robots, a dozen free objects) has ~150 DoFs; a differential IK solve on it costs
+~3x one on the robot alone (facts.md). So each robot gets its own robot-only `MjModel` compiled from the
+robot's MJCF. Before each solve the arm's joint values are copied from the scene, the target is moved
+from the world frame into the robot's base frame, and mink solves a FrameTask on the grasp site plus a
+PostureTask, under joint limits, with every DoF that is not an arm joint (wheels, casters, a free base
+if the model has one) frozen by a DofFreezingTask constraint, as in mink's mobile-manipulator examples.
+The solution is meant to be sent as position-actuator targets.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import mink
+import mujoco
+import numpy as np
+
+from sitrobot.errors import SitrobotError
+
+
+def pose_matrix(position: np.ndarray, rotation: np.ndarray) -> np.ndarray:
+    """4x4 homogeneous transform from a position (3,) [m] and a rotation matrix (3, 3) or (9,)."""
+    transform = np.eye(4)
+    transform[:3, :3] = np.asarray(rotation, dtype=float).reshape(3, 3)
+    transform[:3, 3] = position
+    return transform
+
+
+def invert(transform: np.ndarray) -> np.ndarray:
+    """Inverse of a rigid 4x4 transform."""
+    out = np.eye(4)
+    rotation = transform[:3, :3]
+    out[:3, :3] = rotation.T
+    out[:3, 3] = -rotation.T @ transform[:3, 3]
+    return out
+
+
+def rotation_error(a: np.ndarray, b: np.ndarray) -> float:
+    """Angle [rad] of the rotation between rotation matrices `a` and `b`."""
+    cos = (np.trace(a.T @ b) - 1.0) / 2.0
+    return float(np.arccos(np.clip(cos, -1.0, 1.0)))
+
+
+@dataclass(frozen=True)
+class IKResult:
+    """A solve's arm joint values [rad or m], remaining errors [m], [rad] and iterations used."""
+
+    q: np.ndarray
+    position_error_m: float
+    rotation_error_rad: float
+    iterations: int
+
+
+class ArmIK:
+    """mink IK for one arm on a robot-only model.
+
+    Args:
+        model: the robot alone (compiled from its MJCF); its root body stands for the base.
+        site: the grasp site's name in `model`.
+        arm_joints: names of the joints IK may move, in the order of the returned `q`.
+        base_body: name of the body whose world pose the caller passes as the base pose.
+        posture: preferred arm joint values (same order), pulled toward with `posture_cost`.
+        dt: integration step of one IK iteration [s]; with gain 1 a task error shrinks ~fully per step.
+        max_iterations / tol_m / tol_rad: a solve stops when both errors are below the tolerances.
+        orientation_cost: 0 ignores the grasp site's orientation (a 4-DoF arm cannot reach every pose).
+    """
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        site: str,
+        arm_joints: Sequence[str],
+        base_body: str,
+        posture: Sequence[float] | None = None,
+        *,
+        position_cost: float = 1.0,
+        orientation_cost: float = 0.3,
+        posture_cost: float = 1e-3,
+        damping: float = 1e-3,
+        dt: float = 1.0,
+        max_iterations: int = 20,
+        tol_m: float = 2e-3,
+        tol_rad: float = 0.05,
+    ):
+        self.model = model
+        self.site = site
+        self._site_id = self._id(mujoco.mjtObj.mjOBJ_SITE, site, "site")
+        self._base_id = self._id(mujoco.mjtObj.mjOBJ_BODY, base_body, "body")
+        joint_ids = [self._id(mujoco.mjtObj.mjOBJ_JOINT, name, "joint") for name in arm_joints]
+        self.arm_qpos = np.array([model.jnt_qposadr[j] for j in joint_ids])
+        arm_dofs = {int(model.jnt_dofadr[j]) for j in joint_ids}
+        self.configuration = mink.Configuration(model)
+        self._q = self.configuration.q.copy()
+        self.frame_task = mink.FrameTask(
+            frame_name=site,
+            frame_type="site",
+            position_cost=position_cost,
+            orientation_cost=orientation_cost,
+            lm_damping=1e-3,
+        )
+        self.posture_task = mink.PostureTask(model, cost=posture_cost)
+        q_posture = self._q.copy()
+        if posture is not None:
+            q_posture[self.arm_qpos] = np.asarray(posture, dtype=float)
+        self.posture_task.set_target(q_posture)
+        frozen = [dof for dof in range(model.nv) if dof not in arm_dofs]
+        self.constraints = [mink.DofFreezingTask(model, dof_indices=frozen)] if frozen else []
+        self.limits = [mink.ConfigurationLimit(model)]
+        self.damping = damping
+        self.dt = dt
+        self.max_iterations = max_iterations
+        self.tol_m = tol_m
+        self.tol_rad = tol_rad
+        self.configuration.update(self._q)
+        # the base body's pose inside the robot-only model (usually identity, or a fixed height)
+        self._base_in_model = pose_matrix(
+            self.configuration.data.xpos[self._base_id], self.configuration.data.xmat[self._base_id]
+        )
+
+    def _id(self, kind: mujoco.mjtObj, name: str, label: str) -> int:
+        index = mujoco.mj_name2id(self.model, kind, name)
+        if index < 0:
+            raise SitrobotError(f"robot model has no {label} named {name!r}")
+        return index
+
+    def to_model_frame(self, world_target: np.ndarray, world_base: np.ndarray) -> np.ndarray:
+        """A world-frame 4x4 target expressed in the robot-only model's frame, given the base's world pose."""
+        return self._base_in_model @ invert(world_base) @ world_target
+
+    def site_pose(self, q_arm: np.ndarray, world_base: np.ndarray | None = None) -> np.ndarray:
+        """Forward kinematics: the grasp site's 4x4 pose for arm values `q_arm` (world frame if
+        `world_base` is given, else the robot-only model's frame)."""
+        self._q[self.arm_qpos] = q_arm
+        self.configuration.update(self._q)
+        data = self.configuration.data
+        pose = pose_matrix(data.site_xpos[self._site_id], data.site_xmat[self._site_id])
+        if world_base is None:
+            return pose
+        return world_base @ invert(self._base_in_model) @ pose
+
+    def solve(
+        self, q_arm: np.ndarray, world_target: np.ndarray, world_base: np.ndarray
+    ) -> IKResult:
+        """Arm joint values that put the grasp site at `world_target` (4x4), from the current values
+        `q_arm` copied from the scene and the base's world pose `world_base` (4x4)."""
+        target = self.to_model_frame(world_target, world_base)
+        self.frame_task.set_target(mink.SE3.from_matrix(target))
+        self._q[self.arm_qpos] = q_arm
+        self.configuration.update(self._q)
+        tasks = [self.frame_task, self.posture_task]
+        position_error = rot_error = np.inf
+        iterations = 0
+        while iterations < self.max_iterations:
+            iterations += 1
+            velocity = mink.solve_ik(
+                self.configuration,
+                tasks,
+                self.dt,
+                "daqp",
+                damping=self.damping,
+                limits=self.limits,
+                constraints=self.constraints,
+            )
+            self.configuration.integrate_inplace(velocity, self.dt)
+            data = self.configuration.data
+            position_error = float(np.linalg.norm(data.site_xpos[self._site_id] - target[:3, 3]))
+            rot_error = rotation_error(data.site_xmat[self._site_id].reshape(3, 3), target[:3, :3])
+            if position_error < self.tol_m and (
+                self.frame_task.orientation_cost.max() == 0 or rot_error < self.tol_rad
+            ):
+                break
+        q = self.configuration.q[self.arm_qpos].copy()
+        self._q[:] = self.configuration.q
+        return IKResult(q, position_error, rot_error, iterations)

@@ -1,0 +1,199 @@
+"""Differential-drive navigation: a unicycle controller on wheel velocities with obstacle avoidance.
+
+Pure numpy; the behaviours read the base pose from physics and write the wheel speeds this module
+returns. Conventions: poses are (x [m], y [m], yaw [rad]) in the world frame, yaw measured from +x
+counter-clockwise; a twist is (v [m/s] forward, omega [rad/s] counter-clockwise).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from sitrobot.errors import SitrobotError
+
+
+def wrap_angle(angle: float) -> float:
+    """`angle` [rad] wrapped into [-pi, pi)."""
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+@dataclass(frozen=True)
+class DriveGeometry:
+    """The base's wheels: radius [m], track (distance between the wheel centres) [m], speed limit [rad/s]."""
+
+    wheel_radius_m: float
+    track_m: float
+    max_wheel_speed_rad_s: float
+
+    def __post_init__(self) -> None:
+        if min(self.wheel_radius_m, self.track_m, self.max_wheel_speed_rad_s) <= 0:
+            raise SitrobotError(f"drive geometry needs positive radius, track and speed limit: {self}")
+
+    def wheel_speeds(self, v: float, omega: float) -> tuple[float, float]:
+        """(left, right) wheel speeds [rad/s] for the twist (v [m/s], omega [rad/s]).
+
+        When a wheel would exceed its limit both are scaled by the same factor, which keeps the
+        curvature omega / v (so the robot follows the same arc, only slower).
+        """
+        left = (v - 0.5 * omega * self.track_m) / self.wheel_radius_m
+        right = (v + 0.5 * omega * self.track_m) / self.wheel_radius_m
+        peak = max(abs(left), abs(right))
+        if peak > self.max_wheel_speed_rad_s:
+            scale = self.max_wheel_speed_rad_s / peak
+            left, right = left * scale, right * scale
+        return left, right
+
+    def twist(self, left: float, right: float) -> tuple[float, float]:
+        """The twist (v [m/s], omega [rad/s]) that wheel speeds (left, right) [rad/s] produce."""
+        v = 0.5 * (left + right) * self.wheel_radius_m
+        omega = (right - left) * self.wheel_radius_m / self.track_m
+        return v, omega
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """A disc to keep clear of: centre (x, y) [m] and radius [m]."""
+
+    x: float
+    y: float
+    radius: float
+
+
+@dataclass(frozen=True)
+class NavParams:
+    """Gains and limits of the unicycle controller.
+
+    max_speed_m_s / max_turn_rad_s: twist limits; k_heading: omega per rad of heading error [1/s];
+    slow_radius_m: distance to the goal below which the speed ramps down linearly;
+    turn_in_place_rad: heading errors above this rotate on the spot first;
+    influence_m: clearance below which an obstacle pushes the robot away [m];
+    min_clearance_m: clearance at which the forward speed reaches zero [m];
+    avoid_gain: weight of the repulsion relative to the unit goal direction.
+    """
+
+    max_speed_m_s: float = 0.6
+    max_turn_rad_s: float = 2.0
+    k_heading: float = 3.0
+    slow_radius_m: float = 0.35
+    min_speed_m_s: float = 0.05
+    turn_in_place_rad: float = 1.0
+    influence_m: float = 0.35
+    min_clearance_m: float = 0.03
+    avoid_gain: float = 0.6
+
+
+class UnicycleController:
+    """Steers a differential-drive base to points and headings, around disc obstacles.
+
+    Args:
+        params: gains and limits.
+        robot_radius_m: radius of the disc that bounds the robot (and what it carries) [m].
+    """
+
+    def __init__(self, params: NavParams = NavParams(), robot_radius_m: float = 0.3):
+        self.params = params
+        self.robot_radius_m = robot_radius_m
+
+    def avoidance(self, position: np.ndarray, obstacles: Sequence[Obstacle], goal_dir: np.ndarray):
+        """(push vector, [(unit vector obstacle->robot, clearance [m])]) for the robot disc at `position`.
+
+        The push is away from each near obstacle plus a tangential part that turns the robot around it
+        on the side of the goal, so a robot does not stall in front of an obstacle on its straight line.
+        """
+        p = self.params
+        push = np.zeros(2)
+        near: list[tuple[np.ndarray, float]] = []
+        for obstacle in obstacles:
+            offset = position - np.array([obstacle.x, obstacle.y])
+            distance = float(np.hypot(*offset))
+            gap = distance - obstacle.radius - self.robot_radius_m
+            if gap >= p.influence_m or distance < 1e-9:
+                continue
+            away = offset / distance
+            near.append((away, gap))
+            if float(np.dot(away, goal_dir)) > 0.3:
+                continue  # the obstacle is behind the robot relative to the goal
+            weight = p.avoid_gain * (p.influence_m - gap) / p.influence_m
+            tangent = np.array([-away[1], away[0]])
+            if float(np.dot(tangent, goal_dir)) < 0:
+                tangent = -tangent
+            # the radial part grows without bound toward contact, so circling never cuts into it
+            radial = p.avoid_gain * 0.15 * (p.influence_m / max(gap, 0.01) - 1.0)
+            push += weight * 1.5 * tangent + (weight + radial) * away
+        return push, near
+
+    def drive_to(
+        self,
+        pose: Sequence[float],
+        goal: Sequence[float],
+        obstacles: Sequence[Obstacle] = (),
+        max_speed_m_s: float | None = None,
+    ) -> tuple[float, float, float]:
+        """Twist (v, omega) toward the point `goal` and the remaining distance [m]."""
+        p = self.params
+        x, y, yaw = pose
+        to_goal = np.array([goal[0] - x, goal[1] - y])
+        distance = float(np.hypot(*to_goal))
+        if distance < 1e-9:
+            return 0.0, 0.0, 0.0
+        goal_dir = to_goal / distance
+        push, near = self.avoidance(np.array([x, y]), obstacles, goal_dir)
+        direction = goal_dir + push
+        heading = math.atan2(direction[1], direction[0])
+        error = wrap_angle(heading - yaw)
+        omega = float(np.clip(p.k_heading * error, -p.max_turn_rad_s, p.max_turn_rad_s))
+        top = p.max_speed_m_s if max_speed_m_s is None else max_speed_m_s
+        speed = top * min(1.0, max(distance / p.slow_radius_m, p.min_speed_m_s / top))
+        forward = np.array([math.cos(yaw), math.sin(yaw)])
+        for away, gap in near:  # slow down when closing in on an obstacle, stop before touching it
+            closing = float(np.dot(forward, -away))
+            if closing > 0:
+                room = float(np.clip((gap - p.min_clearance_m) / (p.influence_m - p.min_clearance_m), 0, 1))
+                speed *= 1.0 - closing * (1.0 - room)
+        if abs(error) > p.turn_in_place_rad:
+            speed = 0.0
+        else:
+            speed *= math.cos(error)
+        return speed, omega, distance
+
+    def turn_to(self, pose: Sequence[float], heading: float) -> tuple[float, float, float]:
+        """Twist (0, omega) that turns the base in place toward `heading` and the heading error [rad]."""
+        p = self.params
+        error = wrap_angle(heading - pose[2])
+        omega = float(np.clip(p.k_heading * error, -p.max_turn_rad_s, p.max_turn_rad_s))
+        return 0.0, omega, error
+
+    def straight(
+        self, pose: Sequence[float], line_point: Sequence[float], heading: float, speed: float
+    ) -> tuple[float, float]:
+        """Twist that drives at `speed` [m/s] (negative: backwards) along the line through `line_point`
+        with direction `heading`, steering back onto it (a line-following unicycle law)."""
+        p = self.params
+        x, y, yaw = pose
+        # signed lateral offset of the robot from the line (left positive)
+        lateral = -math.sin(heading) * (x - line_point[0]) + math.cos(heading) * (y - line_point[1])
+        sign = 1.0 if speed >= 0 else -1.0
+        error = wrap_angle(heading - yaw) - sign * math.atan2(2.0 * lateral, 0.3)
+        omega = float(np.clip(p.k_heading * wrap_angle(error), -p.max_turn_rad_s, p.max_turn_rad_s))
+        return speed * max(0.0, math.cos(wrap_angle(heading - yaw))), omega
+
+
+def park_pose(
+    handle_xy: Sequence[float], outward_xy: Sequence[float], reach_m: float
+) -> tuple[float, float, float]:
+    """The base pose (x, y, yaw) from which a handle at `handle_xy` lies `reach_m` straight ahead.
+
+    `outward_xy` is the horizontal direction from the object toward the handle: the robot stands on that
+    side, facing back along it, so its arm reaches the handle without crossing the object.
+    """
+    outward = np.asarray(outward_xy, dtype=float)
+    norm = float(np.hypot(*outward))
+    if norm < 1e-9:
+        raise SitrobotError("park_pose: outward direction is zero")
+    outward = outward / norm
+    x, y = np.asarray(handle_xy, dtype=float) + reach_m * outward
+    return float(x), float(y), math.atan2(-outward[1], -outward[0])
