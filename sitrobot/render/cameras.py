@@ -1,0 +1,180 @@
+"""Cameras (overhead, follow, any named model camera) and the fast / pretty quality presets.
+
+A `CameraView` renders RGB frames of a dm_control `Physics` through dm_control's own rendering contexts
+(the one rendering path of sitrobot, see sitrobot.render.gl). Camera specifications:
+
+    "overhead"      the model's camera named "overhead" (or ".../overhead"); if the model has none, a free
+                    camera looking straight down on the model's centre from a height set by its extent
+    "follow"        a free camera that follows the first top-level body whose name contains "robot"
+                    (else the first top-level body with a free joint), looking down at 45 degrees
+    "follow:BODY"   the same, following the body named BODY (or ".../BODY")
+    NAME            the model camera NAME (or ".../NAME"); an unknown name lists the model's cameras
+
+Quality presets (facts.md: default shadows + 4x multisampling render ~7x slower on a CPU):
+
+    fast    shadows and reflections off, no multisampling (offsamples 0)
+    pretty  shadows and reflections on, 4x multisampling, 2048 shadow map
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from sitrobot.errors import UsageError
+
+
+@dataclass(frozen=True)
+class Quality:
+    """A rendering quality preset.
+
+    shadows / reflections: MuJoCo render flags. offsamples: multisampling of the off-screen buffer
+    (read when the rendering context is created). shadowsize: shadow map size [texels], 0 keeps the
+    model's.
+    """
+
+    name: str
+    shadows: bool
+    reflections: bool
+    offsamples: int
+    shadowsize: int = 0
+
+
+QUALITIES: dict[str, Quality] = {
+    "fast": Quality("fast", shadows=False, reflections=False, offsamples=0),
+    "pretty": Quality("pretty", shadows=True, reflections=True, offsamples=4, shadowsize=2048),
+}
+
+CAMERA_KINDS = ("overhead", "follow")
+
+
+def quality_preset(name: str) -> Quality:
+    """The preset called `name`; UsageError listing the presets otherwise."""
+    try:
+        return QUALITIES[name]
+    except KeyError:
+        raise UsageError(f"unknown quality {name!r}; known: {', '.join(QUALITIES)}") from None
+
+
+def check_size(width: int, height: int) -> None:
+    """Refuse frame sizes H.264/yuv420p cannot encode (odd) or that make no sense."""
+    for label, value in (("width", width), ("height", height)):
+        if not isinstance(value, int | np.integer) or value < 16 or value > 4096:
+            raise UsageError(f"video {label} must be an integer between 16 and 4096 pixels, got {value!r}")
+        if value % 2:
+            raise UsageError(f"video {label} must be even (H.264 with yuv420p), got {value}")
+
+
+def prepare_physics(physics: Any, width: int, height: int, quality: Quality) -> None:
+    """Make `physics` able to render `width` x `height` frames in `quality`.
+
+    The off-screen buffer size and multisampling are fixed when dm_control creates the physics'
+    rendering contexts (on its first render), so they are set on the model's visual options first; if
+    contexts already exist with a too-small buffer or other multisampling they are re-created (only the
+    rendering contexts change, never the simulation).
+    """
+    vis = physics.model.vis
+    needs = (
+        vis.global_.offwidth < width
+        or vis.global_.offheight < height
+        or vis.quality.offsamples != quality.offsamples
+        or (quality.shadowsize and vis.quality.shadowsize != quality.shadowsize)
+    )
+    if not needs:
+        return
+    vis.global_.offwidth = max(int(vis.global_.offwidth), width)
+    vis.global_.offheight = max(int(vis.global_.offheight), height)
+    vis.quality.offsamples = quality.offsamples
+    if quality.shadowsize:
+        vis.quality.shadowsize = quality.shadowsize
+    # dm_control keeps the contexts in a private slot; re-create them so the new settings apply.
+    lock = getattr(physics, "_contexts_lock", None)
+    if getattr(physics, "_contexts", None) and lock is not None:
+        with lock:
+            physics._free_rendering_contexts()
+
+
+def _names(physics: Any, kind: str, count: int) -> list[str]:
+    return [physics.model.id2name(i, kind) or "" for i in range(count)]
+
+
+def _find(names: list[str], wanted: str) -> int | None:
+    """Index of `wanted` among `names`: an exact match, else a unique '.../wanted' suffix match."""
+    if wanted in names:
+        return names.index(wanted)
+    suffix = [i for i, name in enumerate(names) if name.endswith("/" + wanted)]
+    return suffix[0] if len(suffix) == 1 else None
+
+
+def _follow_body(physics: Any, wanted: str | None) -> int:
+    model = physics.model
+    names = _names(physics, "body", model.nbody)
+    if wanted:
+        index = _find(names, wanted)
+        if index is None:
+            raise UsageError(
+                f"camera follow: no body named {wanted!r}; bodies: {', '.join(n for n in names[1:] if n)}"
+            )
+        return index
+    top = [i for i in range(1, model.nbody) if model.body_parentid[i] == 0]
+    for i in top:
+        if "robot" in names[i].lower():
+            return i
+    free = [i for i in top if any(model.jnt_type[j] == 0 for j in _body_joints(model, i))]
+    if not free:
+        raise UsageError("camera follow: the model has no robot body and no free body to follow")
+    return free[0]
+
+
+def _body_joints(model: Any, body: int) -> range:
+    start = int(model.body_jntadr[body])
+    return range(start, start + int(model.body_jntnum[body])) if start >= 0 else range(0)
+
+
+class CameraView:
+    """Renders frames of one camera of a dm_control `Physics` at a fixed size and quality.
+
+    physics: a dm_control `Physics` (composer/mjcf physics included). camera: a specification (module
+    docstring). width, height: frame size [pixels]. quality: "fast" or "pretty".
+    """
+
+    def __init__(self, physics: Any, camera: str = "overhead", width: int = 640, height: int = 480,
+                 quality: str = "fast") -> None:
+        from dm_control.mujoco import engine
+
+        check_size(width, height)
+        self.quality = quality_preset(quality)
+        self.spec = camera
+        self.width, self.height = int(width), int(height)
+        self._physics = physics
+        prepare_physics(physics, self.width, self.height, self.quality)
+        self._flags = {"shadow": self.quality.shadows, "reflection": self.quality.reflections}
+        self._track: int | None = None
+        model = physics.model
+        camera_names = _names(physics, "camera", model.ncam)
+        kind, _, argument = camera.partition(":")
+        if kind == "follow":
+            self._track = _follow_body(physics, argument or None)
+            self._camera = engine.MovableCamera(physics, self.height, self.width)
+            self._distance = 0.9 * float(model.stat.extent)
+        else:
+            index = _find(camera_names, camera)
+            if index is not None:
+                self._camera = engine.Camera(physics, self.height, self.width, camera_id=index)
+            elif camera == "overhead":
+                # No overhead camera in the model: look straight down on its centre.
+                self._camera = engine.MovableCamera(physics, self.height, self.width)
+                height_above = 1.7 * float(model.stat.extent)
+                self._camera.set_pose(np.array(model.stat.center), height_above, 90.0, -90.0)
+            else:
+                known = [*CAMERA_KINDS, "follow:BODY", *(n for n in camera_names if n)]
+                raise UsageError(f"unknown camera {camera!r}; known: {', '.join(known)}")
+
+    def render(self) -> np.ndarray:
+        """The current frame: (height, width, 3) uint8 RGB, upright. The array is reused between calls."""
+        if self._track is not None:
+            lookat = np.array(self._physics.data.xpos[self._track])
+            self._camera.set_pose(lookat, self._distance, 90.0, -45.0)
+        return self._camera.render(render_flag_overrides=self._flags)

@@ -1,0 +1,160 @@
+"""MP4 video of an episode, streamed to the encoder frame by frame.
+
+`VideoRecorder` is called once per control step (`capture(physics, overlay)`) and emits one frame per
+1/fps of SIMULATED time: frame k shows the state at the first capture whose simulated time is at least
+t0 + k/fps (t0: the first capture's time), so a capture that covers several frame periods repeats its
+frame and a video of an episode that lasted T seconds has floor(T * fps) + 1 frames whatever the
+control rate. Frames go to ffmpeg (imageio-ffmpeg's bundled binary) through a pipe as they are rendered:
+H.264 (libx264), yuv420p (plays in browsers), CRF 23, `+faststart`. Only one frame is held in memory.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from sitrobot.errors import UsageError
+from sitrobot.render.cameras import check_size, quality_preset
+from sitrobot.render.gl import rendering_errors, require_rendering
+
+CRF = 23  # x264 constant rate factor: visually clean for these scenes at ~100 kB per 5 s
+PRESET = "veryfast"  # x264 speed preset: keeps encoding well behind rendering on 2 cores
+_EPS = 1e-9  # slack for float simulated times that land exactly on a frame boundary [s]
+
+
+def episode_video_path(folder: str | Path, prefix: str, k: int) -> Path:
+    """`folder/{prefix}-episode-{k}.mp4` (Gymnasium RecordVideo naming)."""
+    return Path(folder) / f"{prefix}-episode-{k}.mp4"
+
+
+def trial_video_name(condition: str, strategy: str, k: int) -> str:
+    """`{condition}-{strategy}-trial-{k}.mp4`, the name of trial k's video in an experiment's folder."""
+    return f"{condition}-{strategy}-trial-{k}.mp4"
+
+
+class VideoRecorder:
+    """Streams an episode to an MP4 file; a context manager.
+
+    path: the .mp4 file to write (folders are created). fps: frames per second of simulated time.
+    width, height: frame size [pixels], even. camera: see sitrobot.render.cameras ("overhead",
+    "follow", "follow:BODY" or a model camera name). quality: "fast" or "pretty".
+    """
+
+    def __init__(self, path: str | Path, fps: float = 30, width: int = 640, height: int = 480,
+                 camera: str = "overhead", quality: str = "fast") -> None:
+        self.path = Path(path)
+        if self.path.suffix.lower() != ".mp4":
+            raise UsageError(f"video path must end in .mp4, got {str(path)!r}")
+        if not (isinstance(fps, int | float) and math.isfinite(fps) and 1 <= fps <= 240):
+            raise UsageError(f"video fps must be a number between 1 and 240, got {fps!r}")
+        check_size(width, height)
+        self.fps = float(fps)
+        self.width, self.height = int(width), int(height)
+        self.camera = camera
+        self.quality = quality_preset(quality).name
+        self.frames = 0  # frames written so far
+        self._view: Any = None
+        self._physics: Any = None
+        self._overlay: Any = None
+        self._writer: Any = None
+        self._frame = np.empty((self.height, self.width, 3), np.uint8)
+        self._t0: float | None = None  # simulated time of frame 0 of the current segment [s]
+        self._segment_start = 0  # frames written before the current segment
+        self._last_time = -math.inf
+        self._closed = False
+        require_rendering()
+
+    # -- context manager ---------------------------------------------------------------------------
+    def __enter__(self) -> VideoRecorder:
+        return self
+
+    def __exit__(self, *exc_info: object) -> None:
+        self.close()
+
+    # -- recording ----------------------------------------------------------------------------------
+    def due(self, time: float) -> int:
+        """How many frames a capture at simulated `time` [s] would write (0 if none is due)."""
+        if self._t0 is None or time < self._last_time:
+            return 1  # first capture, or the episode was reset: a new segment starts with a frame
+        target = self._segment_start + math.floor((time - self._t0) * self.fps + _EPS) + 1
+        return max(0, target - self.frames)
+
+    def capture(self, physics: Any, overlay: Mapping[str, object] | None = None) -> int:
+        """Render and encode the frames due at the physics' current simulated time; return how many.
+
+        physics: a dm_control Physics. overlay: heads-up text, key -> value (see
+        sitrobot.render.overlay.format_lines); the simulated time is appended unless a key says "time".
+        """
+        if self._closed:
+            raise UsageError(f"video {self.path} is already closed")
+        time = float(physics.data.time)
+        count = self.due(time)
+        if self._t0 is None or time < self._last_time:
+            self._t0, self._segment_start = time, self.frames
+        self._last_time = time
+        if count == 0:
+            return 0
+        frame = self._render(physics, overlay, time)
+        for _ in range(count):
+            self._write(frame)
+        return count
+
+    def _render(self, physics: Any, overlay: Mapping[str, object] | None, time: float) -> np.ndarray:
+        from sitrobot.render.cameras import CameraView
+        from sitrobot.render.overlay import Overlay
+
+        with rendering_errors():
+            if physics is not self._physics:  # first capture, or the task rebuilt its physics
+                self._view = CameraView(physics, self.camera, self.width, self.height, self.quality)
+                self._physics = physics
+            np.copyto(self._frame, self._view.render())
+        if overlay is not None:
+            fields = dict(overlay)
+            if not any("time" in str(key).lower() for key in fields):
+                fields["simulated time"] = f"{time:6.2f} s"
+            if self._overlay is None:
+                self._overlay = Overlay(self.height)
+            self._overlay.draw(self._frame, fields)
+        return self._frame
+
+    def _write(self, frame: np.ndarray) -> None:
+        if self._writer is None:
+            self._writer = self._open()
+        self._writer.send(frame)
+        self.frames += 1
+
+    def _open(self):
+        import imageio_ffmpeg
+
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        writer = imageio_ffmpeg.write_frames(
+            str(self.path), (self.width, self.height), fps=self.fps, codec="libx264",
+            pix_fmt_out="yuv420p", quality=None, macro_block_size=2, ffmpeg_log_level="error",
+            output_params=["-crf", str(CRF), "-preset", PRESET, "-movflags", "+faststart"],
+        )
+        writer.send(None)  # start ffmpeg
+        return writer
+
+    def close(self) -> None:
+        """Finish the file (waits for ffmpeg). A recorder that captured nothing writes no file."""
+        if self._closed:
+            return
+        self._closed = True
+        if self._writer is not None:
+            self._writer.close()
+            self._writer = None
+        self._view = self._physics = None
+
+    @property
+    def duration_s(self) -> float:
+        """Length of the video written so far [s]."""
+        return self.frames / self.fps
+
+    def summary(self) -> dict[str, object]:
+        """What a result file records about this video."""
+        return {"path": str(self.path), "frames": self.frames, "fps": self.fps, "width": self.width,
+                "height": self.height, "camera": self.camera, "quality": self.quality}
