@@ -1,0 +1,182 @@
+"""The batched path: N outcome matrices analysed (and decided) at once.
+
+Every formula is the one of sitrobot.situation.formulas, which the single-matrix path runs too. 2x2
+batches go through the compiled kernel (sitrobot.situation.kernel: those same functions compiled by
+numba, one pass over the data) or, with backend="numpy" or without numba, through the same functions
+on numpy arrays in cache-sized chunks; n x m batches use the general sums of squares.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from sitrobot.situation.conventions import Convention, get_convention
+from sitrobot.situation.decomposition import components_2x2, moments_from_components, moments_general
+from sitrobot.situation.location import LOCATION_FIELDS, Location, LocationArrays, location_arrays
+from sitrobot.situation.mapping import DEFAULT_MAPPING, Mapping
+from sitrobot.situation.transformations import apply, select_actions
+
+# numpy backend: matrices per chunk, so the ~40 temporaries of a chunk stay in a core's L2 cache
+CHUNK = 4096
+BACKENDS = ("auto", "numba", "numpy")
+
+
+@dataclass(frozen=True)
+class BatchAnalysis:
+    """Locations (NaN where 0/0) and area codes (indices into area_names) of N matrices."""
+
+    location: LocationArrays
+    areas: np.ndarray  # (N,) int8
+    area_names: tuple[str, ...]
+
+    def __len__(self) -> int:
+        return len(self.areas)
+
+    def location_of(self, k: int) -> Location:
+        return Location.from_arrays(self.location, k)
+
+    def area_of(self, k: int) -> str:
+        return self.area_names[int(self.areas[k])]
+
+
+def _check_batch(robot: np.ndarray, human: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    robot = np.asarray(robot, dtype=np.float64)
+    human = np.asarray(human, dtype=np.float64)
+    if robot.ndim != 3:
+        raise ValueError(f"a batch of outcome matrices must be (N, n, m), got robot shape {robot.shape}")
+    if robot.shape != human.shape:
+        raise ValueError(f"robot batch is {robot.shape} but human batch is {human.shape}")
+    if 0 in robot.shape:
+        raise ValueError(f"the batch is empty (shape {robot.shape})")
+    return robot, human
+
+
+def _refuse_non_finite(robot: np.ndarray, human: np.ndarray, offset: int = 0) -> None:
+    bad = ~(np.isfinite(robot).all(axis=(-2, -1)) & np.isfinite(human).all(axis=(-2, -1)))
+    k = int(np.argmax(bad)) if bad.any() else 0
+    what = "has a non-finite outcome" if bad.any() else "has outcomes so large that their sum overflows"
+    raise ValueError(f"matrix {offset + k} of the batch {what}")
+
+
+def numba_available() -> bool:
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def _backend(backend: str) -> str:
+    if backend not in BACKENDS:
+        raise ValueError(f"unknown backend {backend!r}; known: {', '.join(BACKENDS)}")
+    if backend == "auto":
+        return "numba" if numba_available() else "numpy"
+    if backend == "numba" and not numba_available():
+        raise ValueError("backend 'numba' needs the numba package (pip install numba)")
+    return backend
+
+
+def analyze_batch(
+    robot: np.ndarray,
+    human: np.ndarray,
+    convention: str | Convention = "kelley",
+    mapping: Mapping = DEFAULT_MAPPING,
+    backend: str = "auto",
+    chunk: int = CHUNK,
+) -> BatchAnalysis:
+    """Location and area of N matrices: robot and human outcomes arrays (N, n, m), robot = rows.
+
+    `mapping` must be a sitrobot.situation.Mapping for the compiled kernel (its thresholds are read);
+    any other object with `areas(location)` and `area_names` takes the numpy route for the areas.
+    """
+    conv = get_convention(convention)
+    robot, human = _check_batch(robot, human)
+    robot, human = conv.orient(robot, human)
+    n_total = robot.shape[0]
+    if robot.shape[1:] != (2, 2):
+        moments = moments_general(robot, human)
+        if not np.isfinite(moments.total).all():
+            _refuse_non_finite(robot, human)
+        location = location_arrays(moments)
+        return BatchAnalysis(location, mapping.areas(location), mapping.area_names)
+    backend = _backend(backend)
+    if backend == "numba" and isinstance(mapping, Mapping):
+        from sitrobot.situation import kernel
+
+        out = np.empty((len(LOCATION_FIELDS), n_total))
+        areas = np.empty(n_total, dtype=np.int8)
+        bad = kernel.analyze_2x2(robot, human, mapping.alpha_threshold, mapping.beta_threshold, out, areas)
+        if bad >= 0:
+            _refuse_non_finite(robot[bad:bad + 1], human[bad:bad + 1], bad)
+        return BatchAnalysis(LocationArrays(*out), areas, mapping.area_names)
+    out = np.empty((len(LOCATION_FIELDS), n_total))
+    areas = np.empty(n_total, dtype=np.int8)
+    for start in range(0, n_total, chunk):
+        stop = min(start + chunk, n_total)
+        comps = components_2x2(robot[start:stop], human[start:stop])
+        if not np.isfinite(np.add.reduce(comps.total)):  # one reduction finds any NaN or inf cell
+            bad = ~np.isfinite(comps.total)
+            if bad.any():
+                k = start + int(np.argmax(bad))
+                _refuse_non_finite(robot[k:k + 1], human[k:k + 1], k)
+        location = location_arrays(moments_from_components(comps))
+        out[:, start:stop] = location
+        areas[start:stop] = mapping.areas(location)
+    return BatchAnalysis(LocationArrays(*out), areas, mapping.area_names)
+
+
+@dataclass(frozen=True)
+class BatchDecision:
+    """Figure 5 for N matrices: the analysis, the transformation used and the robot's action of each."""
+
+    analysis: BatchAnalysis | None  # None when a fixed transformation made the analysis unnecessary
+    transformations: tuple[str, ...]  # names indexed by `transformation_codes`
+    transformation_codes: np.ndarray  # (N,) int
+    actions: np.ndarray  # (N,) robot action (row) indices
+
+
+def decide_batch(
+    robot: np.ndarray,
+    human: np.ndarray,
+    convention: str | Convention = "kelley",
+    mapping: Mapping = DEFAULT_MAPPING,
+    transformation: str | None = None,
+    rng: np.random.Generator | None = None,
+) -> BatchDecision:
+    """decide() for N matrices (N, n, m); transformation=None uses f(location), else that control."""
+    conv = get_convention(convention)
+    robot, human = _check_batch(robot, human)
+    if transformation is not None:
+        effective = apply(transformation, robot, human, conv.absolute_max_diff)
+        codes = np.zeros(robot.shape[0], dtype=np.int64)
+        return BatchDecision(None, (transformation,), codes, select_actions(effective, rng))
+    analysis = analyze_batch(robot, human, conv, mapping)
+    names = tuple(dict.fromkeys(mapping.transformation(a) for a in mapping.area_names))
+    area_to_code = np.array([names.index(mapping.transformation(a)) for a in mapping.area_names])
+    codes = area_to_code[analysis.areas]
+    actions = np.empty(robot.shape[0], dtype=np.int64)
+    for code, name in enumerate(names):
+        chosen = codes == code
+        if chosen.any():
+            effective = apply(name, robot[chosen], human[chosen], conv.absolute_max_diff)
+            actions[chosen] = select_actions(effective, rng)
+    return BatchDecision(analysis, names, codes, actions)
+
+
+def partner_actions(
+    robot: np.ndarray,
+    human: np.ndarray,
+    transformation: str = "max_own",
+    rng: np.random.Generator | None = None,
+    convention: str | Convention = "kelley",
+) -> np.ndarray:
+    """The human's action (column) of N matrices when it acts by a fixed transformation on the
+    original matrix, seen from its side (as decide(m.swapped(), transformation=...))."""
+    robot, human = _check_batch(robot, human)
+    conv = get_convention(convention)
+    # swapped(): the human becomes the row chooser of the transposed matrices
+    effective = apply(transformation, np.swapaxes(human, 1, 2), np.swapaxes(robot, 1, 2),
+                      conv.absolute_max_diff)
+    return select_actions(effective, rng)
