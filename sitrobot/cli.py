@@ -23,13 +23,16 @@ from sitrobot.errors import SitrobotError
 # verb -> (module, one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
     "run": ("sitrobot.commands.run_spec", "run an experiment spec (tasks/*.toml)"),
+    "analyze": ("sitrobot.commands.analyze", "situation analysis of one outcome matrix (Figure 5)"),
 }
 
 # `sitrobot experiment NAME`: name -> (module, help)
 EXPERIMENTS: dict[str, tuple[str, str]] = {}
 
 # `sitrobot bench NAME`: name -> (module, help)
-BENCHMARKS: dict[str, tuple[str, str]] = {}
+BENCHMARKS: dict[str, tuple[str, str]] = {
+    "render": ("sitrobot.commands.bench_render", "frames/s of rendering and of rendering + H.264 encoding"),
+}
 
 
 class _OneLineParser(argparse.ArgumentParser):
@@ -75,6 +78,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(_load(args._module).run(args) or 0)
     except (SitrobotError, ValueError, FileNotFoundError, KeyError) as error:
         message = error.args[0] if isinstance(error, KeyError) and error.args else error
+        print(f"sitrobot {args.verb}: error: {message}", file=sys.stderr)
+        return 2
+    except (ImportError, AttributeError, RuntimeError, OSError) as error:
+        # Without EGL, dm_control fails when first imported; say so in one line (sitrobot.render.gl).
+        from sitrobot.render.gl import rendering_failure
+
+        if (message := rendering_failure(error)) is None:
+            raise
         print(f"sitrobot {args.verb}: error: {message}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

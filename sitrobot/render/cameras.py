@@ -12,8 +12,11 @@ A `CameraView` renders RGB frames of a dm_control `Physics` through dm_control's
 
 Quality presets (facts.md: default shadows + 4x multisampling render ~7x slower on a CPU):
 
-    fast    shadows and reflections off, no multisampling (offsamples 0)
-    pretty  shadows and reflections on, 4x multisampling, 2048 shadow map
+    fast    shadows and reflections off, no multisampling (offsamples 0), coarse curved primitives
+            (12 slices x 6 stacks, 1 quad per box face): a trial scene is bound by its props' triangle
+            count on llvmpipe, and at 640x480 overhead the coarse primitives are indistinguishable
+    pretty  shadows and reflections on, 4x multisampling, 2048 shadow map, MuJoCo's default 28 x 16
+            primitives with 4 quads per face
 """
 
 from __future__ import annotations
@@ -30,21 +33,32 @@ from sitrobot.errors import UsageError
 class Quality:
     """A rendering quality preset.
 
-    shadows / reflections: MuJoCo render flags. offsamples: multisampling of the off-screen buffer
-    (read when the rendering context is created). shadowsize: shadow map size [texels], 0 keeps the
-    model's.
+    shadows / reflections: MuJoCo render flags. The rest is read when the rendering context is
+    created: offsamples (multisampling of the off-screen buffer), shadowsize (shadow map size
+    [texels]), numslices / numstacks / numquads (tessellation of spheres, capsules and cylinders, and
+    of box faces).
     """
 
     name: str
     shadows: bool
     reflections: bool
     offsamples: int
-    shadowsize: int = 0
+    shadowsize: int
+    numslices: int
+    numstacks: int
+    numquads: int
+
+    def context_settings(self) -> dict[str, int]:
+        """The model `vis.quality` fields this preset sets before a rendering context is made."""
+        return {"offsamples": self.offsamples, "shadowsize": self.shadowsize, "numslices": self.numslices,
+                "numstacks": self.numstacks, "numquads": self.numquads}
 
 
 QUALITIES: dict[str, Quality] = {
-    "fast": Quality("fast", shadows=False, reflections=False, offsamples=0),
-    "pretty": Quality("pretty", shadows=True, reflections=True, offsamples=4, shadowsize=2048),
+    "fast": Quality("fast", shadows=False, reflections=False, offsamples=0, shadowsize=1024,
+                    numslices=12, numstacks=6, numquads=1),
+    "pretty": Quality("pretty", shadows=True, reflections=True, offsamples=4, shadowsize=2048,
+                      numslices=28, numstacks=16, numquads=4),
 }
 
 CAMERA_KINDS = ("overhead", "follow")
@@ -70,25 +84,24 @@ def check_size(width: int, height: int) -> None:
 def prepare_physics(physics: Any, width: int, height: int, quality: Quality) -> None:
     """Make `physics` able to render `width` x `height` frames in `quality`.
 
-    The off-screen buffer size and multisampling are fixed when dm_control creates the physics'
-    rendering contexts (on its first render), so they are set on the model's visual options first; if
+    The off-screen buffer size, multisampling and tessellation are fixed when dm_control creates the
+    physics' rendering contexts (on its first render), so they are set on the model's visual options first; if
     contexts already exist with a too-small buffer or other multisampling they are re-created (only the
     rendering contexts change, never the simulation).
     """
     vis = physics.model.vis
+    settings = quality.context_settings()
     needs = (
         vis.global_.offwidth < width
         or vis.global_.offheight < height
-        or vis.quality.offsamples != quality.offsamples
-        or (quality.shadowsize and vis.quality.shadowsize != quality.shadowsize)
+        or any(getattr(vis.quality, key) != value for key, value in settings.items())
     )
     if not needs:
         return
     vis.global_.offwidth = max(int(vis.global_.offwidth), width)
     vis.global_.offheight = max(int(vis.global_.offheight), height)
-    vis.quality.offsamples = quality.offsamples
-    if quality.shadowsize:
-        vis.quality.shadowsize = quality.shadowsize
+    for key, value in settings.items():
+        setattr(vis.quality, key, value)
     # dm_control keeps the contexts in a private slot; re-create them so the new settings apply.
     lock = getattr(physics, "_contexts_lock", None)
     if getattr(physics, "_contexts", None) and lock is not None:

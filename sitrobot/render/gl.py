@@ -71,8 +71,9 @@ def _chain(error: BaseException) -> Iterator[BaseException]:
 def rendering_failure(error: BaseException) -> str | None:
     """The one-line message if `error` is a failure of the OpenGL/EGL stack, else None.
 
-    Recognised by where it was raised (PyOpenGL, dm_control's renderers, MuJoCo's GL contexts) or, for a
-    RenderingUnavailableError, by its type.
+    Recognised by where it was raised (PyOpenGL, dm_control's renderers, MuJoCo's GL contexts), by an
+    ImportError/RuntimeError message naming EGL/OpenGL/MUJOCO_GL, or, for a RenderingUnavailableError,
+    by its type.
     """
     if isinstance(error, RenderingUnavailableError):
         return str(error)
@@ -80,7 +81,12 @@ def rendering_failure(error: BaseException) -> str | None:
         if not isinstance(link, ImportError | AttributeError | RuntimeError | OSError):
             continue
         frames = traceback.extract_tb(link.__traceback__)
-        if any(marker in frame.filename for frame in frames for marker in _GL_SOURCE_MARKERS):
+        raised_in_gl = any(marker in frame.filename for frame in frames for marker in _GL_SOURCE_MARKERS)
+        # A failure re-raised from a worker process has lost its frames but keeps its message.
+        gl_message = isinstance(link, ImportError | RuntimeError) and any(
+            marker in str(link) for marker in _GL_MESSAGE_MARKERS
+        )
+        if raised_in_gl or gl_message:
             return unavailable_message(f"{type(link).__name__}: {link}")
     return None
 
@@ -94,10 +100,6 @@ def rendering_errors() -> Iterator[None]:
         raise
     except Exception as error:
         message = rendering_failure(error)
-        if message is None and isinstance(error, ImportError | RuntimeError):
-            text = str(error)
-            if any(marker in text for marker in _GL_MESSAGE_MARKERS):
-                message = unavailable_message(f"{type(error).__name__}: {text}")
         if message is None:
             raise
         raise RenderingUnavailableError(message) from error

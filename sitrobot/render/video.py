@@ -36,6 +36,32 @@ def trial_video_name(condition: str, strategy: str, k: int) -> str:
     return f"{condition}-{strategy}-trial-{k}.mp4"
 
 
+class FrameClock:
+    """Which frames fall due as simulated time advances: one per 1/fps seconds [s].
+
+    Frame k of a segment is due at the first `advance(time)` with time >= t0 + k/fps, t0 being the
+    segment's first time. Time running backwards (an episode reset) starts a new segment, whose first
+    call emits a frame at once. `frames` counts every frame emitted so far.
+    """
+
+    def __init__(self, fps: float) -> None:
+        self.fps = float(fps)
+        self.frames = 0
+        self._t0: float | None = None
+        self._segment_start = 0
+        self._last = -math.inf
+
+    def advance(self, time: float) -> int:
+        """Move the clock to simulated `time` [s]; return how many frames are due now (0, 1 or more)."""
+        if self._t0 is None or time < self._last:
+            self._t0, self._segment_start = time, self.frames
+        self._last = time
+        target = self._segment_start + math.floor((time - self._t0) * self.fps + _EPS) + 1
+        due = max(0, target - self.frames)
+        self.frames += due
+        return due
+
+
 class VideoRecorder:
     """Streams an episode to an MP4 file; a context manager.
 
@@ -57,14 +83,12 @@ class VideoRecorder:
         self.camera = camera
         self.quality = quality_preset(quality).name
         self.frames = 0  # frames written so far
+        self._clock = FrameClock(self.fps)
         self._view: Any = None
         self._physics: Any = None
         self._overlay: Any = None
         self._writer: Any = None
         self._frame = np.empty((self.height, self.width, 3), np.uint8)
-        self._t0: float | None = None  # simulated time of frame 0 of the current segment [s]
-        self._segment_start = 0  # frames written before the current segment
-        self._last_time = -math.inf
         self._closed = False
         require_rendering()
 
@@ -76,13 +100,6 @@ class VideoRecorder:
         self.close()
 
     # -- recording ----------------------------------------------------------------------------------
-    def due(self, time: float) -> int:
-        """How many frames a capture at simulated `time` [s] would write (0 if none is due)."""
-        if self._t0 is None or time < self._last_time:
-            return 1  # first capture, or the episode was reset: a new segment starts with a frame
-        target = self._segment_start + math.floor((time - self._t0) * self.fps + _EPS) + 1
-        return max(0, target - self.frames)
-
     def capture(self, physics: Any, overlay: Mapping[str, object] | None = None) -> int:
         """Render and encode the frames due at the physics' current simulated time; return how many.
 
@@ -92,10 +109,7 @@ class VideoRecorder:
         if self._closed:
             raise UsageError(f"video {self.path} is already closed")
         time = float(physics.data.time)
-        count = self.due(time)
-        if self._t0 is None or time < self._last_time:
-            self._t0, self._segment_start = time, self.frames
-        self._last_time = time
+        count = self._clock.advance(time)
         if count == 0:
             return 0
         frame = self._render(physics, overlay, time)
