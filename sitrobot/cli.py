@@ -23,7 +23,6 @@ from sitrobot.errors import SitrobotError
 # verb -> (module, one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
     "run": ("sitrobot.commands.run_spec", "run an experiment spec (tasks/*.toml)"),
-    "analyze": ("sitrobot.commands.analyze", "situation analysis of one outcome matrix (Figure 5)"),
 }
 
 # `sitrobot experiment NAME`: name -> (module, help)
