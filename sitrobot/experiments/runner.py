@@ -55,8 +55,12 @@ def plan(conditions: Mapping[str, Any], n_trials: int, seed: int) -> list[Trial]
     if not conditions:
         raise UsageError("an experiment needs at least one condition")
     children = np.random.SeedSequence(seed).spawn(n_trials)
+    # a fresh SeedSequence object per trial: spawning from a shared one would advance its counter and make
+    # one condition's draws depend on whether another condition ran first in the same process
     return [
-        Trial(name, k, config, children[k]) for k in range(n_trials) for name, config in conditions.items()
+        Trial(name, k, config, np.random.SeedSequence(children[k].entropy, spawn_key=children[k].spawn_key))
+        for k in range(n_trials)
+        for name, config in conditions.items()
     ]
 
 

@@ -1,0 +1,173 @@
+"""The paper's Figure 8: the cleanup-and-rescue experiment of section 4.1, as physical trials.
+
+Four conditions (independent and dependent situations, each with situation analysis and with the max_own
+control strategy for the autonomous robot), the teleoperated robot's operator always max_own, ``trials``
+interactions per condition. Each trial is one physical interaction (`sitrobot.sim.trial.run_trial`); the
+runner (`sitrobot.experiments.runner`) seeds, parallelises, streams and resumes them. This module defines
+the conditions, sums the results per condition (summary.json) and draws figure8.png.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+from sitrobot.errors import UsageError
+from sitrobot.experiments.runner import plan, run_trials
+from sitrobot.sim.trial_config import ACTIONS, TrialConfig
+
+# (situation, strategy) in the order of the paper's Figure 8: independent first, test before control
+FIGURE8_CONDITIONS = (
+    ("independent", "situation"),
+    ("independent", "max_own"),
+    ("dependent", "situation"),
+    ("dependent", "max_own"),
+)
+DEFAULT_SEED = 2008
+DEFAULT_TRIALS = 30
+
+
+def condition_name(condition: str, strategy: str) -> str:
+    return f"{condition}-{strategy}"
+
+
+def figure8_conditions(**config: Any) -> dict[str, TrialConfig]:
+    """The four conditions; ``config`` (victims, hazards, perception, time_limit_s...) applies to all."""
+    for key in ("condition", "strategy", "operator"):
+        if key in config:
+            raise UsageError(f"{key} is fixed by the Figure 8 experiment's conditions")
+    return {
+        condition_name(c, s): TrialConfig(condition=c, strategy=s, operator="max_own", **config)
+        for c, s in FIGURE8_CONDITIONS
+    }
+
+
+def run_experiment(
+    out: Path,
+    *,
+    trials: int = DEFAULT_TRIALS,
+    seed: int = DEFAULT_SEED,
+    jobs: int = 1,
+    scheduler: str | None = None,
+    progress: bool = True,
+    **config: Any,
+) -> dict[str, Any]:
+    """Run (or resume) the experiment into ``out``; write summary.json and figure8.png; return the summary."""
+    from sitrobot.sim.trial import run_trial
+
+    conditions = figure8_conditions(**config)
+    manifest = {
+        "experiment": "cleanup",
+        "seed": seed,
+        "conditions": {name: cfg.to_dict() for name, cfg in conditions.items()},
+    }
+    records = run_trials(
+        run_trial, plan(conditions, trials, seed), out, manifest=manifest, jobs=jobs,
+        scheduler=scheduler, progress=progress, description="cleanup trials",
+    )
+    summary = {"seed": seed, "trials_per_condition": trials, "conditions": summarise(records, conditions)}
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    plot_figure8(summary["conditions"], out / "figure8.png")
+    summary["files"] = {name: str(out / name) for name in ("results.jsonl", "summary.json", "figure8.png")}
+    return summary
+
+
+def summarise(records: Iterable[dict[str, Any]], conditions: dict[str, TrialConfig]) -> dict[str, Any]:
+    """Per condition: victims rescued, hazards cleaned, net outcome of each robot and of both, failures."""
+    summary: dict[str, Any] = {}
+    for name in conditions:
+        rows = [r for r in records if r["condition"] == name]
+        ok = [r for r in rows if r.get("status") == "ok"]
+        robot = sum(float(r["outcome"]["robot"]) for r in ok)
+        operator = sum(float(r["outcome"]["operator"]) for r in ok)
+        robot_failures = sum(1 for r in ok if r["failures"].get("robot"))
+        operator_failures = sum(1 for r in ok if r["failures"].get("operator"))
+        summary[name] = {
+            "trials": len(rows),
+            "completed": len(ok),
+            "victims_rescued": sum(int(r["delivered"]["victims"]) for r in ok),
+            "hazards_cleaned": sum(int(r["delivered"]["hazards"]) for r in ok),
+            "net_outcome_robot": robot,
+            "net_outcome_operator": operator,
+            "net_outcome": robot + operator,
+            "robot_actions": {a: sum(1 for r in ok if r["robot_action"] == a) for a in ACTIONS},
+            "operator_actions": {a: sum(1 for r in ok if r["operator_action"] == a) for a in ACTIONS},
+            # trials the simulation could not finish (an exception, an unstable simulation)
+            "failed_trials": len(rows) - len(ok),
+            "failure_reasons": sorted({str(r.get("reason")) for r in rows if r.get("status") != "ok"}),
+            # trials in which a robot's behaviour reported a failure (a lone robot and a heavy object is one)
+            "robot_behaviour_failures": robot_failures,
+            "operator_behaviour_failures": operator_failures,
+            "sim_time_s": sum(float(r["sim_time_s"]) for r in ok),
+            "wall_time_s": sum(float(r.get("wall_time_s", 0.0)) for r in rows),
+        }
+    return summary
+
+
+def plot_figure8(summary: dict[str, Any], path: Path) -> None:
+    """Bars of victims rescued with hazards cleaned stacked above, net outcome as a line (Figure 8)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    names = list(summary)
+    x = range(len(names))
+    victims = [summary[n]["victims_rescued"] for n in names]
+    hazards = [summary[n]["hazards_cleaned"] for n in names]
+    net = [summary[n]["net_outcome"] for n in names]
+    figure, axis = plt.subplots(figsize=(7, 4.5), dpi=100)
+    axis.bar(x, victims, color="#d95f02", label="victims rescued")
+    axis.bar(x, hazards, bottom=victims, color="#1b9e77", label="hazards cleaned")
+    axis.set_ylabel("objects retrieved")
+    axis.set_xticks(list(x), [n.replace("-", "\n") for n in names])
+    axis.set_ylim(0, max([v + h for v, h in zip(victims, hazards, strict=True)] + [1]) * 1.25)
+    line_axis = axis.twinx()
+    line_axis.plot(list(x), net, color="black", marker="o", label="net outcome")
+    line_axis.set_ylabel("net outcome (both robots)")
+    line_axis.set_ylim(0, max(net + [1.0]) * 1.25)
+    handles = axis.get_legend_handles_labels()
+    line_handles = line_axis.get_legend_handles_labels()
+    axis.legend(handles[0] + line_handles[0], handles[1] + line_handles[1], loc="upper right", fontsize=8)
+    trials = max(summary[n]["trials"] for n in names)
+    axis.set_title(f"Cleanup and rescue (Figure 8): {trials} trials per condition")
+    figure.tight_layout()
+    figure.savefig(path)
+    plt.close(figure)
+
+
+def format_summary(summary: dict[str, Any]) -> str:
+    """A table for people."""
+    lines = [
+        f"{'condition':<24}{'victims':>8}{'hazards':>8}{'net robot':>10}{'net oper.':>10}{'net':>8}"
+        f"{'failed':>8}{'robot fail':>11}",
+    ]
+    for name, row in summary["conditions"].items():
+        lines.append(
+            f"{name:<24}{row['victims_rescued']:>8}{row['hazards_cleaned']:>8}"
+            f"{row['net_outcome_robot']:>10.0f}{row['net_outcome_operator']:>10.0f}{row['net_outcome']:>8.0f}"
+            f"{row['failed_trials']:>8}{row['robot_behaviour_failures']:>11}"
+        )
+    for name in summary.get("files", {}).values():
+        lines.append(f"wrote {name}")
+    return "\n".join(lines)
+
+
+JOB_PARAMS = {"trials", "seed", "victims", "hazards", "perception", "time_limit_s", "scheduler"}
+
+
+def run_job(params: dict[str, Any], out: Path, options: Any) -> dict[str, Any]:
+    """The spec job kind "cleanup" (tasks/cleanup_rescue.toml)."""
+    from sitrobot.specs import check_params
+
+    check_params("cleanup", params, JOB_PARAMS)
+    trials = int(params.pop("trials", DEFAULT_TRIALS))
+    if options.quick:
+        trials = min(trials, 2)
+    summary = run_experiment(
+        out, trials=trials, seed=int(params.pop("seed", DEFAULT_SEED)), jobs=options.jobs,
+        scheduler=params.pop("scheduler", None), progress=True, **params,
+    )
+    return {**summary, "text": format_summary(summary)}

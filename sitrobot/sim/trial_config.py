@@ -1,0 +1,87 @@
+"""The configuration of one cleanup-and-rescue trial (no MuJoCo import: the runner pickles it freely)."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from typing import Any
+
+from sitrobot.errors import UsageError
+
+CONDITIONS = ("independent", "dependent")
+OPERATORS = ("max_own", "prompt")
+PERCEPTIONS = ("state", "camera")
+ACTIONS = ("cleanup", "rescue")  # index 0, 1 of the Figure 1 matrices
+MAX_PER_KIND = 6  # the paper's range of victims and of hazards: 1..6 each
+
+
+def count_range(value: int | tuple[int, int] | list[int], what: str) -> tuple[int, int]:
+    """An inclusive (low, high) range of object counts from a count or a pair; refuses bad ranges."""
+    if isinstance(value, bool):
+        raise UsageError(f"{what} must be a count or a range low..high, got {value!r}")
+    low, high = (value, value) if isinstance(value, int) else tuple(value)
+    if not (isinstance(low, int) and isinstance(high, int)):
+        raise UsageError(f"{what} must be whole numbers, got {value!r}")
+    if not 1 <= low <= high <= MAX_PER_KIND:
+        raise UsageError(f"{what} must lie within 1..{MAX_PER_KIND} with low <= high, got {low}..{high}")
+    return (low, high)
+
+
+def parse_count_range(text: str, what: str) -> tuple[int, int]:
+    """'3' -> (3, 3); '1..6' -> (1, 6), as typed on a command line."""
+    parts = text.replace("-", "..").split("..")
+    try:
+        numbers = [int(part) for part in parts]
+    except ValueError:
+        raise UsageError(f"{what} must be a count like 3 or a range like 1..6, got {text!r}") from None
+    if len(numbers) not in (1, 2):
+        raise UsageError(f"{what} must be a count like 3 or a range like 1..6, got {text!r}")
+    return count_range(tuple(numbers) if len(numbers) == 2 else numbers[0], what)
+
+
+@dataclass(frozen=True)
+class TrialConfig:
+    """One interaction of the paper's section 4.1.
+
+    condition: "independent" (light objects, one robot carries one) or "dependent" (heavy objects, two
+        robots needed).
+    strategy: "situation" (the Figure 5 process chooses the transformation) or the name of a
+        transformation applied as a fixed control (e.g. "max_own").
+    operator: "max_own" (the paper's static human strategy) or "prompt" (a person types the
+        teleoperated robot's action on standard input).
+    victims, hazards: inclusive ranges of how many are spawned (the count is drawn from the seed).
+    perception: "state" (counts from the simulator's state) or "camera" (counts from a segmentation
+        render of the overhead camera).
+    time_limit_s: simulated time after which the trial ends, in [s].
+    convention: the situation module's convention for the robot's control components.
+    """
+
+    condition: str = "independent"
+    strategy: str = "situation"
+    operator: str = "max_own"
+    victims: tuple[int, int] = (1, MAX_PER_KIND)
+    hazards: tuple[int, int] = (1, MAX_PER_KIND)
+    perception: str = "state"
+    time_limit_s: float = 120.0
+    convention: str = "kelley"
+
+    def __post_init__(self) -> None:
+        _one_of("condition", self.condition, CONDITIONS)
+        _one_of("operator", self.operator, OPERATORS)
+        _one_of("perception", self.perception, PERCEPTIONS)
+        from sitrobot.situation import TRANSFORMATION_NAMES
+
+        _one_of("strategy", self.strategy, ("situation", *TRANSFORMATION_NAMES))
+        object.__setattr__(self, "victims", count_range(self.victims, "victims"))
+        object.__setattr__(self, "hazards", count_range(self.hazards, "hazards"))
+        if not self.time_limit_s > 0:
+            raise UsageError(f"time_limit_s must be positive, got {self.time_limit_s}")
+
+    def to_dict(self) -> dict[str, Any]:
+        data = asdict(self)
+        data["victims"], data["hazards"] = list(self.victims), list(self.hazards)
+        return data
+
+
+def _one_of(what: str, value: str, known: tuple[str, ...]) -> None:
+    if value not in known:
+        raise UsageError(f"unknown {what} {value!r}; known: {', '.join(known)}")
