@@ -23,6 +23,7 @@ from sitrobot.errors import SitrobotError
 # verb -> (module, one-line help)
 COMMANDS: dict[str, tuple[str, str]] = {
     "run": ("sitrobot.commands.run_spec", "run an experiment spec (tasks/*.toml)"),
+    "analyze": ("sitrobot.commands.analyze", "situation analysis of one outcome matrix (Figure 5)"),
 }
 
 # `sitrobot experiment NAME`: name -> (module, help)
@@ -30,6 +31,7 @@ EXPERIMENTS: dict[str, tuple[str, str]] = {}
 
 # `sitrobot bench NAME`: name -> (module, help)
 BENCHMARKS: dict[str, tuple[str, str]] = {
+    "analysis": ("sitrobot.commands.bench_analysis", "matrices/s of situation analysis (batched, single)"),
     "render": ("sitrobot.commands.bench_render", "frames/s of rendering and of rendering + H.264 encoding"),
 }
 

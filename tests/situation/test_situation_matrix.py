@@ -48,7 +48,8 @@ def test_swapped_transposes_and_swaps_roles():
         ("12", [[0]], {}, "robot outcomes must be a list of rows"),
         ([1, 2], [[0]], {}, "robot outcomes row 0 is not a list"),
         ([[1, 2], [3, 4]], [[0, 0], [0, 0]], {"robot_actions": ("a",)}, "robot has 2 actions but 1 labels"),
-        ([[1, 2], [3, 4]], [[0, 0], [0, 0]], {"human_actions": ("a", "a")}, "human action labels are duplicated: a"),
+        ([[1, 2], [3, 4]], [[0, 0], [0, 0]], {"human_actions": ("a", "a")},
+         "human action labels are duplicated: a"),
         ([[1, 2], [3, 4]], [[0, 0], [0, 0]], {"robot_actions": ("a", "")}, "non-empty strings"),
     ],
 )
