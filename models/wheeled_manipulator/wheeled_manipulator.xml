@@ -22,8 +22,11 @@
           <geom type="sphere" size="0.08" condim="3" friction="1.0 0.005 0.0001"/>
         </default>
         <default class="finger_pad">
-          <!-- facts.md: friction 1.5 with an elliptic cone and impratio 10 holds friction grasps. -->
-          <geom type="box" condim="4" friction="1.5 0.02 0.001" solref="0.004 1" priority="1"/>
+          <!-- facts.md: friction 1.5 with an elliptic cone and impratio 10 holds friction grasps.
+               solimp near 1 makes the pad contacts hard: with the default 0.9/0.95 a held 1.5 kg prop
+               crept round the bar at ~1 deg/s (tilting 30-50 deg over a carry); with 0.99/0.999, < 5 deg. -->
+          <geom type="box" condim="4" friction="1.5 0.02 0.001" solref="0.004 1" solimp="0.99 0.999 0.001"
+                priority="1"/>
         </default>
       </default>
       <default class="wheel_joint">
@@ -110,15 +113,15 @@
                 <body name="left_finger" pos="0 0 0.04" gravcomp="1">
                   <inertial pos="0 0.006 0.04" mass="0.05" diaginertia="2e-5 2e-5 5e-6"/>
                   <joint name="left_finger" class="finger_joint"/>
-                  <geom name="left_pad" class="finger_pad" size="0.012 0.006 0.04" pos="0 0.006 0.04"/>
-                  <geom class="visual" size="0.012 0.006 0.04" pos="0 0.006 0.04" material="dark"/>
+                  <geom name="left_pad" class="finger_pad" size="0.05 0.006 0.04" pos="0 0.006 0.04"/>
+                  <geom class="visual" size="0.05 0.006 0.04" pos="0 0.006 0.04" material="dark"/>
                   <site name="left_pad" type="box" size="0.013 0.007 0.041" pos="0 0.006 0.04" group="4"/>
                 </body>
                 <body name="right_finger" pos="0 0 0.04" gravcomp="1">
                   <inertial pos="0 -0.006 0.04" mass="0.05" diaginertia="2e-5 2e-5 5e-6"/>
                   <joint name="right_finger" class="finger_joint" axis="0 -1 0"/>
-                  <geom name="right_pad" class="finger_pad" size="0.012 0.006 0.04" pos="0 -0.006 0.04"/>
-                  <geom class="visual" size="0.012 0.006 0.04" pos="0 -0.006 0.04" material="dark"/>
+                  <geom name="right_pad" class="finger_pad" size="0.05 0.006 0.04" pos="0 -0.006 0.04"/>
+                  <geom class="visual" size="0.05 0.006 0.04" pos="0 -0.006 0.04" material="dark"/>
                   <site name="right_pad" type="box" size="0.013 0.007 0.041" pos="0 -0.006 0.04" group="4"/>
                 </body>
               </body>
@@ -131,6 +134,8 @@
 
   <contact>
     <exclude body1="base" body2="arm_base"/>
+    <!-- the palm touched the forearm's capsule end at wrist pitch ~1 rad (a ~900 N internal contact) -->
+    <exclude body1="forearm" body2="gripper"/>
     <exclude body1="left_finger" body2="right_finger"/>
     <exclude body1="gripper" body2="left_finger"/>
     <exclude body1="gripper" body2="right_finger"/>
@@ -158,9 +163,12 @@
     <position name="elbow" joint="elbow" kp="600" dampratio="1" ctrlrange="-0.3 2.6" forcerange="-30 30"/>
     <position name="wrist_pitch" joint="wrist_pitch" kp="200" dampratio="1" ctrlrange="-2.0 2.0" forcerange="-15 15"/>
     <position name="wrist_roll" joint="wrist_roll" kp="50" dampratio="1" ctrlrange="-2.9 2.9" forcerange="-5 5"/>
-    <!-- Gripper: commanded mean finger opening [m] (0 closed, 0.045 open: a 9 cm gap). The force limit of
-         36 N on the tendon is an 18 N squeeze on an object between the pads. -->
-    <position name="gripper" tendon="gripper" kp="2000" dampratio="1" ctrlrange="0 0.045" forcerange="-36 36"/>
+    <!-- Gripper: commanded mean finger opening [m] (0 closed, 0.045 open: a 9 cm gap). Closed on a 3 cm
+         handle the tendon force is min(kp x 0.015, 80) = 80 N: a 40 N squeeze per pad. A one-handle lift
+         of a light prop must hold the prop's weight moment about the closing axis (M g d = 3.2-3.7 N m)
+         by the pads' friction couple (about 2 x 1.5 x 40 N x 0.045 m = 5.4 N m with 10 cm pads); the old
+         18 N squeeze and 2.4 cm pads (0.65 N m) let light props swing down round the bar. -->
+    <position name="gripper" tendon="gripper" kp="6000" dampratio="1" ctrlrange="0 0.045" forcerange="-80 80"/>
   </actuator>
 
   <sensor>

@@ -169,7 +169,7 @@ class ArmIK:
             position_error = float(np.linalg.norm(data.site_xpos[self._site_id] - target[:3, 3]))
             rot_error = rotation_error(data.site_xmat[self._site_id].reshape(3, 3), target[:3, :3])
             if position_error < self.tol_m and (
-                self.frame_task.orientation_cost.max() == 0 or rot_error < self.tol_rad
+                np.max(self.frame_task.orientation_cost) == 0 or rot_error < self.tol_rad
             ):
                 break
         q = self.configuration.q[self.arm_qpos].copy()
