@@ -1,9 +1,11 @@
 """`sitrobot bench render`: frames per second of rendering, and of rendering + H.264 encoding.
 
-The trial scene (arena, two robots, victims and hazards; sitrobot.render.scene) is rendered through
+The trial scene (sitrobot.sim.scene: arena, both robots, 12 victims and hazards spawned in the disaster
+zone, the robots driving curves out of the staging area) is rendered through
 the same path a trial's video uses: `fps_render` times CameraView.render + the heads-up overlay,
 `fps_with_encoding` times VideoRecorder.capture (render + overlay + streaming to ffmpeg) including the
-final flush of the encoder. Physics steps between frames are not timed. Target (issue 7): >= 40 fps with
+final flush of the encoder. Both skip 5 warm-up frames (context creation, encoder start); physics steps
+between frames are not timed. Target (issue 7): >= 40 fps with
 encoding at 640x480 in the fast preset on a 2-core CPU without a GPU.
 """
 
@@ -29,7 +31,30 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
 
 
+_WARMUP = 5  # frames rendered before timing starts, in both measurements
 _STEPS_PER_FRAME = 17  # 2 ms physics steps between frames at 30 fps (~1/30 s of simulated time)
+
+
+def trial_scene(seed: int = 0):
+    """(scene, physics) of a trial's start: sitrobot.sim's scene, reset from `seed`."""
+    import numpy as np
+
+    from sitrobot.sim.scene import build_scene
+
+    scene = build_scene()
+    physics = scene.physics()
+    seed_bits = np.random.SeedSequence(seed).generate_state(1)[0]
+    scene.reset(physics, np.random.RandomState(seed_bits))
+    return scene, physics
+
+
+def drive(scene, physics) -> None:
+    """Both robots drive forward on gently swinging curves, so every frame differs."""
+    import math
+
+    t = float(physics.data.time)
+    for k, robot in enumerate(scene.robots.values()):
+        robot.drive(physics, 0.5, 0.4 * math.sin(0.6 * t + k))
 
 
 def run(args: argparse.Namespace) -> int:
@@ -37,7 +62,6 @@ def run(args: argparse.Namespace) -> int:
     from sitrobot.render.cameras import CameraView, check_size
     from sitrobot.render.gl import rendering_errors
     from sitrobot.render.overlay import Overlay
-    from sitrobot.render.scene import arena_scene, drive
     from sitrobot.render.video import VideoRecorder
 
     check_size(args.width, args.height)
@@ -48,37 +72,39 @@ def run(args: argparse.Namespace) -> int:
            "outcomes": "robot 12, operator 9"}
 
     with rendering_errors():
-        physics = arena_scene(seed=0)
+        scene, physics = trial_scene(seed=0)
         view = CameraView(physics, args.camera, args.width, args.height, args.quality)
         overlay = Overlay(args.height)
-        for _ in range(5):  # warm-up: context creation, first-frame shader work
+        for _ in range(_WARMUP):  # context creation, first-frame work
             overlay.draw(view.render().copy(), hud)
         render_time = 0.0
         for _ in range(args.frames):
-            drive(physics, physics.data.time)
+            drive(scene, physics)
             for _ in range(_STEPS_PER_FRAME):
                 physics.step()
             start = time.perf_counter()
             overlay.draw(view.render().copy(), hud)
             render_time += time.perf_counter() - start
 
-        physics = arena_scene(seed=0)
+        scene, physics = trial_scene(seed=0)
         folder = tempfile.mkdtemp(prefix="sitrobot-bench-")
         path = Path(args.keep) if args.keep else Path(folder) / "bench.mp4"
         recorder = VideoRecorder(path, fps=args.fps, width=args.width, height=args.height,
                                  camera=args.camera, quality=args.quality)
         encode_time = 0.0
         dt = 1.0 / args.fps
-        while recorder.frames < args.frames:
-            drive(physics, physics.data.time)
+        total = args.frames + _WARMUP
+        while recorder.frames < total:
+            drive(scene, physics)
             target = physics.data.time + dt
             while physics.data.time < target - 1e-9:
                 physics.step()
             start = time.perf_counter()
             recorder.capture(physics, hud)
-            encode_time += time.perf_counter() - start
+            if recorder.frames > _WARMUP:  # the first frames pay for context and encoder start-up
+                encode_time += time.perf_counter() - start
         start = time.perf_counter()
-        recorder.close()
+        recorder.close()  # the encoder's flush of its last frames counts
         encode_time += time.perf_counter() - start
     size = path.stat().st_size
     if not args.keep:
@@ -89,7 +115,7 @@ def run(args: argparse.Namespace) -> int:
         "width": args.width, "height": args.height, "quality": args.quality, "camera": args.camera,
         "frames": args.frames,
         "fps_render": round(args.frames / render_time, 1),
-        "fps_with_encoding": round(recorder.frames / encode_time, 1),
+        "fps_with_encoding": round((recorder.frames - _WARMUP) / encode_time, 1),
         "mp4_bytes": size,
         "target_fps_with_encoding": 40.0,
         "load_average_1min": round(os.getloadavg()[0], 2),

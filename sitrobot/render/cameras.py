@@ -5,9 +5,10 @@ A `CameraView` renders RGB frames of a dm_control `Physics` through dm_control's
 
     "overhead"      the model's camera named "overhead" (or ".../overhead"); if the model has none, a free
                     camera looking straight down on the model's centre from a height set by its extent
-    "follow"        a free camera that follows the first top-level body whose name contains "robot"
-                    (else the first top-level body with a free joint), looking down at 45 degrees
-    "follow:BODY"   the same, following the body named BODY (or ".../BODY")
+    "follow"        a free camera following the robot: the top-level free body with the most bodies
+                    below it (the first robot of sitrobot's scene), looking down at 45 degrees
+    "follow:BODY"   the same, following the body named BODY (or "BODY/", a composer attachment, or
+                    ".../BODY"), e.g. follow:teleoperated
     NAME            the model camera NAME (or ".../NAME"); an unknown name lists the model's cameras
 
 Quality presets (facts.md: default shadows + 4x multisampling render ~7x slower on a CPU):
@@ -114,9 +115,11 @@ def _names(physics: Any, kind: str, count: int) -> list[str]:
 
 
 def _find(names: list[str], wanted: str) -> int | None:
-    """Index of `wanted` among `names`: an exact match, else a unique '.../wanted' suffix match."""
-    if wanted in names:
-        return names.index(wanted)
+    """Index of `wanted` among `names`: exact, else 'wanted/' (a composer attachment), else a unique
+    '.../wanted' suffix."""
+    for exact in (wanted, wanted + "/"):
+        if exact in names:
+            return names.index(exact)
     suffix = [i for i, name in enumerate(names) if name.endswith("/" + wanted)]
     return suffix[0] if len(suffix) == 1 else None
 
@@ -131,14 +134,13 @@ def _follow_body(physics: Any, wanted: str | None) -> int:
                 f"camera follow: no body named {wanted!r}; bodies: {', '.join(n for n in names[1:] if n)}"
             )
         return index
+    # The robot: the top-level free body with the most bodies below it (props have one or two).
     top = [i for i in range(1, model.nbody) if model.body_parentid[i] == 0]
-    for i in top:
-        if "robot" in names[i].lower():
-            return i
     free = [i for i in top if any(model.jnt_type[j] == 0 for j in _body_joints(model, i))]
     if not free:
-        raise UsageError("camera follow: the model has no robot body and no free body to follow")
-    return free[0]
+        raise UsageError("camera follow: the model has no free body to follow")
+    subtree = {i: int(np.sum(model.body_rootid == i)) for i in free}
+    return max(free, key=lambda i: (subtree[i], -i))
 
 
 def _body_joints(model: Any, body: int) -> range:
