@@ -24,10 +24,13 @@ from sitrobot.errors import SitrobotError
 COMMANDS: dict[str, tuple[str, str]] = {
     "run": ("sitrobot.commands.run_spec", "run an experiment spec (tasks/*.toml)"),
     "analyze": ("sitrobot.commands.analyze", "situation analysis of one outcome matrix (Figure 5)"),
+    "trial": ("sitrobot.commands.trial", "one physical cleanup-and-rescue interaction"),
 }
 
 # `sitrobot experiment NAME`: name -> (module, help)
-EXPERIMENTS: dict[str, tuple[str, str]] = {}
+EXPERIMENTS: dict[str, tuple[str, str]] = {
+    "cleanup": ("sitrobot.commands.experiment_cleanup", "Figure 8: the cleanup-and-rescue experiment (physics)"),
+}
 
 # `sitrobot bench NAME`: name -> (module, help)
 BENCHMARKS: dict[str, tuple[str, str]] = {

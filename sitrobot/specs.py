@@ -33,6 +33,7 @@ from sitrobot.errors import UsageError
 # kind -> "module:function"
 JOB_KINDS: dict[str, str] = {
     "figure1_sweep": "sitrobot.experiments.figure1_sweep:run_job",
+    "cleanup": "sitrobot.experiments.cleanup:run_job",
 }
 
 

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from sitrobot.errors import UsageError
-from sitrobot.experiments.runner import plan, run_trials
+from sitrobot.experiments.runner import KEY, plan, run_trials
 from sitrobot.sim.trial_config import ACTIONS, TrialConfig
 
 # (situation, strategy) in the order of the paper's Figure 8: independent first, test before control
@@ -78,7 +78,7 @@ def summarise(records: Iterable[dict[str, Any]], conditions: dict[str, TrialConf
     """Per condition: victims rescued, hazards cleaned, net outcome of each robot and of both, failures."""
     summary: dict[str, Any] = {}
     for name in conditions:
-        rows = [r for r in records if r["condition"] == name]
+        rows = [r for r in records if r[KEY] == name]
         ok = [r for r in rows if r.get("status") == "ok"]
         robot = sum(float(r["outcome"]["robot"]) for r in ok)
         operator = sum(float(r["outcome"]["operator"]) for r in ok)

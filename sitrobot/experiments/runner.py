@@ -35,6 +35,7 @@ TrialFunction = Callable[[Any, np.random.SeedSequence], dict[str, Any]]
 
 RESULTS_FILE = "results.jsonl"
 MANIFEST_FILE = "manifest.json"
+KEY = "condition_name"  # the record key naming the experiment's condition (trial results may use "condition")
 SCHEDULER_TIMEOUT_S = 10.0  # how long to wait for a Dask scheduler to answer, in [s]
 
 
@@ -70,8 +71,12 @@ def seed_record(seed: np.random.SeedSequence) -> dict[str, Any]:
 
 
 def execute(trial_fn: TrialFunction, trial: Trial) -> dict[str, Any]:
-    """Run one trial in whatever process holds it and return its JSON record (never raises Exception)."""
-    record: dict[str, Any] = {"condition": trial.condition, "trial": trial.index}
+    """Run one trial in whatever process holds it; its JSON record (never raises Exception).
+
+    The record is the trial's result plus ``condition_name``, ``trial``, ``status`` ("ok" unless the trial
+    says otherwise, "error" when it raised), ``wall_time_s`` and ``seed_sequence``.
+    """
+    record: dict[str, Any] = {}
     start = time.perf_counter()
     try:
         result = trial_fn(trial.config, trial.seed)
@@ -86,7 +91,8 @@ def execute(trial_fn: TrialFunction, trial: Trial) -> dict[str, Any]:
         record.update(result)
         record.setdefault("status", "ok")
         record.setdefault("wall_time_s", time.perf_counter() - start)
-    record["seed_sequence"] = seed_record(trial.seed)
+    # the runner's keys (which condition of the experiment, which trial) win over the trial's own
+    record.update({KEY: trial.condition, "trial": trial.index, "seed_sequence": seed_record(trial.seed)})
     return record
 
 
@@ -183,8 +189,8 @@ def run_trials(
     path = out / RESULTS_FILE
     _drop_partial_line(path)
     known = {(trial.condition, trial.index) for trial in trials}
-    previous = [r for r in read_results(path) if (r.get("condition"), r.get("trial")) in known]
-    done = {(r["condition"], r["trial"]) for r in previous}
+    previous = [r for r in read_results(path) if (r.get(KEY), r.get("trial")) in known]
+    done = {(r[KEY], r["trial"]) for r in previous}
     todo = [trial for trial in trials if (trial.condition, trial.index) not in done]
     records = list(previous)
     failures = sum(1 for r in previous if r.get("status") != "ok")
@@ -206,7 +212,7 @@ def run_trials(
                 bar.update(1)
     finally:
         bar.close()
-    return sorted(records, key=lambda r: (str(r["condition"]), int(r["trial"])))
+    return sorted(records, key=lambda r: (str(r[KEY]), int(r["trial"])))
 
 
 def _backend(

@@ -210,9 +210,25 @@ def prop_name(prop: Prop) -> str:
 
 
 def _default_behaviour_factory() -> Callable[..., Any]:
-    from sitrobot.sim.behaviours import make_behaviour
-
+    try:
+        from sitrobot.sim.behaviours import make_behaviour
+    except ImportError:
+        return Unavailable
     return make_behaviour
+
+
+class Unavailable:
+    """A robot whose behaviour cannot run in this installation: it stays at home and reports why."""
+
+    state = "unavailable"
+    done = True
+
+    def __init__(self, action: str, name: str, task, physics, target, partner) -> None:
+        del task, physics, target, partner
+        self.failure_reason = f"{name}: no '{action}' behaviour (no sitrobot.sim.behaviours.make_behaviour)"
+
+    def step(self, physics, now_s: float) -> None:
+        del physics, now_s
 
 
 __all__ = ["CleanupRescue", "CONTROL_TIMESTEP_S", "GOAL_ZONE", "ACTIONS"]

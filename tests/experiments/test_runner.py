@@ -67,7 +67,7 @@ def test_results_are_streamed_and_a_run_resumes(tmp_path: Path):
     part = tmp_path / "part"
     run_trials(draw_trial, trials[:3], part, progress=False)
     with (part / RESULTS_FILE).open("a") as handle:
-        handle.write('{"condition": "b", "tri')
+        handle.write('{"condition_name": "b", "tri')
     assert len(read_results(part / RESULTS_FILE)) == 3
     resumed = run_trials(draw_trial, trials, part, progress=False)
     assert _strip(resumed) == _strip(full)

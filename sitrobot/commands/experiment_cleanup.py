@@ -1,0 +1,55 @@
+"""`sitrobot experiment cleanup`: the paper's Figure 8 experiment (4 conditions x N physical trials)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--trials", type=int, default=30, help="trials per condition (default 30)")
+    parser.add_argument("--jobs", type=int, default=1, metavar="N", help="parallel worker processes")
+    parser.add_argument(
+        "--scheduler", metavar="ADDRESS", help="run the trials on a Dask distributed scheduler (tcp://host:8786)"
+    )
+    parser.add_argument("--seed", type=int, default=2008, help="the experiment's seed (default 2008)")
+    parser.add_argument(
+        "--out", default="results/cleanup", metavar="DIR", help="results folder; an existing one is resumed"
+    )
+    for kind in ("victims", "hazards"):
+        parser.add_argument(
+            f"--{kind}", default="1..6", metavar="N|LO..HI", help=f"{kind} per trial (default 1..6)"
+        )
+    parser.add_argument("--perception", default="state", help="state | camera (default state)")
+    parser.add_argument(
+        "--time-limit", type=float, default=None, metavar="S", help="simulated seconds per trial"
+    )
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument("--json", action="store_true", help="print the summary as JSON")
+
+
+def run(args: argparse.Namespace) -> int:
+    from sitrobot.experiments.cleanup import format_summary, run_experiment
+    from sitrobot.sim.trial_config import parse_count_range
+
+    extra = {} if args.time_limit is None else {"time_limit_s": args.time_limit}
+    summary = run_experiment(
+        Path(args.out),
+        trials=args.trials,
+        seed=args.seed,
+        jobs=args.jobs,
+        scheduler=args.scheduler,
+        progress=not args.no_progress,
+        victims=parse_count_range(args.victims, "--victims"),
+        hazards=parse_count_range(args.hazards, "--hazards"),
+        perception=args.perception,
+        **extra,
+    )
+    if args.json:
+        json.dump(summary, sys.stdout, indent=2)
+        print()
+    else:
+        print(format_summary(summary))
+    return 0

@@ -1,0 +1,90 @@
+"""`sitrobot trial`: one physical cleanup-and-rescue interaction, printed as a result."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--condition", required=True, help="independent | dependent")
+    parser.add_argument(
+        "--strategy", required=True, help="situation, or a transformation as a fixed control (max_own ...)"
+    )
+    for kind in ("victims", "hazards"):
+        parser.add_argument(
+            f"--{kind}", default="1..6", metavar="N|LO..HI", help=f"{kind} spawned (default 1..6)"
+        )
+    parser.add_argument("--seed", type=int, default=0, help="the trial's seed (default 0)")
+    parser.add_argument("--perception", default="state", help="state | camera (default state)")
+    parser.add_argument(
+        "--operator", default="max_own", help="max_own | prompt (a person types the action on stdin)"
+    )
+    parser.add_argument(
+        "--time-limit", type=float, default=None, metavar="S", help="simulated seconds before the trial ends"
+    )
+    parser.add_argument("--json", action="store_true", help="print the result as JSON")
+
+
+def config_from_args(args: argparse.Namespace):
+    from sitrobot.sim.trial_config import TrialConfig, parse_count_range
+
+    extra = {} if args.time_limit is None else {"time_limit_s": args.time_limit}
+    return TrialConfig(
+        condition=args.condition,
+        strategy=args.strategy,
+        operator=args.operator,
+        victims=parse_count_range(args.victims, "--victims"),
+        hazards=parse_count_range(args.hazards, "--hazards"),
+        perception=args.perception,
+        **extra,
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from sitrobot.sim.trial import run_trial
+
+    config = config_from_args(args)
+    result = run_trial(config, np.random.SeedSequence(args.seed))
+    if args.json:
+        json.dump(result, sys.stdout, indent=2)
+        print()
+    else:
+        print(format_result(result))
+    return 0
+
+
+def format_result(result: dict[str, Any]) -> str:
+    """A trial result for people."""
+    m = result["matrices"]["figure1"]
+    lines = [
+        f"{result['condition']} condition, strategy {result['strategy']}, seed {result['seed']}: "
+        f"{result['victims']} victims, {result['hazards']} hazards (perceived by {result['perception']})",
+        "Figure 1 matrix (robot, operator) - rows robot, columns operator:",
+    ]
+    for i, label in enumerate(m["robot_actions"]):
+        columns = range(len(m["human_actions"]))
+        cells = "  ".join(f"({m['robot'][i][j]:g}, {m['human'][i][j]:g})" for j in columns)
+        lines.append(f"  {label:>8}: {cells}")
+    location = result["location"]
+    tuple_text = ", ".join(
+        f"{k}={'undefined' if v is None else format(v, '.3f')}" for k, v in result["location_tuple"].items()
+    )
+    lines += [
+        f"location {location}: {tuple_text}",
+        f"transformation {result['transformation']}: robot {result['robot_action']}, "
+        f"operator {result['operator_action']}",
+        f"delivered: {result['delivered']['victims']} victims, {result['delivered']['hazards']} hazards",
+        f"outcome: robot {result['outcome']['robot']:g}, operator {result['outcome']['operator']:g}",
+    ]
+    for who, reason in result["failures"].items():
+        if reason:
+            lines.append(f"failure ({who}): {reason}")
+    lines.append(
+        f"status {result['status']}; {result['sim_time_s']:.1f} s simulated in {result['wall_time_s']:.1f} s"
+    )
+    return "\n".join(lines)
