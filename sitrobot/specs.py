@@ -34,6 +34,7 @@ from sitrobot.errors import UsageError
 JOB_KINDS: dict[str, str] = {
     "figure1_sweep": "sitrobot.experiments.figure1_sweep:run_job",
     "cleanup": "sitrobot.experiments.cleanup:run_job",
+    "plugin_soccer": "sitrobot.plugin.soccer_job:run_job",
 }
 
 

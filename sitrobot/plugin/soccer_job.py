@@ -1,0 +1,203 @@
+"""Job kind `plugin_soccer`: situation analysis plugged into dm_control's locomotion soccer.
+
+dm_control's own 2-vs-2 BoxHead soccer task (`dm_control.locomotion.soccer.load`), unchanged: every
+player is driven by a SituationController through `SituationWrapper` (sitrobot.plugin.soccer: matrices
+and behaviours). The home team runs the paper's Figure 5 process (location -> mapping -> transformation),
+the away team the paper's control strategy, a fixed max_own. Each episode gets its own seed (child k
+of `SeedSequence(seed)`) and builds its own environment; one JSON line per episode goes to
+`episodes.jsonl` as it finishes, the totals to `summary.json`.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from collections import Counter, defaultdict
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from sitrobot.errors import UsageError
+from sitrobot.specs import RunOptions, check_params
+
+KIND = "plugin_soccer"
+DEFAULTS: dict[str, Any] = {
+    "team_size": 2,  # players per team
+    "episodes": 3,
+    "time_limit_s": 30.0,  # simulated seconds per episode
+    "period_s": 0.25,  # simulated seconds between a player's decisions
+    "seed": 2008,
+    "home_strategy": "situation",  # "situation" (Figure 5) or a fixed transformation name
+    "away_strategy": "max_own",
+    "convention": "kelley",
+}
+QUICK = {"episodes": 1, "time_limit_s": 8.0}
+DM_CONTROL_TASK = "dm_control.locomotion.soccer.load(team_size={team_size}, walker_type=BOXHEAD)"
+
+
+class _Tally:
+    """What every decision of every player adds up to (hook target)."""
+
+    def __init__(self) -> None:
+        self.decisions = 0
+        self.areas: Counter[str] = Counter()
+        self.transformations: Counter[str] = Counter()
+        self.behaviours: Counter[str] = Counter()
+        self.by_partner: dict[str, Counter[str]] = defaultdict(Counter)
+        self.ranges: dict[str, dict[str, list[float]]] = {}
+
+    def add(self, record: Any, partner: str | None) -> None:
+        self.decisions += 1
+        self.areas[record.area] += 1
+        self.transformations[record.transformation] += 1
+        self.behaviours[record.behaviour] += 1
+        self.by_partner[partner or "none"][record.area] += 1
+        ranges = self.ranges.setdefault(record.area, {})
+        for field in ("alpha_robot", "beta"):
+            value = getattr(record.location, field)
+            if value is None:
+                continue
+            low_high = ranges.setdefault(field, [math.inf, -math.inf])
+            low_high[0], low_high[1] = min(low_high[0], value), max(low_high[1], value)
+
+    def locations_seen(self) -> dict[str, Any]:
+        return {area: {"decisions": count, **{f: [round(v, 4) for v in lh]
+                                              for f, lh in sorted(self.ranges.get(area, {}).items())}}
+                for area, count in sorted(self.areas.items())}
+
+
+def _strategy(name: str, team: str) -> str | None:
+    from sitrobot.situation import known_transformations
+
+    if name == "situation":
+        return None
+    if name not in known_transformations():
+        raise UsageError(f"job {KIND!r}: {team}_strategy {name!r} is neither 'situation' nor a "
+                         f"transformation; known: situation, {', '.join(known_transformations())}")
+    return name
+
+
+def _episode_seed(seed: np.random.SeedSequence) -> int:
+    """An int seed for dm_control's RandomState (it takes no SeedSequence)."""
+    return int(seed.generate_state(1, dtype=np.uint32)[0])
+
+
+def run_episode(params: dict[str, Any], seed: np.random.SeedSequence, tally: _Tally,
+                recorder: Any = None) -> dict[str, Any]:
+    """One soccer episode; returns its JSON-ready result."""
+    from dm_control.locomotion import soccer as dm_soccer
+
+    from sitrobot.plugin.controller import SituationController
+    from sitrobot.plugin.soccer import BEHAVIOURS, SoccerSituation
+    from sitrobot.plugin.wrapper import SituationWrapper
+
+    team_size = int(params["team_size"])
+    env = dm_soccer.load(team_size=team_size, time_limit=float(params["time_limit_s"]),
+                         random_state=_episode_seed(seed), terminate_on_goal=False)
+    controllers = {}
+    for agent in range(2 * team_size):
+        home = agent < team_size
+        situation = SoccerSituation()
+
+        def hook(record: Any, situation: SoccerSituation = situation) -> None:
+            tally.add(record, situation.last_partner)
+
+        controllers[agent] = SituationController(
+            situation, BEHAVIOURS, reads="observation", period_s=float(params["period_s"]),
+            transformation=_strategy(params["home_strategy" if home else "away_strategy"],
+                                     "home" if home else "away"),
+            convention=params["convention"], on_decision=hook,
+            name=f"{'home' if home else 'away'}{agent % team_size}")
+    wrapped = SituationWrapper(env, controllers)
+    goals = {"home": 0, "away": 0}
+    steps = 0
+    timestep = wrapped.reset()
+    while True:
+        if recorder is not None:
+            current = controllers[0].current
+            recorder.capture(env.physics, {"home0": f"{current.area} -> {current.transformation} -> "
+                                                    f"{current.behaviour}", "goals": f"{goals['home']}:"
+                                                                                     f"{goals['away']}"})
+        if timestep.last():
+            break
+        timestep = wrapped.step()
+        steps += 1
+        goals["home"] += int(np.ravel(timestep.observation[0]["stats_home_score"])[0] > 0)
+        goals["away"] += int(np.ravel(timestep.observation[0]["stats_away_score"])[0] > 0)
+    per_player = {c.name: c.totals.to_dict() for c in controllers.values()}
+    env.close()
+    return {"steps": steps, "sim_time_s": round(steps * env.control_timestep(), 6), "goals": goals,
+            "players": per_player}
+
+
+def run_job(params: dict[str, Any], out: Path, options: RunOptions) -> dict[str, Any]:
+    check_params(KIND, params, DEFAULTS)
+    p = {**DEFAULTS, **params, **(QUICK if options.quick else {})}
+    for key in ("team_size", "episodes"):
+        if not isinstance(p[key], int) or isinstance(p[key], bool) or p[key] < 1:
+            raise UsageError(f"job {KIND!r}: {key} must be an integer >= 1, got {p[key]!r}")
+    if not 1 <= p["team_size"] <= 11:
+        raise UsageError(f"job {KIND!r}: team_size must be between 1 and 11, got {p['team_size']}")
+    for key in ("time_limit_s", "period_s"):
+        if not isinstance(p[key], int | float) or not math.isfinite(p[key]) or p[key] < 0:
+            raise UsageError(f"job {KIND!r}: {key} must be a number of seconds >= 0, got {p[key]!r}")
+    _strategy(p["home_strategy"], "home"), _strategy(p["away_strategy"], "away")
+    import sitrobot  # noqa: F401  (MUJOCO_GL before dm_control loads)
+
+    tally = _Tally()
+    seeds = np.random.SeedSequence(int(p["seed"])).spawn(p["episodes"])
+    episodes, goals = [], Counter()
+    started = time.perf_counter()
+    with open(out / "episodes.jsonl", "w") as lines:
+        for k, seed in enumerate(seeds):
+            recorder = None
+            if options.video and k == 0:  # one path: the first episode's video
+                from sitrobot.render.video import VideoRecorder
+
+                recorder = VideoRecorder(options.video, camera="top_down")
+            try:
+                result = {"episode": k, **run_episode(p, seed, tally, recorder)}
+            finally:
+                if recorder is not None:
+                    recorder.close()
+            if recorder is not None:
+                result["video"] = recorder.summary()
+            episodes.append(result)
+            goals.update(result["goals"])
+            lines.write(json.dumps(result) + "\n")
+            lines.flush()
+    wall_s = time.perf_counter() - started
+    steps = sum(e["steps"] for e in episodes)
+    summary = {
+        "dm_control_task": DM_CONTROL_TASK.format(team_size=p["team_size"]),
+        "decisions": tally.decisions,
+        "locations_seen": tally.locations_seen(),
+        "transformations_used": dict(sorted(tally.transformations.items())),
+        "areas_by_partner": {k: dict(sorted(v.items())) for k, v in sorted(tally.by_partner.items())},
+        "behaviours": dict(sorted(tally.behaviours.items())),
+        "goals": {"home": goals["home"], "away": goals["away"]},
+        "strategies": {"home": p["home_strategy"], "away": p["away_strategy"]},
+        "episodes": p["episodes"], "control_steps": steps,
+        "sim_time_s": round(sum(e["sim_time_s"] for e in episodes), 3),
+        "wall_s": round(wall_s, 2), "control_steps_per_s": round(steps / wall_s, 1) if wall_s else None,
+        "params": p,
+    }
+    if options.video:
+        summary["video"] = episodes[0].get("video")
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    summary["text"] = _text(summary)
+    return summary
+
+
+def _text(s: dict[str, Any]) -> str:
+    lines = [f"{s['dm_control_task']}: {s['episodes']} episode(s), {s['control_steps']} control steps "
+             f"({s['sim_time_s']} s simulated) in {s['wall_s']} s",
+             f"decisions: {s['decisions']}; goals home ({s['strategies']['home']}) {s['goals']['home']} : "
+             f"{s['goals']['away']} away ({s['strategies']['away']})"]
+    for partner, areas in s["areas_by_partner"].items():
+        lines.append(f"  partner {partner:9s} " + ", ".join(f"{a} {n}" for a, n in areas.items()))
+    lines.append("  transformations: " + ", ".join(f"{t} {n}" for t, n in s["transformations_used"].items()))
+    lines.append("  behaviours: " + ", ".join(f"{b} {n}" for b, n in s["behaviours"].items()))
+    return "\n".join(lines)
