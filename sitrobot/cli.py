@@ -30,6 +30,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
 # `sitrobot experiment NAME`: name -> (module, help)
 EXPERIMENTS: dict[str, tuple[str, str]] = {
     "cleanup": ("sitrobot.commands.experiment_cleanup", "Figure 8: the cleanup-and-rescue experiment (physics)"),
+    "table3": ("sitrobot.commands.experiment_table3", "Table 3: mean outcome per transformation and area"),
+    "space": ("sitrobot.commands.experiment_space", "Figure 9: situation analysis vs controls, whole space"),
 }
 
 # `sitrobot bench NAME`: name -> (module, help)

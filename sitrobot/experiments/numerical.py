@@ -1,0 +1,44 @@
+"""What the numerical experiments (Table 3, Figure 9, finer mappings) share: random matrices and the
+robot's outcome of an action pair.
+
+Random matrices follow section 3.4: both persons' outcomes are random integers "between 0 and 24"; the
+published numbers come from the 24 values 0..23 (as Java's nextInt(24) gives), so that is the default.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from sitrobot.errors import UsageError
+
+VALUES = 24  # outcomes are integers 0 .. VALUES - 1
+
+
+def random_matrices(rng: np.random.Generator, n: int, values: int = VALUES) -> tuple[np.ndarray, np.ndarray]:
+    """n random 2x2 situations: (robot, human) float arrays (n, 2, 2) of integers 0 .. values - 1."""
+    cells = rng.integers(0, values, size=(2, n, 2, 2))
+    return cells[0].astype(np.float64), cells[1].astype(np.float64)
+
+
+def outcome(values: np.ndarray, robot_actions: np.ndarray, human_actions: np.ndarray) -> np.ndarray:
+    """values[k, robot_actions[k], human_actions[k]] for every k: one person's outcome of each pair."""
+    k = np.arange(values.shape[0])
+    return values[k, robot_actions, human_actions]
+
+
+def best_response(robot: np.ndarray, human_actions: np.ndarray) -> np.ndarray:
+    """The robot's greatest outcome given the partner's actual action (complete a priori knowledge)."""
+    k = np.arange(robot.shape[0])
+    return robot[k, :, human_actions].max(axis=-1)
+
+
+def positive_int(value: object, name: str, minimum: int = 1) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
+        raise UsageError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    return value
+
+
+def seed_value(value: object) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        raise UsageError(f"seed must be a non-negative integer, got {value!r}")
+    return value

@@ -1,0 +1,35 @@
+"""Small statistics helpers of the numerical experiments: t-intervals and paired tests (scipy)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def mean_ci95(values: np.ndarray) -> tuple[float, float, int]:
+    """(mean, half-width of the two-sided 95% Student-t interval, n) of a 1-D sample."""
+    from scipy import stats
+
+    values = np.asarray(values, dtype=np.float64)
+    n = int(values.size)
+    if n == 0:
+        raise ValueError("a confidence interval needs at least one value")
+    mean = float(values.mean())
+    if n == 1:
+        return mean, float("nan"), 1
+    sem = float(values.std(ddof=1)) / np.sqrt(n)
+    return mean, float(stats.t.ppf(0.975, n - 1) * sem), n
+
+
+def paired_p(a: np.ndarray, b: np.ndarray) -> float:
+    """Two-tailed p-value of the paired t-test of equal means (1.0 when the pairs never differ)."""
+    from scipy import stats
+
+    diff = np.asarray(a, dtype=np.float64) - np.asarray(b, dtype=np.float64)
+    if np.all(diff == diff[0]):
+        return 1.0 if diff[0] == 0 else 0.0
+    return float(stats.ttest_rel(a, b).pvalue)
+
+
+def stat_dict(values: np.ndarray) -> dict[str, float | int]:
+    mean, ci, n = mean_ci95(values)
+    return {"mean": mean, "ci95": ci, "n": n}
