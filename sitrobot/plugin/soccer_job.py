@@ -32,6 +32,7 @@ DEFAULTS: dict[str, Any] = {
     "home_strategy": "situation",  # "situation" (Figure 5) or a fixed transformation name
     "away_strategy": "max_own",
     "convention": "kelley",
+    "camera": "soccer_ball/ball_cam_far",  # --video: the task's own camera that follows the ball
 }
 QUICK = {"episodes": 1, "time_limit_s": 8.0}
 DM_CONTROL_TASK = "dm_control.locomotion.soccer.load(team_size={team_size}, walker_type=BOXHEAD)"
@@ -112,24 +113,43 @@ def run_episode(params: dict[str, Any], seed: np.random.SeedSequence, tally: _Ta
             name=f"{'home' if home else 'away'}{agent % team_size}")
     wrapped = SituationWrapper(env, controllers)
     goals = {"home": 0, "away": 0}
-    steps = 0
+    steps, territory = 0, 0.0
     timestep = wrapped.reset()
     while True:
         if recorder is not None:
-            current = controllers[0].current
-            recorder.capture(env.physics, {"home0": f"{current.area} -> {current.transformation} -> "
-                                                    f"{current.behaviour}", "goals": f"{goals['home']}:"
-                                                                                     f"{goals['away']}"})
+            recorder.capture(env.physics, _overlay(controllers, goals))
         if timestep.last():
             break
         timestep = wrapped.step()
         steps += 1
-        goals["home"] += int(np.ravel(timestep.observation[0]["stats_home_score"])[0] > 0)
-        goals["away"] += int(np.ravel(timestep.observation[0]["stats_away_score"])[0] > 0)
+        home_view = timestep.observation[0]
+        goals["home"] += int(np.ravel(home_view["stats_home_score"])[0] > 0)
+        goals["away"] += int(np.ravel(home_view["stats_away_score"])[0] > 0)
+        territory += _territory(home_view)
     per_player = {c.name: c.totals.to_dict() for c in controllers.values()}
+    control_timestep = env.control_timestep()
     env.close()
-    return {"steps": steps, "sim_time_s": round(steps * env.control_timestep(), 6), "goals": goals,
-            "players": per_player}
+    return {"steps": steps, "sim_time_s": round(steps * control_timestep, 6), "goals": goals,
+            "home_territory": round(territory / max(steps, 1), 4), "players": per_player}
+
+
+def _territory(home_view: Any) -> float:
+    """Where the ball is, seen by the home team: -1 at its own goal, +1 at the away goal."""
+    ball = np.ravel(home_view["ball_ego_position"])[:2]
+    own = np.ravel(home_view["team_goal_mid"])[:2]
+    theirs = np.ravel(home_view["opponent_goal_mid"])[:2]
+    pitch = max(float(np.linalg.norm(theirs - own)), 1e-6)
+    return float(np.clip((np.linalg.norm(ball - own) - np.linalg.norm(ball - theirs)) / pitch, -1.0, 1.0))
+
+
+def _overlay(controllers: dict[int, Any], goals: dict[str, int]) -> dict[str, str]:
+    """Heads-up text: each player's decision in force, and the score."""
+    fields = {}
+    for controller in controllers.values():
+        r = controller.current
+        fields[controller.name] = "-" if r is None else f"{r.area} -> {r.transformation} -> {r.behaviour}"
+    fields["goals (home:away)"] = f"{goals['home']}:{goals['away']}"
+    return fields
 
 
 def run_job(params: dict[str, Any], out: Path, options: RunOptions) -> dict[str, Any]:
@@ -148,7 +168,7 @@ def run_job(params: dict[str, Any], out: Path, options: RunOptions) -> dict[str,
 
     tally = _Tally()
     seeds = np.random.SeedSequence(int(p["seed"])).spawn(p["episodes"])
-    episodes, goals = [], Counter()
+    episodes, goals, territory = [], Counter(), []
     started = time.perf_counter()
     with open(out / "episodes.jsonl", "w") as lines:
         for k, seed in enumerate(seeds):
@@ -156,7 +176,7 @@ def run_job(params: dict[str, Any], out: Path, options: RunOptions) -> dict[str,
             if options.video and k == 0:  # one path: the first episode's video
                 from sitrobot.render.video import VideoRecorder
 
-                recorder = VideoRecorder(options.video, camera="top_down")
+                recorder = VideoRecorder(options.video, camera=str(p["camera"]))
             try:
                 result = {"episode": k, **run_episode(p, seed, tally, recorder)}
             finally:
@@ -166,6 +186,7 @@ def run_job(params: dict[str, Any], out: Path, options: RunOptions) -> dict[str,
                 result["video"] = recorder.summary()
             episodes.append(result)
             goals.update(result["goals"])
+            territory.append(result["home_territory"] * result["steps"])
             lines.write(json.dumps(result) + "\n")
             lines.flush()
     wall_s = time.perf_counter() - started
@@ -178,12 +199,15 @@ def run_job(params: dict[str, Any], out: Path, options: RunOptions) -> dict[str,
         "areas_by_partner": {k: dict(sorted(v.items())) for k, v in sorted(tally.by_partner.items())},
         "behaviours": dict(sorted(tally.behaviours.items())),
         "goals": {"home": goals["home"], "away": goals["away"]},
+        # mean ball position seen by the home team: -1 at its own goal, +1 at the away goal
+        "home_territory": None,
         "strategies": {"home": p["home_strategy"], "away": p["away_strategy"]},
         "episodes": p["episodes"], "control_steps": steps,
         "sim_time_s": round(sum(e["sim_time_s"] for e in episodes), 3),
         "wall_s": round(wall_s, 2), "control_steps_per_s": round(steps / wall_s, 1) if wall_s else None,
         "params": p,
     }
+    summary["home_territory"] = round(sum(territory) / max(steps, 1), 4)
     if options.video:
         summary["video"] = episodes[0].get("video")
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
@@ -195,7 +219,8 @@ def _text(s: dict[str, Any]) -> str:
     lines = [f"{s['dm_control_task']}: {s['episodes']} episode(s), {s['control_steps']} control steps "
              f"({s['sim_time_s']} s simulated) in {s['wall_s']} s",
              f"decisions: {s['decisions']}; goals home ({s['strategies']['home']}) {s['goals']['home']} : "
-             f"{s['goals']['away']} away ({s['strategies']['away']})"]
+             f"{s['goals']['away']} away ({s['strategies']['away']}); "
+             f"home territory {s['home_territory']:+.3f} (-1 own goal .. +1 away goal)"]
     for partner, areas in s["areas_by_partner"].items():
         lines.append(f"  partner {partner:9s} " + ", ".join(f"{a} {n}" for a, n in areas.items()))
     lines.append("  transformations: " + ", ".join(f"{t} {n}" for t, n in s["transformations_used"].items()))
