@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 _FONT_FILE = Path("mpl-data", "fonts", "ttf", "DejaVuSansMono.ttf")
-_CACHE_LINES = 512  # distinct lines kept rasterised (a trial's clock line changes every frame)
+_CACHE_LINES = 64  # distinct lines kept rasterised: the HUD's steady lines stay, the clock's pass through
 
 
 def font_path() -> Path | None:

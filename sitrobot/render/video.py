@@ -129,7 +129,7 @@ class VideoRecorder:
         if overlay is not None:
             fields = dict(overlay)
             if not any("time" in str(key).lower() for key in fields):
-                fields["simulated time"] = f"{time:6.2f} s"
+                fields["simulated time"] = f"{time:.2f} s"
             if self._overlay is None:
                 self._overlay = Overlay(self.height)
             self._overlay.draw(self._frame, fields)
