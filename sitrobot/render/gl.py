@@ -87,8 +87,18 @@ def rendering_failure(error: BaseException) -> str | None:
             marker in str(link) for marker in _GL_MESSAGE_MARKERS
         )
         if raised_in_gl or gl_message:
-            return unavailable_message(f"{type(link).__name__}: {link}")
+            return unavailable_message(_cause(link))
     return None
+
+
+def _cause(error: BaseException) -> str:
+    """A readable cause: PyOpenGL reports a missing libEGL as an attribute of None."""
+    text = str(error)
+    if isinstance(error, AttributeError) and "'NoneType' object has no attribute 'egl" in text:
+        return "the EGL library libEGL.so.1 could not be loaded"
+    if "Cannot initialize a headless EGL display" in text:
+        return "no EGL device or driver answered (Cannot initialize a headless EGL display)"
+    return f"{type(error).__name__}: {text}"
 
 
 @contextmanager
