@@ -197,3 +197,40 @@ def park_pose(
     outward = outward / norm
     x, y = np.asarray(handle_xy, dtype=float) + reach_m * outward
     return float(x), float(y), math.atan2(-outward[1], -outward[0])
+
+
+class PathFollower:
+    """Pure pursuit along waypoints with the unicycle controller: steers to a point `lookahead_m` ahead
+    on the path, the last waypoint being the goal.
+
+    Args:
+        controller: the unicycle controller (its params set speeds and gains).
+        waypoints: the path's points after the start [m].
+        lookahead_m: pursuit distance [m].
+    """
+
+    def __init__(self, controller: UnicycleController, waypoints: Sequence[Sequence[float]],
+                 lookahead_m: float = 0.5):
+        self.controller = controller
+        self.waypoints = [np.asarray(w, dtype=float) for w in waypoints]
+        self.lookahead_m = lookahead_m
+        self.index = 0
+
+    @property
+    def goal(self) -> np.ndarray:
+        return self.waypoints[-1]
+
+    def step(
+        self, pose: Sequence[float], obstacles: Sequence[Obstacle] = (), max_speed_m_s: float | None = None
+    ) -> tuple[float, float, float]:
+        """Twist (v, omega) and the remaining straight-line distance to the goal [m]."""
+        position = np.array(pose[:2])
+        # advance past waypoints already within the lookahead
+        while self.index < len(self.waypoints) - 1 and (
+            np.hypot(*(self.waypoints[self.index] - position)) < self.lookahead_m
+        ):
+            self.index += 1
+        target = self.waypoints[self.index]
+        # intermediate targets stay >= lookahead away, so the controller only slows down on the last leg
+        v, omega, _ = self.controller.drive_to(pose, target, obstacles, max_speed_m_s)
+        return v, omega, float(np.hypot(*(self.goal - position)))

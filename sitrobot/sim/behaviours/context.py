@@ -1,0 +1,218 @@
+"""What every behaviour in one scene shares: the robots' and props' indices, the zones, a path planner,
+which props are claimed, and the building blocks a behaviour steps (navigation legs, arm tracking).
+
+Built once per physics (`BehaviourContext(scene, physics)`); behaviours made from the same context
+see each other's claims, so two robots never go for the same light prop.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from sitrobot.errors import SitrobotError
+from sitrobot.sim.arena import FLOOR_HALF_EXTENTS, ZONES, Zone
+from sitrobot.sim.behaviours.grasp import PropIO
+from sitrobot.sim.behaviours.ik import IKResult
+from sitrobot.sim.behaviours.navigation import NavParams, Obstacle, PathFollower, UnicycleController
+from sitrobot.sim.behaviours.planner import Disc, GridPlanner
+from sitrobot.sim.behaviours.robot_io import RobotIO
+
+# action -> (prop category, destination zone): section 4.1's two behaviours
+ACTIONS: dict[str, tuple[str, str]] = {"cleanup": ("hazard", "disposal"), "rescue": ("victim", "triage")}
+
+ROBOT_RADIUS_M = 0.34  # [m] disc bounding the base (0.5 x 0.5 m with wheels)
+CARRY_RADIUS_M = 0.45  # [m] planning radius while carrying (the prop rides ahead of the base)
+
+
+@dataclass(frozen=True)
+class BehaviourParams:
+    """Speeds [m/s], distances [m], times [s] and limits of the behaviours (defaults tuned for the
+    wheeled_manipulator model: wheel speed limit 0.8 m/s, arm reach ~0.55 m)."""
+
+    drive_speed_m_s: float = 0.75
+    carry_speed_m_s: float = 0.5
+    approach_speed_m_s: float = 0.15
+    reach_m: float = 0.52  # handle this far ahead of the base origin when parked
+    approach_back_m: float = 0.35  # the final straight approach starts this far behind the park pose
+    pre_grasp_height_m: float = 0.12
+    descend_speed_m_s: float = 0.25
+    lift_m: float = 0.15
+    lift_speed_m_s: float = 0.2
+    joint_speed_rad_s: float = 2.0  # rate limit on arm commands
+    grasp_attempts: int = 3  # a failed grasp or lift is retried up to this many attempts in all
+    replan_s: float = 2.0
+    zone_margin_m: float = 0.35  # a dropped prop's footprint stays this far inside the zone
+    drop_spacing_m: float = 0.5  # free space kept between a drop point and props already there
+    # state timeouts [s]
+    locate_s: float = 1.0
+    go_to_s: float = 60.0
+    pre_grasp_s: float = 5.0
+    grasp_s: float = 5.0
+    lift_s: float = 4.0
+    transport_s: float = 80.0
+    place_s: float = 5.0
+    release_s: float = 2.0
+    retreat_s: float = 5.0
+    return_s: float = 80.0
+
+
+class BehaviourContext:
+    """The shared view of one built scene for its behaviours.
+
+    Args:
+        scene: a `sitrobot.sim.scene.Scene` (robots and props attached).
+        physics: its Physics.
+        params: behaviour parameters shared by every behaviour made from this context.
+    """
+
+    def __init__(self, scene, physics, params: BehaviourParams = BehaviourParams()):
+        from sitrobot.sim.scene import STAGING_POSES
+
+        self.scene = scene
+        self.params = params
+        self.robots = {name: RobotIO(physics, robot) for name, robot in scene.robots.items()}
+        self.props = [PropIO(physics, prop) for prop in scene.props]
+        self.staging = {name: STAGING_POSES.get(name, next(iter(STAGING_POSES.values())))
+                        for name in self.robots}
+        half_x, half_y = FLOOR_HALF_EXTENTS
+        self.planner = GridPlanner((-half_x, half_x, -half_y, half_y), resolution=0.1)
+        self.claims: dict[str, str] = {}  # prop name -> robot name(s) that claimed it
+        self.floor_geom = int(physics.model.name2id("floor", "geom"))
+        all_gripper_geoms = [io.gripper_geoms for io in self.robots.values()]
+        self.gripper_geoms = np.concatenate(all_gripper_geoms) if all_gripper_geoms else np.zeros(0, int)
+
+    def robot(self, name: str) -> RobotIO:
+        if name not in self.robots:
+            raise SitrobotError(f"no robot named {name!r} in the scene; robots: {', '.join(self.robots)}")
+        return self.robots[name]
+
+    @staticmethod
+    def action(action: str) -> tuple[str, Zone]:
+        """(prop category, destination zone) of an action; SitrobotError naming the known actions."""
+        if action not in ACTIONS:
+            raise SitrobotError(f"unknown behaviour {action!r}; known: {', '.join(ACTIONS)}")
+        category, zone_name = ACTIONS[action]
+        return category, ZONES[zone_name]
+
+    def candidates(self, physics, category: str, near: np.ndarray, heavy: bool | None = None) -> list[PropIO]:
+        """Unclaimed props of `category` not yet in their destination zone, nearest to `near` first."""
+        zone = ZONES[dict(ACTIONS.values())[category]]
+        found = [
+            p for p in self.props
+            if p.category == category and p.name not in self.claims
+            and (heavy is None or p.heavy == heavy) and not zone.contains(p.position(physics))
+        ]
+        return sorted(found, key=lambda p: float(np.hypot(*(p.position(physics)[:2] - near[:2]))))
+
+    def obstacles(self, physics, exclude_props=(), exclude_robots=(), grow: float = 0.05):
+        """(rectangles of props, discs of robots) for planning, leaving out the named ones."""
+        rects = [p.rect(physics, grow) for p in self.props if p.name not in exclude_props]
+        discs = []
+        for name, io in self.robots.items():
+            if name not in exclude_robots:
+                x, y, _ = io.base_pose(physics)
+                discs.append(Disc(x, y, ROBOT_RADIUS_M))
+        return rects, discs
+
+    def drop_point(self, physics, zone: Zone, start: np.ndarray, footprint_m: float) -> np.ndarray:
+        """A point in `zone` where a prop of radius `footprint_m` fits, clear of props already lying in
+        the zone, nearest to `start` [m]."""
+        margin = footprint_m + self.params.zone_margin_m
+        xs = np.arange(zone.x_min + margin, zone.x_max - margin + 1e-9, 0.2)
+        ys = np.arange(zone.y_min + margin, zone.y_max - margin + 1e-9, 0.2)
+        if len(xs) == 0 or len(ys) == 0:
+            return np.array(zone.center)
+        gx, gy = np.meshgrid(xs, ys, indexing="ij")
+        points = np.stack([gx.ravel(), gy.ravel()], axis=1)
+        ok = np.ones(len(points), dtype=bool)
+        for prop in self.props:
+            position = prop.position(physics)[:2]
+            if zone.contains(position, -1.0):
+                radius = math.hypot(prop.half_x, prop.half_y)
+                gap = np.hypot(*(points - position).T) - radius - footprint_m
+                ok &= gap > self.params.drop_spacing_m
+        if ok.any():
+            points = points[ok]
+        distance = np.hypot(*(points - start[:2]).T)
+        return points[int(np.argmin(distance))]
+
+
+class NavLeg:
+    """One planned drive to a goal point: plans on the grid, follows by pure pursuit, replans every
+    `replan_s` and when it stops making progress.
+
+    Args:
+        context: the shared scene view.
+        robot: the driving robot's name.
+        goal: (x, y) [m].
+        radius_m: the robot's planning radius [m].
+        exclude_props: props that are not obstacles (the one carried or about to be grasped).
+    """
+
+    def __init__(self, context: BehaviourContext, robot: str, goal, radius_m: float,
+                 exclude_props=(), speed_m_s: float = 0.75):
+        self.context = context
+        self.robot = robot
+        self.goal = np.asarray(goal, dtype=float)
+        self.radius_m = radius_m
+        self.exclude_props = tuple(exclude_props)
+        self.speed_m_s = speed_m_s
+        self.controller = UnicycleController(NavParams(max_speed_m_s=speed_m_s), robot_radius_m=radius_m)
+        self.follower: PathFollower | None = None
+        self.planned_at = -math.inf
+        self.progress = (math.inf, -math.inf)  # (best distance so far, time it was reached)
+        self.failed_plans = 0
+
+    def _plan(self, physics, now: float, pose) -> None:
+        rects, discs = self.context.obstacles(physics, self.exclude_props, (self.robot,))
+        occupied = self.context.planner.occupancy(rects, discs, self.radius_m)
+        path = self.context.planner.plan(pose[:2], self.goal, occupied)
+        if path is None:
+            self.failed_plans += 1
+            path = [tuple(self.goal)]  # no free path: head straight for it and let physics decide
+        self.follower = PathFollower(self.controller, path, lookahead_m=0.45)
+        self.planned_at = now
+
+    def step(self, physics, now: float, tolerance_m: float = 0.08) -> bool:
+        """Drive one control step; True when the base is within `tolerance_m` of the goal (then stopped)."""
+        io = self.context.robots[self.robot]
+        pose = io.base_pose(physics)
+        distance = float(np.hypot(*(self.goal - pose[:2])))
+        if distance < tolerance_m:
+            io.stop(physics)
+            return True
+        if distance < self.progress[0] - 0.05:
+            self.progress = (distance, now)
+        stalled = now - self.progress[1] > 3.0
+        if self.follower is None or now - self.planned_at > self.context.params.replan_s or stalled:
+            self._plan(physics, now, pose)
+            if stalled:
+                self.progress = (distance, now)
+        others = [Obstacle(*self.context.robots[n].base_pose(physics)[:2], ROBOT_RADIUS_M)
+                  for n in self.context.robots if n != self.robot]
+        v, omega, _ = self.follower.step(pose, others)
+        io.drive(physics, v, omega)
+        return False
+
+
+def track_arm(physics, io: RobotIO, target: np.ndarray, q_command: np.ndarray, max_step: float):
+    """One control step of arm motion toward the grasp-site pose `target` (4x4, world): IK from the arm
+    values copied from the scene, the command moved toward the solution by at most `max_step` [rad].
+    Returns (new command, IK result)."""
+    result: IKResult = io.ik.solve(io.arm_q(physics), target, io.base_matrix(physics))
+    step = np.clip(result.q - q_command, -max_step, max_step)
+    command = q_command + step
+    io.command_arm(physics, command)
+    return command, result
+
+
+def move_joints(physics, io: RobotIO, goal: np.ndarray, q_command: np.ndarray, max_step: float):
+    """One control step of joint-space motion toward `goal` [rad]; returns (new command, remaining max
+    joint error of the command [rad])."""
+    step = np.clip(goal - q_command, -max_step, max_step)
+    command = q_command + step
+    io.command_arm(physics, command)
+    return command, float(np.max(np.abs(goal - command)))

@@ -1,0 +1,167 @@
+"""A grid path planner (A*) for the differential-drive base among rectangular and disc obstacles.
+
+The disaster area is cluttered (objects 0.3 m apart), where a purely reactive controller stalls in
+local minima; so a behaviour plans a path on an occupancy grid whose obstacles are grown by the robot's
+half-width (configuration space of a disc robot), shortens it by line-of-sight, and follows it with the
+unicycle controller. Pure numpy + heapq; a plan on the 12 m x 10 m arena at 0.1 m takes a few ms.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Rect:
+    """An obstacle rectangle: centre (x, y) [m], yaw [rad], half extents along its own x and y [m]."""
+
+    x: float
+    y: float
+    yaw: float
+    half_x: float
+    half_y: float
+
+
+@dataclass(frozen=True)
+class Disc:
+    """A disc obstacle: centre (x, y) [m] and radius [m]."""
+
+    x: float
+    y: float
+    radius: float
+
+
+class GridPlanner:
+    """8-connected A* on a grid over the rectangle `bounds` = (x_min, x_max, y_min, y_max) [m].
+
+    Args:
+        bounds: the free floor (inside the walls) [m].
+        resolution: cell size [m].
+    """
+
+    def __init__(self, bounds: tuple[float, float, float, float], resolution: float = 0.1):
+        self.bounds = bounds
+        self.resolution = resolution
+        x_min, x_max, y_min, y_max = bounds
+        self.nx = int(math.ceil((x_max - x_min) / resolution))
+        self.ny = int(math.ceil((y_max - y_min) / resolution))
+        xs = x_min + (np.arange(self.nx) + 0.5) * resolution
+        ys = y_min + (np.arange(self.ny) + 0.5) * resolution
+        self._cx, self._cy = np.meshgrid(xs, ys, indexing="ij")  # cell centres, shape (nx, ny)
+
+    def cell(self, point: Sequence[float]) -> tuple[int, int]:
+        """The grid cell (i, j) holding `point`, clipped into the grid."""
+        i = int((point[0] - self.bounds[0]) / self.resolution)
+        j = int((point[1] - self.bounds[2]) / self.resolution)
+        return min(max(i, 0), self.nx - 1), min(max(j, 0), self.ny - 1)
+
+    def centre(self, cell: tuple[int, int]) -> tuple[float, float]:
+        return float(self._cx[cell]), float(self._cy[cell])
+
+    def occupancy(self, rects: Sequence[Rect], discs: Sequence[Disc], inflate: float) -> np.ndarray:
+        """Boolean grid: True where a disc robot of radius `inflate` [m] would touch an obstacle or wall."""
+        x_min, x_max, y_min, y_max = self.bounds
+        occupied = (
+            (self._cx < x_min + inflate)
+            | (self._cx > x_max - inflate)
+            | (self._cy < y_min + inflate)
+            | (self._cy > y_max - inflate)
+        )
+        for r in rects:
+            c, s = math.cos(r.yaw), math.sin(r.yaw)
+            dx, dy = self._cx - r.x, self._cy - r.y
+            lx = np.maximum(np.abs(c * dx + s * dy) - r.half_x, 0.0)
+            ly = np.maximum(np.abs(-s * dx + c * dy) - r.half_y, 0.0)
+            occupied |= lx * lx + ly * ly < inflate * inflate
+        for d in discs:
+            reach = d.radius + inflate
+            occupied |= (self._cx - d.x) ** 2 + (self._cy - d.y) ** 2 < reach * reach
+        return occupied
+
+    def plan(
+        self, start: Sequence[float], goal: Sequence[float], occupied: np.ndarray
+    ) -> list[tuple[float, float]] | None:
+        """Waypoints from `start` to `goal` (both [m]) avoiding `occupied` cells, or None if none exists.
+
+        The start cell and its neighbours count as free (the robot may stand close to what it just put
+        down); an occupied goal is moved to the nearest free cell. The path is shortened by line of sight
+        and ends exactly at `goal` when the goal cell is free.
+        """
+        occupied = occupied.copy()
+        si, sj = self.cell(start)
+        occupied[max(si - 1, 0) : si + 2, max(sj - 1, 0) : sj + 2] = False
+        goal_cell = self.cell(goal)
+        exact_goal = not occupied[goal_cell]
+        if not exact_goal:
+            free = np.argwhere(~occupied)
+            if len(free) == 0:
+                return None
+            k = int(np.argmin(np.sum((free - np.array(goal_cell)) ** 2, axis=1)))
+            goal_cell = (int(free[k][0]), int(free[k][1]))
+        cells = self._astar((si, sj), goal_cell, occupied)
+        if cells is None:
+            return None
+        cells = self._shortcut(cells, occupied)
+        points = [self.centre(c) for c in cells[1:]]
+        if exact_goal:
+            points[-1:] = [(float(goal[0]), float(goal[1]))]
+        return points or [(float(goal[0]), float(goal[1]))]
+
+    def _astar(self, start, goal, occupied) -> list[tuple[int, int]] | None:
+        nx, ny = self.nx, self.ny
+        steps = [(1, 0, 1.0), (-1, 0, 1.0), (0, 1, 1.0), (0, -1, 1.0),
+                 (1, 1, math.sqrt(2)), (1, -1, math.sqrt(2)), (-1, 1, math.sqrt(2)), (-1, -1, math.sqrt(2))]
+        blocked = occupied.tolist()  # nested lists index faster than numpy scalars in a Python loop
+        gi, gj = goal
+
+        def h(i: int, j: int) -> float:
+            return math.hypot(i - gi, j - gj)
+
+        best = {start: 0.0}
+        parent: dict[tuple[int, int], tuple[int, int]] = {}
+        frontier = [(h(*start), 0.0, start)]
+        while frontier:
+            _, cost, node = heapq.heappop(frontier)
+            if node == goal:
+                path = [node]
+                while node in parent:
+                    node = parent[node]
+                    path.append(node)
+                return path[::-1]
+            if cost > best.get(node, math.inf):
+                continue
+            i, j = node
+            for di, dj, step in steps:
+                a, b = i + di, j + dj
+                if not (0 <= a < nx and 0 <= b < ny) or blocked[a][b]:
+                    continue
+                if di and dj and (blocked[i][b] or blocked[a][j]):
+                    continue  # no corner cutting
+                new = cost + step
+                if new < best.get((a, b), math.inf):
+                    best[(a, b)] = new
+                    parent[(a, b)] = node
+                    heapq.heappush(frontier, (new + h(a, b), new, (a, b)))
+        return None
+
+    def _visible(self, a: tuple[int, int], b: tuple[int, int], occupied: np.ndarray) -> bool:
+        n = int(max(abs(b[0] - a[0]), abs(b[1] - a[1])) * 2) + 1
+        ii = np.rint(np.linspace(a[0], b[0], n + 1)).astype(int)
+        jj = np.rint(np.linspace(a[1], b[1], n + 1)).astype(int)
+        return not occupied[ii, jj].any()
+
+    def _shortcut(self, cells: list[tuple[int, int]], occupied: np.ndarray) -> list[tuple[int, int]]:
+        out = [cells[0]]
+        k = 0
+        while k < len(cells) - 1:
+            far = len(cells) - 1
+            while far > k + 1 and not self._visible(cells[k], cells[far], occupied):
+                far -= 1
+            out.append(cells[far])
+            k = far
+        return out

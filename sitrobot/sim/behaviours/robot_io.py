@@ -1,0 +1,126 @@
+"""One robot's sensors and actuators in a built scene, as flat indices into MuJoCo's arrays.
+
+A behaviour reads the base pose, arm joints, grasp site and finger contacts and writes wheel, arm and
+gripper commands every control step; `physics.bind` costs tens of microseconds per call, so the indices
+are resolved once here and the hot path touches `physics.data` arrays directly.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+
+import mujoco
+import numpy as np
+
+from sitrobot.sim.assets import model_path
+from sitrobot.sim.behaviours.ik import ArmIK, pose_matrix
+from sitrobot.sim.behaviours.navigation import DriveGeometry
+from sitrobot.sim.robot import (
+    ARM_JOINTS,
+    GRIPPER_CLOSED,
+    GRIPPER_OPEN,
+    MAX_WHEEL_SPEED,
+    TRACK_M,
+    WHEEL_RADIUS_M,
+)
+
+DRIVE = DriveGeometry(WHEEL_RADIUS_M, TRACK_M, MAX_WHEEL_SPEED)
+# The arm folded over the base (the model's `home` keyframe), used while driving empty.
+STOW_POSE = np.array([0.0, -0.6, 2.4, 1.2, 0.0])
+
+
+@functools.cache
+def robot_only_model() -> mujoco.MjModel:
+    """The robot's MJCF compiled alone (free base, wheels, arm, fingers), shared by every ArmIK."""
+    return mujoco.MjModel.from_xml_path(str(model_path("wheeled_manipulator", "wheeled_manipulator.xml")))
+
+
+def make_arm_ik() -> ArmIK:
+    """mink IK on the robot-only model: base, wheels and fingers frozen, posture pulled toward a
+    forward-reaching arm (elbow up) so solutions stay on one branch."""
+    return ArmIK(robot_only_model(), "grasp_site", ARM_JOINTS, "base", posture=(0.0, 0.8, 1.2, 1.2, 0.0))
+
+
+class RobotIO:
+    """Indices of one robot (a `WheeledManipulator` entity) in `physics`; reads and writes its state."""
+
+    def __init__(self, physics, robot):
+        self.robot = robot
+        self.name = robot.mjcf_model.model
+        bind = physics.bind
+        self.base_id = int(bind(robot.base).element_id)
+        self.site_id = int(bind(robot.grasp_site).element_id)
+        self.arm_qpos = np.array(bind(robot.arm_joints).qposadr, dtype=int).ravel()
+        self.finger_qpos = np.array(bind(robot.finger_joints).qposadr, dtype=int).ravel()
+        self.wheel_ctrl = np.array(bind(robot.wheel_actuators).element_id, dtype=int).ravel()
+        self.arm_ctrl = np.array(bind(robot.arm_actuators).element_id, dtype=int).ravel()
+        self.gripper_ctrl = int(bind(robot.gripper_actuator).element_id)
+        self.pad_geoms = np.array(bind(robot.finger_geoms).element_id, dtype=int).ravel()
+        # every geom of this robot (for contact filtering), and those of its gripper (palm + pads)
+        self.geoms = np.array(bind(robot.mjcf_model.find_all("geom")).element_id, dtype=int).ravel()
+        gripper_body = robot.mjcf_model.find("body", "gripper")
+        self.gripper_geoms = np.array(
+            bind(gripper_body.find_all("geom")).element_id, dtype=int
+        ).ravel()
+        self.ik = make_arm_ik()
+
+    # --- reading -------------------------------------------------------------------------------
+    def base_pose(self, physics) -> tuple[float, float, float]:
+        """(x [m], y [m], yaw [rad]) of the base on the floor."""
+        xmat = physics.data.xmat[self.base_id]
+        xpos = physics.data.xpos[self.base_id]
+        return float(xpos[0]), float(xpos[1]), math.atan2(xmat[3], xmat[0])
+
+    def base_matrix(self, physics) -> np.ndarray:
+        """4x4 world pose of the base body."""
+        return pose_matrix(physics.data.xpos[self.base_id], physics.data.xmat[self.base_id])
+
+    def base_tilt(self, physics) -> float:
+        """Angle [rad] between the base's z axis and the world's (0 when upright)."""
+        return math.acos(max(-1.0, min(1.0, float(physics.data.xmat[self.base_id][8]))))
+
+    def arm_q(self, physics) -> np.ndarray:
+        return physics.data.qpos[self.arm_qpos].copy()
+
+    def site_matrix(self, physics) -> np.ndarray:
+        """4x4 world pose of the grasp site."""
+        return pose_matrix(physics.data.site_xpos[self.site_id], physics.data.site_xmat[self.site_id])
+
+    def gripper_gap(self, physics) -> float:
+        """[m] gap between the finger pads."""
+        return float(np.sum(physics.data.qpos[self.finger_qpos]))
+
+    def pad_contacts(self, physics, geoms: np.ndarray) -> tuple[bool, bool]:
+        """Whether the left and right pads each touch one of `geoms` (ids) now."""
+        ncon = physics.data.ncon
+        if ncon == 0:
+            return False, False
+        g1 = physics.data.contact.geom1[:ncon]
+        g2 = physics.data.contact.geom2[:ncon]
+        hits = []
+        for pad in self.pad_geoms:
+            hit = ((g1 == pad) & np.isin(g2, geoms)) | ((g2 == pad) & np.isin(g1, geoms))
+            hits.append(bool(hit.any()))
+        return hits[0], hits[1]
+
+    # --- writing -------------------------------------------------------------------------------
+    def drive(self, physics, v: float, omega: float) -> None:
+        """Command the base twist (v [m/s], omega [rad/s]); wheel limits keep the curvature."""
+        physics.data.ctrl[self.wheel_ctrl] = DRIVE.wheel_speeds(v, omega)
+
+    def stop(self, physics) -> None:
+        physics.data.ctrl[self.wheel_ctrl] = 0.0
+
+    def command_arm(self, physics, q: np.ndarray) -> None:
+        """Arm joint targets [rad] for the position actuators."""
+        physics.data.ctrl[self.arm_ctrl] = q
+
+    def arm_target(self, physics) -> np.ndarray:
+        return physics.data.ctrl[self.arm_ctrl].copy()
+
+    def open_gripper(self, physics) -> None:
+        physics.data.ctrl[self.gripper_ctrl] = GRIPPER_OPEN
+
+    def close_gripper(self, physics) -> None:
+        physics.data.ctrl[self.gripper_ctrl] = GRIPPER_CLOSED
