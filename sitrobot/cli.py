@@ -38,6 +38,7 @@ EXPERIMENTS: dict[str, tuple[str, str]] = {
 BENCHMARKS: dict[str, tuple[str, str]] = {
     "analysis": ("sitrobot.commands.bench_analysis", "matrices/s of situation analysis (batched, single)"),
     "render": ("sitrobot.commands.bench_render", "frames/s of rendering and of rendering + H.264 encoding"),
+    "plugin": ("sitrobot.commands.bench_plugin", "steps/s of dm_control soccer with the situation plug-in"),
 }
 
 
