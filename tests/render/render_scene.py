@@ -20,7 +20,7 @@ XML = """
     <material name="grid" texture="grid" texrepeat="4 4"/>
   </asset>
   <worldbody>
-    <light pos="0 0 5" dir="0 0 -1" directional="true" castshadow="true"/>
+    <light pos="2 1 5" dir="-.5 -.3 -1" directional="true" castshadow="true"/>
     <geom name="floor" type="plane" size="3 3 .1" material="grid"/>
     <camera name="overhead" pos="0 0 5" xyaxes="1 0 0 0 1 0" fovy="45"/>
     <camera name="side" pos="0 -5 1" xyaxes="1 0 0 0 0 1"/>
