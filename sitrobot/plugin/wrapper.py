@@ -162,4 +162,6 @@ class SituationWrapper(dm_env.Environment):
 
     def __getattr__(self, name: str) -> Any:
         # physics, task, control_timestep ... of the wrapped environment
+        if name == "_env":  # not set yet (e.g. during unpickling): no endless recursion
+            raise AttributeError(name)
         return getattr(self._env, name)

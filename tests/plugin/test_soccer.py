@@ -115,3 +115,12 @@ def test_bad_job_parameters_are_named(tmp_path, params, message):
     with pytest.raises(UsageError) as error:
         run_job(params, tmp_path, RunOptions())
     assert message in str(error.value)
+
+
+def test_video_renders_the_first_episode_through_the_video_recorder(tmp_path):
+    video = tmp_path / "soccer.mp4"
+    result = run_job({"episodes": 1, "time_limit_s": 0.5, "seed": 3}, tmp_path, RunOptions(video=str(video)))
+    # 0.5 s at 30 frames per simulated second: frames at t = 0, 1/30, ..., 0.5
+    assert result["video"]["frames"] == 16 and result["video"]["camera"] == "soccer_ball/ball_cam_far"
+    data = video.read_bytes()
+    assert len(data) > 1000 and data[4:8] == b"ftyp"  # an MP4 container
