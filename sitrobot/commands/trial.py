@@ -26,6 +26,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--time-limit", type=float, default=None, metavar="S", help="simulated seconds before the trial ends"
     )
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
+    from sitrobot.render.cli_options import add_video_arguments
+
+    add_video_arguments(parser)  # --video PATH --camera --width --height --fps --quality
 
 
 def config_from_args(args: argparse.Namespace):
@@ -46,10 +49,17 @@ def config_from_args(args: argparse.Namespace):
 def run(args: argparse.Namespace) -> int:
     import numpy as np
 
+    from sitrobot.render.cli_options import recorder_from_args
     from sitrobot.sim.trial import run_trial
 
     config = config_from_args(args)
-    result = run_trial(config, np.random.SeedSequence(args.seed))
+    recorder = recorder_from_args(args)  # None without --video; validates the options first
+    if recorder is None:
+        result = run_trial(config, np.random.SeedSequence(args.seed))
+    else:
+        with recorder:
+            result = run_trial(config, np.random.SeedSequence(args.seed), recorder)
+        result["video"] = recorder.summary()
     if args.json:
         json.dump(result, sys.stdout, indent=2)
         print()

@@ -104,7 +104,8 @@ class VideoRecorder:
         """Render and encode the frames due at the physics' current simulated time; return how many.
 
         physics: a dm_control Physics. overlay: heads-up text, key -> value (see
-        sitrobot.render.overlay.format_lines); the simulated time is appended unless a key says "time".
+        sitrobot.render.overlay.format_lines); the simulated time is appended unless a key is "t" or
+        contains "time".
         """
         if self._closed:
             raise UsageError(f"video {self.path} is already closed")
@@ -128,7 +129,7 @@ class VideoRecorder:
             np.copyto(self._frame, self._view.render())
         if overlay is not None:
             fields = dict(overlay)
-            if not any("time" in str(key).lower() for key in fields):
+            if not any(str(key).lower() == "t" or "time" in str(key).lower() for key in fields):
                 fields["simulated time"] = f"{time:.2f} s"
             if self._overlay is None:
                 self._overlay = Overlay(self.height)
