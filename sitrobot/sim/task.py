@@ -31,16 +31,20 @@ from dm_control import composer
 from dm_control.composer.observation import observable
 from dm_env import specs
 
+from sitrobot.errors import SitrobotError
 from sitrobot.sim.arena import zone_of
 from sitrobot.sim.choice import Choice, choose
 from sitrobot.sim.perception import perceive
 from sitrobot.sim.props import Prop
 from sitrobot.sim.scene import ROBOT_NAMES, Scene, build_scene
+from sitrobot.sim.spawner import DEFAULT_CLEARANCE_M
 from sitrobot.sim.trial_config import ACTIONS, TrialConfig
 
 CONTROL_TIMESTEP_S = 0.05  # behaviours run at 20 Hz: 25 physics steps of 2 ms each
 GOAL_ZONE = {"victim": "triage", "hazard": "disposal"}  # where each category must arrive
 CATEGORY_OF_ACTION = {"rescue": "victim", "cleanup": "hazard"}
+# Free space between spawned props [m], tried in turn (the spawner's default first).
+SPAWN_CLEARANCES_M = (DEFAULT_CLEARANCE_M, 0.2, 0.12)
 ROBOT, OPERATOR = ROBOT_NAMES  # "autonomous" (row chooser), "teleoperated" (column chooser)
 
 
@@ -48,6 +52,7 @@ ROBOT, OPERATOR = ROBOT_NAMES  # "autonomous" (row chooser), "teleoperated" (col
 class EpisodeState:
     """What one episode decided and did, for the trial's result."""
 
+    clearance_m: float = 0.0  # free space the spawner kept between props [m]
     perceived: dict[str, int] = field(default_factory=dict)
     choice: Choice | None = None
     behaviours: dict[str, Any] = field(default_factory=dict)
@@ -109,8 +114,8 @@ class CleanupRescue(composer.Task):
         return specs.BoundedArray(shape=(0,), dtype=np.float64, minimum=(), maximum=(), name="none")
 
     def initialize_episode(self, physics, random_state):
-        self.scene.reset(physics, random_state)
         state = EpisodeState()
+        state.clearance_m = self._spawn(physics, random_state)
         state.perceived = perceive(physics, self.scene, self.config.perception)
         state.choice = choose(
             self.config.condition, state.perceived["victim"], state.perceived["hazard"], self.config.strategy,
@@ -143,6 +148,18 @@ class CleanupRescue(composer.Task):
         return 0.0 if self.should_terminate_episode(physics) else 1.0
 
     # -- the interaction -----------------------------------------------------------------------
+    def _spawn(self, physics, random_state) -> float:
+        """Spawn the props; when they do not fit with the usual clearance (six heavy victims and six
+        heavy hazards rarely do), try again with less. Returns the clearance used [m]."""
+        for clearance in SPAWN_CLEARANCES_M[:-1]:
+            try:
+                self.scene.reset(physics, random_state, clearance=clearance)
+                return clearance
+            except SitrobotError:
+                continue
+        self.scene.reset(physics, random_state, clearance=SPAWN_CLEARANCES_M[-1])
+        return SPAWN_CLEARANCES_M[-1]
+
     def _assign_targets(self, physics, actions: dict[str, str]) -> dict[str, Prop | None]:
         """Each robot's object: the nearest prop of its action's category to its base.
 

@@ -111,6 +111,7 @@ def trial_result(config: TrialConfig, seed: np.random.SeedSequence, task, physic
                                                                  "spawn_key": list(seed.spawn_key)},
         "victims": task.counts["victim"],
         "hazards": task.counts["hazard"],
+        "spawn_clearance_m": episode.clearance_m,
         "perceived": {"victims": episode.perceived.get("victim"), "hazards": episode.perceived.get("hazard")},
         "matrices": {
             "figure1": choice.matrix.to_dict() if choice else None,
