@@ -32,6 +32,7 @@ EXPERIMENTS: dict[str, tuple[str, str]] = {
     "cleanup": ("sitrobot.commands.experiment_cleanup", "Figure 8: the cleanup-and-rescue experiment (physics)"),
     "table3": ("sitrobot.commands.experiment_table3", "Table 3: mean outcome per transformation and area"),
     "space": ("sitrobot.commands.experiment_space", "Figure 9: situation analysis vs controls, whole space"),
+    "mapping": ("sitrobot.commands.experiment_mapping", "beyond the paper: finer f, partner-aware robot"),
 }
 
 # `sitrobot bench NAME`: name -> (module, help)
@@ -39,6 +40,7 @@ BENCHMARKS: dict[str, tuple[str, str]] = {
     "analysis": ("sitrobot.commands.bench_analysis", "matrices/s of situation analysis (batched, single)"),
     "render": ("sitrobot.commands.bench_render", "frames/s of rendering and of rendering + H.264 encoding"),
     "plugin": ("sitrobot.commands.bench_plugin", "steps/s of dm_control soccer with the situation plug-in"),
+    "physics": ("sitrobot.commands.bench_physics", "steps/s, drift, drive accuracy of the physics scene"),
 }
 
 

@@ -1,4 +1,4 @@
-<!-- A large chemical drum (r 0.25 m, 0.50 m tall), 8.0 kg in all: too heavy for one robot (see README.md).
+<!-- A large chemical drum (r 0.25 m, 0.50 m tall), 9.0 kg in all: too heavy for one robot (see README.md).
      Frame: origin on the floor below the drum's axis; x = the handle axis (handle_0 at +x, handle_1 at
      -x); z up along the drum's axis. -->
 <mujoco model="hazard_heavy">
@@ -31,13 +31,13 @@
     <body name="hazard_heavy" childclass="hazard_heavy">
       <freejoint name="root"/>
       <geom name="drum" class="collision" type="cylinder" size="0.25 0.25"
-            pos="0 0 0.25" mass="7.8"/>
+            pos="0 0 0.25" mass="8.775"/>
       <geom class="visual" type="cylinder" size="0.25 0.25" pos="0 0 0.25" material="drum"/>
       <geom class="visual" type="cylinder" size="0.253 0.025" pos="0 0 0.4" material="band"/>
       <geom class="visual" type="cylinder" size="0.253 0.025" pos="0 0 0.15" material="band"/>
       <!-- Handles: bars along x sticking 0.15 m out of the drum wall, centre 0.20 m high. -->
-      <geom name="handle_0" class="handle" fromto="0.24 0 0.20 0.39 0 0.20" mass="0.1"/>
-      <geom name="handle_1" class="handle" fromto="-0.24 0 0.20 -0.39 0 0.20" mass="0.1"/>
+      <geom name="handle_0" class="handle" fromto="0.24 0 0.20 0.39 0 0.20" mass="0.1125"/>
+      <geom name="handle_1" class="handle" fromto="-0.24 0 0.20 -0.39 0 0.20" mass="0.1125"/>
       <geom class="visual" type="capsule" size="0.015" fromto="0.24 0 0.20 0.39 0 0.20" material="grip"/>
       <geom class="visual" type="capsule" size="0.015" fromto="-0.24 0 0.20 -0.39 0 0.20" material="grip"/>
       <site name="handle_0" class="handle_site" pos="0.33 0 0.20"/>

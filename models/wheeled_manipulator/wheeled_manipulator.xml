@@ -109,7 +109,7 @@
                 <joint name="wrist_roll" class="arm_joint" axis="0 0 1" range="-2.9 2.9"/>
                 <geom name="palm" class="collision" size="0.025 0.06 0.015" pos="0 0 0.025"/>
                 <geom class="visual" size="0.025 0.06 0.015" pos="0 0 0.025" material="metal"/>
-                <site name="grasp_site" pos="0 0 0.10" size="0.008" rgba="1 0.2 0.2 1" group="4"/>
+                <site name="grasp_site" pos="0 0 0.09" size="0.008" rgba="1 0.2 0.2 1" group="4"/>
                 <body name="left_finger" pos="0 0 0.04" gravcomp="1">
                   <inertial pos="0 0.006 0.04" mass="0.05" diaginertia="2e-5 2e-5 5e-6"/>
                   <joint name="left_finger" class="finger_joint"/>
@@ -164,11 +164,13 @@
     <position name="wrist_pitch" joint="wrist_pitch" kp="200" dampratio="1" ctrlrange="-2.0 2.0" forcerange="-15 15"/>
     <position name="wrist_roll" joint="wrist_roll" kp="50" dampratio="1" ctrlrange="-2.9 2.9" forcerange="-5 5"/>
     <!-- Gripper: commanded mean finger opening [m] (0 closed, 0.045 open: a 9 cm gap). Closed on a 3 cm
-         handle the tendon force is min(kp x 0.015, 80) = 80 N: a 40 N squeeze per pad. A one-handle lift
-         of a light prop must hold the prop's weight moment about the closing axis (M g d = 3.2-3.7 N m)
-         by the pads' friction couple (about 2 x 1.5 x 40 N x 0.045 m = 5.4 N m with 10 cm pads); the old
-         18 N squeeze and 2.4 cm pads (0.65 N m) let light props swing down round the bar. -->
-    <position name="gripper" tendon="gripper" kp="6000" dampratio="1" ctrlrange="0 0.045" forcerange="-80 80"/>
+         handle the tendon force is min(kp x 0.015, 52) = 52 N: a 26 N squeeze per pad. That squeeze sets
+         the robot's lift capacity C: friction carries at most 2 x 1.5 x 26 N = 78 N (8 kg) on a handle in
+         theory, C = 6.4 kg measured (models/victim/README.md): between M/2 and M for the 9 kg heavy
+         props. A one-handle lift of a light prop (1.0 kg) must also hold its weight moment about the
+         closing axis (m g d = 2.2-2.5 N m) by the pads' friction couple (~2 x 1.5 x 26 N x 0.045 m =
+         3.5 N m with 10 cm pads). -->
+    <position name="gripper" tendon="gripper" kp="6000" dampratio="1" ctrlrange="0 0.045" forcerange="-52 52"/>
   </actuator>
 
   <sensor>

@@ -10,6 +10,7 @@ load. Light kinds: one robot lifts them. Heavy kinds: two robots must (models/*/
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 from dataclasses import dataclass
 
@@ -70,10 +71,12 @@ def _check_kind(kind: str) -> None:
 class Prop(composer.Entity):
     """A victim or a hazard. Attach with `arena.add_free_entity(prop)` (the free joint goes on the frame)."""
 
-    def _build(self, kind: str, name: str | None = None) -> None:
-        """kind: one of PROP_KINDS; name: the attachment prefix, default the kind."""
+    def _build(self, kind: str, name: str | None = None, mass_kg: float | None = None) -> None:
+        """kind: one of PROP_KINDS; name: the attachment prefix, default the kind; mass_kg: scale every
+        part's mass so the prop weighs this much [kg] (default: the model's mass, for experiments)."""
         _check_kind(kind)
         self._kind = kind
+        self._geometry = prop_geometry(kind)
         self._mjcf_root = mjcf.from_path(str(model_path(self.category, f"{kind}.xml")))
         if name is not None:
             if "/" in name or not name:
@@ -82,6 +85,14 @@ class Prop(composer.Entity):
         self._mjcf_root.find("key", "home").remove()
         self._mjcf_root.find("body", kind).freejoint.remove()
         self._body = self._mjcf_root.find("body", kind)
+        if mass_kg is not None:
+            if not mass_kg > 0:
+                raise SitrobotError(f"prop mass must be > 0 kg, got {mass_kg!r}")
+            scale = mass_kg / self._geometry.mass_kg
+            for geom in self._mjcf_root.find_all("geom"):
+                if geom.mass is not None:
+                    geom.mass = geom.mass * scale
+            self._geometry = dataclasses.replace(self._geometry, mass_kg=float(mass_kg))
 
     def _build_observables(self):
         return _PropObservables(self)
@@ -105,7 +116,7 @@ class Prop(composer.Entity):
 
     @property
     def geometry(self) -> PropGeometry:
-        return prop_geometry(self._kind)
+        return self._geometry
 
     @property
     def body(self):

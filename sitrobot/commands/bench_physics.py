@@ -1,0 +1,115 @@
+"""`sitrobot bench physics`: speed and quality of the simulation's physics (no rendering, no task).
+
+Figures, each from one function in FIGURES (a new figure is one more function appended there):
+- scene_figures: the full scene (2 robots, 12 objects from sitrobot.sim.scene.DEFAULT_OBJECTS) built and
+  compiled (`compile_s`), reset from the seed, then stepped for `--seconds` of simulated time with both
+  robots turning in place in the staging area while the objects rest: `steps_per_s` (raw mj_step through
+  dm_control's Physics, one thread; `steps_per_cpu_s` counts this process's CPU time only, steadier on
+  a shared machine), `realtime_factor`, `warnings` (MuJoCo warnings over the run) and
+  `rest_drift_m` (largest displacement of an object over the run, after 0.5 s of settling). The same
+  run without MuJoCo 4's sleeping gives `steps_per_s_no_sleep`, so `sleep_speedup` says what sleeping buys.
+- drive_figures: a straight drive at 0.4 m/s for 3 s (`drive_speed_rel_error` over the last second,
+  `drive_heading_change_rad`) and a turn in place at 1 rad/s (`turn_rate_rel_error`, `turn_displacement_m`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from collections.abc import Callable
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--seconds", type=float, default=20.0, metavar="S",
+                        help="simulated seconds of the timed scene run (default 20)")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the object placement (default 0)")
+    parser.add_argument("--json", action="store_true", help="print the figures as JSON")
+
+
+def _scene_run(seconds: float, seed: int, sleep: bool) -> dict:
+    import numpy as np
+
+    from sitrobot.sim.scene import build_scene, warning_count
+
+    start = time.perf_counter()
+    scene = build_scene(sleep=sleep)
+    physics = scene.physics()
+    compile_s = time.perf_counter() - start
+    seed_bits = np.random.SeedSequence(seed).generate_state(1)[0]
+    scene.reset(physics, np.random.RandomState(seed_bits))
+    for robot in scene.robots.values():
+        robot.drive(physics, 0.0, 0.8)  # spin in place: awake, but away from the objects
+    dt = physics.model.opt.timestep
+    for _ in range(int(round(0.5 / dt))):  # settle
+        physics.step()
+    resting = np.array([p.position(physics) for p in scene.props])
+    n_steps = int(round(seconds / dt))
+    start, cpu_start = time.perf_counter(), time.process_time()
+    for _ in range(n_steps):
+        physics.step()
+    wall, cpu = time.perf_counter() - start, time.process_time() - cpu_start
+    drift = np.linalg.norm(np.array([p.position(physics) for p in scene.props]) - resting, axis=1)
+    return {
+        "n_robots": len(scene.robots),
+        "n_objects": len(scene.props),
+        "compile_s": compile_s,
+        "steps_per_s": n_steps / wall,
+        "steps_per_cpu_s": n_steps / cpu,
+        "warnings": warning_count(physics),
+        "rest_drift_m": float(drift.max()),
+    }
+
+
+def scene_figures(args: argparse.Namespace) -> dict:
+    """Full-scene speed, warnings and resting drift, with and without sleeping."""
+    with_sleep = _scene_run(args.seconds, args.seed, sleep=True)
+    without = _scene_run(args.seconds, args.seed, sleep=False)
+    timestep = 0.002
+    return {
+        **with_sleep,
+        "realtime_factor": with_sleep["steps_per_s"] * timestep,
+        "steps_per_s_no_sleep": without["steps_per_s"],
+        "steps_per_cpu_s_no_sleep": without["steps_per_cpu_s"],
+        "sleep_speedup": with_sleep["steps_per_cpu_s"] / without["steps_per_cpu_s"],
+        "warnings": with_sleep["warnings"] + without["warnings"],
+        "rest_drift_m": max(with_sleep["rest_drift_m"], without["rest_drift_m"]),
+        "rest_drift_m_no_sleep": without["rest_drift_m"],
+    }
+
+
+def drive_figures(args: argparse.Namespace) -> dict:
+    """Straight-drive speed error and heading, turn-in-place rate and displacement."""
+    from sitrobot.sim.drive import drive_trial
+
+    straight = drive_trial(v=0.4, omega=0.0, duration_s=3.0)
+    turn = drive_trial(v=0.0, omega=1.0, duration_s=3.0)
+    return {
+        "drive_speed_rel_error": straight.speed_rel_error,
+        "drive_heading_change_rad": abs(straight.heading_change_rad),
+        "turn_rate_rel_error": turn.yaw_rate_rel_error,
+        "turn_displacement_m": turn.displacement_m,
+        "drive_warnings": straight.warnings + turn.warnings,
+    }
+
+
+# Each returns a dict of figures; `sitrobot bench physics` prints their union in this order.
+FIGURES: list[Callable[[argparse.Namespace], dict]] = [scene_figures, drive_figures]
+
+
+def run(args: argparse.Namespace) -> int:
+    from sitrobot.errors import UsageError
+
+    if not args.seconds > 0:
+        raise UsageError(f"--seconds must be > 0, got {args.seconds}")
+    figures: dict = {}
+    for figure in FIGURES:
+        figures.update(figure(args))
+    if args.json:
+        print(json.dumps(figures))
+    else:
+        width = max(len(name) for name in figures)
+        for name, value in figures.items():
+            shown = f"{value:.4g}" if isinstance(value, float) else str(value)
+            print(f"{name:<{width}}  {shown}")
+    return 0
