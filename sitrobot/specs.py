@@ -35,6 +35,7 @@ JOB_KINDS: dict[str, str] = {
     "figure1_sweep": "sitrobot.experiments.figure1_sweep:run_job",
     "table3": "sitrobot.experiments.table3:run_job",
     "interdependence_space": "sitrobot.experiments.space:run_job",
+    "mapping": "sitrobot.experiments.mapping:run_job",
     "cleanup": "sitrobot.experiments.cleanup:run_job",
     "plugin_soccer": "sitrobot.plugin.soccer_job:run_job",
 }

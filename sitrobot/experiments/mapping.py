@@ -1,0 +1,200 @@
+"""`sitrobot experiment mapping`: beyond the paper -- a finer f, and a partner-aware robot.
+
+1. Finer f: decision trees of growing depth (sitrobot.experiments.tree_mapping) are learned on training
+   matrices (the robot's outcome of each of the nine transformations against a max_own partner) and
+   evaluated on held-out trials with the Figure 9 protocol, beside the paper's f and max_possible.
+   Reported: net outcome per trial with its 95% CI and the share of the gap between the paper's f and
+   max_possible that each closes.
+2. Partner-aware robot (sitrobot.experiments.partner_model) against partners of each of the nine
+   transformation types: net outcome per interaction beside the paper's f and max_possible, and the
+   interactions it needs until the posterior gives the true type >= 0.9.
+Training, test and partner runs draw from separate children of SeedSequence(seed).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from sitrobot.experiments.numerical import positive_int, random_matrices, seed_value
+from sitrobot.experiments.partner_model import interact
+from sitrobot.experiments.space import strategy_outcomes, trial_matrices
+from sitrobot.experiments.stats import mean_ci95, paired_p
+from sitrobot.experiments.table3 import robot_outcomes
+from sitrobot.experiments.tree_mapping import feature_matrix, fit_tree
+from sitrobot.situation import TRANSFORMATION_NAMES, analyze_batch, decide_batch, get_convention
+from sitrobot.situation.batch import partner_actions
+
+DEFAULTS: dict[str, Any] = {"train": 200_000, "trials": 100, "matrices": 1000, "depths": [1, 2, 3, 4, 6, 8],
+                            "min_leaf": 200, "partner_trials": 200, "interactions": 50, "show_depth": 3,
+                            "seed": 2008, "convention": "kelley"}
+
+
+def _ci(values: np.ndarray) -> dict[str, float]:
+    mean, ci, _ = mean_ci95(values)
+    return {"mean": mean, "ci95": ci}
+
+
+def finer_f(train: int, trials: int, matrices: int, depths: list[int], min_leaf: int, show_depth: int,
+            seeds: list[np.random.SeedSequence], convention: str) -> tuple[dict[str, Any], str]:
+    """Learn trees on training matrices; evaluate them on held-out trials (Figure 9 protocol)."""
+    robot, human = random_matrices(np.random.default_rng(seeds[0]), train)
+    x = feature_matrix(analyze_batch(robot, human, convention).location)
+    outcomes = robot_outcomes(robot, human, convention)
+    y = np.stack([outcomes[t] for t in TRANSFORMATION_NAMES], axis=1)
+    test_seed = int(seeds[1].generate_state(1)[0])
+    r_test, h_test = trial_matrices(test_seed, trials, matrices)
+    base = strategy_outcomes(r_test, h_test, convention)
+    partner = partner_actions(r_test, h_test)
+
+    def per_trial(values: np.ndarray) -> np.ndarray:
+        return values.reshape(trials, matrices).sum(axis=1)
+
+    paper, best = per_trial(base["situation"]), per_trial(base["max_possible"])
+    gap = best.mean() - paper.mean()
+    sizes = []
+    shown = ""
+    k = np.arange(len(r_test))
+    deepest = fit_tree(x, y, max(depths), min_leaf)  # greedy: shallower trees are its truncations
+    for depth in depths:
+        tree = deepest.truncated(depth)
+        actions = decide_batch(r_test, h_test, convention, mapping=tree).actions
+        net = per_trial(r_test[k, actions, partner])
+        sizes.append({"depth": depth, "leaves": len(tree.leaves), **_ci(net),
+                      "gap_closed": float((net.mean() - paper.mean()) / gap),
+                      "p_vs_paper_f": paired_p(net, paper),
+                      "transformations_used": sorted(set(tree.leaves))})
+        if depth == show_depth:
+            shown = tree.describe()
+            learned = tree.to_dict()
+    result = {"paper_f": _ci(paper), "max_possible": _ci(best), "sizes": sizes,
+              "learned_f": {"depth": show_depth, **(learned if shown else {})},
+              "train_matrices": train, "trials": trials, "matrices": matrices, "min_leaf": min_leaf}
+    return result, shown
+
+
+def partner_aware(partner_trials: int, interactions: int, seed: np.random.SeedSequence,
+                  convention: str) -> dict[str, Any]:
+    """The aware robot against each partner type, partner_trials pairs per type."""
+    types = np.repeat(np.arange(len(TRANSFORMATION_NAMES)), partner_trials)
+    rng = np.random.default_rng(seed)
+    robots, humans = zip(*(random_matrices(rng, len(types)) for _ in range(interactions)), strict=True)
+    run = interact(list(robots), list(humans), types, convention)
+    report = {}
+    for t, name in enumerate(TRANSFORMATION_NAMES):
+        mine = types == t
+        net = {key: run[key][:, mine].mean(axis=0) for key in ("aware", "situation", "max_possible")}
+        confident = run["posterior_true"][:, mine] >= 0.9
+        first = np.where(confident.any(axis=0), confident.argmax(axis=0) + 1, interactions + 1)
+        identified = first <= interactions
+        report[name] = {
+            **{key: _ci(value) for key, value in net.items()},
+            "p_aware_vs_situation": paired_p(net["aware"], net["situation"]),
+            "interactions_to_identify": {
+                "median": float(np.median(first[identified])) if identified.any() else None,
+                "p90": float(np.percentile(first[identified], 90)) if identified.any() else None,
+                "share_identified": float(identified.mean())},
+            "learning_curve_aware": run["aware"][:, mine].mean(axis=1).tolist(),
+            "learning_curve_max_possible": run["max_possible"][:, mine].mean(axis=1).tolist(),
+        }
+    return {"types": report, "partner_trials_per_type": partner_trials, "interactions": interactions}
+
+
+def mapping_experiment(train: int = 200_000, trials: int = 100, matrices: int = 1000,
+                       depths: list[int] | None = None, min_leaf: int = 200, partner_trials: int = 200,
+                       interactions: int = 50, show_depth: int = 3, seed: int = 2008,
+                       convention: str = "kelley") -> tuple[dict[str, Any], str]:
+    """(results.json object, readable learned f)."""
+    depths = list(DEFAULTS["depths"] if depths is None else depths)
+    if not depths or not all(isinstance(d, int) and not isinstance(d, bool) and 0 <= d <= 12 for d in depths):
+        raise ValueError(f"depths must be a non-empty list of integers 0..12, got {depths!r}")
+    train = positive_int(train, "train", 100)
+    trials = positive_int(trials, "trials", 2)
+    matrices = positive_int(matrices, "matrices")
+    min_leaf = positive_int(min_leaf, "min_leaf")
+    partner_trials = positive_int(partner_trials, "partner_trials", 2)
+    interactions = positive_int(interactions, "interactions")
+    seed = seed_value(seed)
+    convention = get_convention(convention).name
+    seeds = np.random.SeedSequence(seed).spawn(3)
+    finer, shown = finer_f(train, trials, matrices, depths, min_leaf, show_depth, seeds[:2], convention)
+    results = {"finer_f": finer, "partner_aware": partner_aware(partner_trials, interactions, seeds[2],
+                                                                convention),
+               "convention": convention, "seed": seed}
+    return results, shown
+
+
+def text_report(results: dict[str, Any], shown: str) -> str:
+    f = results["finer_f"]
+    lines = [f"Finer f ({results['convention']}): net outcome per held-out trial of {f['matrices']} matrices "
+             f"({f['trials']} trials), trees learned on {f['train_matrices']:,} matrices",
+             f"  paper's f (3 areas)  {f['paper_f']['mean']:9.1f} ± {f['paper_f']['ci95']:.1f}",
+             f"  max_possible         {f['max_possible']['mean']:9.1f} ± {f['max_possible']['ci95']:.1f}"]
+    for s in f["sizes"]:
+        lines.append(f"  tree depth {s['depth']:2d} ({s['leaves']:3d} leaves) "
+                     f"{s['mean']:9.1f} ± {s['ci95']:.1f}"
+                     f"   gap closed {100 * s['gap_closed']:5.1f}%   p vs paper's f {s['p_vs_paper_f']:.1e}")
+    if shown:
+        lines += [f"learned f at depth {f['learned_f']['depth']}:", *("  " + r for r in shown.splitlines())]
+    p = results["partner_aware"]
+    lines.append(f"Partner-aware robot: mean outcome per interaction over {p['interactions']} interactions, "
+                 f"{p['partner_trials_per_type']} pairs per partner type")
+    lines.append(f"  {'partner type':12s} {'aware':>7s} {'paper f':>8s} {'max poss':>9s}  identified "
+                 "(median / p90 interactions, share)")
+    for name, r in p["types"].items():
+        ident = r["interactions_to_identify"]
+        med = "-" if ident["median"] is None else f"{ident['median']:.0f} / {ident['p90']:.0f}"
+        lines.append(f"  {name:12s} {r['aware']['mean']:7.2f} {r['situation']['mean']:8.2f} "
+                     f"{r['max_possible']['mean']:9.2f}  {med:>9s}  {100 * ident['share_identified']:.0f}%")
+    return "\n".join(lines)
+
+
+def plot(results: dict[str, Any], path: Path) -> None:
+    """mapping.png: gap closed vs leaves; learning curves of the aware robot per partner type."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (left, right) = plt.subplots(1, 2, figsize=(12, 4.2))
+    sizes = results["finer_f"]["sizes"]
+    left.plot([s["leaves"] for s in sizes], [100 * s["gap_closed"] for s in sizes], "o-")
+    left.set_xscale("log", base=2)
+    left.set_xlabel("leaves of the learned f (areas of interdependence space)")
+    left.set_ylabel("% of the gap paper's f -> max_possible closed")
+    left.set_title("A finer f (held-out, Figure 9 protocol)")
+    for name, r in results["partner_aware"]["types"].items():
+        curve = np.array(r["learning_curve_aware"]) / np.array(r["learning_curve_max_possible"])
+        right.plot(np.arange(1, len(curve) + 1), curve, label=name)
+    right.set_xlabel("interaction")
+    right.set_ylabel("aware robot's outcome / max_possible")
+    right.set_title("Partner-aware robot, per partner type")
+    right.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def write(results: dict[str, Any], shown: str, out: Path) -> list[str]:
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "results.json").write_text(json.dumps(results, indent=1) + "\n")
+    (out / "mapping.txt").write_text(text_report(results, shown) + "\n")
+    plot(results, out / "mapping.png")
+    return ["results.json", "mapping.txt", "mapping.png"]
+
+
+def run_job(params: dict[str, Any], out: Path, options) -> dict[str, Any]:
+    """Job kind `mapping` (tasks/mapping.toml)."""
+    from sitrobot.specs import check_params
+
+    check_params("mapping", params, DEFAULTS)
+    merged = {**DEFAULTS, **params}
+    if options.quick:
+        merged.update(train=min(merged["train"], 20_000), trials=min(merged["trials"], 20),
+                      partner_trials=min(merged["partner_trials"], 30))
+    results, shown = mapping_experiment(**merged)
+    return {"files": write(results, shown, out), "text": text_report(results, shown)}
