@@ -28,10 +28,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
+    from sitrobot.render.cli_options import add_video_arguments
+
+    add_video_arguments(parser, count=True)  # --videos K --camera --width --height --fps --quality
 
 
 def run(args: argparse.Namespace) -> int:
     from sitrobot.experiments.cleanup import format_summary, run_experiment
+    from sitrobot.render.cli_options import video_settings
     from sitrobot.sim.trial_config import parse_count_range
 
     extra = {} if args.time_limit is None else {"time_limit_s": args.time_limit}
@@ -45,6 +49,8 @@ def run(args: argparse.Namespace) -> int:
         victims=parse_count_range(args.victims, "--victims"),
         hazards=parse_count_range(args.hazards, "--hazards"),
         perception=args.perception,
+        videos=args.videos,
+        video_settings=video_settings(args),
         **extra,
     )
     if args.json:

@@ -52,10 +52,23 @@ def run_experiment(
     jobs: int = 1,
     scheduler: str | None = None,
     progress: bool = True,
+    videos: int = 0,
+    video_settings: dict[str, Any] | None = None,
     **config: Any,
 ) -> dict[str, Any]:
-    """Run (or resume) the experiment into ``out``; write summary.json and figure8.png; return the summary."""
+    """Run (or resume) the experiment into ``out``; write summary.json and figure8.png; return the summary.
+
+    videos: record the first ``videos`` trials of each condition as
+    ``out/{condition}-{strategy}-trial-{k}.mp4`` (sitrobot.render.trial_videos), with VideoRecorder
+    keywords ``video_settings``.
+    """
     from sitrobot.sim.trial import run_trial
+
+    trial_fn = run_trial
+    if videos:
+        from sitrobot.render.trial_videos import RecordingTrial
+
+        trial_fn = RecordingTrial(run_trial, str(out), videos, dict(video_settings or {}))
 
     conditions = figure8_conditions(**config)
     manifest = {
@@ -64,7 +77,7 @@ def run_experiment(
         "conditions": {name: cfg.to_dict() for name, cfg in conditions.items()},
     }
     records = run_trials(
-        run_trial, plan(conditions, trials, seed), out, manifest=manifest, jobs=jobs,
+        trial_fn, plan(conditions, trials, seed), out, manifest=manifest, jobs=jobs,
         scheduler=scheduler, progress=progress, description="cleanup trials",
     )
     summary = {"seed": seed, "trials_per_condition": trials, "conditions": summarise(records, conditions)}
