@@ -48,9 +48,13 @@ class _Tally:
         self.behaviours: Counter[str] = Counter()
         self.by_partner: dict[str, Counter[str]] = defaultdict(Counter)
         self.ranges: dict[str, dict[str, list[float]]] = {}
+        self.teams: dict[str, dict[str, Counter[str]]] = defaultdict(lambda: defaultdict(Counter))
 
-    def add(self, record: Any, partner: str | None) -> None:
+    def add(self, record: Any, partner: str | None, team: str) -> None:
         self.decisions += 1
+        self.teams[team]["areas"][record.area] += 1
+        self.teams[team]["transformations"][record.transformation] += 1
+        self.teams[team]["behaviours"][record.behaviour] += 1
         self.areas[record.area] += 1
         self.transformations[record.transformation] += 1
         self.behaviours[record.behaviour] += 1
@@ -102,8 +106,8 @@ def run_episode(params: dict[str, Any], seed: np.random.SeedSequence, tally: _Ta
         home = agent < team_size
         situation = SoccerSituation()
 
-        def hook(record: Any, situation: SoccerSituation = situation) -> None:
-            tally.add(record, situation.last_partner)
+        def hook(record: Any, situation: SoccerSituation = situation, home: bool = home) -> None:
+            tally.add(record, situation.last_partner, "home" if home else "away")
 
         controllers[agent] = SituationController(
             situation, BEHAVIOURS, reads="observation", period_s=float(params["period_s"]),
@@ -199,6 +203,9 @@ def run_job(params: dict[str, Any], out: Path, options: RunOptions) -> dict[str,
         "areas_by_partner": {k: dict(sorted(v.items())) for k, v in sorted(tally.by_partner.items())},
         "behaviours": dict(sorted(tally.behaviours.items())),
         "goals": {"home": goals["home"], "away": goals["away"]},
+        "teams": {team: {"strategy": p[f"{team}_strategy"],
+                         **{k: dict(sorted(v.items())) for k, v in sorted(tally.teams[team].items())}}
+                  for team in ("home", "away")},
         # mean ball position seen by the home team: -1 at its own goal, +1 at the away goal
         "home_territory": None,
         "strategies": {"home": p["home_strategy"], "away": p["away_strategy"]},
@@ -224,5 +231,8 @@ def _text(s: dict[str, Any]) -> str:
     for partner, areas in s["areas_by_partner"].items():
         lines.append(f"  partner {partner:9s} " + ", ".join(f"{a} {n}" for a, n in areas.items()))
     lines.append("  transformations: " + ", ".join(f"{t} {n}" for t, n in s["transformations_used"].items()))
-    lines.append("  behaviours: " + ", ".join(f"{b} {n}" for b, n in s["behaviours"].items()))
+    for team, t in s["teams"].items():
+        behaviours = ", ".join(f"{b} {n}" for b, n in t["behaviours"].items())
+        transformations = ", ".join(f"{x} {n}" for x, n in t["transformations"].items())
+        lines.append(f"  {team} ({t['strategy']}): {behaviours}; {transformations}")
     return "\n".join(lines)

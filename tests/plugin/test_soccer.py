@@ -89,6 +89,11 @@ def test_quick_run_reports_the_three_areas_and_the_partners(tmp_path, capsys, mo
     assert "l_hh" in result["areas_by_partner"]["teammate"]
     assert "l_hh" not in result["areas_by_partner"]["opponent"]
     assert result["locations_seen"]["l_hl"]["beta"] == [-1.0, -1.0]
+    # home runs Figure 5 (the mapping picks per area), away the fixed max_own control
+    assert set(result["teams"]["away"]["transformations"]) == {"max_own"}
+    assert len(result["teams"]["home"]["transformations"]) >= 2
+    assert sum(result["teams"]["home"]["behaviours"].values()) + sum(
+        result["teams"]["away"]["behaviours"].values()) == result["decisions"]
     # 8 s at 0.025 s per step (dm_control's time limit test on summed floats may add one step);
     # 4 players deciding every 0.25 s: at most 4 * 33 decisions
     assert result["control_steps"] in (320, 321) and result["decisions"] <= 4 * 33
