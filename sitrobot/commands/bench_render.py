@@ -85,6 +85,7 @@ def run(args: argparse.Namespace) -> int:
             start = time.perf_counter()
             overlay.draw(view.render().copy(), hud)
             render_time += time.perf_counter() - start
+        view.close()
 
         scene, physics = trial_scene(seed=0)
         folder = tempfile.mkdtemp(prefix="sitrobot-bench-")

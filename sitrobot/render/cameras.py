@@ -1,7 +1,9 @@
 """Cameras (overhead, follow, any named model camera) and the fast / pretty quality presets.
 
-A `CameraView` renders RGB frames of a dm_control `Physics` through dm_control's own rendering contexts
-(the one rendering path of sitrobot, see sitrobot.render.gl). Camera specifications:
+A `CameraView` renders RGB frames of a dm_control `Physics` through dm_control's rendering machinery
+(the one rendering path of sitrobot, see sitrobot.render.gl), with GL and MuJoCo contexts of its own made
+for its quality preset, so the physics' own contexts (and anything a task's camera observables see) are
+never changed by recording a video. Camera specifications:
 
     "overhead"      the model's camera named "overhead" (or ".../overhead"); if the model has none, a free
                     camera looking straight down on the model's centre from a height set by its extent
@@ -82,32 +84,52 @@ def check_size(width: int, height: int) -> None:
             raise UsageError(f"video {label} must be even (H.264 with yuv420p), got {value}")
 
 
-def prepare_physics(physics: Any, width: int, height: int, quality: Quality) -> None:
-    """Make `physics` able to render `width` x `height` frames in `quality`.
+class _RenderTarget:
+    """What dm_control's Camera needs of a Physics (model, data, contexts), with a view's own contexts.
 
-    The off-screen buffer size, multisampling and tessellation are fixed when dm_control creates the
-    physics' rendering contexts (on its first render), so they are set on the model's visual options first; if
-    contexts already exist with a too-small buffer or other multisampling they are re-created (only the
-    rendering contexts change, never the simulation).
+    Rendering contexts of its own let a view use its preset's multisampling and tessellation without
+    touching the physics' contexts, which the task's camera observables may be using: a video never
+    changes what a camera-perceiving robot sees.
     """
+
+    def __init__(self, physics: Any, contexts: Any) -> None:
+        self._physics = physics
+        self.contexts = contexts
+
+    @property
+    def model(self) -> Any:
+        return self._physics.model
+
+    @property
+    def data(self) -> Any:
+        return self._physics.data
+
+
+def make_contexts(physics: Any, width: int, height: int, quality: Quality) -> Any:
+    """New dm_control rendering contexts (GL + MuJoCo) for `physics`'s model in `quality`.
+
+    MuJoCo reads the buffer size, multisampling and tessellation from the model's visual options when a
+    context is made; they are set for the preset only while it is made and then restored. The buffer
+    size stays raised to at least width x height (dm_control's Camera checks the model's values; a larger
+    buffer changes no picture).
+    """
+    from dm_control import _render
+    from dm_control.mujoco import engine, wrapper
+
     vis = physics.model.vis
-    settings = quality.context_settings()
-    needs = (
-        vis.global_.offwidth < width
-        or vis.global_.offheight < height
-        or any(getattr(vis.quality, key) != value for key, value in settings.items())
-    )
-    if not needs:
-        return
     vis.global_.offwidth = max(int(vis.global_.offwidth), width)
     vis.global_.offheight = max(int(vis.global_.offheight), height)
-    for key, value in settings.items():
-        setattr(vis.quality, key, value)
-    # dm_control keeps the contexts in a private slot; re-create them so the new settings apply.
-    lock = getattr(physics, "_contexts_lock", None)
-    if getattr(physics, "_contexts", None) and lock is not None:
-        with lock:
-            physics._free_rendering_contexts()
+    settings = quality.context_settings()
+    saved = {key: int(getattr(vis.quality, key)) for key in settings}
+    try:
+        for key, value in settings.items():
+            setattr(vis.quality, key, value)
+        gl = _render.Renderer(max_width=int(vis.global_.offwidth), max_height=int(vis.global_.offheight))
+        mjr = wrapper.MjrContext(physics.model, gl)
+    finally:
+        for key, value in saved.items():
+            setattr(vis.quality, key, value)
+    return engine.Contexts(gl=gl, mujoco=mjr)
 
 
 def _names(physics: Any, kind: str, count: int) -> list[str]:
@@ -164,28 +186,27 @@ class CameraView:
         self.spec = camera
         self.width, self.height = int(width), int(height)
         self._physics = physics
-        prepare_physics(physics, self.width, self.height, self.quality)
-        self._flags = {"shadow": self.quality.shadows, "reflection": self.quality.reflections}
-        self._track: int | None = None
         model = physics.model
+        # Resolve the camera before making contexts, so a bad name costs nothing.
         camera_names = _names(physics, "camera", model.ncam)
         kind, _, argument = camera.partition(":")
-        if kind == "follow":
-            self._track = _follow_body(physics, argument or None)
-            self._camera = engine.MovableCamera(physics, self.height, self.width)
+        self._track: int | None = _follow_body(physics, argument or None) if kind == "follow" else None
+        index = None if kind == "follow" else _find(camera_names, camera)
+        if kind != "follow" and index is None and camera != "overhead":
+            known = [*CAMERA_KINDS, "follow:BODY", *(n for n in camera_names if n)]
+            raise UsageError(f"unknown camera {camera!r}; known: {', '.join(known)}")
+        self._flags = {"shadow": self.quality.shadows, "reflection": self.quality.reflections}
+        self._contexts = make_contexts(physics, self.width, self.height, self.quality)
+        target = _RenderTarget(physics, self._contexts)
+        if self._track is not None:
+            self._camera = engine.MovableCamera(target, self.height, self.width)
             self._distance = 0.9 * float(model.stat.extent)
-        else:
-            index = _find(camera_names, camera)
-            if index is not None:
-                self._camera = engine.Camera(physics, self.height, self.width, camera_id=index)
-            elif camera == "overhead":
-                # No overhead camera in the model: look straight down on its centre.
-                self._camera = engine.MovableCamera(physics, self.height, self.width)
-                height_above = 1.7 * float(model.stat.extent)
-                self._camera.set_pose(np.array(model.stat.center), height_above, 90.0, -90.0)
-            else:
-                known = [*CAMERA_KINDS, "follow:BODY", *(n for n in camera_names if n)]
-                raise UsageError(f"unknown camera {camera!r}; known: {', '.join(known)}")
+        elif index is not None:
+            self._camera = engine.Camera(target, self.height, self.width, camera_id=index)
+        else:  # no overhead camera in the model: look straight down on its centre
+            self._camera = engine.MovableCamera(target, self.height, self.width)
+            height_above = 1.7 * float(model.stat.extent)
+            self._camera.set_pose(np.array(model.stat.center), height_above, 90.0, -90.0)
 
     def render(self) -> np.ndarray:
         """The current frame: (height, width, 3) uint8 RGB, upright. The array is reused between calls."""
@@ -193,3 +214,11 @@ class CameraView:
             lookat = np.array(self._physics.data.xpos[self._track])
             self._camera.set_pose(lookat, self._distance, 90.0, -45.0)
         return self._camera.render(render_flag_overrides=self._flags)
+
+    def close(self) -> None:
+        """Free the view's rendering contexts (the physics' own contexts are left alone)."""
+        if self._contexts is not None:
+            self._camera = None
+            self._contexts.mujoco.free()
+            self._contexts.gl.free()
+            self._contexts = None

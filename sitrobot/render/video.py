@@ -124,6 +124,8 @@ class VideoRecorder:
 
         with rendering_errors():
             if physics is not self._physics:  # first capture, or the task rebuilt its physics
+                if self._view is not None:
+                    self._view.close()
                 self._view = CameraView(physics, self.camera, self.width, self.height, self.quality)
                 self._physics = physics
             np.copyto(self._frame, self._view.render())
@@ -162,6 +164,8 @@ class VideoRecorder:
         if self._writer is not None:
             self._writer.close()
             self._writer = None
+        if self._view is not None:
+            self._view.close()
         self._view = self._physics = None
 
     @property

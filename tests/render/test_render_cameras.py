@@ -54,17 +54,29 @@ def test_named_cameras_and_unknown_names():
         CameraView(physics, "follow:ghost", 64, 48)
 
 
-def test_quality_presets_set_the_context_options_and_change_the_picture():
+def test_quality_presets_change_the_picture_but_not_the_model():
     physics = make_physics(speed=0.0)
-    fast = CameraView(physics, "overhead", 160, 120, "fast").render().copy()
     quality = physics.model.vis.quality
-    assert (quality.offsamples, quality.numslices) == (0, 12)
+    before = (quality.offsamples, quality.numslices, quality.shadowsize)
+    fast = CameraView(physics, "overhead", 160, 120, "fast").render().copy()
     pretty = CameraView(physics, "overhead", 160, 120, "pretty").render().copy()
-    assert (quality.offsamples, quality.numslices, quality.shadowsize) == (4, 28, 2048)
     assert QUALITIES["pretty"].shadows and not QUALITIES["fast"].shadows
-    # The shadow of the boxes on the floor only appears in the pretty preset.
+    # The boxes' shadows on the floor only appear in the pretty preset.
     assert np.abs(pretty.astype(int) - fast).mean() > 5.0
-    assert physics.model.vis.global_.offwidth >= 160
+    # The presets apply to the views' own contexts: the model's settings are as they were.
+    assert (quality.offsamples, quality.numslices, quality.shadowsize) == before
+
+
+def test_views_leave_the_physics_own_rendering_intact():
+    # A task's camera observables render through physics.render; a video must not change what they see,
+    # and making and closing views (as every recorder does) must not break dm_control's EGL contexts.
+    physics = make_physics(speed=0.0)
+    seen = physics.render(48, 64, camera_id="overhead").copy()
+    for _ in range(3):
+        view = CameraView(physics, "overhead", 160, 120, "fast")
+        assert view.render().std() > 10
+        view.close()
+    assert np.array_equal(physics.render(48, 64, camera_id="overhead"), seen)
 
 
 def test_frames_larger_than_the_models_buffer_are_allowed():
