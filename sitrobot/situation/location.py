@@ -14,13 +14,15 @@ With S_R = BC_R^2 + PC_R^2 + JC_R^2, S_H likewise and S = S_R + S_H:
           = 2 (BC_R^2 + PC_H^2 + BC_H^2 + PC_R^2)         (the cross terms cancel), so
     sigma - nu = 4 (JC_R^2 + JC_H^2) - 2 S.
 
-Why gamma_star: eq. 3 divides by the squared sum of ALL cells. It is therefore undefined for every
-zero-sum situation (e.g. matching pennies: robot [[1, -1], [-1, 1]], human the negative: Sum(sit) = 0),
-it shrinks toward 0 when a constant is added to every outcome (the same situation with 100 added to each
-cell gets a gamma ~10^4 times smaller), and it leaves [-1, 1] for most random matrices (robot
-[[1, 0], [0, 1]], human the same: pure joint control, gamma = 4 * 4 / 4^2 = 1 but [[0.1, 0], [0, 0.1]]
-gives gamma = 100). gamma_star = (sigma - nu) / (2 S) uses the variance instead: bounded in [-1, 1],
-unchanged by shifts and by scaling, +1 for pure joint control, -1 for pure actor/partner control.
+Why gamma_star: eq. 3 divides by the squared sum of ALL cells, not by the variance. It is therefore
+undefined for every zero-sum situation (matching pennies: robot [[1, -1], [-1, 1]], human the negative:
+Sum(sit) = 0); it shrinks toward 0 when a constant is added to every outcome (pure joint control, robot
+and human [[1, 0], [0, 1]], has gamma = 1; the same with 100 added to every cell has gamma = 2.5e-5);
+and it leaves [-1, 1] whenever the cells nearly cancel (robot [[1, -1], [-1, 1]], human
+[[1, -1], [-1, 1.2]]: gamma = 1678), which happens for ~80% of matrices with standard-normal cells.
+gamma_star = (sigma - nu) / (2 S) normalises by the variance instead: bounded in [-1, 1], unchanged by
+shifts and by scaling, +1 for pure joint control and -1 for pure actor/partner control -- the landmarks
+eq. 3 is meant to have (all three examples above get gamma_star = 1, 1 and 0.995).
 
 Undefined values (0/0) are NaN in arrays and None in `Location`: alpha of a person whose outcomes never
 vary (S_R = 0), beta, delta and gamma_star of a constant situation (S = 0), and gamma when Sum(sit) = 0.
