@@ -33,8 +33,9 @@ DEFAULTS: dict[str, Any] = {
     "away_strategy": "max_own",
     "convention": "kelley",
     "camera": "soccer_ball/ball_cam_far",  # --video: the task's own camera that follows the ball
+    "mirror": False,  # play each seed twice, the second time with the strategies swapped
 }
-QUICK = {"episodes": 1, "time_limit_s": 8.0}
+QUICK = {"episodes": 1, "time_limit_s": 8.0, "mirror": False}
 DM_CONTROL_TASK = "dm_control.locomotion.soccer.load(team_size={team_size}, walker_type=BOXHEAD)"
 
 
@@ -48,13 +49,13 @@ class _Tally:
         self.behaviours: Counter[str] = Counter()
         self.by_partner: dict[str, Counter[str]] = defaultdict(Counter)
         self.ranges: dict[str, dict[str, list[float]]] = {}
-        self.teams: dict[str, dict[str, Counter[str]]] = defaultdict(lambda: defaultdict(Counter))
+        self.strategies: dict[str, dict[str, Counter[str]]] = defaultdict(lambda: defaultdict(Counter))
 
-    def add(self, record: Any, partner: str | None, team: str) -> None:
+    def add(self, record: Any, partner: str | None, strategy: str) -> None:
         self.decisions += 1
-        self.teams[team]["areas"][record.area] += 1
-        self.teams[team]["transformations"][record.transformation] += 1
-        self.teams[team]["behaviours"][record.behaviour] += 1
+        self.strategies[strategy]["areas"][record.area] += 1
+        self.strategies[strategy]["transformations"][record.transformation] += 1
+        self.strategies[strategy]["behaviours"][record.behaviour] += 1
         self.areas[record.area] += 1
         self.transformations[record.transformation] += 1
         self.behaviours[record.behaviour] += 1
@@ -106,8 +107,10 @@ def run_episode(params: dict[str, Any], seed: np.random.SeedSequence, tally: _Ta
         home = agent < team_size
         situation = SoccerSituation()
 
-        def hook(record: Any, situation: SoccerSituation = situation, home: bool = home) -> None:
-            tally.add(record, situation.last_partner, "home" if home else "away")
+        strategy = params["home_strategy" if home else "away_strategy"]
+
+        def hook(record: Any, situation: SoccerSituation = situation, strategy: str = strategy) -> None:
+            tally.add(record, situation.last_partner, strategy)
 
         controllers[agent] = SituationController(
             situation, BEHAVIOURS, reads="observation", period_s=float(params["period_s"]),
@@ -170,19 +173,29 @@ def run_job(params: dict[str, Any], out: Path, options: RunOptions) -> dict[str,
     _strategy(p["home_strategy"], "home"), _strategy(p["away_strategy"], "away")
     import sitrobot  # noqa: F401  (MUJOCO_GL before dm_control loads)
 
+    if not isinstance(p["mirror"], bool):
+        raise UsageError(f"job {KIND!r}: mirror must be true or false, got {p['mirror']!r}")
     tally = _Tally()
     seeds = np.random.SeedSequence(int(p["seed"])).spawn(p["episodes"])
+    games = [(k, seed, swapped) for k, seed in enumerate(seeds) for swapped in ((False, True) if p["mirror"]
+                                                                                  else (False,))]
     episodes, goals, territory = [], Counter(), []
+    by_strategy: dict[str, Counter[str]] = defaultdict(Counter)
     started = time.perf_counter()
     with open(out / "episodes.jsonl", "w") as lines:
-        for k, seed in enumerate(seeds):
+        for k, seed, swapped in games:
+            game = dict(p)
+            if swapped:
+                game["home_strategy"], game["away_strategy"] = p["away_strategy"], p["home_strategy"]
             recorder = None
-            if options.video and k == 0:  # one path: the first episode's video
+            if options.video and not episodes:  # one path: the first game's video
                 from sitrobot.render.video import VideoRecorder
 
                 recorder = VideoRecorder(options.video, camera=str(p["camera"]))
             try:
-                result = {"episode": k, **run_episode(p, seed, tally, recorder)}
+                result = {"episode": k, "mirrored": swapped,
+                          "strategies": {"home": game["home_strategy"], "away": game["away_strategy"]},
+                          **run_episode(game, seed, tally, recorder)}
             finally:
                 if recorder is not None:
                     recorder.close()
@@ -191,6 +204,13 @@ def run_job(params: dict[str, Any], out: Path, options: RunOptions) -> dict[str,
             episodes.append(result)
             goals.update(result["goals"])
             territory.append(result["home_territory"] * result["steps"])
+            for side, other, sign in (("home", "away", 1.0), ("away", "home", -1.0)):
+                record = by_strategy[game[f"{side}_strategy"]]
+                record["games"] += 1
+                record["goals_for"] += result["goals"][side]
+                record["goals_against"] += result["goals"][other]
+                record["steps"] += result["steps"]
+                record["territory_sum"] += sign * result["home_territory"] * result["steps"]
             lines.write(json.dumps(result) + "\n")
             lines.flush()
     wall_s = time.perf_counter() - started
@@ -203,13 +223,17 @@ def run_job(params: dict[str, Any], out: Path, options: RunOptions) -> dict[str,
         "areas_by_partner": {k: dict(sorted(v.items())) for k, v in sorted(tally.by_partner.items())},
         "behaviours": dict(sorted(tally.behaviours.items())),
         "goals": {"home": goals["home"], "away": goals["away"]},
-        "teams": {team: {"strategy": p[f"{team}_strategy"],
-                         **{k: dict(sorted(v.items())) for k, v in sorted(tally.teams[team].items())}}
-                  for team in ("home", "away")},
         # mean ball position seen by the home team: -1 at its own goal, +1 at the away goal
         "home_territory": None,
         "strategies": {"home": p["home_strategy"], "away": p["away_strategy"]},
-        "episodes": p["episodes"], "control_steps": steps,
+        # per strategy over every game it played (both sides when mirrored); territory from its own side
+        "by_strategy": {name: {"games": r["games"], "goals_for": r["goals_for"],
+                               "goals_against": r["goals_against"],
+                               "territory": round(r["territory_sum"] / max(r["steps"], 1), 4),
+                               **{k: dict(sorted(v.items()))
+                                  for k, v in sorted(tally.strategies[name].items())}}
+                        for name, r in sorted(by_strategy.items())},
+        "episodes": p["episodes"], "games": len(episodes), "control_steps": steps,
         "sim_time_s": round(sum(e["sim_time_s"] for e in episodes), 3),
         "wall_s": round(wall_s, 2), "control_steps_per_s": round(steps / wall_s, 1) if wall_s else None,
         "params": p,
@@ -223,16 +247,17 @@ def run_job(params: dict[str, Any], out: Path, options: RunOptions) -> dict[str,
 
 
 def _text(s: dict[str, Any]) -> str:
-    lines = [f"{s['dm_control_task']}: {s['episodes']} episode(s), {s['control_steps']} control steps "
+    lines = [f"{s['dm_control_task']}: {s['games']} game(s), {s['control_steps']} control steps "
              f"({s['sim_time_s']} s simulated) in {s['wall_s']} s",
              f"decisions: {s['decisions']}; goals home ({s['strategies']['home']}) {s['goals']['home']} : "
              f"{s['goals']['away']} away ({s['strategies']['away']}); "
              f"home territory {s['home_territory']:+.3f} (-1 own goal .. +1 away goal)"]
+    for name, r in s["by_strategy"].items():
+        behaviours = ", ".join(f"{b} {n}" for b, n in r["behaviours"].items())
+        transformations = ", ".join(f"{x} {n}" for x, n in r["transformations"].items())
+        lines.append(f"  {name:9s} {r['games']} game(s): goals {r['goals_for']}:{r['goals_against']}, "
+                     f"territory {r['territory']:+.3f}; {behaviours}; {transformations}")
     for partner, areas in s["areas_by_partner"].items():
         lines.append(f"  partner {partner:9s} " + ", ".join(f"{a} {n}" for a, n in areas.items()))
     lines.append("  transformations: " + ", ".join(f"{t} {n}" for t, n in s["transformations_used"].items()))
-    for team, t in s["teams"].items():
-        behaviours = ", ".join(f"{b} {n}" for b, n in t["behaviours"].items())
-        transformations = ", ".join(f"{x} {n}" for x, n in t["transformations"].items())
-        lines.append(f"  {team} ({t['strategy']}): {behaviours}; {transformations}")
     return "\n".join(lines)

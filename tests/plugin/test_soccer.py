@@ -90,16 +90,24 @@ def test_quick_run_reports_the_three_areas_and_the_partners(tmp_path, capsys, mo
     assert "l_hh" not in result["areas_by_partner"]["opponent"]
     assert result["locations_seen"]["l_hl"]["beta"] == [-1.0, -1.0]
     # home runs Figure 5 (the mapping picks per area), away the fixed max_own control
-    assert set(result["teams"]["away"]["transformations"]) == {"max_own"}
-    assert len(result["teams"]["home"]["transformations"]) >= 2
-    assert sum(result["teams"]["home"]["behaviours"].values()) + sum(
-        result["teams"]["away"]["behaviours"].values()) == result["decisions"]
+    by_strategy = result["by_strategy"]
+    assert set(by_strategy["max_own"]["transformations"]) == {"max_own"}
+    assert len(by_strategy["situation"]["transformations"]) >= 2
+    assert sum(sum(s["behaviours"].values()) for s in by_strategy.values()) == result["decisions"]
+    assert by_strategy["situation"]["territory"] == -by_strategy["max_own"]["territory"]
     # 8 s at 0.025 s per step (dm_control's time limit test on summed floats may add one step);
     # 4 players deciding every 0.25 s: at most 4 * 33 decisions
     assert result["control_steps"] in (320, 321) and result["decisions"] <= 4 * 33
     lines = (tmp_path / "out" / "episodes.jsonl").read_text().splitlines()
     assert len(lines) == 1 and json.loads(lines[0])["steps"] == result["control_steps"]
     assert json.loads((tmp_path / "out" / "summary.json").read_text())["decisions"] == result["decisions"]
+
+
+def test_mirror_plays_each_seed_from_both_sides(tmp_path):
+    result = run_job({"episodes": 1, "time_limit_s": 1.0, "mirror": True}, tmp_path, RunOptions())
+    games = [json.loads(line) for line in (tmp_path / "episodes.jsonl").read_text().splitlines()]
+    assert [g["strategies"]["home"] for g in games] == ["situation", "max_own"]
+    assert result["games"] == 2 and all(s["games"] == 2 for s in result["by_strategy"].values())
 
 
 def test_same_seed_same_game(tmp_path):
