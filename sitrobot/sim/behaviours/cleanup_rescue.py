@@ -15,9 +15,9 @@ import math
 import numpy as np
 
 from sitrobot.sim.behaviours.context import (
-    CARRY_RADIUS_M,
     ROBOT_RADIUS_M,
     BehaviourContext,
+    CarryLeg,
     NavLeg,
     move_joints,
     track_arm,
@@ -80,6 +80,7 @@ class PickCarry:
         self._park = (0.0, 0.0, 0.0)
         self._grip_target: np.ndarray | None = None
         self._z = 0.0
+        self._held_s = 0.0
         self.dt = 0.05  # [s] the last control period, from the physics clock
         self._last_s: float | None = None
         self._lower_from: np.ndarray | None = None
@@ -245,7 +246,7 @@ class PickCarry:
         pose = io.base_pose(physics)
         x, y, yaw = self._park
         if self._phase == "path":
-            if self._leg.step(physics, now, tolerance_m=0.08):
+            if self._leg.step(physics, now, 0.08, self.dt):
                 self._set_phase("align", now)
         elif self._phase == "align":
             v, omega, error = self.turner.turn_to(pose, yaw)
@@ -350,11 +351,14 @@ class PickCarry:
         io = self.io
         io.close_gripper(physics)
         if self._phase == "plan":
+            self._held_s = now
             start = self.prop.position(physics)
             radius = math.hypot(self.prop.half_x, self.prop.half_y)
             drop = self.context.drop_point(physics, self.zone, start, radius)
-            self._leg = NavLeg(self.context, self.robot, drop, CARRY_RADIUS_M,
-                               exclude_props=(self.prop.name,), speed_m_s=self.params.carry_speed_m_s)
+            half_width = max(self.prop.half_y, ROBOT_RADIUS_M) + 0.05
+            self._leg = CarryLeg(self.context, self.robot, self.prop, drop, half_width,
+                                 self.params.carry_speed_m_s, self.params.carry_turn_rad_s,
+                                 self.params.carry_accel)
             self._set_phase("carry", now)
         margin = math.hypot(self.prop.half_x, self.prop.half_y) * 0.5 + 0.1
         if self.zone.contains(self.prop.position(physics), margin):
@@ -364,11 +368,15 @@ class PickCarry:
             self._go("place", now, f"{self.prop.name} inside {self.zone.name}", "lower")
             return
         left, right = io.pad_contacts(physics, self.prop.handle_geom_ids)
-        if not (left or right) or self.slip.last_slip_m > 0.05:
+        if left or right:
+            self._held_s = now
+        # a drop: both pads off the handle for a while (contacts flicker in bumps), or the handle slid out
+        if now - self._held_s > 0.3 or self.slip.last_slip_m > 0.05:
             self.holding = False
-            self._fail(physics, now, f"transport: dropped {self.prop.name}")
+            self._fail(physics, now, f"transport: dropped {self.prop.name} "
+                       f"(pad contact lost {now - self._held_s:.1f} s, slip {self.slip.last_slip_m:.3f} m)")
             return
-        self._leg.step(physics, now, tolerance_m=0.05)
+        self._leg.step(physics, now, 0.05, self.dt)
 
     def _place(self, physics, now: float) -> None:
         io = self.io
@@ -427,7 +435,7 @@ class PickCarry:
                                speed_m_s=self.params.drive_speed_m_s)
         pose = io.base_pose(physics)
         if self._phase == "path":
-            if self._leg.step(physics, now, tolerance_m=0.15):
+            if self._leg.step(physics, now, 0.15, self.dt):
                 self._set_phase("align", now)
         else:
             v, omega, error = self.turner.turn_to(pose, yaw)

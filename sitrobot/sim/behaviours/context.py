@@ -16,7 +16,13 @@ from sitrobot.errors import SitrobotError
 from sitrobot.sim.arena import FLOOR_HALF_EXTENTS, ZONES, Zone
 from sitrobot.sim.behaviours.grasp import PropIO
 from sitrobot.sim.behaviours.ik import IKResult
-from sitrobot.sim.behaviours.navigation import NavParams, Obstacle, PathFollower, UnicycleController
+from sitrobot.sim.behaviours.navigation import (
+    NavParams,
+    Obstacle,
+    PathFollower,
+    PointFollower,
+    UnicycleController,
+)
 from sitrobot.sim.behaviours.planner import Disc, GridPlanner
 from sitrobot.sim.behaviours.robot_io import RobotIO
 
@@ -41,6 +47,8 @@ class BehaviourParams:
     descend_speed_m_s: float = 0.25
     lift_m: float = 0.15
     lift_speed_m_s: float = 0.2
+    carry_turn_rad_s: float = 0.6
+    carry_accel: tuple[float, float] = (0.4, 0.8)  # [m/s^2], [rad/s^2] limits while carrying
     joint_speed_rad_s: float = 2.0  # rate limit on arm commands
     grasp_attempts: int = 3  # a failed grasp or lift is retried up to this many attempts in all
     replan_s: float = 2.0
@@ -153,14 +161,18 @@ class NavLeg:
     """
 
     def __init__(self, context: BehaviourContext, robot: str, goal, radius_m: float,
-                 exclude_props=(), speed_m_s: float = 0.75):
+                 exclude_props=(), speed_m_s: float = 0.75, turn_rad_s: float = 2.0,
+                 accel: tuple[float, float] = (1.0, 3.0)):
         self.context = context
         self.robot = robot
         self.goal = np.asarray(goal, dtype=float)
         self.radius_m = radius_m
         self.exclude_props = tuple(exclude_props)
         self.speed_m_s = speed_m_s
-        self.controller = UnicycleController(NavParams(max_speed_m_s=speed_m_s), robot_radius_m=radius_m)
+        self.accel = accel
+        self.controller = UnicycleController(
+            NavParams(max_speed_m_s=speed_m_s, max_turn_rad_s=turn_rad_s), robot_radius_m=radius_m
+        )
         self.follower: PathFollower | None = None
         self.planned_at = -math.inf
         self.progress = (math.inf, -math.inf)  # (best distance so far, time it was reached)
@@ -176,7 +188,7 @@ class NavLeg:
         self.follower = PathFollower(self.controller, path, lookahead_m=0.45)
         self.planned_at = now
 
-    def step(self, physics, now: float, tolerance_m: float = 0.08) -> bool:
+    def step(self, physics, now: float, tolerance_m: float = 0.08, dt: float = 0.05) -> bool:
         """Drive one control step; True when the base is within `tolerance_m` of the goal (then stopped)."""
         io = self.context.robots[self.robot]
         pose = io.base_pose(physics)
@@ -194,7 +206,53 @@ class NavLeg:
         others = [Obstacle(*self.context.robots[n].base_pose(physics)[:2], ROBOT_RADIUS_M)
                   for n in self.context.robots if n != self.robot]
         v, omega, _ = self.follower.step(pose, others)
-        io.drive(physics, v, omega)
+        io.drive(physics, v, omega, dt, self.accel)
+        return False
+
+
+class CarryLeg(NavLeg):
+    """A drive that brings a carried prop's centre to a goal: the path is planned for the prop (grown by
+    its half-width) and followed by off-axle point control, so the prop, which rides ahead of the base,
+    is what keeps clear of the other props."""
+
+    def __init__(self, context: BehaviourContext, robot: str, prop: PropIO, goal, radius_m: float,
+                 speed_m_s: float, turn_rad_s: float, accel: tuple[float, float]):
+        super().__init__(context, robot, goal, radius_m, (prop.name,), speed_m_s, turn_rad_s, accel)
+        self.prop = prop
+        self.point_follower: PointFollower | None = None
+
+    def _plan(self, physics, now: float, pose) -> None:
+        rects, discs = self.context.obstacles(physics, self.exclude_props, (self.robot,))
+        occupied = self.context.planner.occupancy(rects, discs, self.radius_m)
+        point = self.prop.position(physics)[:2]
+        path = self.context.planner.plan(point, self.goal, occupied)
+        if path is None:
+            self.failed_plans += 1
+            path = [tuple(self.goal)]
+        self.point_follower = PointFollower(path, self.speed_m_s, lookahead_m=0.5,
+                                            max_turn_rad_s=self.controller.params.max_turn_rad_s)
+        self.follower = self.point_follower  # marks the leg as planned
+        self.planned_at = now
+
+    def step(self, physics, now: float, tolerance_m: float = 0.08, dt: float = 0.05) -> bool:
+        """Drive one control step; True when the prop's centre is within `tolerance_m` of the goal."""
+        io = self.context.robots[self.robot]
+        pose = io.base_pose(physics)
+        point = self.prop.position(physics)[:2]
+        distance = float(np.hypot(*(self.goal - point)))
+        if distance < tolerance_m:
+            io.stop(physics)
+            return True
+        if distance < self.progress[0] - 0.05:
+            self.progress = (distance, now)
+        stalled = now - self.progress[1] > 3.0
+        if self.point_follower is None or now - self.planned_at > self.context.params.replan_s or stalled:
+            self._plan(physics, now, pose)
+            if stalled:
+                self.progress = (distance, now)
+        offset = max(0.3, (point[0] - pose[0]) * math.cos(pose[2]) + (point[1] - pose[1]) * math.sin(pose[2]))
+        v, omega, _ = self.point_follower.step(pose, point, offset)
+        io.drive(physics, v, omega, dt, self.accel)
         return False
 
 

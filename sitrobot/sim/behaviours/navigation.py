@@ -234,3 +234,66 @@ class PathFollower:
         # intermediate targets stay >= lookahead away, so the controller only slows down on the last leg
         v, omega, _ = self.controller.drive_to(pose, target, obstacles, max_speed_m_s)
         return v, omega, float(np.hypot(*(self.goal - position)))
+
+
+def point_twist(
+    pose: Sequence[float], offset_m: float, velocity: Sequence[float], max_turn_rad_s: float,
+    min_speed_m_s: float = -0.1,
+) -> tuple[float, float]:
+    """Twist (v, omega) that moves the point `offset_m` [m] ahead of the base with the planar
+    `velocity` [m/s] (off-axle point control: for a point ahead of the axle the map is invertible).
+
+    The twist is scaled down as a whole to respect `max_turn_rad_s`, which keeps the point's direction
+    of motion; backing up is limited to `min_speed_m_s`.
+    """
+    yaw = pose[2]
+    forward = math.cos(yaw) * velocity[0] + math.sin(yaw) * velocity[1]
+    lateral = -math.sin(yaw) * velocity[0] + math.cos(yaw) * velocity[1]
+    v, omega = forward, lateral / offset_m
+    if abs(omega) > max_turn_rad_s:
+        scale = max_turn_rad_s / abs(omega)
+        v, omega = v * scale, omega * scale
+    return max(v, min_speed_m_s), omega
+
+
+class PointFollower:
+    """Pure pursuit of a path by a point carried `offset_m` ahead of the base (a carried prop):
+    the prop, not the base, follows the planned path.
+
+    Args:
+        waypoints: the path [m]; speed_m_s: the point's cruise speed; lookahead_m: pursuit distance;
+        slow_radius_m: the speed ramps down linearly within this distance of the goal.
+    """
+
+    def __init__(self, waypoints: Sequence[Sequence[float]], speed_m_s: float, lookahead_m: float = 0.5,
+                 slow_radius_m: float = 0.5, max_turn_rad_s: float = 0.6):
+        self.waypoints = [np.asarray(w, dtype=float) for w in waypoints]
+        self.speed_m_s = speed_m_s
+        self.lookahead_m = lookahead_m
+        self.slow_radius_m = slow_radius_m
+        self.max_turn_rad_s = max_turn_rad_s
+        self.index = 0
+
+    @property
+    def goal(self) -> np.ndarray:
+        return self.waypoints[-1]
+
+    def step(
+        self, pose: Sequence[float], point: Sequence[float], offset_m: float
+    ) -> tuple[float, float, float]:
+        """Twist (v, omega) for base `pose` whose carried point is at `point`; and the point's distance
+        to the goal [m]."""
+        p = np.asarray(point[:2], dtype=float)
+        while self.index < len(self.waypoints) - 1 and (
+            np.hypot(*(self.waypoints[self.index] - p)) < self.lookahead_m
+        ):
+            self.index += 1
+        target = self.waypoints[self.index]
+        to_target = target - p
+        distance_goal = float(np.hypot(*(self.goal - p)))
+        norm = float(np.hypot(*to_target))
+        if norm < 1e-9:
+            return 0.0, 0.0, distance_goal
+        speed = self.speed_m_s * min(1.0, max(distance_goal / self.slow_radius_m, 0.1))
+        v, omega = point_twist(pose, offset_m, to_target / norm * speed, self.max_turn_rad_s)
+        return v, omega, distance_goal

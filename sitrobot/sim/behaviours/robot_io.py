@@ -64,6 +64,7 @@ class RobotIO:
             bind(gripper_body.find_all("geom")).element_id, dtype=int
         ).ravel()
         self.ik = make_arm_ik()
+        self.twist = (0.0, 0.0)  # the last commanded (v [m/s], omega [rad/s])
 
     # --- reading -------------------------------------------------------------------------------
     def base_pose(self, physics) -> tuple[float, float, float]:
@@ -105,11 +106,20 @@ class RobotIO:
         return hits[0], hits[1]
 
     # --- writing -------------------------------------------------------------------------------
-    def drive(self, physics, v: float, omega: float) -> None:
-        """Command the base twist (v [m/s], omega [rad/s]); wheel limits keep the curvature."""
+    def drive(self, physics, v: float, omega: float, dt: float | None = None,
+              accel: tuple[float, float] | None = None) -> None:
+        """Command the base twist (v [m/s], omega [rad/s]); wheel limits keep the curvature.
+
+        With `dt` [s] and `accel` = (linear [m/s^2], angular [rad/s^2]) limits the change from the
+        previous command, so a carried prop is not flung about by a sudden start or turn."""
+        if dt is not None and accel is not None:
+            v = self.twist[0] + float(np.clip(v - self.twist[0], -accel[0] * dt, accel[0] * dt))
+            omega = self.twist[1] + float(np.clip(omega - self.twist[1], -accel[1] * dt, accel[1] * dt))
+        self.twist = (v, omega)
         physics.data.ctrl[self.wheel_ctrl] = DRIVE.wheel_speeds(v, omega)
 
     def stop(self, physics) -> None:
+        self.twist = (0.0, 0.0)
         physics.data.ctrl[self.wheel_ctrl] = 0.0
 
     def command_arm(self, physics, q: np.ndarray) -> None:
