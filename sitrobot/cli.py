@@ -25,6 +25,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "run": ("sitrobot.commands.run_spec", "run an experiment spec (tasks/*.toml)"),
     "analyze": ("sitrobot.commands.analyze", "situation analysis of one outcome matrix (Figure 5)"),
     "trial": ("sitrobot.commands.trial", "one physical cleanup-and-rescue interaction"),
+    "view": ("sitrobot.commands.view", "MuJoCo's interactive viewer on the scene (needs a display)"),
 }
 
 # `sitrobot experiment NAME`: name -> (module, help)

@@ -69,7 +69,7 @@ def build_scene(
 
     objects: counts per kind ({"victim_light": 2, ...}) or a list of kinds; kinds are PROP_KINDS.
     robots: robot names (attachment prefixes), each painted with its role colour.
-    sleep: enable MuJoCo's sleeping of bodies at rest (see models/README: it speeds up resting scenes).
+    sleep: enable MuJoCo 4 sleeping of bodies at rest (models/arena/README.md: faster resting scenes).
     """
     kinds = _object_kinds(objects)
     if len(set(robots)) != len(robots):

@@ -1,0 +1,48 @@
+"""`sitrobot view`: MuJoCo's interactive viewer on the cleanup-and-rescue scene (needs a display)."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--seed", type=int, default=0, help="seed of the object placement (default 0)")
+    parser.add_argument("--victims", type=int, default=3, metavar="N", help="victims of each weight (3)")
+    parser.add_argument("--hazards", type=int, default=3, metavar="N", help="hazards of each weight (3)")
+    parser.add_argument("--json", action="store_true", help="print the scene's sizes as JSON and do not open")
+
+
+def _has_display() -> bool:
+    if sys.platform in ("darwin", "win32"):
+        return True
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+def run(args: argparse.Namespace) -> int:
+    import json
+
+    import numpy as np
+
+    from sitrobot.errors import SitrobotError, UsageError
+    from sitrobot.sim.scene import build_scene
+
+    if args.victims < 0 or args.hazards < 0:
+        raise UsageError(f"--victims and --hazards must be >= 0, got {args.victims} and {args.hazards}")
+    objects = {"victim_light": args.victims, "victim_heavy": args.victims,
+               "hazard_light": args.hazards, "hazard_heavy": args.hazards}
+    scene = build_scene(objects)
+    physics = scene.physics()
+    scene.reset(physics, np.random.RandomState(np.random.SeedSequence(args.seed).generate_state(1)[0]))
+    if args.json:
+        objects = [p.mjcf_model.model for p in scene.props]
+        sizes = {"nq": int(physics.model.nq), "nbody": int(physics.model.nbody)}
+        print(json.dumps({**sizes, "robots": list(scene.robots), "objects": objects}))
+        return 0
+    if not _has_display():
+        raise SitrobotError("the viewer needs a display (an X11 or Wayland session): DISPLAY is not set here")
+    import mujoco.viewer
+
+    mujoco.viewer.launch(physics.model.ptr, physics.data.ptr)
+    return 0
