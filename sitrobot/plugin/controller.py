@@ -122,8 +122,13 @@ class SituationController:
                              f"got {type(situation).__name__}")
         if reads not in READS:
             raise UsageError(f"{name}: reads must be one of {', '.join(READS)}; got {reads!r}")
-        if not isinstance(period_s, (int, float)) or not math.isfinite(period_s) or period_s < 0:
+        number = isinstance(period_s, (int, float)) and not isinstance(period_s, bool)
+        if not number or not math.isfinite(period_s) or period_s < 0:
             raise UsageError(f"{name}: period_s must be a finite number of seconds >= 0, got {period_s!r}")
+        if mapping is not None and not (callable(getattr(mapping, "area", None))
+                                        and callable(getattr(mapping, "transformation", None))):
+            raise UsageError(f"{name}: mapping must be a sitrobot.situation.Mapping (or have area(location) "
+                             f"and transformation(area) methods), got {type(mapping).__name__}")
         try:  # fail at construction, naming the known ones, not at the first decision
             get_convention(convention)
             if transformation is not None:
@@ -147,7 +152,6 @@ class SituationController:
             self._seed = seed
         else:
             self._seed = np.random.SeedSequence(seed)
-        self._episodes = 0
         self._action_spec: Any = None
         self.totals = _Totals()
         self.reset()
@@ -188,7 +192,6 @@ class SituationController:
         self._index = 0
         # one child of the seed per episode, so an episode's ties never depend on the episodes before
         self._rng = None if self._seed is None else np.random.default_rng(self._seed.spawn(1)[0])
-        self._episodes += 1
 
     # -- deciding ----------------------------------------------------------------------------------
     @property

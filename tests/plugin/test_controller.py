@@ -177,6 +177,8 @@ def test_bad_user_functions_fail_with_one_clear_message(situation, behaviour_lis
     ({"transformation": "max_happiness"}, "unknown transformation 'max_happiness'; known: max_own"),
     ({"convention": "mine"}, "unknown convention 'mine'; known: kelley, paper"),
     ({"on_decision": [print, 3]}, "on_decision hooks must be callables, got int"),
+    ({"period_s": True}, "period_s must be a finite number of seconds >= 0, got True"),
+    ({"mapping": {"l_l": "max_own"}}, "mapping must be a sitrobot.situation.Mapping (or have area(location)"),
 ])
 def test_bad_arguments_are_refused_at_construction(kwargs, message):
     arguments = {"situation": fixed(OWN_CHOICE), "behaviours": behaviours(), **kwargs}
