@@ -1,0 +1,35 @@
+"""`sitrobot experiment table3|space|mapping` on the command line, and results.json reproducibility."""
+
+import json
+
+from sitrobot.cli import main
+
+
+def test_experiment_verbs_write_their_files_and_print_json(capsys, tmp_path):
+    assert main(["experiment", "table3", "--per-area", "60", "--out", str(tmp_path / "t"), "--json"]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    assert printed == json.loads((tmp_path / "t/results.json").read_text())
+    assert printed["mapping"].keys() == {"l_l", "l_hh", "l_hl"}
+    for run in ("a", "b"):
+        assert main(["experiment", "space", "--trials", "5", "--matrices", "100", "--seed", "3",
+                     "--out", str(tmp_path / run)]) == 0
+    assert "max_possible" in capsys.readouterr().out
+    assert (tmp_path / "a/results.json").read_bytes() == (tmp_path / "b/results.json").read_bytes()
+    assert (tmp_path / "a/figure9.png").stat().st_size > 10_000
+    assert main(["experiment", "mapping", "--train", "3000", "--trials", "4", "--matrices", "100",
+                 "--depths", "1,2", "--min-leaf", "50", "--partner-trials", "3", "--interactions", "5",
+                 "--show-depth", "2", "--out", str(tmp_path / "m")]) == 0
+    assert "learned f at depth 2" in capsys.readouterr().out
+    assert (tmp_path / "m/mapping.png").is_file() and (tmp_path / "m/mapping.txt").is_file()
+
+
+def test_bad_arguments_exit_2_with_one_line(capsys, tmp_path):
+    for argv, message in (
+        (["experiment", "table3", "--per-area", "0"], "per_area must be an integer >= 2"),
+        (["experiment", "space", "--trials", "1"], "trials must be an integer >= 2"),
+        (["experiment", "mapping", "--depths", "1,x"], "--depths must be integers"),
+        (["experiment", "table3", "--seed", "-1", "--out", str(tmp_path)], "seed must be a non-negative"),
+    ):
+        assert main(argv) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and message in err, err
