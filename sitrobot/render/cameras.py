@@ -7,8 +7,9 @@ never changed by recording a video. Camera specifications:
 
     "overhead"      the model's camera named "overhead" (or ".../overhead"); if the model has none, a free
                     camera looking straight down on the model's centre from a height set by its extent
-    "follow"        a free camera following the robot: the top-level free body with the most bodies
-                    below it (the first robot of sitrobot's scene), looking down at 45 degrees
+    "follow"        a chase camera behind the robot (the top-level free body with the most bodies below
+                    it: the first robot of sitrobot's scene), 3 m away, 30 degrees down, turning
+                    smoothly with the robot's heading
     "follow:BODY"   the same, following the body named BODY (or "BODY/", a composer attachment, or
                     ".../BODY"), e.g. follow:teleoperated
     NAME            the model camera NAME (or ".../NAME"); an unknown name lists the model's cameras
@@ -65,6 +66,9 @@ QUALITIES: dict[str, Quality] = {
 }
 
 CAMERA_KINDS = ("overhead", "follow")
+FOLLOW_DISTANCE_M = 3.0  # the follow camera's distance from the tracked body (less in small models)
+FOLLOW_ELEVATION_DEG = -30.0  # looking down at the body from behind it
+FOLLOW_SMOOTHING = 0.15  # fraction of a heading change the follow camera turns per frame
 
 
 def quality_preset(name: str) -> Quality:
@@ -198,9 +202,10 @@ class CameraView:
         self._flags = {"shadow": self.quality.shadows, "reflection": self.quality.reflections}
         self._contexts = make_contexts(physics, self.width, self.height, self.quality)
         target = _RenderTarget(physics, self._contexts)
+        self._heading: float | None = None  # the follow camera's smoothed azimuth [deg]
         if self._track is not None:
             self._camera = engine.MovableCamera(target, self.height, self.width)
-            self._distance = 0.9 * float(model.stat.extent)
+            self._distance = min(FOLLOW_DISTANCE_M, 0.9 * float(model.stat.extent))
         elif index is not None:
             self._camera = engine.Camera(target, self.height, self.width, camera_id=index)
         else:  # no overhead camera in the model: look straight down on its centre
@@ -211,9 +216,21 @@ class CameraView:
     def render(self) -> np.ndarray:
         """The current frame: (height, width, 3) uint8 RGB, upright. The array is reused between calls."""
         if self._track is not None:
-            lookat = np.array(self._physics.data.xpos[self._track])
-            self._camera.set_pose(lookat, self._distance, 90.0, -45.0)
+            self._chase()
         return self._camera.render(render_flag_overrides=self._flags)
+
+    def _chase(self) -> None:
+        """Point the follow camera at the tracked body from behind it, turning smoothly with it."""
+        data = self._physics.data
+        forward = np.array(data.xmat[self._track]).reshape(3, 3)[:, 0]  # the body's x axis
+        heading = float(np.degrees(np.arctan2(forward[1], forward[0])))
+        if self._heading is None:
+            self._heading = heading
+        else:  # exponential smoothing along the shorter way round, so turns do not whip the view
+            turn = (heading - self._heading + 180.0) % 360.0 - 180.0
+            self._heading += FOLLOW_SMOOTHING * turn
+        lookat = np.array(data.xpos[self._track]) + np.array([0.0, 0.0, 0.3])
+        self._camera.set_pose(lookat, self._distance, self._heading, FOLLOW_ELEVATION_DEG)
 
     def close(self) -> None:
         """Free the view's rendering contexts (the physics' own contexts are left alone)."""

@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 _FONT_FILE = Path("mpl-data", "fonts", "ttf", "DejaVuSansMono.ttf")
+PANEL_SHADE = 0.4  # the scene behind the panel keeps this fraction of its brightness
 _CACHE_LINES = 64  # distinct lines kept rasterised: the HUD's steady lines stay, the clock's pass through
 
 
@@ -62,8 +63,8 @@ class Layout:
 
     @classmethod
     def for_height(cls, height: int) -> Layout:
-        size = max(8, round(height / 32))  # 15 px text on a 480-pixel frame
-        return cls(font_size=size, margin=max(2, size // 2), line_height=round(size * 1.25))
+        size = max(8, round(height / 36))  # 13 px text on a 480-pixel frame
+        return cls(font_size=size, margin=max(2, size // 2), line_height=round(size * 1.3))
 
 
 class Overlay:
@@ -117,7 +118,7 @@ class Overlay:
         if bottom <= top or right <= left:
             return frame
         panel = frame[top:bottom, left:right].astype(np.float32)
-        panel *= 0.35  # darken so white text reads on any scene
+        panel *= PANEL_SHADE  # darken so white text reads on any scene
         m, lh = self.layout.margin, self.layout.line_height
         for row, line in enumerate(lines):
             y = m + row * lh

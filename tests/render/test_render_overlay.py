@@ -6,7 +6,7 @@ import numpy as np
 from render_scene import decoded_frames, make_physics
 
 from sitrobot.render.cameras import CameraView
-from sitrobot.render.overlay import Overlay, font_path, format_lines
+from sitrobot.render.overlay import PANEL_SHADE, Overlay, font_path, format_lines
 from sitrobot.render.video import VideoRecorder
 
 HUD = {"condition": "dependent", "V, H": "4, 2", "transformation": "max_joint"}
@@ -15,12 +15,12 @@ HUD = {"condition": "dependent", "V, H": "4, 2", "transformation": "max_joint"}
 def coverage(frame: np.ndarray, base: np.ndarray, overlay: Overlay, row: int, width: int) -> np.ndarray:
     """Recover the glyph coverage of text line `row` from a frame with the HUD and one without it.
 
-    The panel is base * 0.35 blended towards white by coverage a: pixel = d + (255 - d) * a.
+    The panel is base * PANEL_SHADE blended towards white by coverage a: pixel = d + (255 - d) * a.
     """
     y, x = overlay.line_origin(row)
     h = overlay.layout.line_height
     drawn = frame[y:y + h, x:x + width].astype(float).mean(axis=2)
-    dark = 0.35 * base[y:y + h, x:x + width].astype(float).mean(axis=2)
+    dark = PANEL_SHADE * base[y:y + h, x:x + width].astype(float).mean(axis=2)
     return np.clip((drawn - dark) / (255.0 - dark), 0, 1)
 
 
