@@ -148,9 +148,14 @@ def plot(results: dict[str, Any], path: Path) -> None:
         ax.invert_yaxis()
         ax.set_title(f"{area}: {AREA_TITLES[area]}", fontsize=9)
         ax.set_xlabel("mean robot outcome")
-    axes[0].legend(loc="lower right", fontsize=8)
+    # zoom in on the range the means span, so the differences between transformations show
+    values = [results["areas"][a][t]["mean"] for a in AREA_NAMES for t in TRANSFORMATION_NAMES]
+    values += [PUBLISHED[a][t][0] for a in AREA_NAMES for t in TRANSFORMATION_NAMES]
+    axes[0].set_xlim(max(0.0, min(values) - 2.0), max(values) + 1.0)
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=8)
     fig.suptitle("Table 3: robot's mean outcome per transformation (red = best, f); partner max_own")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.05, 1, 1))
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
