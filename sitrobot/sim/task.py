@@ -55,8 +55,15 @@ class EpisodeState:
     clearance_m: float = 0.0  # free space the spawner kept between props [m]
     perceived: dict[str, int] = field(default_factory=dict)
     choice: Choice | None = None
-    behaviours: dict[str, Any] = field(default_factory=dict)
-    targets: dict[str, Prop | None] = field(default_factory=dict)
+    behaviours: dict[str, Any] = field(default_factory=dict)  # robot name -> behaviour (shared if joint)
+
+    def unique_behaviours(self) -> list[Any]:
+        """The behaviour objects, each once (a joint carry drives both robots), autonomous first."""
+        unique: list[Any] = []
+        for behaviour in self.behaviours.values():
+            if all(behaviour is not other for other in unique):
+                unique.append(behaviour)
+        return unique
 
 
 class CleanupRescue(composer.Task):
@@ -65,8 +72,8 @@ class CleanupRescue(composer.Task):
     config: condition, strategy, operator, perception (its victims/hazards ranges are not used here:
         the counts are fixed per task because the props are part of the compiled model).
     victims, hazards: how many props of each category the scene holds.
-    make_behaviour: (action, robot name, task, physics, target prop, partner name or None) -> behaviour;
-        default `sitrobot.sim.behaviours.make_behaviour`.
+    make_behaviours: (scene, physics, {robot name: action}, joint) -> {robot name: behaviour}; default
+        `start_behaviours` (the behaviours of `sitrobot.sim.behaviours`).
     stdin, stdout: where the prompt operator reads and writes (default standard input / error).
     """
 
@@ -75,7 +82,7 @@ class CleanupRescue(composer.Task):
         config: TrialConfig,
         victims: int,
         hazards: int,
-        make_behaviour: Callable[..., Any] | None = None,
+        make_behaviours: Callable[..., dict[str, Any]] | None = None,
         stdin: TextIO | None = None,
         stdout: TextIO | None = None,
         control_timestep: float = CONTROL_TIMESTEP_S,
@@ -84,7 +91,7 @@ class CleanupRescue(composer.Task):
         self.counts = {"victim": int(victims), "hazard": int(hazards)}
         weight = "heavy" if config.condition == "dependent" else "light"
         self.scene: Scene = build_scene({f"victim_{weight}": victims, f"hazard_{weight}": hazards})
-        self._make_behaviour = make_behaviour
+        self._make_behaviours = make_behaviours
         self._stdin, self._stdout = stdin, stdout
         self.episode = EpisodeState()
         self._task_observables = {
@@ -122,20 +129,15 @@ class CleanupRescue(composer.Task):
             self.config.operator, self.config.convention, stdin=self._stdin, stdout=self._stdout,
         )
         actions = {ROBOT: state.choice.robot_action, OPERATOR: state.choice.operator_action}
-        state.targets = self._assign_targets(physics, actions)
         joint = self.config.condition == "dependent" and actions[ROBOT] == actions[OPERATOR]
-        make = self._make_behaviour or _default_behaviour_factory()
-        for name, action in actions.items():
-            partner = (OPERATOR if name == ROBOT else ROBOT) if joint else None
-            state.behaviours[name] = make(action, name, self, physics, state.targets[name], partner)
+        make = self._make_behaviours or start_behaviours
+        state.behaviours = make(self.scene, physics, actions, joint)
         self.episode = state
 
     def before_step(self, physics, action, random_state):
         del action, random_state
-        now = float(physics.data.time)
-        for behaviour in self.episode.behaviours.values():
-            if not behaviour.done:
-                behaviour.step(physics, now)
+        for behaviour in self.episode.unique_behaviours():
+            behaviour.step(physics)  # a done behaviour holds its robot still
 
     def should_terminate_episode(self, physics):
         del physics
@@ -160,35 +162,6 @@ class CleanupRescue(composer.Task):
         self.scene.reset(physics, random_state, clearance=SPAWN_CLEARANCES_M[-1])
         return SPAWN_CLEARANCES_M[-1]
 
-    def _assign_targets(self, physics, actions: dict[str, str]) -> dict[str, Prop | None]:
-        """Each robot's object: the nearest prop of its action's category to its base.
-
-        Robots with the same action in the dependent condition share one object (a joint carry): the
-        one nearest to the pair. In the independent condition they take different objects (the
-        autonomous robot chooses first); a robot left without one gets None.
-        """
-        targets: dict[str, Prop | None] = {}
-        taken: set[str] = set()  # prop names (their attachment prefixes)
-        joint = self.config.condition == "dependent" and actions[ROBOT] == actions[OPERATOR]
-        if joint:
-            bases = [self.scene.robots[n].base_pose(physics)[:2] for n in ROBOT_NAMES]
-            target = self._nearest(physics, CATEGORY_OF_ACTION[actions[ROBOT]], np.mean(bases, axis=0), taken)
-            return {n: target for n in ROBOT_NAMES}
-        for name in ROBOT_NAMES:
-            base = self.scene.robots[name].base_pose(physics)[:2]
-            target = self._nearest(physics, CATEGORY_OF_ACTION[actions[name]], np.asarray(base), taken)
-            if target is not None:
-                taken.add(prop_name(target))
-            targets[name] = target
-        return targets
-
-    def _nearest(self, physics, category: str, point: np.ndarray, taken: set[str]) -> Prop | None:
-        candidates = [p for p in self.scene.props_of(category) if prop_name(p) not in taken]
-        if not candidates:
-            return None
-        distances = [float(np.linalg.norm(p.position(physics)[:2] - point)) for p in candidates]
-        return candidates[int(np.argmin(distances))]
-
     def delivered(self, physics) -> dict[str, int]:
         """Victims lying in the triage area and hazards in the disposal area, now (zone queries)."""
         return {
@@ -196,9 +169,15 @@ class CleanupRescue(composer.Task):
             for c in ("victim", "hazard")
         }
 
+    def target(self, name: str) -> Prop | None:
+        """The prop robot `name`'s behaviour went for (None before it located one, or if none was left)."""
+        behaviour = self.episode.behaviours.get(name)
+        object_name = getattr(behaviour, "object_name", None)
+        return next((p for p in self.scene.props if prop_name(p) == object_name), None)
+
     def arrived(self, physics, name: str) -> bool:
-        """Whether the object robot `name` carried lies in its category's goal zone now."""
-        target = self.episode.targets.get(name)
+        """Whether the object robot `name` went for lies in its category's goal zone now."""
+        target = self.target(name)
         return target is not None and zone_of(target.position(physics)) == GOAL_ZONE[target.category]
 
     def outcomes(self, physics) -> dict[str, float]:
@@ -226,26 +205,23 @@ def prop_name(prop: Prop) -> str:
     return str(prop.mjcf_model.model)
 
 
-def _default_behaviour_factory() -> Callable[..., Any]:
-    try:
-        from sitrobot.sim.behaviours import make_behaviour
-    except ImportError:
-        return Unavailable
-    return make_behaviour
+def start_behaviours(scene: Scene, physics, actions: dict[str, str], joint: bool) -> dict[str, Any]:
+    """Each robot's behaviour for its action (`sitrobot.sim.behaviours`), sharing one scene context.
 
+    A joint carry is one JointCarry object driving both robots. Otherwise each robot gets its own
+    PickCarry; the autonomous robot's comes first, so when both go for the same category it claims
+    the nearest object first and the teleoperated robot takes the next one.
+    """
+    from sitrobot.sim.behaviours.cleanup_rescue import PickCarry
+    from sitrobot.sim.behaviours.context import BehaviourContext
 
-class Unavailable:
-    """A robot whose behaviour cannot run in this installation: it stays at home and reports why."""
+    context = BehaviourContext(scene, physics)
+    if joint:
+        from sitrobot.sim.behaviours.joint_carry import JointCarry
 
-    state = "unavailable"
-    done = True
-
-    def __init__(self, action: str, name: str, task, physics, target, partner) -> None:
-        del task, physics, target, partner
-        self.failure_reason = f"{name}: no '{action}' behaviour (no sitrobot.sim.behaviours.make_behaviour)"
-
-    def step(self, physics, now_s: float) -> None:
-        del physics, now_s
+        carry = JointCarry(context, (ROBOT, OPERATOR), actions[ROBOT])
+        return {ROBOT: carry, OPERATOR: carry}
+    return {name: PickCarry(context, name, actions[name]) for name in (ROBOT, OPERATOR)}
 
 
 __all__ = ["CleanupRescue", "CONTROL_TIMESTEP_S", "GOAL_ZONE", "ACTIONS"]

@@ -37,7 +37,6 @@ def make_environment(
     seed: np.random.SeedSequence,
     stdin: TextIO | None = None,
     stdout: TextIO | None = None,
-    make_behaviour=None,
 ):
     """The composer Environment of one trial (and its task): counts and placements from `seed`."""
     from dm_control import composer
@@ -45,7 +44,7 @@ def make_environment(
     from sitrobot.sim.task import CleanupRescue
 
     victims, hazards = draw_counts(config, seed)
-    task = CleanupRescue(config, victims, hazards, make_behaviour=make_behaviour, stdin=stdin, stdout=stdout)
+    task = CleanupRescue(config, victims, hazards, stdin=stdin, stdout=stdout)
     random_state = np.random.RandomState(child_seed(seed, _SCENE).generate_state(4))
     env = composer.Environment(
         task, time_limit=config.time_limit_s, random_state=random_state, strip_singleton_obs_buffer_dim=True,
@@ -61,7 +60,6 @@ def run_trial(
     *,
     stdin: TextIO | None = None,
     stdout: TextIO | None = None,
-    make_behaviour=None,
 ) -> dict[str, Any]:
     """Run one interaction and return the result of `sitrobot trial` (JSON-serialisable).
 
@@ -75,7 +73,7 @@ def run_trial(
     if not isinstance(seed, np.random.SeedSequence):
         seed = np.random.SeedSequence(int(seed))
     start = time.perf_counter()
-    env, task = make_environment(config, seed, stdin=stdin, stdout=stdout, make_behaviour=make_behaviour)
+    env, task = make_environment(config, seed, stdin=stdin, stdout=stdout)
     status, reason = "ok", ""
     try:
         timestep = env.reset()
@@ -126,16 +124,16 @@ def trial_result(config: TrialConfig, seed: np.random.SeedSequence, task, physic
             config.condition == "dependent" and choice and choice.robot_action == choice.operator_action
         ),
         "targets": {
-            "robot": _name(episode.targets.get(ROBOT)),
-            "operator": _name(episode.targets.get(OPERATOR)),
+            "robot": _name(task.target(ROBOT)),
+            "operator": _name(task.target(OPERATOR)),
         },
         "delivered": task.delivered(physics),
         "arrived": {"robot": task.arrived(physics, ROBOT), "operator": task.arrived(physics, OPERATOR)},
         "outcome": {"robot": outcomes[ROBOT], "operator": outcomes[OPERATOR]},
         "failures": task.failures(),
-        "behaviour_log": {
-            "robot": _log(behaviours.get(ROBOT)),
-            "operator": _log(behaviours.get(OPERATOR)),
+        "behaviours": {
+            "robot": _summary(behaviours.get(ROBOT)),
+            "operator": _summary(behaviours.get(OPERATOR)),
         },
         "sim_time_s": float(physics.data.time),
     }
@@ -147,10 +145,9 @@ def _name(prop) -> str | None:
     return None if prop is None else prop_name(prop)
 
 
-def _log(behaviour) -> list[dict[str, Any]]:
-    if behaviour is None or not hasattr(behaviour, "log"):
-        return []
-    return list(behaviour.log())
+def _summary(behaviour) -> dict[str, Any] | None:
+    """The behaviour's own JSON summary (object, success, failure, attempts, slip, transitions)."""
+    return None if behaviour is None or not hasattr(behaviour, "summary") else behaviour.summary()
 
 
 def _capture(recorder, physics, task) -> None:

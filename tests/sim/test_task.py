@@ -40,12 +40,13 @@ def test_outcomes_follow_where_the_target_lies():
     config = TrialConfig(condition="independent", strategy="max_own", victims=(3, 3), hazards=(2, 2))
     env, task = make_environment(config, np.random.SeedSequence(3))
     env.reset()
+    env.step(np.zeros(0))  # the behaviours locate their objects in their first control step
     physics = env.physics
     choice = task.episode.choice
     assert (choice.robot_action, choice.operator_action) == ("cleanup", "rescue")  # H=2 vs V/2; V=3 vs H/2
     assert task.outcomes(physics) == {"autonomous": 0.0, "teleoperated": 0.0}
-    robot_target = task.episode.targets["autonomous"]
-    assert robot_target.category == "hazard"
+    robot_target = task.target("autonomous")
+    assert robot_target.category == "hazard" and task.target("teleoperated").category == "victim"
     robot_target.set_pose(physics, position=(*zone("disposal").center, 0.0))
     physics.forward()
     assert task.delivered(physics) == {"victims": 0, "hazards": 1}
