@@ -19,6 +19,7 @@ from sitrobot.sim.behaviours.context import (
     BehaviourContext,
     CarryLeg,
     NavLeg,
+    ParkManeuver,
     move_joints,
     track_arm,
 )
@@ -77,7 +78,7 @@ class PickCarry:
         self._phase_s = 0.0
         self._leg: NavLeg | None = None
         self._q: np.ndarray | None = None  # arm command
-        self._park = (0.0, 0.0, 0.0)
+        self._park_move: ParkManeuver | None = None
         self._grip_target: np.ndarray | None = None
         self._z = 0.0
         self._held_s = 0.0
@@ -210,11 +211,9 @@ class PickCarry:
             return
         self.prop = found[0]
         self.context.claims[self.prop.name] = self.robot
-        self.handle, self._park = self._choose_handle(physics, pose)
-        approach = self._approach_point()
-        self._leg = NavLeg(self.context, self.robot, approach, ROBOT_RADIUS_M,
-                           exclude_props=(), speed_m_s=self.params.drive_speed_m_s)
-        self._go("go_to", now, f"nearest {self.category}: {self.prop.name}, handle_{self.handle}", "path")
+        self.handle, park = self._choose_handle(physics, pose)
+        self._park_move = ParkManeuver(self.context, self.robot, park)
+        self._go("go_to", now, f"nearest {self.category}: {self.prop.name}, handle_{self.handle}")
 
     def _choose_handle(self, physics, pose) -> tuple[int, tuple[float, float, float]]:
         """The handle to grasp and the park pose for it: of the two outward approaches, the one whose
@@ -234,39 +233,12 @@ class PickCarry:
         blocked, _, handle, park = min(options)
         return handle, park
 
-    def _approach_point(self) -> np.ndarray:
-        x, y, yaw = self._park
-        return np.array([x - self.params.approach_back_m * math.cos(yaw),
-                         y - self.params.approach_back_m * math.sin(yaw)])
-
     def _go_to(self, physics, now: float) -> None:
-        io = self.io
-        self._q, _ = move_joints(physics, io, STOW_POSE, self._q, self._max_step)
-        io.open_gripper(physics)
-        pose = io.base_pose(physics)
-        x, y, yaw = self._park
-        if self._phase == "path":
-            if self._leg.step(physics, now, 0.08, self.dt):
-                self._set_phase("align", now)
-        elif self._phase == "align":
-            v, omega, error = self.turner.turn_to(pose, yaw)
-            io.drive(physics, 0.0, omega)
-            if abs(error) < 0.04:
-                io.stop(physics)
-                self._set_phase("approach", now)
-        elif self._phase == "approach":
-            # straight in along the handle's axis, slowly; the remaining distance is measured along it
-            along = (x - pose[0]) * math.cos(yaw) + (y - pose[1]) * math.sin(yaw)
-            speed = float(np.clip(1.5 * along, 0.03, self.params.approach_speed_m_s))
-            v, omega = self.turner.straight(pose, (x, y), yaw, speed)
-            io.drive(physics, v, omega)
-            if along < 0.01:
-                io.stop(physics)
-                self._set_phase("settle", now)
-        elif self._phase == "settle":
-            io.stop(physics)
-            if now - self._phase_s > 0.3:
-                self._go("pre_grasp", now, f"parked at ({pose[0]:.2f}, {pose[1]:.2f})", "reach")
+        self._q, _ = move_joints(physics, self.io, STOW_POSE, self._q, self._max_step)
+        self.io.open_gripper(physics)
+        if self._park_move.step(physics, now, self.dt):
+            pose = self.io.base_pose(physics)
+            self._go("pre_grasp", now, f"parked at ({pose[0]:.2f}, {pose[1]:.2f})", "reach")
 
     def _pre_grasp(self, physics, now: float) -> None:
         io = self.io

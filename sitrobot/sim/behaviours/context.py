@@ -42,6 +42,7 @@ class BehaviourParams:
     carry_speed_m_s: float = 0.5
     approach_speed_m_s: float = 0.15
     reach_m: float = 0.52  # handle this far ahead of the base origin when parked
+    joint_reach_m: float = 0.60  # the same beside a heavy prop (its body then clears the chassis front)
     approach_back_m: float = 0.35  # the final straight approach starts this far behind the park pose
     pre_grasp_height_m: float = 0.12
     descend_speed_m_s: float = 0.25
@@ -254,6 +255,63 @@ class CarryLeg(NavLeg):
         v, omega, _ = self.point_follower.step(pose, point, offset)
         io.drive(physics, v, omega, dt, self.accel)
         return False
+
+
+class ParkManeuver:
+    """Drive to a park pose (x, y, yaw) from which the arm reaches a handle: plan and follow a path to a
+    point `back_m` behind it, turn to `yaw`, creep straight in along the line, settle.
+
+    Args:
+        context: the shared scene view; robot: the robot's name; park: (x [m], y [m], yaw [rad]).
+    """
+
+    def __init__(self, context: BehaviourContext, robot: str, park: tuple[float, float, float]):
+        self.context = context
+        self.robot = robot
+        self.park = park
+        params = context.params
+        x, y, yaw = park
+        back_m = params.approach_back_m
+        back = np.array([x - back_m * math.cos(yaw), y - back_m * math.sin(yaw)])
+        self.leg = NavLeg(context, robot, back, ROBOT_RADIUS_M, speed_m_s=params.drive_speed_m_s)
+        self.turner = UnicycleController(NavParams(max_turn_rad_s=1.5))
+        self.phase = "path"
+        self.phase_s = -math.inf
+
+    @property
+    def done(self) -> bool:
+        return self.phase == "parked"
+
+    def step(self, physics, now: float, dt: float) -> bool:
+        """One control step; True once parked (then the wheels are stopped)."""
+        io = self.context.robots[self.robot]
+        pose = io.base_pose(physics)
+        x, y, yaw = self.park
+        if self.phase == "path":
+            if self.leg.step(physics, now, 0.08, dt):
+                self.phase = "align"
+        elif self.phase == "align":
+            _, omega, error = self.turner.turn_to(pose, yaw)
+            io.drive(physics, 0.0, omega)
+            if abs(error) < 0.04:
+                io.stop(physics)
+                self.phase = "approach"
+        elif self.phase == "approach":
+            # straight in along the park line, slowly; the remaining distance is measured along it
+            along = (x - pose[0]) * math.cos(yaw) + (y - pose[1]) * math.sin(yaw)
+            speed = float(np.clip(1.5 * along, 0.03, self.context.params.approach_speed_m_s))
+            v, omega = self.turner.straight(pose, (x, y), yaw, speed)
+            io.drive(physics, v, omega)
+            if along < 0.01:
+                io.stop(physics)
+                self.phase, self.phase_s = "settle", now
+        elif self.phase == "settle":
+            io.stop(physics)
+            if now - self.phase_s > 0.3:
+                self.phase = "parked"
+        else:
+            io.stop(physics)
+        return self.done
 
 
 def track_arm(physics, io: RobotIO, target: np.ndarray, q_command: np.ndarray, max_step: float):
