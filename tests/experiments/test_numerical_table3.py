@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from sitrobot.experiments.table3 import PUBLISHED, draw_per_area, run_job, table3
+from sitrobot.experiments.table3 import PUBLISHED, draw_per_area, run_job, table3, write
 from sitrobot.situation import AREA_NAMES, TRANSFORMATION_NAMES, analyze_batch
 from sitrobot.specs import RunOptions
 
@@ -45,14 +45,15 @@ def test_paper_convention_reproduces_every_published_mean():
 
 
 def test_same_seed_gives_byte_identical_results(tmp_path):
-    for folder in ("a", "b"):
-        run_job({"per_area": 100, "seed": 5}, tmp_path / folder, RunOptions())
-    assert (tmp_path / "a/results.json").read_bytes() == (tmp_path / "b/results.json").read_bytes()
-    data = json.loads((tmp_path / "a/results.json").read_text())
+    run_job({"per_area": 100, "seed": 5}, tmp_path, RunOptions())
+    again = write(table3(100, seed=5), tmp_path / "again")
+    assert (tmp_path / "results.json").read_bytes() == (tmp_path / "again/results.json").read_bytes()
+    assert again == ["results.json", "table3.md", "table3.png"]
+    data = json.loads((tmp_path / "results.json").read_text())
     assert set(data) >= {"areas", "mapping", "convention", "seed"}
     assert set(data["areas"]["l_hh"]["min_risk"]) == {"mean", "ci95", "n"}
-    assert (tmp_path / "a/table3.png").stat().st_size > 10_000
-    assert "| max_own |" in (tmp_path / "a/table3.md").read_text()
+    assert (tmp_path / "table3.png").stat().st_size > 10_000
+    assert "| max_own |" in (tmp_path / "table3.md").read_text()
 
 
 def test_bad_parameters_are_refused(tmp_path):

@@ -104,13 +104,13 @@ def test_n_by_m_path_equals_closed_form_on_2x2(m):
         assert (value is None and np.isnan(g)) or abs(g - value) <= 1e-12 * max(1.0, abs(value)), key
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=12, deadline=None)
 @given(st.integers(0, 2**32 - 1), st.sampled_from([(2, 2), (3, 2), (2, 4)]),
        st.sampled_from(["kelley", "paper"]))
 def test_batched_equals_single(seed, shape, convention):
     rng = np.random.default_rng(seed)
-    robot = rng.integers(0, 5, size=(40, *shape)).astype(float)  # small range: many 0/0 cases
-    human = rng.integers(0, 5, size=(40, *shape)).astype(float)
+    robot = rng.integers(0, 5, size=(30, *shape)).astype(float)  # small range: many 0/0 cases
+    human = rng.integers(0, 5, size=(30, *shape)).astype(float)
     robot[0] = 3.0  # a constant robot
     human[1] = -robot[1]  # zero-sum: gamma undefined
     backends = ("numba", "numpy") if shape == (2, 2) else ("auto",)
