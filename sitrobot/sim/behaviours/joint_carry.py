@@ -24,7 +24,13 @@ from sitrobot.sim.behaviours.context import (
     track_arm,
 )
 from sitrobot.sim.behaviours.grasp import PropIO, SlipMonitor, grasp_target, lifted
-from sitrobot.sim.behaviours.navigation import NavParams, PointFollower, UnicycleController, park_pose, wrap_angle
+from sitrobot.sim.behaviours.navigation import (
+    NavParams,
+    PointFollower,
+    UnicycleController,
+    park_pose,
+    wrap_angle,
+)
 from sitrobot.sim.behaviours.robot_io import STOW_POSE
 from sitrobot.sim.behaviours.state_machine import StateMachine
 
@@ -344,7 +350,8 @@ class JointCarry:
         slip = max(a.slip.last_slip_m for a in self.arms)
         if now - self._held_s > 0.3 or slip > 0.05:
             self.holding = False
-            self._fail(physics, now, f"transport: {self.prop.name} slipped out of a gripper (slip {slip:.3f} m)")
+            self._fail(physics, now,
+                       f"transport: {self.prop.name} slipped out of a gripper (slip {slip:.3f} m)")
             return
         centre, heading, offsets, poses = self._pair_frame(physics)
         pair_pose = (float(centre[0]), float(centre[1]), heading)
