@@ -115,14 +115,14 @@
                   <joint name="left_finger" class="finger_joint"/>
                   <geom name="left_pad" class="finger_pad" size="0.05 0.006 0.04" pos="0 0.006 0.04"/>
                   <geom class="visual" size="0.05 0.006 0.04" pos="0 0.006 0.04" material="dark"/>
-                  <site name="left_pad" type="box" size="0.013 0.007 0.041" pos="0 0.006 0.04" group="4"/>
+                  <site name="left_pad" type="box" size="0.051 0.007 0.041" pos="0 0.006 0.04" group="4"/>
                 </body>
                 <body name="right_finger" pos="0 0 0.04" gravcomp="1">
                   <inertial pos="0 -0.006 0.04" mass="0.05" diaginertia="2e-5 2e-5 5e-6"/>
                   <joint name="right_finger" class="finger_joint" axis="0 -1 0"/>
                   <geom name="right_pad" class="finger_pad" size="0.05 0.006 0.04" pos="0 -0.006 0.04"/>
                   <geom class="visual" size="0.05 0.006 0.04" pos="0 -0.006 0.04" material="dark"/>
-                  <site name="right_pad" type="box" size="0.013 0.007 0.041" pos="0 -0.006 0.04" group="4"/>
+                  <site name="right_pad" type="box" size="0.051 0.007 0.041" pos="0 -0.006 0.04" group="4"/>
                 </body>
               </body>
             </body>

@@ -92,30 +92,44 @@ def sample_placements(
     )
 
 
-def _place_one(half, region: Zone, placed, random_state, attempts: int):
-    radius = math.hypot(*half)
-    for _ in range(attempts):
-        yaw = float(random_state.uniform(-math.pi, math.pi))
-        # Sample the centre where the turned rectangle's bounding box is inside the zone.
-        c, s = abs(math.cos(yaw)), abs(math.sin(yaw))
-        bx, by = half[0] * c + half[1] * s, half[0] * s + half[1] * c
-        if 2 * bx > region.x_max - region.x_min or 2 * by > region.y_max - region.y_min:
-            continue
-        x = float(random_state.uniform(region.x_min + bx, region.x_max - bx))
-        y = float(random_state.uniform(region.y_min + by, region.y_max - by))
-        candidate = Placement(x, y, yaw)
-        corners = _corners(half, candidate)
-        if all(
-            math.hypot(p.x - x, p.y - y) > radius + math.hypot(*_half_of(q)) or not _overlap(corners, q)
-            for p, q in placed
-        ):
-            return candidate, corners
+def _place_one(half, region: Zone, placed, random_state, attempts: int, batch: int = 64):
+    """The first of up to `attempts` random candidates that fits, tested `batch` at a time (vectorised)."""
+    width, height = region.x_max - region.x_min, region.y_max - region.y_min
+    local = np.array([[1, 1], [1, -1], [-1, -1], [-1, 1]], dtype=float) * np.asarray(half)
+    others = [q for _, q in placed]
+    for _ in range(max(1, math.ceil(attempts / batch))):
+        yaw = np.asarray(random_state.uniform(-math.pi, math.pi, size=batch))
+        u = np.asarray(random_state.uniform(0.0, 1.0, size=(batch, 2)))
+        c, s = np.cos(yaw), np.sin(yaw)
+        # Centres where the turned rectangle's bounding box lies inside the zone.
+        bx = half[0] * np.abs(c) + half[1] * np.abs(s)
+        by = half[0] * np.abs(s) + half[1] * np.abs(c)
+        ok = (2 * bx <= width) & (2 * by <= height)
+        x = region.x_min + bx + u[:, 0] * np.maximum(width - 2 * bx, 0.0)
+        y = region.y_min + by + u[:, 1] * np.maximum(height - 2 * by, 0.0)
+        rotation = np.stack([np.stack([c, s], -1), np.stack([-s, c], -1)], -2)  # (batch, 2, 2)
+        corners = local @ rotation + np.stack([x, y], -1)[:, None, :]  # (batch, 4, 2)
+        for q in others:
+            ok &= ~_overlap_many(corners, q)
+        hits = np.flatnonzero(ok)
+        if hits.size:
+            k = int(hits[0])
+            return Placement(float(x[k]), float(y[k]), float(yaw[k])), corners[k]
     return None
 
 
-def _half_of(corners: np.ndarray) -> tuple[float, float]:
-    half_x = 0.5 * float(np.linalg.norm(corners[0] - corners[3]))
-    return half_x, 0.5 * float(np.linalg.norm(corners[0] - corners[1]))
+def _overlap_many(candidates: np.ndarray, other: np.ndarray) -> np.ndarray:
+    """Per candidate (batch x 4 x 2 corners), whether it intersects the quadrilateral `other` (4 x 2)."""
+    edges = [candidates[:, 1] - candidates[:, 0], candidates[:, 2] - candidates[:, 1],
+             np.broadcast_to(other[1] - other[0], candidates[:, 0].shape),
+             np.broadcast_to(other[2] - other[1], candidates[:, 0].shape)]
+    separated = np.zeros(len(candidates), dtype=bool)
+    for edge in edges:
+        axis = np.stack([-edge[:, 1], edge[:, 0]], -1)  # (batch, 2)
+        pa = np.einsum("bkj,bj->bk", candidates, axis)
+        pb = other @ axis.T  # (4, batch)
+        separated |= (pa.max(1) < pb.min(0)) | (pb.max(0) < pa.min(1))
+    return ~separated
 
 
 def spawn(physics, props: Sequence, random_state, area: Zone | str = "disaster",

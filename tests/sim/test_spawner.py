@@ -80,3 +80,17 @@ def test_spawned_props_are_upright_at_rest_inside_the_disaster_area():
     again = [prop.position(physics) for prop in scene.props]
     scene.reset(physics, np.random.RandomState(9))
     np.testing.assert_array_equal(again, [prop.position(physics) for prop in scene.props])
+
+
+RECTANGLE = st.tuples(st.floats(0.05, 1.0), st.floats(0.05, 1.0), st.floats(-2, 2), st.floats(-2, 2),
+                      st.floats(-4, 4))  # half x, half y, centre x, centre y, yaw
+
+
+@given(a=RECTANGLE, b=RECTANGLE)
+@settings(max_examples=200, deadline=None)
+def test_vectorised_overlap_agrees_with_the_scalar_one(a, b):
+    from sitrobot.sim.spawner import Placement, _overlap_many
+
+    ca = _corners(a[:2], Placement(*a[2:]))
+    cb = _corners(b[:2], Placement(*b[2:]))
+    assert bool(_overlap_many(ca[None], cb)[0]) == _overlap(ca, cb)
