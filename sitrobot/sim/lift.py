@@ -62,18 +62,22 @@ def top_grasp_arm_pose(reach_m: float, height_m: float) -> tuple[float, ...]:
 @dataclass(frozen=True)
 class LiftResult:
     """Outcome of a lift trial: whether the prop left the floor, how far the grasped handle(s) and the prop
-    frame rose [m], the largest handle-to-grasp-site distance at the end [m], MuJoCo warnings."""
+    frame rose [m], the largest handle-to-grasp-site distance at the end [m], how far the prop travelled
+    horizontally [m] (a carry), MuJoCo warnings."""
 
     lifted: bool
     handle_rise_m: float
     prop_rise_m: float
     handle_slip_m: float
     warnings: int
+    travel_m: float = 0.0
 
 
 def lift_trial(kind: str, n_robots: int = 1, mass_kg: float | None = None, lift_m: float = 0.15,
-               hold_s: float = 1.0) -> LiftResult:
-    """Grasp `kind` (a PROP_KINDS name, optionally re-weighted to mass_kg) with 1 or 2 robots and lift."""
+               hold_s: float = 1.0, carry_v: float = 0.0, carry_s: float = 0.0) -> LiftResult:
+    """Grasp `kind` (a PROP_KINDS name, optionally re-weighted to mass_kg) with 1 or 2 robots and lift;
+    then, for carry_s [s], drive the robots together along world x at carry_v [m/s] (robot 0 faces +x,
+    robot 1 faces it from the far handle), speeding up and slowing down smoothly over 0.5 s each."""
     from sitrobot.sim.scene import build_scene  # scene imports props; keep the import graph one-way
 
     if n_robots not in (1, 2):
@@ -99,12 +103,15 @@ def lift_trial(kind: str, n_robots: int = 1, mass_kg: float | None = None, lift_
         physics.bind(robot.arm_joints).qpos = grasp
         _command(physics, robot, grasp, GRIPPER_OPEN)
     physics.forward()
-    start_z = float(physics.bind(prop.body).xpos[2])
+    start = np.array(physics.bind(prop.body).xpos)
+    start_z = float(start[2])
     handles = prop.handle_sites[:n_robots]
     start_handle_z = physics.bind(handles).xpos[:, 2].copy()
 
     dt = physics.model.opt.timestep
     phases = [(0.3, None), (0.7, "close"), (1.0, "lift"), (hold_s, "hold")]
+    if carry_s > 0:
+        phases += [(carry_s, "carry"), (0.5, "hold")]
     for duration, phase in phases:
         steps = max(1, int(round(duration / dt)))
         for k in range(steps):
@@ -116,6 +123,14 @@ def lift_trial(kind: str, n_robots: int = 1, mass_kg: float | None = None, lift_
                 elif phase == "lift":
                     s = 0.5 - 0.5 * math.cos(math.pi * (k + 1) / steps)  # smooth start and stop
                     _command(physics, robot, grasp + s * (raised - grasp), GRIPPER_CLOSED)
+                elif phase == "hold":
+                    _command(physics, robot, raised, GRIPPER_CLOSED)
+                elif phase == "carry":
+                    t = (k + 1) * dt
+                    ramp = min(1.0, t / 0.5, max(0.0, (duration - t) / 0.5))
+                    _command(physics, robot, raised, GRIPPER_CLOSED)
+                    sign = 1.0 if robot is robots[0] else -1.0  # robot 1 faces -x
+                    robot.drive(physics, sign * carry_v * ramp, 0.0)
             physics.step()
 
     slip = max(
@@ -128,6 +143,7 @@ def lift_trial(kind: str, n_robots: int = 1, mass_kg: float | None = None, lift_
         prop_rise_m=float(physics.bind(prop.body).xpos[2] - start_z),
         handle_slip_m=slip,
         warnings=int(np.sum(physics.data.warning.number)),
+        travel_m=float(np.linalg.norm((np.array(physics.bind(prop.body).xpos) - start)[:2])),
     )
 
 

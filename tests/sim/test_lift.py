@@ -27,9 +27,10 @@ def test_capacity_is_what_the_simulation_measures():
 
 
 @pytest.mark.parametrize("kind", LIGHT)
-def test_one_robot_lifts_a_light_prop_level(kind):
-    result = lift_trial(kind, n_robots=1, lift_m=0.3)
+def test_one_robot_lifts_a_light_prop_level_and_carries_it(kind):
+    result = lift_trial(kind, n_robots=1, lift_m=0.3, carry_v=0.5, carry_s=2.0)
     assert result.lifted and result.warnings == 0
+    assert result.travel_m == pytest.approx(0.5 * 1.5, rel=0.05)  # 2 s at 0.5 m/s less the ramps
     assert result.prop_rise_m == pytest.approx(result.handle_rise_m, abs=0.03)  # held level, not swung
     assert result.handle_slip_m < 0.01
 
@@ -42,7 +43,8 @@ def test_one_robot_only_tips_a_heavy_prop(kind):
 
 
 @pytest.mark.parametrize("kind", HEAVY)
-def test_two_robots_lift_a_heavy_prop(kind):
-    result = lift_trial(kind, n_robots=2, lift_m=0.3)
+def test_two_robots_lift_a_heavy_prop_and_carry_it(kind):
+    result = lift_trial(kind, n_robots=2, lift_m=0.3, carry_v=0.3, carry_s=2.0)
     assert result.lifted and result.warnings == 0
+    assert result.travel_m == pytest.approx(0.3 * 1.5, rel=0.05)
     assert result.handle_rise_m > 0.2
