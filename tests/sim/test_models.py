@@ -65,3 +65,15 @@ def test_resting_objects_drift_less_than_2_mm_over_20_s():
     drift = np.linalg.norm(np.array([p.position(physics) for p in scene.props]) - start, axis=1)
     assert drift.max() < 0.002
     assert warning_count(physics) == 0
+
+
+def test_same_seed_same_trajectory():
+    """robosuite's determinism check: two scenes from one seed and one control sequence stay equal."""
+    states = []
+    for _ in range(2):
+        scene = build_scene({"victim_light": 2, "hazard_heavy": 2})
+        physics = scene.physics()
+        scene.reset(physics, np.random.RandomState(21))
+        _random_controls(physics.model.ptr, physics.data.ptr, 0.5, seed=21)
+        states.append(physics.data.qpos.copy())
+    np.testing.assert_array_equal(states[0], states[1])
