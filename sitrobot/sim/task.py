@@ -97,15 +97,22 @@ class CleanupRescue(composer.Task):
         self._task_observables = {
             "time": observable.Generic(lambda physics: np.array([physics.data.time])),
         }
-        for entity_observables in (r.observables for r in self.scene.robots.values()):
-            for name in ("base_position", "base_quaternion", "arm_joint_positions", "gripper_opening"):
-                getattr(entity_observables, name).enabled = True
-        for prop in self.scene.props:
-            prop.observables.position.enabled = True
-        for obs in self._task_observables.values():
-            obs.enabled = True
         physics_timestep = float(self.scene.mjcf_model.option.timestep or 0.002)
         self.set_timesteps(control_timestep=control_timestep, physics_timestep=physics_timestep)
+        # A compact set: composer's updater visits every enabled observable at every physics substep, so
+        # the props' positions are one (N, 3) observable rather than N. Robots' other observables
+        # (velocities, arm joints, finger contacts, camera) can be enabled by whoever needs them.
+        self._prop_bodies = [prop.body for prop in self.scene.props]
+        self._task_observables["prop_positions"] = observable.Generic(self._prop_positions)
+        enabled = list(self._task_observables.values())
+        for robot in self.scene.robots.values():
+            enabled += [robot.observables.base_position, robot.observables.base_quaternion]
+        for obs in enabled:
+            obs.enabled = True
+
+    def _prop_positions(self, physics) -> np.ndarray:
+        """[m] world positions of the props, (N, 3) in scene order (victims first, then hazards)."""
+        return np.array(physics.bind(self._prop_bodies).xpos, dtype=np.float64).reshape(-1, 3)
 
     # -- composer.Task -------------------------------------------------------------------------
     @property
