@@ -87,7 +87,7 @@ def run(args: argparse.Namespace) -> int:
             render_time += time.perf_counter() - start
         view.close()
 
-        scene, physics = trial_scene(seed=0)
+        # The same scene goes on driving for the second measurement (building it again costs ~1 s).
         folder = tempfile.mkdtemp(prefix="sitrobot-bench-")
         path = Path(args.keep) if args.keep else Path(folder) / "bench.mp4"
         recorder = VideoRecorder(path, fps=args.fps, width=args.width, height=args.height,
