@@ -43,6 +43,7 @@ BENCHMARKS: dict[str, tuple[str, str]] = {
     "render": ("sitrobot.commands.bench_render", "frames/s of rendering and of rendering + H.264 encoding"),
     "plugin": ("sitrobot.commands.bench_plugin", "steps/s of dm_control soccer with the situation plug-in"),
     "physics": ("sitrobot.commands.bench_physics", "steps/s, drift, drive accuracy of the physics scene"),
+    "grasp": ("sitrobot.commands.bench_grasp", "success, slip and sim time of pickups and joint carries"),
 }
 
 
