@@ -152,7 +152,7 @@ class SituationController:
             self._seed = seed
         else:
             self._seed = np.random.SeedSequence(seed)
-        self._action_spec: Any = None
+        self._bounds: _Bounds | None = None
         self.totals = _Totals()
         self.reset()
 
@@ -182,7 +182,7 @@ class SituationController:
 
     def bind_action_spec(self, spec: Any) -> None:
         """Check every behaviour's action against `spec` (a dm_env Array / BoundedArray) from now on."""
-        self._action_spec = spec
+        self._bounds = None if spec is None else _Bounds.of(spec)
 
     def reset(self) -> None:
         """Forget the episode's decisions: the next call decides at once (call at each episode start)."""
@@ -262,29 +262,48 @@ class SituationController:
 
     def _check_action(self, action: Any, behaviour: Behaviour, index: int,
                       record: DecisionRecord) -> np.ndarray:
-        who = f"{self.name}: behaviour {record.behaviour!r} ({_behaviour_name(behaviour, index)})"
+        def who() -> str:  # built only when an error is raised: this runs every control step
+            return f"{self.name}: behaviour {record.behaviour!r} ({_behaviour_name(behaviour, index)})"
+
         try:
             array = np.asarray(action, dtype=np.float64)
         except (TypeError, ValueError):
-            raise UsageError(f"{who} returned {type(action).__name__}, not an array of numbers") from None
-        spec = self._action_spec
-        if spec is not None:
-            if array.shape != tuple(spec.shape):
-                raise UsageError(f"{who} returned an action of shape {array.shape}, but the environment's "
-                                 f"action spec has shape {tuple(spec.shape)}")
-        if not np.all(np.isfinite(array)):
-            raise UsageError(f"{who} returned a non-finite action: {array.tolist()}")
-        if spec is not None and hasattr(spec, "minimum"):
-            low = np.broadcast_to(spec.minimum, array.shape)
-            high = np.broadcast_to(spec.maximum, array.shape)
-            outside = (array < low) | (array > high)
-            if np.any(outside):
-                k = int(np.flatnonzero(outside)[0])
-                raise UsageError(f"{who} returned an action outside the action spec's bounds: element {k} "
-                                 f"is {array.flat[k]:g}, allowed [{low.flat[k]:g}, {high.flat[k]:g}]")
-        if spec is not None and hasattr(spec, "dtype"):
-            array = array.astype(spec.dtype, copy=False)
-        return array
+            raise UsageError(f"{who()} returned {type(action).__name__}, not an array of numbers") from None
+        bounds = self._bounds
+        if bounds is not None and array.shape != bounds.shape:
+            raise UsageError(f"{who()} returned an action of shape {array.shape}, but the environment's "
+                             f"action spec has shape {bounds.shape}")
+        if not np.isfinite(array).all():
+            raise UsageError(f"{who()} returned a non-finite action: {array.tolist()}")
+        if bounds is None:
+            return array
+        if bounds.low is not None and ((array < bounds.low).any() or (array > bounds.high).any()):
+            outside = (array < bounds.low) | (array > bounds.high)
+            k = int(np.flatnonzero(outside)[0])
+            low, high = bounds.low.flat[k], bounds.high.flat[k]
+            raise UsageError(f"{who()} returned an action outside the action spec's bounds: element {k} "
+                             f"is {array.flat[k]:g}, allowed [{low:g}, {high:g}]")
+        return array.astype(bounds.dtype, copy=False)
+
+
+@dataclass(frozen=True)
+class _Bounds:
+    """An action spec's shape, dtype and (for a BoundedArray) limits, broadcast once at binding."""
+
+    shape: tuple[int, ...]
+    dtype: Any
+    low: np.ndarray | None
+    high: np.ndarray | None
+
+    @classmethod
+    def of(cls, spec: Any) -> _Bounds:
+        shape = tuple(spec.shape)
+        if hasattr(spec, "minimum"):
+            low = np.broadcast_to(np.asarray(spec.minimum, dtype=np.float64), shape)
+            high = np.broadcast_to(np.asarray(spec.maximum, dtype=np.float64), shape)
+        else:
+            low = high = None
+        return cls(shape, getattr(spec, "dtype", np.float64), low, high)
 
 
 class _Totals:

@@ -70,6 +70,7 @@ class SituationWrapper(dm_env.Environment):
                              f"agent index -> SituationController, got {type(controllers).__name__}")
         self._n_agents = len(spec) if _is_multi(spec) else None
         self._last: dm_env.TimeStep | None = None
+        self._encoded: dict[int | None, tuple[Any, dict[str, Any]]] = {}
 
     # -- dm_env.Environment ------------------------------------------------------------------------
     def reset(self) -> dm_env.TimeStep:
@@ -118,20 +119,27 @@ class SituationWrapper(dm_env.Environment):
         time_s = float(self._env.physics.time())
         observation = timestep.observation
         if self._n_agents is None:
-            controller = self._controllers[None]
-            record = controller.decision(time_s, self._state(controller, None, self._env.physics, timestep))
             observation = OrderedDict(observation)
-            observation.update(decision_arrays(record, controller.mapping, self._prefix))
+            observation.update(self._entries(None, time_s, timestep))
         else:
             observation = list(observation)
-            for agent, controller in self._controllers.items():
-                record = controller.decision(time_s,
-                                             self._state(controller, agent, self._env.physics, timestep))
+            for agent in self._controllers:
                 entry = OrderedDict(observation[agent])
-                entry.update(decision_arrays(record, controller.mapping, self._prefix))
+                entry.update(self._entries(agent, time_s, timestep))
                 observation[agent] = entry
         self._last = timestep._replace(observation=observation)
         return self._last
+
+    def _entries(self, agent: int | None, time_s: float, timestep: dm_env.TimeStep) -> dict[str, Any]:
+        """The decision entries of one agent; encoded once per decision (they change only then)."""
+        controller = self._controllers[agent]
+        record = controller.decision(time_s, self._state(controller, agent, self._env.physics, timestep))
+        cached = self._encoded.get(agent)
+        if cached is None or cached[0] is not record:
+            cached = (record, decision_arrays(record, controller.mapping, self._prefix))
+            self._encoded[agent] = cached
+        location = f"{self._prefix}_location"
+        return {**cached[1], location: cached[1][location].copy()}  # the agent may write to its arrays
 
     def observation_spec(self) -> Any:
         spec = self._env.observation_spec()
