@@ -10,6 +10,8 @@ Figures, each from one function in FIGURES (a new figure is one more function ap
   run without MuJoCo 4's sleeping gives `steps_per_s_no_sleep`, so `sleep_speedup` says what sleeping buys.
 - drive_figures: a straight drive at 0.4 m/s for 3 s (`drive_speed_rel_error` over the last second,
   `drive_heading_change_rad`) and a turn in place at 1 rad/s (`turn_rate_rel_error`, `turn_displacement_m`).
+- lift_figures: one robot's lift capacity `lift_capacity_kg` (bisection, sitrobot.sim.lift) against the
+  props' masses; `heavy_needs_two_robots` is M/2 < C < M.
 """
 
 from __future__ import annotations
@@ -93,8 +95,33 @@ def drive_figures(args: argparse.Namespace) -> dict:
     }
 
 
+def lift_figures(args: argparse.Namespace) -> dict:
+    """One robot's lift capacity C by bisection on the per-gripper load of a two-robot drum lift
+    (0.05 kg resolution), against the light and heavy props' masses."""
+    from sitrobot.sim.lift import lift_capacity_sweep
+    from sitrobot.sim.props import PROP_KINDS, prop_geometry
+
+    held, dropped = 3.0, 10.0  # [kg] per gripper: bracket (checked below)
+    if not lift_capacity_sweep([held])[0][1] or lift_capacity_sweep([dropped])[0][1]:
+        raise RuntimeError("lift capacity outside the 3-10 kg bracket")
+    while dropped - held > 0.05:
+        middle = 0.5 * (held + dropped)
+        if lift_capacity_sweep([middle])[0][1]:
+            held = middle
+        else:
+            dropped = middle
+    heavy = max(prop_geometry(k).mass_kg for k in PROP_KINDS if k.endswith("_heavy"))
+    light = max(prop_geometry(k).mass_kg for k in PROP_KINDS if k.endswith("_light"))
+    return {
+        "lift_capacity_kg": held,
+        "light_mass_kg": light,
+        "heavy_mass_kg": heavy,
+        "heavy_needs_two_robots": bool(heavy / 2 < held < heavy),
+    }
+
+
 # Each returns a dict of figures; `sitrobot bench physics` prints their union in this order.
-FIGURES: list[Callable[[argparse.Namespace], dict]] = [scene_figures, drive_figures]
+FIGURES: list[Callable[[argparse.Namespace], dict]] = [scene_figures, drive_figures, lift_figures]
 
 
 def run(args: argparse.Namespace) -> int:

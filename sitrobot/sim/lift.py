@@ -24,10 +24,11 @@ from sitrobot.sim.props import Prop
 from sitrobot.sim.robot import ARM_JOINTS, GRIPPER_CLOSED, GRIPPER_OPEN
 
 # [kg] One robot's lift capacity: the largest load per gripper that stays held when two robots lift a
-# re-weighted hazard_heavy drum 0.3 m (`lift_capacity_sweep`: a 12.5 kg drum held, 13 kg slipped out).
+# re-weighted hazard_heavy drum 0.3 m (`lift_capacity_sweep` in 0.05 kg steps: every load up to 6.1 kg
+# held, every load from 6.3 kg slipped out, 6.15-6.25 kg either way).
 # The friction bound 2 x mu x squeeze / g = 2 x 1.5 x 26 N / g = 8.0 kg is not reached: the pads also
 # hold the bar's tilt. Light props (1.0 kg) lie below C, heavy ones (9.0 kg) satisfy M/2 < C < M.
-LIFT_CAPACITY_KG = 6.4
+LIFT_CAPACITY_KG = 6.2
 GRASP_REACH_M = 0.55  # [m] grasp point ahead of the base origin (0.43 m ahead of the arm's axis)
 GRASP_HEIGHT_M = 0.20  # [m] handle height of every prop
 
