@@ -104,14 +104,14 @@ def test_quick_run_reports_the_three_areas_and_the_partners(tmp_path, capsys, mo
 
 
 def test_mirror_plays_each_seed_from_both_sides(tmp_path):
-    result = run_job({"episodes": 1, "time_limit_s": 1.0, "mirror": True}, tmp_path, RunOptions())
+    result = run_job({"episodes": 1, "time_limit_s": 0.5, "mirror": True}, tmp_path, RunOptions())
     games = [json.loads(line) for line in (tmp_path / "episodes.jsonl").read_text().splitlines()]
     assert [g["strategies"]["home"] for g in games] == ["situation", "max_own"]
     assert result["games"] == 2 and all(s["games"] == 2 for s in result["by_strategy"].values())
 
 
 def test_same_seed_same_game(tmp_path):
-    params = {"episodes": 1, "time_limit_s": 2.0, "seed": 5}
+    params = {"episodes": 1, "time_limit_s": 1.0, "seed": 5}
     a = run_job(dict(params), tmp_path, RunOptions())
     b = run_job(dict(params), tmp_path, RunOptions())
     for key in ("decisions", "locations_seen", "areas_by_partner", "behaviours"):
