@@ -3,6 +3,8 @@
 import re
 from pathlib import Path
 
+import pytest
+
 README = Path(__file__).resolve().parents[2] / "README.md"
 HEADING = "## Use it in your own dm_control task"
 
@@ -21,8 +23,15 @@ def test_readme_example_runs_as_written(capsys):
     exec(compile(readme_example(), str(README), "exec"), namespace)
     printed = capsys.readouterr().out.splitlines()
     decisions = namespace["decisions"]
-    # 100 control steps of 0.01 s, a decision every 0.1 s: t = 0, 0.1, ..., 1.0
-    assert len(decisions) == 11 and printed[0].startswith("11 ")
-    assert decisions[-1].time_s == __import__("pytest").approx(1.0)
+    # 500 control steps of 0.01 s, a decision every 0.02 s: t = 0, 0.02, ..., 5.0
+    assert len(decisions) == 251 and printed[0].startswith("251 ")
+    assert decisions[-1].time_s == pytest.approx(5.0)
+    # as the README says: both areas occur, each with the paper's transformation
+    assert {(d.area, d.transformation) for d in decisions} == {("l_hh", "max_joint"), ("l_l", "max_own")}
+    # in both areas the cart pushes the way the pole leans: cell (right, left) holds catch = 5 * lean
+    for d in decisions:
+        catch = d.matrix.robot[0, 1]
+        if catch != 0:
+            assert d.behaviour == ("right" if catch > 0 else "left")
     location = namespace["timestep"].observation["situation_location"]
-    assert location.shape == (6,) and location[0] == decisions[-1].location.alpha_robot
+    assert location.shape == (6,) and location[0] == pytest.approx(decisions[-1].location.alpha_robot)
