@@ -288,7 +288,13 @@ class ParkManeuver:
         pose = io.base_pose(physics)
         x, y, yaw = self.park
         if self.phase == "path":
-            if self.leg.step(physics, now, 0.08, dt):
+            if self.phase_s == -math.inf:
+                self.phase_s = now
+            near = float(np.hypot(*(self.leg.goal - pose[:2])))
+            # a goal wedged between props may be unreachable to the planner's disc: close enough, late
+            # enough, start the straight approach anyway (the IK absorbs a few centimetres)
+            if self.leg.step(physics, now, 0.08, dt) or (near < 0.3 and now - self.phase_s > 20.0):
+                io.stop(physics)
                 self.phase = "align"
         elif self.phase == "align":
             _, omega, error = self.turner.turn_to(pose, yaw)

@@ -88,6 +88,7 @@ class JointCarry:
         self._follower: PointFollower | None = None
         self._planned_s = -math.inf
         self._drop = np.zeros(2)
+        self._progress = (math.inf, 0.0)
         self.turner = UnicycleController(NavParams(max_turn_rad_s=1.0))
 
     # --- what the task reads (as PickCarry) ------------------------------------------------------
@@ -230,7 +231,10 @@ class JointCarry:
         for sign in (1.0, -1.0):
             n = sign * side  # robots stand on this side, facing -n
             parks = [park_pose(h[:2, 3], n, self.params.joint_reach_m) for h in handles]
-            blocked = sum(bool(occupied[self.context.planner.cell(p[:2])]) for p in parks)
+            # the park poses and the points the final straight approaches start from must be free
+            backs = [np.array(p[:2]) + self.params.approach_back_m * n for p in parks]
+            cells = [self.context.planner.cell(q[:2]) for q in [*parks, *backs]]
+            blocked = sum(bool(occupied[c]) for c in cells)
             options.append((blocked, float(np.dot(n, to_zone)), parks))
         options.sort(key=lambda o: (o[0], o[1]))
         return options[0][2]
@@ -330,13 +334,22 @@ class JointCarry:
         offsets = [float(np.dot(np.array(p[:2]) - centre, left)) for p in poses]
         return centre, heading, offsets, poses
 
+    def _ensemble(self, physics):
+        """The disc that bounds the pair and its prop: (centre (2,), radius [m], offset of the centre
+        ahead of the pair's midpoint [m]); the pair is steered by this point."""
+        centre, heading, offsets, _ = self._pair_frame(physics)
+        forward = np.array([math.cos(heading), math.sin(heading)])
+        ahead = max(0.0, float(np.dot(self.prop.position(physics)[:2] - centre, forward)))
+        half_width = 0.5 * abs(offsets[0] - offsets[1]) + ROBOT_RADIUS_M
+        offset = 0.5 * ahead
+        radius = math.hypot(max(offset, ahead + self.prop.half_y - offset), half_width)
+        return centre + offset * forward, radius, offset
+
     def _transport(self, physics, now: float) -> None:
         point = self.prop.position(physics)[:2]
-        if self._phase == "plan" or now - self._planned_s > self.params.replan_s:
-            if self._phase == "plan":
-                self._drop = self.context.drop_point(physics, self.zone, point, self._footprint())
-            self._plan_pair(physics, point, now)
-            self._phase = "carry"
+        if self._phase == "plan":
+            self._drop = self.context.drop_point(physics, self.zone, point, self._footprint())
+            self._progress = (math.inf, now)
         if self.zone.contains(point, 0.5 * self._footprint() + 0.1):
             for arm in self.arms:
                 arm.io.stop(physics)
@@ -353,11 +366,27 @@ class JointCarry:
             self._fail(physics, now,
                        f"transport: {self.prop.name} slipped out of a gripper (slip {slip:.3f} m)")
             return
+        control, radius, offset = self._ensemble(physics)
+        distance = float(np.hypot(*(self._drop - point)))
+        if distance < self._progress[0] - 0.05:
+            self._progress = (distance, now)
+        if self._phase == "carry" and now - self._progress[1] > 4.0:
+            # stuck against something: back the pair off, then plan again with the full corridor
+            self._phase, self._phase_s = "back_off", now
+            self._progress = (distance, now + 3.0)
         centre, heading, offsets, poses = self._pair_frame(physics)
-        pair_pose = (float(centre[0]), float(centre[1]), heading)
+        if self._phase == "back_off":
+            v, omega = -0.12, 0.0
+            if now - self._phase_s > 2.5:
+                self._phase = "plan"
+        else:
+            if self._phase == "plan" or now - self._planned_s > self.params.replan_s:
+                self._plan_pair(physics, control, radius, now)
+                self._phase = "carry"
+            pair_pose = (float(control[0] - offset * math.cos(heading)),
+                         float(control[1] - offset * math.sin(heading)), heading)
+            v, omega, _ = self._follower.step(pair_pose, control, max(offset, 0.25))
         forward = np.array([math.cos(heading), math.sin(heading)])
-        offset = max(0.3, float(np.dot(point - centre, forward)))
-        v, omega, _ = self._follower.step(pair_pose, point, offset)
         for arm, y_i, pose in zip(self.arms, offsets, poses, strict=True):
             # the pair's twist at this robot, plus formation keeping: heading toward the pair's, and
             # along-track position level with the partner's
@@ -366,18 +395,19 @@ class JointCarry:
             omega_i = omega + 1.5 * wrap_angle(heading - pose[2])
             arm.io.drive(physics, v_i, omega_i, self.dt, (0.3, 0.6))
 
-    def _plan_pair(self, physics, point, now: float) -> None:
+    def _plan_pair(self, physics, control, radius: float, now: float) -> None:
+        """Plan the ensemble's centre to the point that puts the prop on the drop point."""
         rects, discs = self.context.obstacles(physics, (self.prop.name,), self.robots)
-        centre, _, offsets, _ = self._pair_frame(physics)
-        half_width = 0.5 * abs(offsets[0] - offsets[1]) + ROBOT_RADIUS_M
+        point = self.prop.position(physics)[:2]
+        goal = self._drop + (control - point)  # the prop rides this far from the control point
         path = None
-        for scale in (1.0, 0.75, 0.5):  # narrow the pair's corridor if the disaster area is too cluttered
-            occupied = self.context.planner.occupancy(rects, discs, half_width * scale)
-            path = self.context.planner.plan(point, self._drop, occupied)
+        for scale in (1.0, 0.8, 0.6):  # narrow the corridor if the disaster area is too cluttered
+            occupied = self.context.planner.occupancy(rects, discs, radius * scale)
+            path = self.context.planner.plan(control, goal, occupied)
             if path is not None:
                 break
         if path is None:
-            path = [tuple(self._drop)]
+            path = [tuple(goal)]
         self._follower = PointFollower(path, self.params.carry_speed_m_s * 0.6, lookahead_m=0.6,
                                        max_turn_rad_s=0.3)
         self._planned_s = now
