@@ -5,24 +5,28 @@
 t0 + k/fps (t0: the first capture's time), so a capture that covers several frame periods repeats its
 frame and a video of an episode that lasted T seconds has floor(T * fps) + 1 frames whatever the
 control rate. Frames go to ffmpeg (imageio-ffmpeg's bundled binary) through a pipe as they are rendered:
-H.264 (libx264), yuv420p (plays in browsers), CRF 23, `+faststart`. Only one frame is held in memory.
+H.264 (libx264), yuv420p (plays in browsers), CRF 23, `+faststart`. A feeder thread writes to the
+pipe while the next frame renders; at most FEED_DEPTH frames wait for it, never the episode.
 """
 
 from __future__ import annotations
 
 import math
+import queue
+import threading
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from sitrobot.errors import UsageError
+from sitrobot.errors import SitrobotError, UsageError
 from sitrobot.render.cameras import check_size, quality_preset
 from sitrobot.render.gl import rendering_errors, require_rendering
 
 CRF = 23  # x264 constant rate factor: visually clean for these scenes at ~100 kB per 5 s
 PRESET = "veryfast"  # x264 speed preset: keeps encoding well behind rendering on 2 cores
+FEED_DEPTH = 3  # frames queued for ffmpeg at most (memory bound: 3 x 0.9 MB at 640x480)
 _EPS = 1e-9  # slack for float simulated times that land exactly on a frame boundary [s]
 
 
@@ -34,6 +38,58 @@ def episode_video_path(folder: str | Path, prefix: str, k: int) -> Path:
 def trial_video_name(condition: str, strategy: str, k: int) -> str:
     """`{condition}-{strategy}-trial-{k}.mp4`, the name of trial k's video in an experiment's folder."""
     return f"{condition}-{strategy}-trial-{k}.mp4"
+
+
+class _FeedThread:
+    """Feeds frames to ffmpeg's pipe from a thread, so rendering frame k+1 overlaps writing frame k.
+
+    A fixed pool of `depth` frame buffers bounds memory: `put` waits for a free buffer when ffmpeg is
+    `depth` frames behind. An error in the thread (ffmpeg died) is raised by the next `put` or `close`.
+    """
+
+    def __init__(self, writer: Any, shape: tuple[int, ...], depth: int = FEED_DEPTH) -> None:
+        self._writer = writer
+        self._free: queue.Queue[np.ndarray] = queue.Queue()
+        for _ in range(depth):
+            self._free.put(np.empty(shape, np.uint8))
+        self._todo: queue.Queue[tuple[np.ndarray, int] | None] = queue.Queue()
+        self._error: BaseException | None = None
+        self._thread = threading.Thread(target=self._run, name="sitrobot-video-feed", daemon=True)
+        self._thread.start()
+
+    def _run(self) -> None:
+        while (item := self._todo.get()) is not None:
+            buffer, copies = item
+            try:
+                if self._error is None:
+                    for _ in range(copies):
+                        self._writer.send(buffer)
+            except BaseException as error:  # handed to the recording thread
+                self._error = error
+            finally:
+                self._free.put(buffer)
+
+    def _raise(self) -> None:
+        if self._error is not None:
+            first_line = (str(self._error).strip().splitlines() or [type(self._error).__name__])[0]
+            raise SitrobotError(f"the video encoder (ffmpeg) failed: {first_line}") from self._error
+
+    def put(self, frame: np.ndarray, copies: int) -> None:
+        """Queue `frame` (copied) to be written `copies` times."""
+        self._raise()
+        buffer = self._free.get()
+        np.copyto(buffer, frame)
+        self._todo.put((buffer, copies))
+
+    def close(self) -> None:
+        """Write what is queued, then let ffmpeg finish the file."""
+        self._todo.put(None)
+        self._thread.join()
+        try:
+            self._writer.close()
+        except Exception as error:  # ffmpeg died: report the first failure
+            self._error = self._error or error
+        self._raise()
 
 
 class FrameClock:
@@ -96,8 +152,14 @@ class VideoRecorder:
     def __enter__(self) -> VideoRecorder:
         return self
 
-    def __exit__(self, *exc_info: object) -> None:
-        self.close()
+    def __exit__(self, exc_type: object, *exc_info: object) -> None:
+        if exc_type is None:
+            self.close()
+            return
+        try:
+            self.close()
+        except Exception:  # noqa: S110 - the error already on its way out is the one to report
+            pass
 
     # -- recording ----------------------------------------------------------------------------------
     def capture(self, physics: Any, overlay: Mapping[str, object] | None = None) -> int:
@@ -114,8 +176,7 @@ class VideoRecorder:
         if count == 0:
             return 0
         frame = self._render(physics, overlay, time)
-        for _ in range(count):
-            self._write(frame)
+        self._write(frame, count)
         return count
 
     def _render(self, physics: Any, overlay: Mapping[str, object] | None, time: float) -> np.ndarray:
@@ -138,11 +199,11 @@ class VideoRecorder:
             self._overlay.draw(self._frame, fields)
         return self._frame
 
-    def _write(self, frame: np.ndarray) -> None:
+    def _write(self, frame: np.ndarray, copies: int = 1) -> None:
         if self._writer is None:
-            self._writer = self._open()
-        self._writer.send(frame)
-        self.frames += 1
+            self._writer = _FeedThread(self._open(), frame.shape)
+        self._writer.put(frame, copies)
+        self.frames += copies
 
     def _open(self):
         import imageio_ffmpeg
@@ -161,12 +222,14 @@ class VideoRecorder:
         if self._closed:
             return
         self._closed = True
-        if self._writer is not None:
-            self._writer.close()
-            self._writer = None
-        if self._view is not None:
-            self._view.close()
-        self._view = self._physics = None
+        try:
+            if self._writer is not None:
+                writer, self._writer = self._writer, None
+                writer.close()
+        finally:
+            if self._view is not None:
+                self._view.close()
+            self._view = self._physics = None
 
     @property
     def duration_s(self) -> float:

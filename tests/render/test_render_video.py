@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import math
+import os
 import re
+import signal
 import tracemalloc
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,7 +15,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from render_scene import decoded_frames, ffmpeg_report, make_physics, red_centroid_x
 
-from sitrobot.errors import UsageError
+from sitrobot.errors import SitrobotError, UsageError
 from sitrobot.render.video import FrameClock, VideoRecorder, episode_video_path, trial_video_name
 
 
@@ -81,8 +84,9 @@ def test_frames_stream_to_the_encoder_instead_of_piling_up_in_memory(tmp_path):
         _, peak = tracemalloc.get_traced_memory()
     finally:
         tracemalloc.stop()
-    # 200 frames held in memory would be 46 MB; streaming holds about one frame (plus the HUD panel).
-    assert peak < 4 * frame_bytes, peak
+    # 200 frames held in memory would be 46 MB; streaming holds the frame being drawn and the feeder's
+    # FEED_DEPTH (3) buffers, made with the first frame, plus the HUD panel.
+    assert peak < 6 * frame_bytes, peak
     recorder.close()
     assert recorder.frames == 201 and len(decoded_frames(path)[1]) == 201
 
@@ -99,6 +103,22 @@ def test_a_reset_starts_a_new_segment_that_continues_the_file(tmp_path):
                 physics.step()
                 recorder.capture(physics)
     assert recorder.frames == 2 * 6 == len(decoded_frames(path)[1])
+
+
+def test_an_encoder_that_dies_is_reported_in_one_line(tmp_path):
+    physics = make_physics()
+    recorder = VideoRecorder(tmp_path / "dies.mp4", fps=50, width=160, height=120)
+    recorder.capture(physics)
+    me = os.getpid()
+    for child in Path(f"/proc/{me}/task/{me}/children").read_text().split():
+        command = Path(f"/proc/{child}/cmdline").read_bytes()
+        if b"ffmpeg" in command and str(tmp_path / "dies.mp4").encode() in command:
+            os.kill(int(child), signal.SIGKILL)  # only the ffmpeg this recorder started
+    with pytest.raises(SitrobotError, match=r"^the video encoder \(ffmpeg\) failed: .*Broken pipe"):
+        for _ in range(100):
+            physics.step()
+            recorder.capture(physics)
+        recorder.close()
 
 
 def test_a_recorder_that_captured_nothing_writes_no_file(tmp_path):
