@@ -8,6 +8,7 @@ trial (composer environments cannot be pickled).
 
 from __future__ import annotations
 
+import math
 import time
 from typing import Any, TextIO
 
@@ -147,7 +148,20 @@ def _name(prop) -> str | None:
 
 def _summary(behaviour) -> dict[str, Any] | None:
     """The behaviour's own JSON summary (object, success, failure, attempts, slip, transitions)."""
-    return None if behaviour is None or not hasattr(behaviour, "summary") else behaviour.summary()
+    if behaviour is None or not hasattr(behaviour, "summary"):
+        return None
+    return _strict_json(behaviour.summary())
+
+
+def _strict_json(value: Any) -> Any:
+    """`value` with NaN and infinities as None (strict JSON has no NaN; e.g. an unfinished time)."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: _strict_json(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_strict_json(v) for v in value]
+    return value
 
 
 def _capture(recorder, physics, task) -> None:
