@@ -40,6 +40,9 @@ _EXPOSED_BASE, _EXPOSED_FIELD = 4.0, 8.0  # losing the ball with nobody covering
 _DEFENDED_BASE, _DEFENDED_FIELD = 2.0, 4.0  # losing the ball with the goal covered
 _CROWD = 2.0  # both teammates on the ball: one of them is wasted
 _CREDIT = 0.5  # a player's own bonus for being the one on the ball
+_IDLE = 0.8  # both teammates cover: the opponents get the ball, at this fraction of a defended loss
+_MARKED = 0.4  # an attack against a covering opponent loses this fraction of its value (full contest)
+_HALF_SUM = 10.0  # opponents' outcomes sum to twice this in every cell
 _COVER_FRACTION = 0.35  # cover point: this far from the own goal towards the ball
 _BEHIND_BALL_M = 0.8  # attack approaches this far behind the ball (away from the target goal)
 _STEER_GAIN, _YAW_DAMPING = 2.0, 0.3  # steer per rad of heading error, per rad/s of yaw rate
@@ -81,11 +84,11 @@ class SoccerSituation:
         others = _others(observation)
         if not others:
             raise ValueError("the soccer situation needs at least one other player")
-        d_ball = {id(p): float(np.linalg.norm(p - ball)) for _, p in others}
-        kind, partner = min(others, key=lambda o: d_ball[id(o[1])])
-        opponents = [p for k, p in others if k == "opponent"]
+        # (distance to the ball [m], kind) of every other player; the nearest is the partner
+        near = sorted((float(np.linalg.norm(p - ball)), k) for k, p in others)
+        d_partner, kind = near[0]
+        d_opp = min((d for d, k in near if k == "opponent"), default=math.inf)
         d_robot = float(np.linalg.norm(ball))
-        d_partner = d_ball[id(partner)]
         # threat in [0, 1]: 0 with the ball at the opponents' goal, 1 at the own goal
         pitch = max(float(np.linalg.norm(their_goal - own_goal)), 1e-6)
         threat = float(np.clip(1.0 - np.linalg.norm(ball - own_goal) / pitch, 0.0, 1.0))
@@ -94,7 +97,6 @@ class SoccerSituation:
         defended = _DEFENDED_BASE + _DEFENDED_FIELD * threat
         self.last_partner = kind
         if kind == "teammate":
-            d_opp = min((float(np.linalg.norm(p - ball)) for p in opponents), default=math.inf)
             p_r = 1.0 if math.isinf(d_opp) else _race(d_robot, d_opp)
             p_t = 1.0 if math.isinf(d_opp) else _race(d_partner, d_opp)
             both = max(p_r, p_t)
@@ -103,15 +105,15 @@ class SoccerSituation:
                 return p * attack - (1.0 - p) * loss
 
             team = np.array([[value(both, exposed) - _CROWD, value(p_r, defended)],
-                             [value(p_t, defended), -0.8 * defended]])
+                             [value(p_t, defended), -_IDLE * defended]])
             robot = team + np.array([[_CREDIT, _CREDIT], [0.0, 0.0]])
             human = team + np.array([[_CREDIT, 0.0], [_CREDIT, 0.0]])
         else:
             p = _race(d_robot, d_partner)  # the robot's chance to beat this opponent to the ball
             contest = 1.0 - p  # how much the opponent can still change
-            ours = np.array([[p * attack - (1.0 - p) * exposed, attack * (1.0 - 0.4 * contest)],
+            ours = np.array([[p * attack - (1.0 - p) * exposed, attack * (1.0 - _MARKED * contest)],
                              [-contest * defended, 0.0]])
-            robot, human = 10.0 + ours, 10.0 - ours  # constant-sum
+            robot, human = _HALF_SUM + ours, _HALF_SUM - ours  # constant-sum
         return OutcomeMatrix(robot, human, robot_actions=ACTIONS, human_actions=ACTIONS)
 
 
