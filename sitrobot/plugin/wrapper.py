@@ -69,7 +69,8 @@ class SituationWrapper(dm_env.Environment):
             raise UsageError("controllers must be a SituationController or a non-empty dict "
                              f"agent index -> SituationController, got {type(controllers).__name__}")
         self._n_agents = len(spec) if _is_multi(spec) else None
-        self._last: dm_env.TimeStep | None = None
+        self._last: dm_env.TimeStep | None = None  # as returned, with the decision entries
+        self._raw: dm_env.TimeStep | None = None  # as the environment returned it
         self._encoded: dict[int | None, tuple[Any, dict[str, Any]]] = {}
 
     # -- dm_env.Environment ------------------------------------------------------------------------
@@ -85,7 +86,8 @@ class SituationWrapper(dm_env.Environment):
         time_s = float(physics.time())
         actions = self._joint_action(action)
         for agent, controller in self._controllers.items():
-            own = controller.act(time_s, self._state(controller, agent, physics, self._last))
+            # behaviours read what the situation function read: the environment's own observation
+            own = controller.act(time_s, self._state(controller, agent, physics, self._raw))
             if agent is None:
                 actions = own
             else:
@@ -127,6 +129,7 @@ class SituationWrapper(dm_env.Environment):
                 entry = OrderedDict(observation[agent])
                 entry.update(self._entries(agent, time_s, timestep))
                 observation[agent] = entry
+        self._raw = timestep
         self._last = timestep._replace(observation=observation)
         return self._last
 

@@ -66,14 +66,18 @@ def test_a_new_episode_resets_the_controllers_and_observation_mode_reads_the_tim
         seen.append(set(observation))
         return OutcomeMatrix([[1, 0], [0, 0]], [[0, 0], [0, 0]])
 
-    controller = SituationController(situation, [lambda o: LEFT, lambda o: RIGHT], reads="observation",
-                                     period_s=1.0)
+    def behaviour(observation):
+        seen.append(set(observation))
+        return LEFT
+
+    controller = SituationController(situation, [behaviour, behaviour], reads="observation", period_s=1.0)
     env = SituationWrapper(cartpole(), controller)
     env.reset()
     env.step()
     env.reset()
     assert controller.current.index == 0 and controller.current.time_s == 0.0
-    assert seen[0] == {"position", "velocity"}  # the suite's own observation, as the agent sees it
+    # situation function and behaviours both read the suite's own observation (no situation_* entries)
+    assert len(seen) == 3 and all(keys == {"position", "velocity"} for keys in seen)
 
 
 def test_single_agent_errors():
