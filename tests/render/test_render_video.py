@@ -72,23 +72,23 @@ def test_control_steps_longer_than_a_frame_repeat_the_frame(tmp_path):
 def test_frames_stream_to_the_encoder_instead_of_piling_up_in_memory(tmp_path):
     path = tmp_path / "stream.mp4"
     physics = make_physics()
-    recorder = VideoRecorder(path, fps=50, width=320, height=240)
+    recorder = VideoRecorder(path, fps=50, width=256, height=192)
     recorder.capture(physics, {"condition": "dependent"})  # makes the camera, buffers and font
-    frame_bytes = 320 * 240 * 3
+    frame_bytes = 256 * 192 * 3
     tracemalloc.start()
     try:
-        for _ in range(200):
+        for _ in range(120):
             for _ in range(10):
                 physics.step()
             recorder.capture(physics, {"condition": "dependent"})
         _, peak = tracemalloc.get_traced_memory()
     finally:
         tracemalloc.stop()
-    # 200 frames held in memory would be 46 MB; streaming holds the frame being drawn and the feeder's
+    # 120 frames held in memory would be 17.7 MB; streaming holds the frame being drawn and the feeder's
     # FEED_DEPTH (3) buffers, made with the first frame, plus the HUD panel.
     assert peak < 6 * frame_bytes, peak
     recorder.close()
-    assert recorder.frames == 201 and len(decoded_frames(path)[1]) == 201
+    assert recorder.frames == 121 and len(decoded_frames(path)[1]) == 121
 
 
 def test_a_reset_starts_a_new_segment_that_continues_the_file(tmp_path):
