@@ -24,7 +24,7 @@ from sitrobot.errors import SitrobotError, UsageError
 from sitrobot.render.cameras import check_size, quality_preset
 from sitrobot.render.gl import rendering_errors, require_rendering
 
-CRF = 23  # x264 constant rate factor: visually clean for these scenes at ~100 kB per 5 s
+CRF = 23  # x264 constant rate factor: clean pictures at ~10-15 kB per second of 640x480 trial video
 PRESET = "veryfast"  # x264 speed preset: keeps encoding well behind rendering on 2 cores
 FEED_DEPTH = 3  # frames queued for ffmpeg at most (memory bound: 3 x 0.9 MB at 640x480)
 _EPS = 1e-9  # slack for float simulated times that land exactly on a frame boundary [s]
