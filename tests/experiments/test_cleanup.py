@@ -73,3 +73,47 @@ def test_the_job_refuses_unknown_parameters(tmp_path: Path):
 
     with pytest.raises(UsageError, match=r"unknown parameter\(s\) \['trails'\]"):
         run_job({"trails": 3}, tmp_path, RunOptions())
+
+
+def _physical(records):
+    """Records without what may differ between runs (wall time) or backends (nothing else)."""
+    return [{k: v for k, v in r.items() if k != "wall_time_s"} for r in records]
+
+
+def test_physical_trials_resume_and_match_across_jobs(tmp_path: Path):
+    """Short physical trials (1 s of simulated time each) of two conditions: a run interrupted after
+    one trial per condition and resumed to two with --jobs 1 equals a fresh run with --jobs 2."""
+    from sitrobot.experiments.cleanup import figure8_conditions
+    from sitrobot.experiments.runner import RESULTS_FILE, plan, read_results, run_trials
+    from sitrobot.sim.trial import run_trial
+
+    everything = figure8_conditions(time_limit_s=1.0, victims=(1, 2), hazards=(1, 2))
+    conditions = {name: everything[name] for name in ("independent-situation", "dependent-situation")}
+    trials = plan(conditions, 2, seed=5)
+    serial = tmp_path / "serial"
+    run_trials(run_trial, trials[:2], serial, progress=False)  # the interrupted run: trial 0 of each
+    assert len(read_results(serial / RESULTS_FILE)) == 2
+    resumed = run_trials(run_trial, trials, serial, progress=False)
+    parallel = run_trials(run_trial, trials, tmp_path / "parallel", jobs=2, progress=False)
+    assert len(read_results(serial / RESULTS_FILE)) == len(resumed) == len(parallel) == 4
+    assert _physical(resumed) == _physical(parallel)
+    assert {r["condition"] for r in parallel} == {"independent", "dependent"}
+
+
+def test_physical_trials_on_a_dask_local_cluster(tmp_path: Path):
+    distributed = pytest.importorskip("distributed")
+    from sitrobot.experiments.cleanup import figure8_conditions
+    from sitrobot.experiments.runner import plan, run_trials
+    from sitrobot.sim.trial import run_trial
+
+    conditions = dict(list(figure8_conditions(time_limit_s=1.0, victims=(1, 2), hazards=(1, 2)).items())[2:])
+    trials = plan(conditions, 1, seed=3)
+    local = run_trials(run_trial, trials, tmp_path / "local", progress=False)
+    with distributed.LocalCluster(
+        n_workers=1, threads_per_worker=1, processes=False, protocol="tcp", host="127.0.0.1",
+        dashboard_address=None,
+    ) as cluster:
+        remote = run_trials(run_trial, trials, tmp_path / "dask", scheduler=cluster.scheduler_address,
+                            progress=False)
+    assert [r["status"] for r in remote] == ["ok", "ok"]
+    assert _physical(remote) == _physical(local)
