@@ -1,0 +1,52 @@
+"""mink IK on the robot-only model: a handle's grasp pose reached within 1 cm, in IK and in physics."""
+
+import math
+
+import numpy as np
+import pytest
+
+from sitrobot.sim.behaviours.grasp import PropIO, grasp_target, lifted
+from sitrobot.sim.behaviours.ik import rotation_error
+from sitrobot.sim.behaviours.robot_io import RobotIO
+from sitrobot.sim.scene import build_scene
+
+
+@pytest.fixture(scope="module")
+def parked():
+    """A robot placed (set-up, before any trial) so that a light hazard's handle_1 is 0.52 m ahead."""
+    scene = build_scene(["hazard_light"], robots=("autonomous",))
+    physics = scene.physics()
+    scene.reset(physics, np.random.default_rng(3))
+    prop = PropIO(physics, scene.props[0])
+    handle = prop.handle_matrix(physics, 1)
+    outward = handle[:2, 0] / np.linalg.norm(handle[:2, 0])
+    base_xy = handle[:2, 3] + 0.52 * outward
+    yaw = math.atan2(-outward[1], -outward[0])
+    scene.robots["autonomous"].set_pose(physics, position=(*base_xy, 0.0),
+                                        quaternion=(math.cos(yaw / 2), 0, 0, math.sin(yaw / 2)))
+    physics.forward()
+    return scene, physics, RobotIO(physics, scene.robots["autonomous"]), prop
+
+
+def test_ik_solution_puts_the_grasp_site_on_the_handle(parked):
+    _, physics, io, prop = parked
+    target = grasp_target(prop.handle_matrix(physics, 1), io.site_matrix(physics))
+    result = io.ik.solve(io.arm_q(physics), target, io.base_matrix(physics))
+    assert result.position_error_m < 0.01 and result.rotation_error_rad < 0.05
+    reached = io.ik.site_pose(result.q, io.base_matrix(physics))  # forward kinematics, world frame
+    assert np.linalg.norm(reached[:3, 3] - target[:3, 3]) < 0.01
+    assert rotation_error(reached[:3, :3], target[:3, :3]) < 0.05
+
+
+def test_position_actuators_take_the_arm_there_within_1_cm(parked):
+    _, physics, io, prop = parked
+    handle = prop.handle_matrix(physics, 1)
+    for dz in (0.12, 0.0):  # pre-grasp above the handle, then down onto it, IK at a 50 ms control rate
+        target = lifted(grasp_target(handle, io.site_matrix(physics)), dz)
+        for _ in range(30):
+            result = io.ik.solve(io.arm_q(physics), target, io.base_matrix(physics))
+            io.command_arm(physics, result.q)
+            for _ in range(25):
+                physics.step()
+    assert np.linalg.norm(io.site_matrix(physics)[:3, 3] - handle[:3, 3]) < 0.01
+    assert np.sum(physics.data.warning.number) == 0
