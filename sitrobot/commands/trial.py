@@ -65,6 +65,9 @@ def run(args: argparse.Namespace) -> int:
         print()
     else:
         print(format_result(result))
+        if "video" in result:
+            video = result["video"]
+            print(f"wrote {video['path']} ({video['frames']} frames at {video['fps']:g} fps)")
     return 0
 
 
