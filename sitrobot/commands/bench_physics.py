@@ -12,6 +12,8 @@ Figures, each from one function in FIGURES (a new figure is one more function ap
   `drive_heading_change_rad`) and a turn in place at 1 rad/s (`turn_rate_rel_error`, `turn_displacement_m`).
 - lift_figures: one robot's lift capacity `lift_capacity_kg` (bisection, sitrobot.sim.lift) against the
   props' masses; `heavy_needs_two_robots` is M/2 < C < M.
+- task_figures: `task_over_raw`, the cleanup-and-rescue task's stepping (composer, behaviours, IK,
+  observables) over raw mj_step of the same model, same controls, same steps (sitrobot.sim.task_bench).
 """
 
 from __future__ import annotations
@@ -120,8 +122,17 @@ def lift_figures(args: argparse.Namespace) -> dict:
     }
 
 
+def task_figures(args: argparse.Namespace) -> dict:
+    """`task_over_raw`: the CleanupRescue task's stepping over raw mj_step (sitrobot.sim.task_bench)."""
+    from sitrobot.sim.task_bench import task_figures as figures
+
+    return figures(args)
+
+
 # Each returns a dict of figures; `sitrobot bench physics` prints their union in this order.
-FIGURES: list[Callable[[argparse.Namespace], dict]] = [scene_figures, drive_figures, lift_figures]
+FIGURES: list[Callable[[argparse.Namespace], dict]] = [
+    scene_figures, drive_figures, lift_figures, task_figures,
+]
 
 
 def run(args: argparse.Namespace) -> int:
