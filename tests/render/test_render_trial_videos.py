@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+import math
 import pickle
 from dataclasses import dataclass
 
@@ -57,3 +59,26 @@ def test_bad_video_settings_fail_before_any_trial_runs(tmp_path):
         RecordingTrial(cart_trial, str(tmp_path), 1, {"width": 99})
     with pytest.raises(UsageError, match="--videos must be 0 or more, got -1"):
         RecordingTrial(cart_trial, str(tmp_path), -1)
+
+
+def test_sitrobot_trial_writes_the_episode_as_video(tmp_path, capsys):
+    from sitrobot.cli import main
+
+    path = tmp_path / "trial.mp4"
+    assert main(["trial", "--condition", "dependent", "--strategy", "situation", "--time-limit", "1",
+                 "--video", str(path), "--width", "96", "--height", "72", "--fps", "10", "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    frames = math.floor(result["sim_time_s"] * 10 + 1e-9) + 1
+    assert result["video"]["frames"] == frames == len(decoded_frames(path)[1])
+
+
+def test_experiment_cleanup_videos_names_the_first_trials(tmp_path, capsys):
+    from sitrobot.cli import main
+
+    out = tmp_path / "run"
+    assert main(["experiment", "cleanup", "--trials", "2", "--videos", "1", "--time-limit", "0.2",
+                 "--out", str(out), "--no-progress", "--width", "64", "--height", "48", "--json"]) == 0
+    capsys.readouterr()
+    names = sorted(p.name for p in out.glob("*.mp4"))
+    assert names == sorted(f"{c}-{s}-trial-0.mp4" for c in ("independent", "dependent")
+                           for s in ("situation", "max_own"))
