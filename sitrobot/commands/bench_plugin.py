@@ -1,13 +1,15 @@
 """`sitrobot bench plugin`: what plugging situation analysis into a dm_control task costs.
 
 On dm_control's 2-vs-2 BoxHead soccer (the plugin_soccer example), control steps per second of
-    env      the bare environment, zero actions (the physics' own cost),
-    manual   the same four players hand-wired: every `period` each calls decide() on its
-             SoccerSituation matrix and runs the chosen behaviour (no plugin code),
+    manual   four players hand-wired: every `period` each calls decide() on its SoccerSituation matrix
+             and runs the chosen behaviour (no plugin code),
     plugin   the same players through SituationController + SituationWrapper (decision caching, action
-             checks against the spec, decision entries in every observation).
-The three runs are interleaved `--repeats` times over the same seeds and the median is reported, so
-machine load affects them alike; `plugin_overhead` = manual / plugin - 1 is the plugin's own cost.
+             checks against the spec, decision entries in every observation),
+    env      the bare environment replaying the manual run's actions (the physics' own cost).
+All three therefore simulate the same trajectory (`same_trajectory` checks the plugin's final state
+against the manual one). They are interleaved `--repeats` times and the median is reported, so machine
+load affects them alike; `plugin_overhead` = manual / plugin - 1 is the plug-in's own cost,
+`analysis_and_behaviours_overhead` = env / manual - 1 that of the matrices, decide() and behaviours.
 """
 
 from __future__ import annotations
@@ -33,19 +35,16 @@ def _env(seed: int):
     return soccer.load(team_size=2, time_limit=1e9, random_state=seed, terminate_on_goal=False)
 
 
-def _run_env(steps: int, period: float, seed: int) -> float:
-    import numpy as np
-
+def _run_env(steps: int, period: float, seed: int, actions: list) -> tuple[float, object]:
     env = _env(seed)
     env.reset()
-    zeros = [np.zeros(3)] * 4
     start = time.perf_counter()
-    for _ in range(steps):
-        env.step(zeros)
-    return time.perf_counter() - start
+    for action in actions:
+        env.step(action)
+    return time.perf_counter() - start, env.physics.data.qpos.copy()
 
 
-def _run_manual(steps: int, period: float, seed: int) -> float:
+def _run_manual(steps: int, period: float, seed: int) -> tuple[float, object, list]:
     from sitrobot.plugin.soccer import BEHAVIOURS, SoccerSituation
     from sitrobot.situation import decide
 
@@ -54,6 +53,7 @@ def _run_manual(steps: int, period: float, seed: int) -> float:
     situations = [SoccerSituation() for _ in range(4)]
     chosen = [None] * 4
     due = [0.0] * 4
+    log = []
     start = time.perf_counter()
     for _ in range(steps):
         now = env.physics.time()
@@ -63,11 +63,12 @@ def _run_manual(steps: int, period: float, seed: int) -> float:
                 chosen[k] = decide(situations[k](timestep.observation[k])).action_label
                 due[k] = now + period
             actions.append(BEHAVIOURS[chosen[k]](timestep.observation[k]))
+        log.append(actions)
         timestep = env.step(actions)
-    return time.perf_counter() - start
+    return time.perf_counter() - start, env.physics.data.qpos.copy(), log
 
 
-def _run_plugin(steps: int, period: float, seed: int) -> float:
+def _run_plugin(steps: int, period: float, seed: int) -> tuple[float, object]:
     from sitrobot.plugin import SituationController, SituationWrapper
     from sitrobot.plugin.soccer import BEHAVIOURS, SoccerSituation
 
@@ -78,7 +79,7 @@ def _run_plugin(steps: int, period: float, seed: int) -> float:
     start = time.perf_counter()
     for _ in range(steps):
         env.step()
-    return time.perf_counter() - start
+    return time.perf_counter() - start, env.physics.data.qpos.copy()
 
 
 def run(args: argparse.Namespace) -> int:
@@ -86,18 +87,25 @@ def run(args: argparse.Namespace) -> int:
 
     if args.steps < 1 or args.repeats < 1 or args.period < 0:
         raise UsageError("--steps and --repeats must be >= 1 and --period >= 0")
+    import numpy as np
+
     import sitrobot  # noqa: F401  (MUJOCO_GL before dm_control loads)
 
-    runs = {"env": _run_env, "manual": _run_manual, "plugin": _run_plugin}
-    seconds: dict[str, list[float]] = {name: [] for name in runs}
+    seconds: dict[str, list[float]] = {"env": [], "manual": [], "plugin": []}
+    same = True
     for repeat in range(args.repeats):
-        for name, function in runs.items():
-            seconds[name].append(function(args.steps, args.period, seed=repeat))
+        manual_s, manual_q, actions = _run_manual(args.steps, args.period, seed=repeat)
+        plugin_s, plugin_q = _run_plugin(args.steps, args.period, seed=repeat)
+        env_s, env_q = _run_env(args.steps, args.period, repeat, actions)
+        same = same and np.array_equal(manual_q, plugin_q) and np.array_equal(manual_q, env_q)
+        for name, value in (("manual", manual_s), ("plugin", plugin_s), ("env", env_s)):
+            seconds[name].append(value)
     rate = {name: args.steps / statistics.median(values) for name, values in seconds.items()}
     figures = {
         "task": "dm_control.locomotion.soccer 2v2 BoxHead, 4 situation-driven players",
         "steps": args.steps, "period_s": args.period, "repeats": args.repeats,
         "steps_per_s": {name: round(value, 1) for name, value in rate.items()},
+        "same_trajectory": bool(same),
         "plugin_overhead": round(rate["manual"] / rate["plugin"] - 1.0, 4),
         "analysis_and_behaviours_overhead": round(rate["env"] / rate["manual"] - 1.0, 4),
         "real_time_factor_plugin": round(rate["plugin"] * 0.025, 2),  # 25 ms of simulated time per step
@@ -113,5 +121,6 @@ def run(args: argparse.Namespace) -> int:
         analysis = 100 * figures["analysis_and_behaviours_overhead"]
         print(f"  plugin overhead over hand-wired code: {100 * figures['plugin_overhead']:+.1f} %; "
               f"analysis + behaviours over the bare task: {analysis:+.1f} %; "
-              f"plugin runs {figures['real_time_factor_plugin']}x real time")
+              f"plugin runs {figures['real_time_factor_plugin']}x real time; "
+              f"same trajectory in all three: {figures['same_trajectory']}")
     return 0

@@ -10,6 +10,7 @@ def test_bench_plugin_reports_rates_and_overheads(capsys):
     figures = json.loads(capsys.readouterr().out)
     rates = figures["steps_per_s"]
     assert set(rates) == {"env", "manual", "plugin"} and all(v > 0 for v in rates.values())
+    assert figures["same_trajectory"] is True  # the plug-in acts exactly as the hand-wired players
     assert figures["plugin_overhead"] == round(rates["manual"] / rates["plugin"] - 1, 4) or \
         abs(figures["plugin_overhead"] - (rates["manual"] / rates["plugin"] - 1)) < 0.01
 
