@@ -82,6 +82,8 @@ class PickCarry:
         self._grip_target: np.ndarray | None = None
         self._z = 0.0
         self._held_s = 0.0
+        self._aloft_s = 0.0
+        self._regrasp = False
         self.dt = 0.05  # [s] the last control period, from the physics clock
         self._last_s: float | None = None
         self._lower_from: np.ndarray | None = None
@@ -172,6 +174,8 @@ class PickCarry:
     def _fail(self, physics, now: float, reason: str) -> None:
         """Record the failure and let go / go home: release if holding, else retreat or return."""
         self.machine.fail(reason)
+        self._regrasp = False
+        self.context.carried.pop(self.robot, None)
         if self.prop is not None:
             self.context.claims.pop(self.prop.name, None)
         if self.state in ("pre_grasp", "grasp", "lift", "transport", "place"):
@@ -323,7 +327,8 @@ class PickCarry:
         io = self.io
         io.close_gripper(physics)
         if self._phase == "plan":
-            self._held_s = now
+            self._held_s = self._aloft_s = now
+            self.context.carried[self.robot] = self.prop
             start = self.prop.position(physics)
             radius = math.hypot(self.prop.half_x, self.prop.half_y)
             drop = self.context.drop_point(physics, self.zone, start, radius)
@@ -337,7 +342,24 @@ class PickCarry:
             io.stop(physics)
             self._z = 0.0
             self._lower_from = io.site_matrix(physics)
+            self.context.carried.pop(self.robot, None)
             self._go("place", now, f"{self.prop.name} inside {self.zone.name}", "lower")
+            return
+        if not self.prop.supported(physics, self.context.gripper_geoms):
+            self._aloft_s = now
+        if now - self._aloft_s > 1.0:
+            # knocked or sagging: it drags on the floor. Put it down and grasp it again (bounded).
+            self.context.carried.pop(self.robot, None)
+            if self.attempts < self.params.grasp_attempts:
+                self._regrasp = True
+                self._lower_from = io.site_matrix(physics)
+                self._z = 0.0
+                self._go("place", now, f"{self.prop.name} drags on the floor: setting it down to grasp "
+                         "it again", "lower")
+            else:
+                self.holding = False
+                self._fail(physics, now, f"transport: {self.prop.name} dragged on the floor after "
+                           f"{self.attempts} grasps")
             return
         left, right = io.pad_contacts(physics, self.prop.handle_geom_ids)
         if left or right:
@@ -395,7 +417,13 @@ class PickCarry:
             if backed > 0.35:
                 io.stop(physics)
                 self._leg = None
-                self._go("return", now, "clear of the object", "path")
+                if self._regrasp:
+                    self._regrasp = False
+                    self.handle, park = self._choose_handle(physics, io.base_pose(physics))
+                    self._park_move = ParkManeuver(self.context, self.robot, park)
+                    self._go("go_to", now, f"back to {self.prop.name}, handle_{self.handle}")
+                else:
+                    self._go("return", now, "clear of the object", "path")
 
     def _return(self, physics, now: float) -> None:
         io = self.io

@@ -30,6 +30,8 @@ from sitrobot.sim.behaviours.robot_io import RobotIO
 ACTIONS: dict[str, tuple[str, str]] = {"cleanup": ("hazard", "disposal"), "rescue": ("victim", "triage")}
 
 ROBOT_RADIUS_M = 0.34  # [m] disc bounding the base (0.5 x 0.5 m with wheels)
+STALL_S = 3.0  # [s] without 5 cm of progress toward a goal counts as stuck
+YIELD_GAP_M = 0.4  # [m] the later robot waits while the earlier one is this close ahead
 CARRY_RADIUS_M = 0.45  # [m] planning radius while carrying (the prop rides ahead of the base)
 
 
@@ -89,6 +91,7 @@ class BehaviourContext:
         half_x, half_y = FLOOR_HALF_EXTENTS
         self.planner = GridPlanner((-half_x, half_x, -half_y, half_y), resolution=0.1)
         self.claims: dict[str, str] = {}  # prop name -> robot name(s) that claimed it
+        self.carried: dict[str, PropIO] = {}  # robot name -> the prop it holds aloft now
         self.floor_geom = int(physics.model.name2id("floor", "geom"))
         all_gripper_geoms = [io.gripper_geoms for io in self.robots.values()]
         self.gripper_geoms = np.concatenate(all_gripper_geoms) if all_gripper_geoms else np.zeros(0, int)
@@ -176,38 +179,87 @@ class NavLeg:
         )
         self.follower: PathFollower | None = None
         self.planned_at = -math.inf
-        self.progress = (math.inf, -math.inf)  # (best distance so far, time it was reached)
+        self.progress = (math.inf, math.inf)  # (best distance so far, time it was reached)
         self.failed_plans = 0
+        self.back_offs = 0
+        self.backing_until = -math.inf
+
+    def _point(self, physics, pose) -> np.ndarray:
+        """The point brought to the goal: the base (a CarryLeg: the carried prop)."""
+        return np.asarray(pose[:2], dtype=float)
 
     def _plan(self, physics, now: float, pose) -> None:
         rects, discs = self.context.obstacles(physics, self.exclude_props, (self.robot,))
         occupied = self.context.planner.occupancy(rects, discs, self.radius_m)
-        path = self.context.planner.plan(pose[:2], self.goal, occupied)
+        path = self.context.planner.plan(pose[:2], self.goal, occupied, start_clearance_m=self.radius_m)
         if path is None:
             self.failed_plans += 1
             path = [tuple(self.goal)]  # no free path: head straight for it and let physics decide
         self.follower = PathFollower(self.controller, path, lookahead_m=0.45)
         self.planned_at = now
 
+    def _follow(self, physics, pose, point) -> tuple[float, float]:
+        others = [Obstacle(*self.context.robots[n].base_pose(physics)[:2], ROBOT_RADIUS_M)
+                  for n in self.context.robots if n != self.robot]
+        v, omega, _ = self.follower.step(pose, others)
+        return v, omega
+
     def step(self, physics, now: float, tolerance_m: float = 0.08, dt: float = 0.05) -> bool:
-        """Drive one control step; True when the base is within `tolerance_m` of the goal (then stopped)."""
+        """Drive one control step; True when the point is within `tolerance_m` of the goal (then stopped).
+
+        No progress for `STALL_S` means the robot is pushing against something (often the other robot,
+        itself stuck): it backs off for a while (longer for the second robot, which breaks the symmetry
+        of two robots stuck against each other) and then plans afresh."""
         io = self.context.robots[self.robot]
         pose = io.base_pose(physics)
-        distance = float(np.hypot(*(self.goal - pose[:2])))
+        point = self._point(physics, pose)
+        distance = float(np.hypot(*(self.goal - point)))
         if distance < tolerance_m:
             io.stop(physics)
             return True
         if distance < self.progress[0] - 0.05:
             self.progress = (distance, now)
-        stalled = now - self.progress[1] > 3.0
-        if self.follower is None or now - self.planned_at > self.context.params.replan_s or stalled:
+        if now < self.backing_until:
+            io.drive(physics, -0.15, 0.0, dt, self.accel)
+            return False
+        if now - self.progress[1] > STALL_S:
+            rank = list(self.context.robots).index(self.robot)
+            self.backing_until = now + 1.5 + 1.5 * rank
+            self.progress = (distance, self.backing_until)
+            self.follower = None
+            self.back_offs += 1
+            io.drive(physics, -0.15, 0.0, dt, self.accel)
+            return False
+        if self.follower is None or now - self.planned_at > self.context.params.replan_s:
             self._plan(physics, now, pose)
-            if stalled:
-                self.progress = (distance, now)
-        others = [Obstacle(*self.context.robots[n].base_pose(physics)[:2], ROBOT_RADIUS_M)
-                  for n in self.context.robots if n != self.robot]
-        v, omega, _ = self.follower.step(pose, others)
+        v, omega = self._follow(physics, pose, point)
+        if v > 0 and self._must_yield(physics, pose):
+            v, omega = 0.0, 0.0
         io.drive(physics, v, omega, dt, self.accel)
+        return False
+
+    def _footprint(self, physics, robot: str, pose) -> list[tuple[np.ndarray, float]]:
+        """Discs covering a robot and the prop it carries: [(centre, radius [m])]."""
+        discs = [(np.asarray(pose[:2], dtype=float), ROBOT_RADIUS_M)]
+        prop = self.context.carried.get(robot)
+        if prop is not None:
+            discs.append((prop.position(physics)[:2], math.hypot(prop.half_x, prop.half_y)))
+        return discs
+
+    def _must_yield(self, physics, pose) -> bool:
+        """A traffic rule between the two robots: the later-listed robot waits while a robot listed
+        before it (with what it carries) is close ahead of it; the earlier one plans around it."""
+        names = list(self.context.robots)
+        mine = self._footprint(physics, self.robot, pose)
+        forward = np.array([math.cos(pose[2]), math.sin(pose[2])])
+        for other in names[: names.index(self.robot)]:
+            theirs = self._footprint(physics, other, self.context.robots[other].base_pose(physics))
+            for centre, radius in mine:
+                for other_centre, other_radius in theirs:
+                    offset = other_centre - centre
+                    gap = float(np.hypot(*offset)) - radius - other_radius
+                    if gap < YIELD_GAP_M and float(np.dot(offset, forward)) > 0:
+                        return True
         return False
 
 
@@ -220,41 +272,27 @@ class CarryLeg(NavLeg):
                  speed_m_s: float, turn_rad_s: float, accel: tuple[float, float]):
         super().__init__(context, robot, goal, radius_m, (prop.name,), speed_m_s, turn_rad_s, accel)
         self.prop = prop
-        self.point_follower: PointFollower | None = None
+        self.follower: PointFollower | None = None
+
+    def _point(self, physics, pose) -> np.ndarray:
+        return self.prop.position(physics)[:2]
 
     def _plan(self, physics, now: float, pose) -> None:
         rects, discs = self.context.obstacles(physics, self.exclude_props, (self.robot,))
         occupied = self.context.planner.occupancy(rects, discs, self.radius_m)
-        point = self.prop.position(physics)[:2]
-        path = self.context.planner.plan(point, self.goal, occupied)
+        point = self._point(physics, pose)
+        path = self.context.planner.plan(point, self.goal, occupied, start_clearance_m=self.radius_m)
         if path is None:
             self.failed_plans += 1
             path = [tuple(self.goal)]
-        self.point_follower = PointFollower(path, self.speed_m_s, lookahead_m=0.5,
-                                            max_turn_rad_s=self.controller.params.max_turn_rad_s)
-        self.follower = self.point_follower  # marks the leg as planned
+        self.follower = PointFollower(path, self.speed_m_s, lookahead_m=0.5,
+                                      max_turn_rad_s=self.controller.params.max_turn_rad_s)
         self.planned_at = now
 
-    def step(self, physics, now: float, tolerance_m: float = 0.08, dt: float = 0.05) -> bool:
-        """Drive one control step; True when the prop's centre is within `tolerance_m` of the goal."""
-        io = self.context.robots[self.robot]
-        pose = io.base_pose(physics)
-        point = self.prop.position(physics)[:2]
-        distance = float(np.hypot(*(self.goal - point)))
-        if distance < tolerance_m:
-            io.stop(physics)
-            return True
-        if distance < self.progress[0] - 0.05:
-            self.progress = (distance, now)
-        stalled = now - self.progress[1] > 3.0
-        if self.point_follower is None or now - self.planned_at > self.context.params.replan_s or stalled:
-            self._plan(physics, now, pose)
-            if stalled:
-                self.progress = (distance, now)
+    def _follow(self, physics, pose, point) -> tuple[float, float]:
         offset = max(0.3, (point[0] - pose[0]) * math.cos(pose[2]) + (point[1] - pose[1]) * math.sin(pose[2]))
-        v, omega, _ = self.point_follower.step(pose, point, offset)
-        io.drive(physics, v, omega, dt, self.accel)
-        return False
+        v, omega, _ = self.follower.step(pose, point, offset)
+        return v, omega
 
 
 class ParkManeuver:

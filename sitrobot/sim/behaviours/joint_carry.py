@@ -167,6 +167,8 @@ class JointCarry:
 
     def _fail(self, physics, now: float, reason: str) -> None:
         self.machine.fail(reason)
+        for robot in self.robots:
+            self.context.carried.pop(robot, None)
         if self.prop is not None:
             self.context.claims.pop(self.prop.name, None)
         if self.state in ("pre_grasp", "grasp", "lift", "transport", "place"):
@@ -321,6 +323,8 @@ class JointCarry:
             elif now - self._phase_s > 0.3:
                 slip = max(a.slip.last_slip_m for a in self.arms) * 1000
                 self._held_s = now
+                for robot in self.robots:
+                    self.context.carried[robot] = self.prop
                 self._go("transport", now, f"lifted {self.prop.name} together (slip {slip:.1f} mm)", "plan")
 
     # the pair as one vehicle -------------------------------------------------------------------
@@ -355,6 +359,8 @@ class JointCarry:
                 arm.io.stop(physics)
                 arm.lower_from = arm.io.site_matrix(physics)
             self._z = 0.0
+            for robot in self.robots:
+                self.context.carried.pop(robot, None)
             self._go("place", now, f"{self.prop.name} inside {self.zone.name}", "lower")
             return
         holding = [any(a.io.pad_contacts(physics, self.prop.handle_geom_ids)) for a in self.arms]

@@ -84,16 +84,20 @@ class GridPlanner:
         return occupied
 
     def plan(
-        self, start: Sequence[float], goal: Sequence[float], occupied: np.ndarray
+        self, start: Sequence[float], goal: Sequence[float], occupied: np.ndarray,
+        start_clearance_m: float = 0.1,
     ) -> list[tuple[float, float]] | None:
         """Waypoints from `start` to `goal` (both [m]) avoiding `occupied` cells, or None if none exists.
 
-        The start cell and its neighbours count as free (the robot may stand close to what it just put
-        down); an occupied goal is moved to the nearest free cell. The path is shortened by line of sight
-        and ends exactly at `goal` when the goal cell is free.
+        Cells within `start_clearance_m` of the start count as free (the robot is there already, perhaps
+        close to what it just put down, or pressed against a neighbour); an occupied goal is moved to the
+        nearest free cell. The path is shortened by line of sight and ends exactly at `goal` when the
+        goal cell is free.
         """
         occupied = occupied.copy()
         si, sj = self.cell(start)
+        near = (self._cx - start[0]) ** 2 + (self._cy - start[1]) ** 2 <= start_clearance_m**2
+        occupied[near] = False
         occupied[max(si - 1, 0) : si + 2, max(sj - 1, 0) : sj + 2] = False
         goal_cell = self.cell(goal)
         exact_goal = not occupied[goal_cell]
