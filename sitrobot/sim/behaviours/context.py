@@ -253,12 +253,15 @@ class NavLeg:
         mine = self._footprint(physics, self.robot, pose)
         forward = np.array([math.cos(pose[2]), math.sin(pose[2])])
         for other in names[: names.index(self.robot)]:
+            if abs(self.context.robots[other].twist[0]) < 0.05:
+                continue  # a robot standing still is an obstacle to plan around, not one to wait for
             theirs = self._footprint(physics, other, self.context.robots[other].base_pose(physics))
             for centre, radius in mine:
                 for other_centre, other_radius in theirs:
                     offset = other_centre - centre
                     gap = float(np.hypot(*offset)) - radius - other_radius
-                    if gap < YIELD_GAP_M and float(np.dot(offset, forward)) > 0:
+                    ahead = float(np.dot(offset, forward)) > 0.5 * float(np.hypot(*offset))
+                    if gap < YIELD_GAP_M and ahead:
                         return True
         return False
 
