@@ -430,7 +430,7 @@ class PickCarry:
         self._q, _ = move_joints(physics, io, STOW_POSE, self._q, self._max_step)
         io.open_gripper(physics)
         x, y, yaw = self.context.staging[self.robot]
-        if self._leg is None or not np.allclose(self._leg.goal, (x, y)):
+        if self._leg is None:
             self._leg = NavLeg(self.context, self.robot, (x, y), ROBOT_RADIUS_M,
                                speed_m_s=self.params.drive_speed_m_s)
         pose = io.base_pose(physics)

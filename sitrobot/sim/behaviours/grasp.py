@@ -71,9 +71,13 @@ class PropIO:
             return False
         g1 = physics.data.contact.geom1[:ncon]
         g2 = physics.data.contact.geom2[:ncon]
-        mine1, mine2 = np.isin(g1, self.geoms), np.isin(g2, self.geoms)
+        mine = np.zeros(physics.model.ngeom, dtype=bool)
+        mine[self.geoms] = True
+        held_by = np.zeros(physics.model.ngeom, dtype=bool)
+        held_by[holders] = True
+        mine1, mine2 = mine[g1], mine[g2]
         other = np.where(mine1, g2, g1)
-        touching = (mine1 ^ mine2) & ~np.isin(other, holders)
+        touching = (mine1 ^ mine2) & ~held_by[other]
         return bool(touching.any())
 
 

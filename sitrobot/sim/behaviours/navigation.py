@@ -145,7 +145,7 @@ class UnicycleController:
         direction = goal_dir + push
         heading = math.atan2(direction[1], direction[0])
         error = wrap_angle(heading - yaw)
-        omega = float(np.clip(p.k_heading * error, -p.max_turn_rad_s, p.max_turn_rad_s))
+        omega = min(max(p.k_heading * error, -p.max_turn_rad_s), p.max_turn_rad_s)
         top = p.max_speed_m_s if max_speed_m_s is None else max_speed_m_s
         speed = top * min(1.0, max(distance / p.slow_radius_m, p.min_speed_m_s / top))
         forward = np.array([math.cos(yaw), math.sin(yaw)])

@@ -124,7 +124,8 @@ class GridPlanner:
         gi, gj = goal
 
         def h(i: int, j: int) -> float:
-            return math.hypot(i - gi, j - gj)
+            # weighted A* (x1.5): a few percent longer paths at most, far fewer expansions in clutter
+            return 1.5 * math.hypot(i - gi, j - gj)
 
         best = {start: 0.0}
         parent: dict[tuple[int, int], tuple[int, int]] = {}

@@ -99,9 +99,11 @@ class RobotIO:
             return False, False
         g1 = physics.data.contact.geom1[:ncon]
         g2 = physics.data.contact.geom2[:ncon]
+        wanted = np.zeros(physics.model.ngeom, dtype=bool)
+        wanted[geoms] = True
         hits = []
         for pad in self.pad_geoms:
-            hit = ((g1 == pad) & np.isin(g2, geoms)) | ((g2 == pad) & np.isin(g1, geoms))
+            hit = ((g1 == pad) & wanted[g2]) | ((g2 == pad) & wanted[g1])
             hits.append(bool(hit.any()))
         return hits[0], hits[1]
 
@@ -113,8 +115,9 @@ class RobotIO:
         With `dt` [s] and `accel` = (linear [m/s^2], angular [rad/s^2]) limits the change from the
         previous command, so a carried prop is not flung about by a sudden start or turn."""
         if dt is not None and accel is not None:
-            v = self.twist[0] + float(np.clip(v - self.twist[0], -accel[0] * dt, accel[0] * dt))
-            omega = self.twist[1] + float(np.clip(omega - self.twist[1], -accel[1] * dt, accel[1] * dt))
+            dv, dw = accel[0] * dt, accel[1] * dt
+            v = self.twist[0] + min(max(v - self.twist[0], -dv), dv)
+            omega = self.twist[1] + min(max(omega - self.twist[1], -dw), dw)
         self.twist = (v, omega)
         physics.data.ctrl[self.wheel_ctrl] = DRIVE.wheel_speeds(v, omega)
 
