@@ -135,6 +135,11 @@ def run_benchmark(trials: int, seed: int, jobs: int = 1, progress=None) -> dict:
             sum(bool(r["failure_reason"]) and r["reported_success"] is False for r in of("solo_heavy"))
             / max(1, len(of("solo_heavy"))), 4),
         "max_carry_slip_m": round(max((r["max_slip_m"] for r in carried), default=0.0), 5),
+        "max_carry_slip_m_by_kind": {
+            kind: round(max((r["max_slip_m"] for r in carried if r["trial"] == kind), default=0.0), 5)
+            for kind in ("pickup", "joint")
+        },
+        "median_carry_slip_m": round(float(np.median([r["max_slip_m"] for r in carried] or [0.0])), 5),
         "mean_sim_time_s": {"pickup": mean_time(of("pickup")), "joint_carry": mean_time(of("joint")),
                             "solo_heavy": mean_time(of("solo_heavy"))},
         "mean_wall_time_per_trial_s": round(float(np.mean([r["wall_time_s"] for r in records])), 2),

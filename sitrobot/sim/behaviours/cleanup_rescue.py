@@ -336,7 +336,20 @@ class PickCarry:
             self._leg = CarryLeg(self.context, self.robot, self.prop, drop, half_width,
                                  self.params.carry_speed_m_s, self.params.carry_turn_rad_s,
                                  self.params.carry_accel)
-            self._set_phase("carry", now)
+            self._line = io.base_pose(physics)
+            self._back_out_m = self._turning_room(physics)
+            self._set_phase("back_out" if self._back_out_m > 0 else "carry", now)
+        if self._phase == "back_out":
+            # reverse along the line the robot came in on (free: it just drove it) until the prop can
+            # swing round the base without hitting a neighbour
+            pose = io.base_pose(physics)
+            x0, y0, yaw0 = self._line
+            backed = -((pose[0] - x0) * math.cos(yaw0) + (pose[1] - y0) * math.sin(yaw0))
+            v, omega = self.turner.straight(pose, (x0, y0), yaw0, -0.2)
+            io.drive(physics, v, omega, self.dt, self.params.carry_accel)
+            if backed >= self._back_out_m or now - self._phase_s > 8.0:
+                self._set_phase("carry", now)
+            return
         margin = math.hypot(self.prop.half_x, self.prop.half_y) * 0.5 + 0.1
         if self.zone.contains(self.prop.position(physics), margin):
             io.stop(physics)
@@ -371,6 +384,20 @@ class PickCarry:
                        f"(pad contact lost {now - self._held_s:.1f} s, slip {self.slip.last_slip_m:.3f} m)")
             return
         self._leg.step(physics, now, 0.05, self.dt)
+
+    def _turning_room(self, physics) -> float:
+        """How far [m] to back up before turning with the prop: 0 if the disc the prop sweeps round the
+        base (its far edge's distance) is free here, else the first free spot within 1.5 m behind."""
+        pose = self.io.base_pose(physics)
+        point = self.prop.position(physics)[:2]
+        sweep = float(np.hypot(*(point - pose[:2]))) + 0.5 * math.hypot(self.prop.half_x, self.prop.half_y)
+        rects, discs = self.context.obstacles(physics, (self.prop.name,), (self.robot,), grow=0.0)
+        occupied = self.context.planner.occupancy(rects, discs, sweep)
+        back = -np.array([math.cos(pose[2]), math.sin(pose[2])])
+        for distance in np.arange(0.0, 1.51, 0.1):
+            if not occupied[self.context.planner.cell(np.array(pose[:2]) + distance * back)]:
+                return float(distance)
+        return 0.0
 
     def _place(self, physics, now: float) -> None:
         io = self.io

@@ -40,9 +40,9 @@ class BehaviourParams:
     """Speeds [m/s], distances [m], times [s] and limits of the behaviours (defaults tuned for the
     wheeled_manipulator model: wheel speed limit 0.8 m/s, arm reach ~0.55 m)."""
 
-    drive_speed_m_s: float = 0.75
-    carry_speed_m_s: float = 0.5
-    approach_speed_m_s: float = 0.15
+    drive_speed_m_s: float = 0.8  # the wheels' limit (10 rad/s x 0.08 m)
+    carry_speed_m_s: float = 0.6
+    approach_speed_m_s: float = 0.22
     reach_m: float = 0.52  # handle this far ahead of the base origin when parked
     joint_reach_m: float = 0.60  # the same beside a heavy prop (its body then clears the chassis front)
     approach_back_m: float = 0.35  # the final straight approach starts this far behind the park pose
