@@ -42,7 +42,6 @@ from sitrobot.sim.trial_config import ACTIONS, TrialConfig
 
 CONTROL_TIMESTEP_S = 0.05  # behaviours run at 20 Hz: 25 physics steps of 2 ms each
 GOAL_ZONE = {"victim": "triage", "hazard": "disposal"}  # where each category must arrive
-CATEGORY_OF_ACTION = {"rescue": "victim", "cleanup": "hazard"}
 # Free space between spawned props [m], tried in turn (the spawner's default first).
 SPAWN_CLEARANCES_M = (DEFAULT_CLEARANCE_M, 0.2, 0.12)
 ROBOT, OPERATOR = ROBOT_NAMES  # "autonomous" (row chooser), "teleoperated" (column chooser)
@@ -150,11 +149,16 @@ class CleanupRescue(composer.Task):
         del physics
         return bool(self.episode.behaviours) and all(b.done for b in self.episode.behaviours.values())
 
+    def _last_step(self, physics) -> bool:
+        """Whether this control step ends the episode (both done, or the config's time limit)."""
+        return self.should_terminate_episode(physics) or physics.data.time >= self.config.time_limit_s
+
     def get_reward(self, physics):
-        return float(self.outcomes(physics)[ROBOT]) if self.should_terminate_episode(physics) else 0.0
+        """The autonomous robot's outcome, given once, at the episode's last step; 0 before."""
+        return float(self.outcomes(physics)[ROBOT]) if self._last_step(physics) else 0.0
 
     def get_discount(self, physics):
-        return 0.0 if self.should_terminate_episode(physics) else 1.0
+        return 0.0 if self.should_terminate_episode(physics) else 1.0  # a time limit is a truncation
 
     # -- the interaction -----------------------------------------------------------------------
     def _spawn(self, physics, random_state) -> float:

@@ -51,3 +51,17 @@ def test_outcomes_follow_where_the_target_lies():
     physics.forward()
     assert task.delivered(physics) == {"victims": 0, "hazards": 1}
     assert task.outcomes(physics) == {"autonomous": choice.cell()[0], "teleoperated": 0.0}
+
+
+def test_the_reward_is_the_robots_outcome_at_the_last_step():
+    config = TrialConfig(condition="independent", strategy="max_own", victims=(1, 1), hazards=(1, 1),
+                         time_limit_s=0.5)
+    env, task = make_environment(config, np.random.SeedSequence(4))
+    timestep = env.reset()
+    rewards = []
+    while not timestep.last():
+        timestep = env.step(np.zeros(0))
+        rewards.append(timestep.reward)
+    assert len(rewards) == 10 and rewards[:-1] == [0.0] * 9
+    assert rewards[-1] == task.outcomes(env.physics)["autonomous"] == 0.0  # nothing delivered in 0.5 s
+    assert timestep.discount == 1.0  # truncated by the time limit, not terminated
