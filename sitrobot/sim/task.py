@@ -102,6 +102,7 @@ class CleanupRescue(composer.Task):
         # the props' positions are one (N, 3) observable rather than N. Robots' other observables
         # (velocities, arm joints, finger contacts, camera) can be enabled by whoever needs them.
         self._prop_bodies = [prop.body for prop in self.scene.props]
+        self._prop_body_ids = np.zeros(0, dtype=int)  # set in after_compile
         self._task_observables["prop_positions"] = observable.Generic(self._prop_positions)
         enabled = list(self._task_observables.values())
         for robot in self.scene.robots.values():
@@ -111,7 +112,12 @@ class CleanupRescue(composer.Task):
 
     def _prop_positions(self, physics) -> np.ndarray:
         """[m] world positions of the props, (N, 3) in scene order (victims first, then hazards)."""
-        return np.array(physics.bind(self._prop_bodies).xpos, dtype=np.float64).reshape(-1, 3)
+        return physics.data.xpos[self._prop_body_ids].copy()
+
+    def after_compile(self, physics, random_state):
+        del random_state
+        # body ids once per compiled model: physics.bind costs tens of microseconds per call
+        self._prop_body_ids = np.array(physics.bind(self._prop_bodies).element_id, dtype=int).reshape(-1)
 
     # -- composer.Task -------------------------------------------------------------------------
     @property
