@@ -40,14 +40,13 @@ def make_environment(
     stdout: TextIO | None = None,
 ):
     """The composer Environment of one trial (and its task): counts and placements from `seed`."""
-    from dm_control import composer
-
+    from sitrobot.sim.environment import Environment
     from sitrobot.sim.task import CleanupRescue
 
     victims, hazards = draw_counts(config, seed)
     task = CleanupRescue(config, victims, hazards, stdin=stdin, stdout=stdout)
     random_state = np.random.RandomState(child_seed(seed, _SCENE).generate_state(4))
-    env = composer.Environment(
+    env = Environment(
         task, time_limit=config.time_limit_s, random_state=random_state, strip_singleton_obs_buffer_dim=True,
         raise_exception_on_physics_error=True,
     )
