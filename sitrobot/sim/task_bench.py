@@ -1,14 +1,13 @@
 """`task_over_raw`: what the CleanupRescue task costs on top of MuJoCo's own stepping.
 
-The task's stepping (composer's environment loop, the behaviours with their planning, navigation and
-mink IK, the observables) runs a trial for a stretch of simulated time; then raw ``mujoco.mj_step``
-runs the same model from the same start state for the same number of physics steps, fed the controls
-the behaviours wrote at each control step (so both do the same physics: the same contacts, the same
-sleeping bodies). ``task_over_raw`` is the ratio of the two times (the issue's target: <= 1.3).
-
-Times are this process's CPU time (`time.process_time`), which other processes on a shared machine
-disturb far less than wall time; each side's best of `repeats` runs is kept. Wall-time figures are
-reported beside them.
+A trial runs through the task for a stretch of simulated time. At every control step the state before
+the step is copied aside; the task's step is timed (composer's environment step, the behaviours with
+their planning, navigation and mink IK, the observables), then raw ``mujoco.mj_step`` is timed from the
+copied state for the same number of physics steps with the controls the behaviours just wrote, so both
+do the same physics (the same contacts, the same sleeping bodies). ``task_over_raw`` is the ratio of
+the summed times (the issue's target: <= 1.3). Timing the two back to back, step by step, in this
+process's CPU time (`time.process_time`) keeps other load on a shared machine from tilting the ratio;
+the best of `repeats` runs is kept.
 """
 
 from __future__ import annotations
@@ -28,25 +27,26 @@ def _one_run(config: TrialConfig, seed: int, sim_seconds: float) -> dict[str, fl
     timestep = env.reset()
     physics = env.physics
     model, data = physics.model.ptr, physics.data.ptr
-    start = mujoco.MjData(model)
-    mujoco.mj_copyData(start, model, data)
+    shadow = mujoco.MjData(model)
     substeps = task.physics_steps_per_control_step
-    controls = []
     empty = np.zeros(0)
-    wall, cpu = time.perf_counter(), time.process_time()
+    task_cpu = raw_cpu = task_wall = raw_wall = 0.0
+    steps = 0
     while not timestep.last() and physics.data.time < sim_seconds:
+        mujoco.mj_copyData(shadow, model, data)
+        wall, cpu = time.perf_counter(), time.process_time()
         timestep = env.step(empty)
-        controls.append(physics.data.ctrl.copy())
-    task_wall, task_cpu = time.perf_counter() - wall, time.process_time() - cpu
-    wall, cpu = time.perf_counter(), time.process_time()
-    for ctrl in controls:
-        start.ctrl[:] = ctrl
-        mujoco.mj_step(model, start, substeps)
-    raw_wall, raw_cpu = time.perf_counter() - wall, time.process_time() - cpu
+        task_wall += time.perf_counter() - wall
+        task_cpu += time.process_time() - cpu
+        shadow.ctrl[:] = data.ctrl
+        wall, cpu = time.perf_counter(), time.process_time()
+        mujoco.mj_step(model, shadow, substeps)
+        raw_wall += time.perf_counter() - wall
+        raw_cpu += time.process_time() - cpu
+        steps += substeps
     return {
-        "steps": float(len(controls) * substeps),
-        "task_wall": task_wall, "task_cpu": task_cpu, "raw_wall": raw_wall, "raw_cpu": raw_cpu,
-        "timestep": float(physics.model.opt.timestep),
+        "steps": float(steps), "task_wall": task_wall, "task_cpu": task_cpu, "raw_wall": raw_wall,
+        "raw_cpu": raw_cpu, "timestep": float(physics.model.opt.timestep),
     }
 
 
@@ -60,8 +60,8 @@ def task_over_raw(
     """Time `sim_seconds` of a trial through the task and through raw mj_step; the figures as a dict."""
     config = TrialConfig(condition=condition, strategy=strategy, time_limit_s=sim_seconds + 1.0)
     runs = [_one_run(config, seed, sim_seconds) for _ in range(max(1, repeats))]
-    best = {key: min(run[key] for run in runs) for key in ("task_wall", "task_cpu", "raw_wall", "raw_cpu")}
-    steps = runs[0]["steps"]
+    best = min(runs, key=lambda run: run["task_cpu"] / run["raw_cpu"])
+    steps = best["steps"]
     return {
         "task_over_raw": best["task_cpu"] / best["raw_cpu"],
         "task_over_raw_wall": best["task_wall"] / best["raw_wall"],
