@@ -14,6 +14,7 @@ import numpy as np
 
 from sitrobot.situation.conventions import Convention, get_convention
 from sitrobot.situation.decomposition import components_2x2, moments_from_components, moments_general
+from sitrobot.situation.formulas import LARGEST_OUTCOME
 from sitrobot.situation.location import LOCATION_FIELDS, Location, LocationArrays, location_arrays
 from sitrobot.situation.mapping import DEFAULT_MAPPING, Mapping
 from sitrobot.situation.transformations import apply, select_actions
@@ -53,10 +54,19 @@ def _check_batch(robot: np.ndarray, human: np.ndarray) -> tuple[np.ndarray, np.n
     return robot, human
 
 
-def _refuse_non_finite(robot: np.ndarray, human: np.ndarray, offset: int = 0) -> None:
-    bad = ~(np.isfinite(robot).all(axis=(-2, -1)) & np.isfinite(human).all(axis=(-2, -1)))
-    k = int(np.argmax(bad)) if bad.any() else 0
-    what = "has a non-finite outcome" if bad.any() else "has outcomes so large that their sum overflows"
+def _in_range(values: np.ndarray) -> bool:
+    """Whether every cell is finite and below LARGEST_OUTCOME in magnitude (NaN compares False)."""
+    return bool(values.max() < LARGEST_OUTCOME and values.min() > -LARGEST_OUTCOME)
+
+
+def _refuse_bad_cells(robot: np.ndarray, human: np.ndarray, offset: int = 0) -> None:
+    """Raise naming the first matrix with a non-finite or too large cell (call when there is one)."""
+    finite = np.isfinite(robot).all(axis=(-2, -1)) & np.isfinite(human).all(axis=(-2, -1))
+    small = ((np.abs(robot) < LARGEST_OUTCOME).all(axis=(-2, -1))
+             & (np.abs(human) < LARGEST_OUTCOME).all(axis=(-2, -1)))
+    k = int(np.argmax(~(finite & small)))
+    what = ("has a non-finite outcome" if not finite[k] else
+            f"has an outcome too large to analyse (|outcome| must be below {LARGEST_OUTCOME:g})")
     raise ValueError(f"matrix {offset + k} of the batch {what}")
 
 
@@ -96,10 +106,9 @@ def analyze_batch(
     robot, human = conv.orient(robot, human)
     n_total = robot.shape[0]
     if robot.shape[1:] != (2, 2):
-        moments = moments_general(robot, human)
-        if not np.isfinite(moments.total).all():
-            _refuse_non_finite(robot, human)
-        location = location_arrays(moments)
+        if not (_in_range(robot) and _in_range(human)):
+            _refuse_bad_cells(robot, human)
+        location = location_arrays(moments_general(robot, human))
         return BatchAnalysis(location, mapping.areas(location), mapping.area_names)
     backend = _backend(backend)
     if backend == "numba" and isinstance(mapping, Mapping):
@@ -109,18 +118,15 @@ def analyze_batch(
         areas = np.empty(n_total, dtype=np.int8)
         bad = kernel.analyze_2x2(robot, human, mapping.alpha_threshold, mapping.beta_threshold, out, areas)
         if bad >= 0:
-            _refuse_non_finite(robot[bad:bad + 1], human[bad:bad + 1], bad)
+            _refuse_bad_cells(robot[bad:bad + 1], human[bad:bad + 1], bad)
         return BatchAnalysis(LocationArrays(*out), areas, mapping.area_names)
     out = np.empty((len(LOCATION_FIELDS), n_total))
     areas = np.empty(n_total, dtype=np.int8)
     for start in range(0, n_total, chunk):
         stop = min(start + chunk, n_total)
+        if not (_in_range(robot[start:stop]) and _in_range(human[start:stop])):
+            _refuse_bad_cells(robot[start:stop], human[start:stop], start)
         comps = components_2x2(robot[start:stop], human[start:stop])
-        if not np.isfinite(np.add.reduce(comps.total)):  # one reduction finds any NaN or inf cell
-            bad = ~np.isfinite(comps.total)
-            if bad.any():
-                k = start + int(np.argmax(bad))
-                _refuse_non_finite(robot[k:k + 1], human[k:k + 1], k)
         location = location_arrays(moments_from_components(comps))
         out[:, start:stop] = location
         areas[start:stop] = mapping.areas(location)

@@ -8,6 +8,11 @@ NaN (the caller sets numpy's errstate / numba's error_model="numpy"); NaN means 
 
 from __future__ import annotations
 
+# Outcomes of this magnitude or more are refused (OutcomeMatrix and the batched paths): the analysis
+# squares differences of cells and Sum(sit), which overflow float64 from ~1e154 on (inf and NaN would
+# then pose as "undefined" values). Every location value is scale-invariant: rescaling loses nothing.
+LARGEST_OUTCOME = 1e100
+
 
 def components_2x2(a, b, c, d, e, f, g, h):
     """Signed components of a 2x2 situation, robot cells [[a, b], [c, d]], human [[e, f], [g, h]].

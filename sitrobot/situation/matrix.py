@@ -10,6 +10,8 @@ from typing import Any
 
 import numpy as np
 
+from sitrobot.situation.formulas import LARGEST_OUTCOME
+
 
 def _as_outcomes(values: Any, who: str) -> np.ndarray:
     """A finite float array (n, m) from nested sequences; ValueError naming the bad part otherwise."""
@@ -39,6 +41,9 @@ def _as_outcomes(values: Any, who: str) -> np.ndarray:
                 raise ValueError(f"{who} outcome [{i}][{j}] is not a number: {cell!r}")
             if not math.isfinite(float(cell)):
                 raise ValueError(f"{who} outcome [{i}][{j}] is not finite: {cell!r}")
+            if abs(float(cell)) >= LARGEST_OUTCOME:
+                raise ValueError(f"{who} outcome [{i}][{j}] is too large to analyse: {cell!r} (|outcome| "
+                                 f"must be below {LARGEST_OUTCOME:g}; rescale, no location value changes)")
     array = np.array(rows, dtype=np.float64)
     array.setflags(write=False)
     return array

@@ -85,3 +85,39 @@ def test_import_loads_no_mujoco_scipy_or_numba():
             "print(sorted(m for m in ('mujoco', 'dm_control', 'scipy', 'numba') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
+
+
+def test_analyze_refuses_outcomes_too_large_without_warnings(capsys):
+    code, out, err = run_cli(capsys, "analyze", "--robot", "[[1e308,1e308],[1e308,1e308]]",
+                             "--human", "[[1,2],[3,4]]", "--json")
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert "robot outcome [0][0] is too large to analyse" in err
+
+
+def test_the_compiled_kernel_follows_an_edited_formulas_file(tmp_path):
+    """numba checks a cached kernel against kernel.py only; an edit of formulas.py must still count."""
+    import shutil
+    from pathlib import Path
+
+    package = Path(__file__).resolve().parents[2] / "sitrobot"
+    copy = tmp_path / "sitrobot"
+    (copy / "situation").mkdir(parents=True)
+    shutil.copy(package / "__init__.py", copy)
+    shutil.copy(package / "errors.py", copy)
+    for source in (package / "situation").glob("*.py"):
+        shutil.copy(source, copy / "situation")
+    code = ("import numpy as np; from sitrobot.situation import analyze_batch; "
+            "r = np.array([[[4., 2], [1, 3]]]); h = np.array([[[1., 5], [2, 0]]]); "
+            "print(float(analyze_batch(r, h, backend='numba').location.beta[0]))")
+
+    def beta() -> float:
+        out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True,
+                             check=True).stdout
+        return float(out)
+
+    assert beta() == pytest.approx(-8 / 19)  # compiles and caches the kernel
+    formulas = copy / "situation" / "formulas.py"
+    text = formulas.read_text()
+    assert text.count("beta = 2.0 *") == 1
+    formulas.write_text(text.replace("beta = 2.0 *", "beta = 1.0 *"))
+    assert beta() == pytest.approx(-4 / 19)  # not the cached kernel's old formula

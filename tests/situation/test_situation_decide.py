@@ -137,3 +137,16 @@ def test_batch_refuses_bad_input():
             analyze_batch(good, bad, backend=backend)
     with pytest.raises(ValueError, match="unknown backend 'gpu'"):
         analyze_batch(good, good, backend="gpu")
+
+
+def test_outcomes_too_large_to_square_are_refused_not_reported_as_undefined():
+    # from ~1e154 the squares overflow: inf / NaN would pose as "undefined" values and NaN in JSON
+    with pytest.raises(ValueError, match=r"robot outcome \[0\]\[0\] is too large to analyse: 1e\+200"):
+        OutcomeMatrix([[1e200, 0], [0, 1]], [[1, 0], [0, 1]])
+    just_below = decide(OutcomeMatrix([[9e99, 0], [0, 0]], [[0, 0], [0, 9e99]]))
+    assert just_below.location.alpha_robot == pytest.approx(2 / 3)  # finite: scale-invariant values
+    for shape, backend in (((4, 2, 2), "numba"), ((4, 2, 2), "numpy"), ((4, 3, 2), "auto")):
+        robot, human = np.zeros(shape), np.ones(shape)
+        human[1, 0, 1] = -1e200
+        with pytest.raises(ValueError, match="matrix 1 of the batch has an outcome too large to analyse"):
+            analyze_batch(robot, human, backend=backend)
