@@ -101,7 +101,11 @@ def job_function(kind: str):
 
 def run_job(job: Job, options: RunOptions) -> dict[str, Any]:
     """Run one job; its summary gains the kind and output folder."""
-    job.out.mkdir(parents=True, exist_ok=True)
+    try:
+        job.out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:  # e.g. `out` names an existing file
+        raise UsageError(f"job {job.kind!r}: cannot make output folder {job.out}: "
+                         f"{error.strerror or error}") from None
     summary = job_function(job.kind)(dict(job.params), job.out, options)
     return {"kind": job.kind, "out": str(job.out), **summary}
 

@@ -14,7 +14,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--depths", default="1,2,3,4,6,8", metavar="D,D",
                         help="tree depths to evaluate (1,2,3,4,6,8)")
     parser.add_argument("--min-leaf", type=int, default=200, metavar="N", help="training samples per leaf")
-    parser.add_argument("--show-depth", type=int, default=3, metavar="D", help="depth whose f is printed")
+    parser.add_argument("--show-depth", type=int, default=None, metavar="D",
+                        help="depth whose f is printed (3, or the deepest of --depths if less)")
     parser.add_argument("--partner-trials", type=int, default=200, metavar="N",
                         help="robot-partner pairs per partner type (200)")
     parser.add_argument("--interactions", type=int, default=50, metavar="K",

@@ -19,7 +19,8 @@ from typing import Any
 
 import numpy as np
 
-from sitrobot.experiments.numerical import positive_int, random_matrices, seed_value
+from sitrobot.errors import UsageError
+from sitrobot.experiments.numerical import output_folder, positive_int, random_matrices, seed_value
 from sitrobot.experiments.partner_model import interact
 from sitrobot.experiments.space import strategy_outcomes, trial_matrices
 from sitrobot.experiments.stats import mean_ci95, paired_p
@@ -29,7 +30,7 @@ from sitrobot.situation import TRANSFORMATION_NAMES, analyze_batch, decide_batch
 from sitrobot.situation.batch import partner_actions
 
 DEFAULTS: dict[str, Any] = {"train": 200_000, "trials": 100, "matrices": 1000, "depths": [1, 2, 3, 4, 6, 8],
-                            "min_leaf": 200, "partner_trials": 200, "interactions": 50, "show_depth": 3,
+                            "min_leaf": 200, "partner_trials": 200, "interactions": 50, "show_depth": None,
                             "seed": 2008, "convention": "kelley"}
 
 
@@ -56,7 +57,6 @@ def finer_f(train: int, trials: int, matrices: int, depths: list[int], min_leaf:
     paper, best = per_trial(base["situation"]), per_trial(base["max_possible"])
     gap = best.mean() - paper.mean()
     sizes = []
-    shown = ""
     k = np.arange(len(r_test))
     deepest = fit_tree(x, y, max(depths), min_leaf)  # greedy: shallower trees are its truncations
     for depth in depths:
@@ -67,11 +67,10 @@ def finer_f(train: int, trials: int, matrices: int, depths: list[int], min_leaf:
                       "gap_closed": float((net.mean() - paper.mean()) / gap),
                       "p_vs_paper_f": paired_p(net, paper),
                       "transformations_used": sorted(set(tree.leaves))})
-        if depth == show_depth:
-            shown = tree.describe()
-            learned = tree.to_dict()
+    shown_tree = deepest.truncated(show_depth)  # greedy growth: the same tree as fitting that depth
+    shown = shown_tree.describe()
     result = {"paper_f": _ci(paper), "max_possible": _ci(best), "sizes": sizes,
-              "learned_f": {"depth": show_depth, **(learned if shown else {})},
+              "learned_f": {"depth": show_depth, **shown_tree.to_dict()},
               "train_matrices": train, "trials": trials, "matrices": matrices, "min_leaf": min_leaf}
     return result, shown
 
@@ -105,12 +104,19 @@ def partner_aware(partner_trials: int, interactions: int, seed: np.random.SeedSe
 
 def mapping_experiment(train: int = 200_000, trials: int = 100, matrices: int = 1000,
                        depths: list[int] | None = None, min_leaf: int = 200, partner_trials: int = 200,
-                       interactions: int = 50, show_depth: int = 3, seed: int = 2008,
+                       interactions: int = 50, show_depth: int | None = None, seed: int = 2008,
                        convention: str = "kelley") -> tuple[dict[str, Any], str]:
     """(results.json object, readable learned f)."""
-    depths = list(DEFAULTS["depths"] if depths is None else depths)
-    if not depths or not all(isinstance(d, int) and not isinstance(d, bool) and 0 <= d <= 12 for d in depths):
-        raise ValueError(f"depths must be a non-empty list of integers 0..12, got {depths!r}")
+    depths = DEFAULTS["depths"] if depths is None else depths
+    if (not isinstance(depths, list | tuple) or not depths
+            or not all(isinstance(d, int) and not isinstance(d, bool) and 0 <= d <= 12 for d in depths)):
+        raise UsageError(f"depths must be a non-empty list of integers 0..12, got {depths!r}")
+    depths = list(depths)
+    if show_depth is None:  # the depth printed in readable form: 3, or the deepest evaluated if less
+        show_depth = min(3, max(depths))
+    if isinstance(show_depth, bool) or not isinstance(show_depth, int) or not 0 <= show_depth <= max(depths):
+        raise UsageError(f"show_depth must be an integer 0..{max(depths)} (the deepest of depths), "
+                         f"got {show_depth!r}")
     train = positive_int(train, "train", 100)
     trials = positive_int(trials, "trials", 2)
     matrices = positive_int(matrices, "matrices")
@@ -179,8 +185,7 @@ def plot(results: dict[str, Any], path: Path) -> None:
 
 
 def write(results: dict[str, Any], shown: str, out: Path) -> list[str]:
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_folder(out)
     (out / "results.json").write_text(json.dumps(results, indent=1) + "\n")
     (out / "mapping.txt").write_text(text_report(results, shown) + "\n")
     plot(results, out / "mapping.png")
@@ -193,6 +198,8 @@ def run_job(params: dict[str, Any], out: Path, options) -> dict[str, Any]:
 
     check_params("mapping", params, DEFAULTS)
     merged = {**DEFAULTS, **params}
+    for key, minimum in (("train", 100), ("trials", 2), ("partner_trials", 2)):  # before --quick caps them
+        positive_int(merged[key], key, minimum)
     if options.quick:
         merged.update(train=min(merged["train"], 20_000), trials=min(merged["trials"], 20),
                       partner_trials=min(merged["partner_trials"], 30))

@@ -7,6 +7,8 @@ published numbers come from the 24 values 0..23 (as Java's nextInt(24) gives), s
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
 from sitrobot.errors import UsageError
@@ -42,3 +44,15 @@ def seed_value(value: object) -> int:
     if isinstance(value, bool) or not isinstance(value, int) or value < 0:
         raise UsageError(f"seed must be a non-negative integer, got {value!r}")
     return value
+
+
+def output_folder(out: str | Path) -> Path:
+    """`out` as a folder that exists (made if missing); UsageError naming it when it cannot be."""
+    out = Path(out)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except FileExistsError:
+        raise UsageError(f"output folder {out} exists and is not a folder") from None
+    except OSError as error:
+        raise UsageError(f"cannot make output folder {out}: {error.strerror or error}") from None
+    return out

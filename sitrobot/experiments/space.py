@@ -15,7 +15,14 @@ from typing import Any
 
 import numpy as np
 
-from sitrobot.experiments.numerical import best_response, outcome, positive_int, random_matrices, seed_value
+from sitrobot.experiments.numerical import (
+    best_response,
+    outcome,
+    output_folder,
+    positive_int,
+    random_matrices,
+    seed_value,
+)
 from sitrobot.experiments.stats import mean_ci95, paired_p
 from sitrobot.situation import DEFAULT_MAPPING, Mapping, decide_batch, get_convention
 from sitrobot.situation.batch import partner_actions
@@ -109,8 +116,7 @@ def plot(results: dict[str, Any], path: Path) -> None:
 
 
 def write(results: dict[str, Any], out: Path) -> list[str]:
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_folder(out)
     (out / "results.json").write_text(json.dumps(results, indent=1) + "\n")
     plot(results, out / "figure9.png")
     return ["results.json", "figure9.png"]
@@ -125,6 +131,8 @@ def run_job(params: dict[str, Any], out: Path, options) -> dict[str, Any]:
 
     check_params("interdependence_space", params, DEFAULTS)
     merged = {**DEFAULTS, **params}
+    positive_int(merged["trials"], "trials", 2)  # before --quick caps them
+    positive_int(merged["matrices"], "matrices")
     if options.quick:
         merged["trials"], merged["matrices"] = min(merged["trials"], 20), min(merged["matrices"], 200)
     results = space(merged["trials"], merged["matrices"], merged["seed"], merged["convention"])

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from sitrobot.experiments.numerical import outcome, positive_int, random_matrices, seed_value
+from sitrobot.experiments.numerical import outcome, output_folder, positive_int, random_matrices, seed_value
 from sitrobot.experiments.stats import stat_dict
 from sitrobot.situation import AREA_NAMES, TRANSFORMATION_NAMES, analyze_batch, decide_batch, get_convention
 from sitrobot.situation.batch import partner_actions
@@ -161,8 +161,7 @@ def plot(results: dict[str, Any], path: Path) -> None:
 
 
 def write(results: dict[str, Any], out: Path) -> list[str]:
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_folder(out)
     (out / "results.json").write_text(json.dumps(results, indent=2, sort_keys=False) + "\n")
     (out / "table3.md").write_text(markdown(results))
     plot(results, out / "table3.png")
@@ -178,6 +177,7 @@ def run_job(params: dict[str, Any], out: Path, options) -> dict[str, Any]:
 
     check_params("table3", params, DEFAULTS)
     merged = {**DEFAULTS, **params}
+    positive_int(merged["per_area"], "per_area", 2)  # before --quick caps it
     if options.quick:
         merged["per_area"] = min(merged["per_area"], 200)
     results = table3(merged["per_area"], merged["seed"], merged["convention"])

@@ -33,3 +33,40 @@ def test_bad_arguments_exit_2_with_one_line(capsys, tmp_path):
         assert main(argv) == 2
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and message in err, err
+
+
+def test_bad_output_folders_and_quick_job_params_exit_2_with_one_line(capsys, tmp_path):
+    a_file = tmp_path / "taken"
+    a_file.write_text("")
+    spec = tmp_path / "bad.toml"
+    cases = [
+        (["experiment", "table3", "--per-area", "5", "--out", str(a_file)], f"output folder {a_file} exists"),
+        (["experiment", "space", "--trials", "2", "--matrices", "5", "--out", str(a_file)],
+         "is not a folder"),
+        (["experiment", "mapping", "--depths", "1", "--show-depth", "2"],
+         "show_depth must be an integer 0..1"),
+    ]
+    for argv, message in cases:
+        assert main(argv) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and message in err, err
+    # --quick caps sizes: the user's values are checked before the cap, and a spec's `out` must be a folder
+    for body, message in (
+        ('kind = "table3"\n[job.params]\nper_area = "x"', "per_area must be an integer >= 2, got 'x'"),
+        ('kind = "interdependence_space"\n[job.params]\ntrials = [1]', "trials must be an integer >= 2"),
+        ('kind = "mapping"\n[job.params]\ndepths = 3', "depths must be a non-empty list"),
+        (f'kind = "table3"\nout = "{a_file}"', "cannot make output folder"),
+    ):
+        spec.write_text(f'[[job]]\nout = "{tmp_path / "out"}"\n{body}\n' if "out =" not in body
+                        else f"[[job]]\n{body}\n")
+        assert main(["run", str(spec), "--quick", "--json"]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and message in err, err
+
+
+def test_mapping_prints_the_learned_f_at_show_depth_even_if_not_evaluated(capsys, tmp_path):
+    assert main(["experiment", "mapping", "--train", "3000", "--trials", "3", "--matrices", "50",
+                 "--depths", "1,3", "--min-leaf", "50", "--partner-trials", "2", "--interactions", "2",
+                 "--show-depth", "2", "--out", str(tmp_path / "m"), "--json"]) == 0
+    learned = json.loads(capsys.readouterr().out)["finer_f"]["learned_f"]
+    assert learned["depth"] == 2 and 2 <= len(learned["leaves"]) <= 4
