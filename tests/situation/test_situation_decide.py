@@ -81,6 +81,24 @@ def test_mapping_is_replaceable_data():
         Mapping(alpha_threshold=2.0)
 
 
+def test_thresholds_are_inclusive_for_alpha_and_exclusive_for_beta_on_every_path():
+    """alpha_R >= threshold is high interdependence; beta > threshold high correspondence (section 3.4)."""
+    # 2 x 4 by hand: robot row effects +-0.5 (BC_R^2 = 2), column effects (0.5, 0.5, -1, 0) (PC_R^2 = 3),
+    # centred cells' squares sum to 8, so JC_R^2 = 3 and alpha_R = 6 / 8 = 0.75 exactly; beta = 0 exactly
+    robot = np.array([[[3.0, 3, 0, 2], [1, 1, 1, 1]]])
+    human = np.array([[[0.0, 1, 2, 3], [0, 0, 0, 0]]])
+    single = decide(OutcomeMatrix(robot[0], human[0]))
+    assert (single.location.alpha_robot, single.location.beta, single.area) == (0.75, 0.0, "l_hl")
+    assert analyze_batch(robot, human).area_of(0) == "l_hl"
+    # 2x2 (the compiled kernel and numpy): BC_R = PC_R = 1, JC_R = 0 gives alpha_R = 0.5 exactly
+    half = Mapping(alpha_threshold=0.5, f=dict(DEFAULT_MAPPING.f))
+    robot, human = np.array([[[2.0, 1], [1, 0]]]), np.array([[[1.0, 0], [0, 1]]])
+    assert decide(OutcomeMatrix(robot[0], human[0]), mapping=half).location.alpha_robot == 0.5
+    for backend in ("numba", "numpy"):
+        assert analyze_batch(robot, human, mapping=half, backend=backend).area_of(0) != "l_l"
+    assert decide(OutcomeMatrix(robot[0], human[0]), mapping=half).area != "l_l"
+
+
 def test_figure1_reconstruction():
     ind = figure1("independent", victims=4, hazards=3)
     assert ind.robot.tolist() == [[3, 3], [2, 2]] and ind.human.tolist() == [[1.5, 4], [1.5, 4]]
