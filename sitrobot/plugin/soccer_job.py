@@ -159,22 +159,38 @@ def _overlay(controllers: dict[int, Any], goals: dict[str, int]) -> dict[str, st
     return fields
 
 
-def run_job(params: dict[str, Any], out: Path, options: RunOptions) -> dict[str, Any]:
-    check_params(KIND, params, DEFAULTS)
-    p = {**DEFAULTS, **params, **(QUICK if options.quick else {})}
+def _check(p: dict[str, Any]) -> None:
+    """Refuse a bad parameter with one line naming it."""
     for key in ("team_size", "episodes"):
         if not isinstance(p[key], int) or isinstance(p[key], bool) or p[key] < 1:
             raise UsageError(f"job {KIND!r}: {key} must be an integer >= 1, got {p[key]!r}")
     if not 1 <= p["team_size"] <= 11:
         raise UsageError(f"job {KIND!r}: team_size must be between 1 and 11, got {p['team_size']}")
-    for key in ("time_limit_s", "period_s"):
-        if not isinstance(p[key], int | float) or not math.isfinite(p[key]) or p[key] < 0:
-            raise UsageError(f"job {KIND!r}: {key} must be a number of seconds >= 0, got {p[key]!r}")
-    _strategy(p["home_strategy"], "home"), _strategy(p["away_strategy"], "away")
-    import sitrobot  # noqa: F401  (MUJOCO_GL before dm_control loads)
-
+    for key, least in (("time_limit_s", "> 0"), ("period_s", ">= 0")):
+        value = p[key]
+        number = isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+        if not number or value < 0 or (value == 0 and least == "> 0"):
+            raise UsageError(f"job {KIND!r}: {key} must be a number of seconds {least}, got {value!r}")
+    if not isinstance(p["seed"], int) or isinstance(p["seed"], bool) or p["seed"] < 0:
+        raise UsageError(f"job {KIND!r}: seed must be a non-negative integer, got {p['seed']!r}")
+    if not isinstance(p["camera"], str) or not p["camera"]:
+        raise UsageError(f"job {KIND!r}: camera must be a camera name, got {p['camera']!r}")
     if not isinstance(p["mirror"], bool):
         raise UsageError(f"job {KIND!r}: mirror must be true or false, got {p['mirror']!r}")
+    _strategy(p["home_strategy"], "home"), _strategy(p["away_strategy"], "away")
+    from sitrobot.situation import get_convention
+
+    try:
+        get_convention(p["convention"])
+    except ValueError as error:
+        raise UsageError(f"job {KIND!r}: {error}") from None
+
+
+def run_job(params: dict[str, Any], out: Path, options: RunOptions) -> dict[str, Any]:
+    check_params(KIND, params, DEFAULTS)
+    _check({**DEFAULTS, **params})  # the spec's own values, before --quick replaces some of them
+    p = {**DEFAULTS, **params, **(QUICK if options.quick else {})}
+    import sitrobot  # noqa: F401  (MUJOCO_GL before dm_control loads)
     tally = _Tally()
     seeds = np.random.SeedSequence(int(p["seed"])).spawn(p["episodes"])
     games = [(k, seed, swapped) for k, seed in enumerate(seeds) for swapped in ((False, True) if p["mirror"]

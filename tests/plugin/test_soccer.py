@@ -123,11 +123,26 @@ def test_same_seed_same_game(tmp_path):
     ({"episodes": 0}, "episodes must be an integer >= 1, got 0"),
     ({"home_strategy": "telepathy"}, "home_strategy 'telepathy' is neither 'situation' nor a transformation"),
     ({"period_s": -0.5}, "period_s must be a number of seconds >= 0, got -0.5"),
+    ({"time_limit_s": 0}, "time_limit_s must be a number of seconds > 0, got 0"),
+    ({"seed": -3}, "seed must be a non-negative integer, got -3"),
+    ({"seed": "x"}, "seed must be a non-negative integer, got 'x'"),
+    ({"camera": 3}, "camera must be a camera name, got 3"),
+    ({"convention": "mine"}, "job 'plugin_soccer': unknown convention 'mine'; known: kelley, paper"),
 ])
-def test_bad_job_parameters_are_named(tmp_path, params, message):
+@pytest.mark.parametrize("quick", [False, True])
+def test_bad_job_parameters_are_named(tmp_path, params, message, quick):
     with pytest.raises(UsageError) as error:
-        run_job(params, tmp_path, RunOptions())
+        run_job(params, tmp_path, RunOptions(quick=quick))
     assert message in str(error.value)
+
+
+@pytest.mark.parametrize("params, message", [
+    ({"episodes": -1}, "episodes must be an integer >= 1, got -1"),
+    ({"mirror": 3}, "mirror must be true or false, got 3"),
+])
+def test_quick_checks_the_values_it_replaces(tmp_path, params, message):
+    with pytest.raises(UsageError, match=message):
+        run_job(params, tmp_path, RunOptions(quick=True))
 
 
 def test_video_renders_the_first_episode_through_the_video_recorder(tmp_path):
