@@ -44,8 +44,13 @@ def load_matrix(args: argparse.Namespace):
             raise ValueError("give either --file or --robot/--human, not both")
         path = Path(args.file)
         if not path.is_file():
-            raise ValueError(f"matrix file not found: {path}")
-        matrix = OutcomeMatrix.from_json(path.read_text())
+            raise ValueError(f"matrix file not found: {path}" if not path.exists()
+                             else f"matrix file {path} is not a file")
+        try:
+            text = path.read_text(encoding="utf-8")
+        except UnicodeDecodeError:
+            raise ValueError(f"matrix file {path} is not UTF-8 text (a JSON object is expected)") from None
+        matrix = OutcomeMatrix.from_json(text)
         if args.robot_actions or args.human_actions:
             matrix = OutcomeMatrix(matrix.robot, matrix.human, args.robot_actions or matrix.robot_actions,
                                    args.human_actions or matrix.human_actions)

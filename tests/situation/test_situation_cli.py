@@ -55,6 +55,15 @@ def test_analyze_bad_input_exit_2_one_line(capsys, argv, message):
     assert __import__("re").search(message, err)
 
 
+def test_analyze_file_that_is_no_json_text(capsys, tmp_path):
+    binary = tmp_path / "m.json"
+    binary.write_bytes(b"\xff\xfe\x00")
+    for path, message in ((binary, "is not UTF-8 text"), (tmp_path, "is not a file")):
+        code, out, err = run_cli(capsys, "analyze", "--file", str(path))
+        assert code == 2 and out == "" and err.count("\n") == 1
+        assert f"matrix file {path} {message}" in err
+
+
 def test_bench_json(capsys):
     code, out, _ = run_cli(capsys, "bench", "analysis", "--matrices", "20000", "--repeat", "1", "--json")
     data = json.loads(out)
