@@ -185,3 +185,17 @@ def test_bad_arguments_are_refused_at_construction(kwargs, message):
     with pytest.raises(UsageError) as error:
         SituationController(arguments.pop("situation"), arguments.pop("behaviours"), **arguments)
     assert message in str(error.value)
+
+
+@pytest.mark.parametrize("matrix", [HIGH_CORRESPONDENCE, ZERO_SUM, OWN_CHOICE])
+def test_observation_entries_encode_the_decision_of_each_area(matrix):
+    from sitrobot.plugin import decision_arrays
+    from sitrobot.situation import AREA_NAMES, known_transformations
+
+    record = SituationController(fixed(matrix), behaviours()).decision(0.0, None)
+    entries = decision_arrays(record)
+    assert AREA_NAMES[int(entries["situation_area"])] == record.area
+    assert known_transformations()[int(entries["situation_transformation"])] == record.transformation
+    assert int(entries["situation_action"]) == record.action_index
+    np.testing.assert_array_equal(entries["situation_location"],
+                                  [np.nan if v is None else v for v in record.location_tuple()])
