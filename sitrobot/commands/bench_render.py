@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import sys
 import tempfile
 import time
@@ -29,6 +30,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--fps", type=float, default=30.0, help="video frame rate of simulated time (30)")
     parser.add_argument("--keep", metavar="PATH", help="keep the encoded MP4 at PATH")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
+
+
+def _cpu_s(who: int = resource.RUSAGE_SELF) -> float:
+    """User + system CPU time [s] of this process (all threads) or of its finished children."""
+    usage = resource.getrusage(who)
+    return usage.ru_utime + usage.ru_stime
 
 
 _WARMUP = 5  # frames rendered before timing starts, in both measurements
@@ -77,14 +84,15 @@ def run(args: argparse.Namespace) -> int:
         overlay = Overlay(args.height)
         for _ in range(_WARMUP):  # context creation, first-frame work
             overlay.draw(view.render().copy(), hud)
-        render_time = 0.0
+        render_time = render_cpu = 0.0
         for _ in range(args.frames):
             drive(scene, physics)
             for _ in range(_STEPS_PER_FRAME):
                 physics.step()
-            start = time.perf_counter()
+            start, cpu = time.perf_counter(), _cpu_s()
             overlay.draw(view.render().copy(), hud)
             render_time += time.perf_counter() - start
+            render_cpu += _cpu_s() - cpu
         view.close()
 
         # The same scene goes on driving for the second measurement (building it again costs ~1 s).
@@ -92,7 +100,8 @@ def run(args: argparse.Namespace) -> int:
         path = Path(args.keep) if args.keep else Path(folder) / "bench.mp4"
         recorder = VideoRecorder(path, fps=args.fps, width=args.width, height=args.height,
                                  camera=args.camera, quality=args.quality)
-        encode_time = 0.0
+        encode_time = encode_cpu = 0.0
+        encoder_cpu = _cpu_s(resource.RUSAGE_CHILDREN)
         dt = 1.0 / args.fps
         total = args.frames + _WARMUP
         while recorder.frames < total:
@@ -100,13 +109,16 @@ def run(args: argparse.Namespace) -> int:
             target = physics.data.time + dt
             while physics.data.time < target - 1e-9:
                 physics.step()
-            start = time.perf_counter()
+            start, cpu = time.perf_counter(), _cpu_s()
             recorder.capture(physics, hud)
             if recorder.frames > _WARMUP:  # the first frames pay for context and encoder start-up
                 encode_time += time.perf_counter() - start
-        start = time.perf_counter()
+                encode_cpu += _cpu_s() - cpu
+        start, cpu = time.perf_counter(), _cpu_s()
         recorder.close()  # the encoder's flush of its last frames counts
         encode_time += time.perf_counter() - start
+        encode_cpu += _cpu_s() - cpu
+        encoder_cpu = _cpu_s(resource.RUSAGE_CHILDREN) - encoder_cpu  # ffmpeg, all its frames
     size = path.stat().st_size
     if not args.keep:
         path.unlink()
@@ -117,6 +129,11 @@ def run(args: argparse.Namespace) -> int:
         "frames": args.frames,
         "fps_render": round(args.frames / render_time, 1),
         "fps_with_encoding": round((recorder.frames - _WARMUP) / encode_time, 1),
+        # CPU time per frame (this process with Mesa's render threads; + ffmpeg): less sensitive to other
+        # jobs than frames/s; an otherwise idle machine renders at most cpu_count * 1000 / ms frames/s.
+        "cpu_ms_per_frame_render": round(1000 * render_cpu / args.frames, 1),
+        "cpu_ms_per_frame_with_encoding": round(
+            1000 * (encode_cpu / (recorder.frames - _WARMUP) + encoder_cpu / recorder.frames), 1),
         "mp4_bytes": size,
         "target_fps_with_encoding": 40.0,
         "load_average_1min": round(os.getloadavg()[0], 2),
@@ -131,6 +148,8 @@ def run(args: argparse.Namespace) -> int:
         print(f"  fps_render         {figures['fps_render']:7.1f} frames/s (render + overlay)")
         print(f"  fps_with_encoding  {figures['fps_with_encoding']:7.1f} frames/s "
               f"(render + overlay + H.264 encode; target >= 40)")
+        print(f"  CPU per frame      {figures['cpu_ms_per_frame_render']:7.1f} ms render, "
+              f"{figures['cpu_ms_per_frame_with_encoding']:.1f} ms with encoding (all threads + ffmpeg)")
         print(f"  MP4 size           {size / 1024:7.1f} kB for {recorder.duration_s:.1f} s of video")
         print(f"  load average {figures['load_average_1min']} on {figures['cpu_count']} CPUs")
     return 0

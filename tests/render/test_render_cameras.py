@@ -91,5 +91,6 @@ def test_bench_render_reports_both_figures(capsys, tmp_path):
                  "--keep", str(keep)]) == 0
     figures = json.loads(capsys.readouterr().out)
     assert figures["fps_render"] > 0 and figures["fps_with_encoding"] > 0
+    assert figures["cpu_ms_per_frame_render"] > 0 and figures["cpu_ms_per_frame_with_encoding"] > 0
     assert (figures["width"], figures["height"], figures["quality"]) == (96, 72, "fast")
     assert keep.stat().st_size == figures["mp4_bytes"] > 0
