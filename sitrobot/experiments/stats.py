@@ -1,4 +1,8 @@
-"""Small statistics helpers of the numerical experiments: t-intervals and paired tests (scipy)."""
+"""Small statistics helpers of the numerical experiments: t-intervals and paired tests.
+
+Student's t distribution comes from scipy.special (stdtrit: quantile, stdtr: distribution function),
+which imports in a third of the time scipy.stats takes; the values are scipy.stats' own.
+"""
 
 from __future__ import annotations
 
@@ -7,7 +11,7 @@ import numpy as np
 
 def mean_ci95(values: np.ndarray) -> tuple[float, float, int]:
     """(mean, half-width of the two-sided 95% Student-t interval, n) of a 1-D sample."""
-    from scipy import stats
+    from scipy.special import stdtrit
 
     values = np.asarray(values, dtype=np.float64)
     n = int(values.size)
@@ -17,17 +21,19 @@ def mean_ci95(values: np.ndarray) -> tuple[float, float, int]:
     if n == 1:
         return mean, float("nan"), 1
     sem = float(values.std(ddof=1)) / np.sqrt(n)
-    return mean, float(stats.t.ppf(0.975, n - 1) * sem), n
+    return mean, float(stdtrit(n - 1, 0.975) * sem), n
 
 
 def paired_p(a: np.ndarray, b: np.ndarray) -> float:
     """Two-tailed p-value of the paired t-test of equal means (1.0 when the pairs never differ)."""
-    from scipy import stats
+    from scipy.special import stdtr
 
     diff = np.asarray(a, dtype=np.float64) - np.asarray(b, dtype=np.float64)
     if np.all(diff == diff[0]):
         return 1.0 if diff[0] == 0 else 0.0
-    return float(stats.ttest_rel(a, b).pvalue)
+    n = diff.size
+    t = diff.mean() / (diff.std(ddof=1) / np.sqrt(n))
+    return float(2.0 * stdtr(n - 1, -abs(t)))  # as scipy.stats.ttest_rel(a, b).pvalue
 
 
 def stat_dict(values: np.ndarray) -> dict[str, float | int]:
