@@ -122,9 +122,9 @@ class PickCarry:
 
     def summary(self) -> dict:
         """JSON-ready result: action, robot(s), object, success, failure reason, slip, time, the log."""
-        elapsed = None
-        if self.started_s is not None:
-            elapsed = (self.finished_s if self.finished_s is not None else math.nan) - self.started_s
+        elapsed = None  # [s] simulated, from the first step to done (None while running)
+        if self.started_s is not None and self.finished_s is not None:
+            elapsed = self.finished_s - self.started_s
         return {
             "behaviour": self.action,
             "robots": list(self.robots),

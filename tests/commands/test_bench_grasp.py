@@ -1,0 +1,26 @@
+"""`sitrobot bench grasp`: refused input, and (slow) one trial of each kind with the issue's keys."""
+
+import json
+
+import pytest
+
+from sitrobot.cli import main
+
+
+def test_bad_counts_are_one_line_errors(capsys):
+    assert main(["bench", "grasp", "--trials", "0"]) == 2
+    assert capsys.readouterr().err.strip() == "sitrobot bench: error: --trials must be >= 1, got 0"
+    assert main(["bench", "grasp", "--jobs", "0"]) == 2
+    assert "--jobs must be >= 1" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_one_trial_of_each_kind_reports_the_issue_keys(capsys):
+    assert main(["bench", "grasp", "--trials", "1", "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["grasp_mode"] == "friction"
+    assert result["pickup_success_rate"] == 1.0 and result["pickups"] == 2
+    assert result["joint_carry_success_rate"] == 1.0
+    assert result["solo_heavy_lift_success_rate"] == 0.0
+    assert 0 < result["max_carry_slip_m"] < 0.01
+    assert set(result["mean_sim_time_s"]) == {"pickup", "joint_carry", "solo_heavy"}
