@@ -72,11 +72,12 @@ def test_sitrobot_trial_writes_the_episode_as_video(tmp_path, capsys):
     assert result["video"]["frames"] == frames == len(decoded_frames(path)[1])
 
 
-def test_experiment_cleanup_videos_names_the_first_trials(tmp_path, capsys):
+def test_experiment_cleanup_videos_names_the_trials_videos(tmp_path, capsys):
+    # (which trials get one is RecordingTrial's job, tested above with a cheaper episode)
     from sitrobot.cli import main
 
     out = tmp_path / "run"
-    assert main(["experiment", "cleanup", "--trials", "2", "--videos", "1", "--time-limit", "0.2",
+    assert main(["experiment", "cleanup", "--trials", "1", "--videos", "1", "--time-limit", "0.2",
                  "--out", str(out), "--no-progress", "--width", "64", "--height", "48", "--json"]) == 0
     capsys.readouterr()
     names = sorted(p.name for p in out.glob("*.mp4"))
