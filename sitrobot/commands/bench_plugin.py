@@ -85,8 +85,8 @@ def _run_plugin(steps: int, period: float, seed: int) -> tuple[float, object]:
 def run(args: argparse.Namespace) -> int:
     from sitrobot.errors import UsageError
 
-    if args.steps < 1 or args.repeats < 1 or args.period < 0:
-        raise UsageError("--steps and --repeats must be >= 1 and --period >= 0")
+    if args.steps < 1 or args.repeats < 1 or not 0 <= args.period < float("inf"):  # NaN fails too
+        raise UsageError("--steps and --repeats must be >= 1 and --period a finite number >= 0")
     import numpy as np
 
     import sitrobot  # noqa: F401  (MUJOCO_GL before dm_control loads)

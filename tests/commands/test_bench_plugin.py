@@ -18,3 +18,10 @@ def test_bench_plugin_reports_rates_and_overheads(capsys):
 def test_bench_plugin_refuses_bad_counts(capsys):
     assert main(["bench", "plugin", "--steps", "0"]) == 2
     assert "--steps and --repeats must be >= 1" in capsys.readouterr().err
+
+
+def test_bench_plugin_refuses_a_period_that_is_not_finite_before_running(capsys):
+    for period in ("nan", "inf"):
+        assert main(["bench", "plugin", "--period", period]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and "--period a finite number >= 0" in err
