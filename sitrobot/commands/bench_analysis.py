@@ -40,6 +40,8 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"--matrices must be at least 1000, got {args.matrices}")
     if args.repeat < 1:
         raise UsageError(f"--repeat must be at least 1, got {args.repeat}")
+    if args.seed < 0:
+        raise UsageError(f"--seed must be a non-negative integer, got {args.seed}")
     import numpy as np
 
     from sitrobot.situation import DEFAULT_MAPPING, OutcomeMatrix, analyze, analyze_batch

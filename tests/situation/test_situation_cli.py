@@ -68,6 +68,11 @@ def test_bench_json(capsys):
     code, out, _ = run_cli(capsys, "bench", "analysis", "--matrices", "20000", "--repeat", "1", "--json")
     data = json.loads(out)
     assert code == 0 and data["batch_2x2_per_s"] > 0 and data["scalar_per_s"] > 0
+    for argv, message in ((["--matrices", "10"], "--matrices must be at least 1000"),
+                          (["--repeat", "0"], "--repeat must be at least 1"),
+                          (["--seed", "-1"], "--seed must be a non-negative integer, got -1")):
+        code, out, err = run_cli(capsys, "bench", "analysis", *argv)
+        assert code == 2 and out == "" and err.count("\n") == 1 and message in err
 
 
 def test_figure1_sweep_job(tmp_path):
