@@ -209,11 +209,15 @@ class CleanupRescue(composer.Task):
         }
 
     def failures(self) -> dict[str, str]:
-        """Each robot's behaviour failure reason ("" when none)."""
+        """Each robot's behaviour failure reason ("" when none); a behaviour still running when the
+        episode ended was cut off by the time limit."""
         out = {}
         for key, name in (("robot", ROBOT), ("operator", OPERATOR)):
             behaviour = self.episode.behaviours.get(name)
-            out[key] = "" if behaviour is None else str(getattr(behaviour, "failure_reason", "") or "")
+            reason = "" if behaviour is None else str(getattr(behaviour, "failure_reason", "") or "")
+            if behaviour is not None and not reason and not behaviour.done:
+                reason = f"time limit ({self.config.time_limit_s:g} s) reached in state {behaviour.state!r}"
+            out[key] = reason
         return out
 
 

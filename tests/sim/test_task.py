@@ -65,3 +65,4 @@ def test_the_reward_is_the_robots_outcome_at_the_last_step():
     assert len(rewards) == 10 and rewards[:-1] == [0.0] * 9
     assert rewards[-1] == task.outcomes(env.physics)["autonomous"] == 0.0  # nothing delivered in 0.5 s
     assert timestep.discount == 1.0  # truncated by the time limit, not terminated
+    assert task.failures()["robot"].startswith("time limit (0.5 s) reached in state")
