@@ -61,7 +61,7 @@ class TrialConfig:
     victims: tuple[int, int] = (1, MAX_PER_KIND)
     hazards: tuple[int, int] = (1, MAX_PER_KIND)
     perception: str = "state"
-    time_limit_s: float = 120.0
+    time_limit_s: float = 180.0  # a trial takes ~55 s; the limit only stops robots that are stuck
     convention: str = "kelley"
 
     def __post_init__(self) -> None:
