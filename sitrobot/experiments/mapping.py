@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from sitrobot.errors import UsageError
-from sitrobot.experiments.numerical import output_folder, positive_int, random_matrices, seed_value
+from sitrobot.experiments.numerical import at_most, output_folder, positive_int, random_matrices, seed_value
 from sitrobot.experiments.partner_model import interact
 from sitrobot.experiments.space import strategy_outcomes, trial_matrices
 from sitrobot.experiments.stats import mean_ci95, paired_p
@@ -123,6 +123,10 @@ def mapping_experiment(train: int = 200_000, trials: int = 100, matrices: int = 
     min_leaf = positive_int(min_leaf, "min_leaf")
     partner_trials = positive_int(partner_trials, "partner_trials", 2)
     interactions = positive_int(interactions, "interactions")
+    at_most(train, "train")
+    at_most(trials * matrices, "trials x matrices")
+    at_most(len(TRANSFORMATION_NAMES) * partner_trials * interactions,
+            "9 partner types x partner_trials x interactions")
     seed = seed_value(seed)
     convention = get_convention(convention).name
     seeds = np.random.SeedSequence(seed).spawn(3)

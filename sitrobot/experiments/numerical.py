@@ -34,6 +34,17 @@ def best_response(robot: np.ndarray, human_actions: np.ndarray) -> np.ndarray:
     return robot[k, :, human_actions].max(axis=-1)
 
 
+# The most random matrices one experiment holds at once (~300 bytes each with their outcomes): beyond
+# it a run would exhaust a machine like this one's memory, so such sizes are refused as bad input.
+MAX_MATRICES = 5_000_000
+
+
+def at_most(count: int, what: str, limit: int = MAX_MATRICES) -> None:
+    """UsageError when `count` matrices (described by `what`) exceed `limit`."""
+    if count > limit:
+        raise UsageError(f"{what} = {count:,} matrices, more than the {limit:,} that fit in memory at once")
+
+
 def positive_int(value: object, name: str, minimum: int = 1) -> int:
     if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
         raise UsageError(f"{name} must be an integer >= {minimum}, got {value!r}")

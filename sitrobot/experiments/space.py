@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from sitrobot.experiments.numerical import (
+    at_most,
     best_response,
     outcome,
     output_folder,
@@ -67,6 +68,7 @@ def space(trials: int = 100, matrices: int = 1000, seed: int = 2008, convention:
     """The results.json object of the experiment."""
     trials = positive_int(trials, "trials", 2)
     matrices = positive_int(matrices, "matrices")
+    at_most(trials * matrices, "trials x matrices")
     seed = seed_value(seed)
     convention = get_convention(convention).name
     robot, human = trial_matrices(seed, trials, matrices)

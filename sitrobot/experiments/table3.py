@@ -15,7 +15,14 @@ from typing import Any
 
 import numpy as np
 
-from sitrobot.experiments.numerical import outcome, output_folder, positive_int, random_matrices, seed_value
+from sitrobot.experiments.numerical import (
+    at_most,
+    outcome,
+    output_folder,
+    positive_int,
+    random_matrices,
+    seed_value,
+)
 from sitrobot.experiments.stats import stat_dict
 from sitrobot.situation import AREA_NAMES, TRANSFORMATION_NAMES, analyze_batch, decide_batch, get_convention
 from sitrobot.situation.batch import partner_actions
@@ -73,6 +80,7 @@ def derive_mapping(areas: dict[str, dict[str, dict[str, float]]]) -> dict[str, s
 def table3(per_area: int = 1000, seed: int = 2008, convention: str = "kelley") -> dict[str, Any]:
     """The results.json object of the experiment."""
     per_area = positive_int(per_area, "per_area", 2)
+    at_most(4 * per_area, "4 x per_area (the matrices drawn per round)")
     seed = seed_value(seed)
     convention = get_convention(convention).name
     rng = np.random.default_rng(np.random.SeedSequence(seed))

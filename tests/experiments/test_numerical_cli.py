@@ -29,6 +29,12 @@ def test_bad_arguments_exit_2_with_one_line(capsys, tmp_path):
         (["experiment", "space", "--trials", "1"], "trials must be an integer >= 2"),
         (["experiment", "mapping", "--depths", "1,x"], "--depths must be integers"),
         (["experiment", "table3", "--seed", "-1", "--out", str(tmp_path)], "seed must be a non-negative"),
+        # sizes that would exhaust memory are bad input too, refused before anything is drawn
+        (["experiment", "table3", "--per-area", "10000000"], "4 x per_area (the matrices drawn per round) = "
+                                                              "40,000,000 matrices, more than the 5,000,000"),
+        (["experiment", "space", "--trials", "10000"], "trials x matrices = 10,000,000 matrices"),
+        (["experiment", "mapping", "--partner-trials", "20000"],
+         "9 partner types x partner_trials x interactions = 9,000,000 matrices"),
     ):
         assert main(argv) == 2
         err = capsys.readouterr().err
