@@ -36,8 +36,8 @@ def _best(function, repeat: int) -> float:
 def run(args: argparse.Namespace) -> int:
     from sitrobot.errors import UsageError
 
-    if args.matrices < 1000:
-        raise UsageError(f"--matrices must be at least 1000, got {args.matrices}")
+    if not 1000 <= args.matrices <= 20_000_000:  # 20 M: ~2.6 GB of inputs, what memory here allows
+        raise UsageError(f"--matrices must be between 1,000 and 20,000,000, got {args.matrices:,}")
     if args.repeat < 1:
         raise UsageError(f"--repeat must be at least 1, got {args.repeat}")
     if args.seed < 0:

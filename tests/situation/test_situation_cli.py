@@ -68,7 +68,8 @@ def test_bench_json(capsys):
     code, out, _ = run_cli(capsys, "bench", "analysis", "--matrices", "20000", "--repeat", "1", "--json")
     data = json.loads(out)
     assert code == 0 and data["batch_2x2_per_s"] > 0 and data["scalar_per_s"] > 0
-    for argv, message in ((["--matrices", "10"], "--matrices must be at least 1000"),
+    for argv, message in ((["--matrices", "10"], "--matrices must be between 1,000 and 20,000,000, got 10"),
+                          (["--matrices", "10000000000"], "got 10,000,000,000"),
                           (["--repeat", "0"], "--repeat must be at least 1"),
                           (["--seed", "-1"], "--seed must be a non-negative integer, got -1")):
         code, out, err = run_cli(capsys, "bench", "analysis", *argv)
