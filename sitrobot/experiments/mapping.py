@@ -64,7 +64,8 @@ def finer_f(train: int, trials: int, matrices: int, depths: list[int], min_leaf:
         actions = decide_batch(r_test, h_test, convention, mapping=tree).actions
         net = per_trial(r_test[k, actions, partner])
         sizes.append({"depth": depth, "leaves": len(tree.leaves), **_ci(net),
-                      "gap_closed": float((net.mean() - paper.mean()) / gap),
+                      # None when the paper's f already reaches max_possible (no gap to close)
+                      "gap_closed": float((net.mean() - paper.mean()) / gap) if gap > 0 else None,
                       "p_vs_paper_f": paired_p(net, paper),
                       "transformations_used": sorted(set(tree.leaves))})
     shown_tree = deepest.truncated(show_depth)  # greedy growth: the same tree as fitting that depth
@@ -144,9 +145,10 @@ def text_report(results: dict[str, Any], shown: str) -> str:
              f"  paper's f (3 areas)  {f['paper_f']['mean']:9.1f} ± {f['paper_f']['ci95']:.1f}",
              f"  max_possible         {f['max_possible']['mean']:9.1f} ± {f['max_possible']['ci95']:.1f}"]
     for s in f["sizes"]:
+        closed = "-" if s["gap_closed"] is None else f"{100 * s['gap_closed']:.1f}%"
         lines.append(f"  tree depth {s['depth']:2d} ({s['leaves']:3d} leaves) "
                      f"{s['mean']:9.1f} ± {s['ci95']:.1f}"
-                     f"   gap closed {100 * s['gap_closed']:5.1f}%   p vs paper's f {s['p_vs_paper_f']:.1e}")
+                     f"   gap closed {closed:>6s}   p vs paper's f {s['p_vs_paper_f']:.1e}")
     if shown:
         lines += [f"learned f at depth {f['learned_f']['depth']}:", *("  " + r for r in shown.splitlines())]
     p = results["partner_aware"]
@@ -171,7 +173,8 @@ def plot(results: dict[str, Any], path: Path) -> None:
 
     fig, (left, right) = plt.subplots(1, 2, figsize=(12, 4.2))
     sizes = results["finer_f"]["sizes"]
-    left.plot([s["leaves"] for s in sizes], [100 * s["gap_closed"] for s in sizes], "o-")
+    left.plot([s["leaves"] for s in sizes], [np.nan if s["gap_closed"] is None else 100 * s["gap_closed"]
+                                             for s in sizes], "o-")
     left.set_xscale("log", base=2)
     left.set_xlabel("leaves of the learned f (areas of interdependence space)")
     left.set_ylabel("% of the gap paper's f -> max_possible closed")

@@ -1,5 +1,7 @@
 """The finer learned f (decision tree) and the partner-aware robot."""
 
+import json
+
 import numpy as np
 import pytest
 
@@ -57,3 +59,13 @@ def test_small_experiment_finer_f_beats_paper_f_and_job_refuses_bad_params(tmp_p
         run_job({"tree": 3}, tmp_path, RunOptions())
     with pytest.raises(ValueError, match="depths must be a non-empty list"):
         mapping_experiment(depths=[])
+
+
+def test_no_gap_to_close_is_reported_as_none_not_infinity():
+    # seed 2008, 2 held-out trials of 1 matrix: the paper's f already plays the best response in both
+    results, _ = mapping_experiment(train=100, trials=2, matrices=1, depths=[0], partner_trials=2,
+                                    interactions=1, seed=2008)
+    finer = results["finer_f"]
+    assert finer["paper_f"]["mean"] == finer["max_possible"]["mean"]
+    assert finer["sizes"][0]["gap_closed"] is None
+    json.dumps(results, allow_nan=False)  # strict JSON: no Infinity / NaN
