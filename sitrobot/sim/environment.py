@@ -28,7 +28,21 @@ _INTERNALS = ("_hooks", "_observation_updater", "_physics", "_physics_proxy", "_
 
 
 class Environment(composer.Environment):
-    """`composer.Environment` with batched substeps where they cannot be told apart (see module doc)."""
+    """`composer.Environment` with batched substeps where they cannot be told apart (see module doc).
+
+    It also skips the second compilation composer does at the first reset when no task or entity
+    overrides ``initialize_episode_mjcf`` (the model cannot have changed since the constructor compiled
+    it) and ``recompile_mjcf_every_episode`` is False: building a trial then compiles its scene once.
+    """
+
+    def __init__(self, task, *args, **kwargs):
+        super().__init__(task, *args, **kwargs)
+        static = type(task).initialize_episode_mjcf is composer.Task.initialize_episode_mjcf and all(
+            type(entity).initialize_episode_mjcf is composer.Entity.initialize_episode_mjcf
+            for entity in task.root_entity.iter_entities()
+        )
+        if static and not getattr(self, "_recompile_mjcf_every_episode", True):
+            self._mjcf_never_compiled = False  # composer's constructor compiled this very model
 
     @property
     def batched(self) -> bool:

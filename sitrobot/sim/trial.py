@@ -48,7 +48,7 @@ def make_environment(
     random_state = np.random.RandomState(child_seed(seed, _SCENE).generate_state(4))
     env = Environment(
         task, time_limit=config.time_limit_s, random_state=random_state, strip_singleton_obs_buffer_dim=True,
-        raise_exception_on_physics_error=True,
+        raise_exception_on_physics_error=True, recompile_mjcf_every_episode=False,
     )
     return env, task
 

@@ -48,3 +48,18 @@ def test_a_substep_hook_gets_composers_own_stepping():
     env, _, _ = _run(Environment, _WithSubstepHook, steps=2)
     assert not env.batched
     assert env.task.substeps == 2 * env.task.physics_steps_per_control_step
+
+
+def test_a_static_model_is_compiled_once_and_episodes_still_reset():
+    task = CleanupRescue(CONFIG, 1, 1)
+    env = Environment(task, time_limit=1.0, random_state=np.random.RandomState(2),
+                      recompile_mjcf_every_episode=False)
+    physics = env.physics
+    env.reset()
+    assert env.physics is physics  # the constructor's compilation serves the first episode
+    first = env.physics.data.qpos.copy()
+    for _ in range(3):
+        env.step(np.zeros(0))
+    env.reset()  # a second episode: new placements from the same random_state stream
+    assert env.physics.data.time == 0.0
+    assert not np.array_equal(env.physics.data.qpos, first)
