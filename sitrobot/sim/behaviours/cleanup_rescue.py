@@ -190,8 +190,15 @@ class PickCarry:
 
     def _on_timeout(self, physics, now: float) -> None:
         spec = self.machine.specs[self.state]
+        if self.state == "pre_grasp":
+            self.attempts += 1  # an arm that cannot reach the handle uses up an attempt too
         if self.state in ("grasp", "lift", "pre_grasp") and self.attempts < self.params.grasp_attempts:
             self._retry(physics, now, spec.timeout_reason)
+            return
+        if self.state == "retreat" and not self._regrasp:
+            # the prop is down and let go: not backing the full distance is no failure, go home
+            self._leg = None
+            self._go("return", now, f"retreat: {spec.timeout_reason}; going home anyway", "path")
             return
         self._fail(physics, now, f"{self.state}: {spec.timeout_reason}"
                    + (f" ({self.object_name})" if self.object_name else ""))

@@ -32,6 +32,8 @@ ACTIONS: dict[str, tuple[str, str]] = {"cleanup": ("hazard", "disposal"), "rescu
 ROBOT_RADIUS_M = 0.34  # [m] disc bounding the base (0.5 x 0.5 m with wheels)
 STALL_S = 3.0  # [s] without 5 cm of progress toward a goal counts as stuck
 YIELD_GAP_M = 0.4  # [m] the later robot waits while the earlier one is this close ahead
+SAFETY_GAP_M = 0.2  # [m] any robot stops rather than drive closer than this to the other one
+YIELD_CARRY_GAP_M = 0.7  # [m] the same when either carries a prop (props swing wide in turns)
 CARRY_RADIUS_M = 0.45  # [m] planning radius while carrying (the prop rides ahead of the base)
 
 
@@ -233,7 +235,7 @@ class NavLeg:
         if self.follower is None or now - self.planned_at > self.context.params.replan_s:
             self._plan(physics, now, pose)
         v, omega = self._follow(physics, pose, point)
-        if v > 0 and self._must_yield(physics, pose):
+        if (v > 0 and self._must_yield(physics, pose)) or self._sweep_blocked(physics, pose, v, omega):
             v, omega = 0.0, 0.0
         io.drive(physics, v, omega, dt, self.accel)
         return False
@@ -246,12 +248,42 @@ class NavLeg:
             discs.append((prop.position(physics)[:2], math.hypot(prop.half_x, prop.half_y)))
         return discs
 
+    def _sweep_blocked(self, physics, pose, v: float, omega: float) -> bool:
+        """While carrying and turning more than driving, whether the other robot or its prop lies in
+        the disc the carried prop sweeps round the base (then wait: a swinging prop would hit it)."""
+        prop = self.context.carried.get(self.robot)
+        if prop is None:
+            return False
+        base = np.asarray(pose[:2], dtype=float)
+        sweep = float(np.hypot(*(prop.position(physics)[:2] - base))) + math.hypot(prop.half_x, prop.half_y)
+        if abs(omega) * sweep <= abs(v):
+            return False
+        for other in self.context.robots:
+            if other == self.robot:
+                continue
+            other_pose = self.context.robots[other].base_pose(physics)
+            for centre, radius in self._footprint(physics, other, other_pose):
+                if float(np.hypot(*(centre - base))) - radius < sweep + 0.1:
+                    return True
+        return False
+
     def _must_yield(self, physics, pose) -> bool:
         """A traffic rule between the two robots: the later-listed robot waits while a robot listed
-        before it (with what it carries) is close ahead of it; the earlier one plans around it."""
+        before it (with what it carries) is close ahead of it, or close on any side when either carries
+        a prop; the earlier one plans around it."""
         names = list(self.context.robots)
         mine = self._footprint(physics, self.robot, pose)
         forward = np.array([math.cos(pose[2]), math.sin(pose[2])])
+        for other in names:  # whoever has the right of way: never drive into the other robot
+            if other == self.robot:
+                continue
+            theirs = self._footprint(physics, other, self.context.robots[other].base_pose(physics))
+            for centre, radius in mine:
+                for other_centre, other_radius in theirs:
+                    offset = other_centre - centre
+                    if (float(np.hypot(*offset)) - radius - other_radius < SAFETY_GAP_M
+                            and float(np.dot(offset, forward)) > 0.0):
+                        return True
         for other in names[: names.index(self.robot)]:
             if abs(self.context.robots[other].twist[0]) < 0.05:
                 continue  # a robot standing still is an obstacle to plan around, not one to wait for
@@ -260,8 +292,10 @@ class NavLeg:
                 for other_centre, other_radius in theirs:
                     offset = other_centre - centre
                     gap = float(np.hypot(*offset)) - radius - other_radius
-                    ahead = float(np.dot(offset, forward)) > 0.5 * float(np.hypot(*offset))
-                    if gap < YIELD_GAP_M and ahead:
+                    carrying = self.robot in self.context.carried or other in self.context.carried
+                    if carrying and gap < YIELD_CARRY_GAP_M:
+                        return True  # a carried prop swings wide: keep away on every side
+                    if gap < YIELD_GAP_M and float(np.dot(offset, forward)) > 0.0:
                         return True
         return False
 

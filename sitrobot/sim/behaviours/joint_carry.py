@@ -154,8 +154,15 @@ class JointCarry:
                 arm.slip.update(arm.io.site_matrix(physics), self.prop.handle_matrix(physics, arm.handle))
         if self.machine.timed_out(now):
             spec = self.machine.specs[self.state]
+            if self.state == "pre_grasp":
+                self.attempts += 1  # arms that cannot reach the handles use up an attempt too
             if self.state in ("pre_grasp", "grasp", "lift") and self.attempts < self.params.grasp_attempts:
                 self._retry(physics, now, spec.timeout_reason)
+            elif self.state == "retreat":  # the prop is down and let go: go home anyway
+                for arm in self.arms:
+                    arm.io.stop(physics)
+                    arm.leg = None
+                self._go("return", now, f"retreat: {spec.timeout_reason}; going home anyway")
             else:
                 self._fail(physics, now, f"{self.state}: {spec.timeout_reason} ({self.object_name})")
             return
