@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from collections.abc import Sequence
 
@@ -30,7 +31,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
 
 # `sitrobot experiment NAME`: name -> (module, help)
 EXPERIMENTS: dict[str, tuple[str, str]] = {
-    "cleanup": ("sitrobot.commands.experiment_cleanup", "Figure 8: the cleanup-and-rescue experiment (physics)"),
+    "cleanup": ("sitrobot.commands.experiment_cleanup", "Figure 8: cleanup and rescue (physics)"),
     "table3": ("sitrobot.commands.experiment_table3", "Table 3: mean outcome per transformation and area"),
     "space": ("sitrobot.commands.experiment_space", "Figure 9: situation analysis vs controls, whole space"),
     "mapping": ("sitrobot.commands.experiment_mapping", "beyond the paper: finer f, partner-aware robot"),
@@ -86,7 +87,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        return int(_load(args._module).run(args) or 0)
+        status = int(_load(args._module).run(args) or 0)
+        sys.stdout.flush()
+        return status
+    except BrokenPipeError:
+        # The reader of our output went away (e.g. `| head`): not an error of ours, and no traceback
+        # when Python flushes stdout at exit.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
     except (SitrobotError, ValueError, FileNotFoundError, KeyError) as error:
         message = error.args[0] if isinstance(error, KeyError) and error.args else error
         print(f"sitrobot {args.verb}: error: {message}", file=sys.stderr)
