@@ -269,8 +269,8 @@ class NavLeg:
 
     def _must_yield(self, physics, pose) -> bool:
         """A traffic rule between the two robots: the later-listed robot waits while a robot listed
-        before it (with what it carries) is close ahead of it, or close on any side when either carries
-        a prop; the earlier one plans around it."""
+        before it (with what it carries) is close ahead of it (closer still when either carries a prop,
+        which swings wide in turns); the earlier one plans around it."""
         names = list(self.context.robots)
         mine = self._footprint(physics, self.robot, pose)
         forward = np.array([math.cos(pose[2]), math.sin(pose[2])])
@@ -293,9 +293,8 @@ class NavLeg:
                     offset = other_centre - centre
                     gap = float(np.hypot(*offset)) - radius - other_radius
                     carrying = self.robot in self.context.carried or other in self.context.carried
-                    if carrying and gap < YIELD_CARRY_GAP_M:
-                        return True  # a carried prop swings wide: keep away on every side
-                    if gap < YIELD_GAP_M and float(np.dot(offset, forward)) > 0.0:
+                    ahead = float(np.dot(offset, forward)) > 0.0
+                    if ahead and gap < (YIELD_CARRY_GAP_M if carrying else YIELD_GAP_M):
                         return True
         return False
 
