@@ -3,6 +3,7 @@ PYTHON ?= python3
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
 export MUJOCO_GL ?= egl
+JOBS   ?= $(shell nproc 2>/dev/null || echo 1)
 
 .PHONY: run test install dev lint clean
 
@@ -22,7 +23,7 @@ install: $(VENV)/.installed
 dev: $(VENV)/.installed-dev
 
 run: install
-	$(VENV)/bin/sitrobot run tasks/paper.toml
+	$(VENV)/bin/sitrobot run tasks/paper.toml --jobs $(JOBS)
 
 test: dev
 	$(PY) -m pytest -q -n 2
