@@ -139,6 +139,8 @@ def run_benchmark(trials: int, seed: int, jobs: int = 1, progress=None) -> dict:
             kind: round(max((r["max_slip_m"] for r in carried if r["trial"] == kind), default=0.0), 5)
             for kind in ("pickup", "joint")
         },
+        "max_carry_slip_m_delivered": round(max((r["max_slip_m"] for r in carried if r["success"]),
+                                                default=0.0), 5),
         "median_carry_slip_m": round(float(np.median([r["max_slip_m"] for r in carried] or [0.0])), 5),
         "mean_sim_time_s": {"pickup": mean_time(of("pickup")), "joint_carry": mean_time(of("joint")),
                             "solo_heavy": mean_time(of("solo_heavy"))},
