@@ -135,11 +135,16 @@ FIGURES: list[Callable[[argparse.Namespace], dict]] = [
 ]
 
 
+MAX_SECONDS = 3600.0  # [s] simulated: an hour of the scene is ~10 min of wall time at ~3000 steps/s
+
+
 def run(args: argparse.Namespace) -> int:
     from sitrobot.errors import UsageError
 
-    if not args.seconds > 0:
-        raise UsageError(f"--seconds must be > 0, got {args.seconds}")
+    if not 0 < args.seconds <= MAX_SECONDS:  # NaN fails too; inf was an OverflowError traceback
+        raise UsageError(f"--seconds must lie in (0, {MAX_SECONDS:g}] simulated seconds, got {args.seconds}")
+    if args.seed < 0:
+        raise UsageError(f"--seed must be a non-negative integer, got {args.seed}")
     figures: dict = {}
     for figure in FIGURES:
         figures.update(figure(args))

@@ -36,9 +36,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from sitrobot.experiments.cleanup import format_summary, run_experiment
     from sitrobot.render.cli_options import video_settings
-    from sitrobot.sim.trial_config import parse_count_range
+    from sitrobot.sim.trial_config import check_seed, check_time_limit, parse_count_range
 
-    extra = {} if args.time_limit is None else {"time_limit_s": args.time_limit}
+    check_seed(args.seed, "--seed")
+    extra = {}
+    if args.time_limit is not None:
+        extra["time_limit_s"] = check_time_limit(args.time_limit, "--time-limit")
     summary = run_experiment(
         Path(args.out),
         trials=args.trials,

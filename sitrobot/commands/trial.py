@@ -32,9 +32,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def config_from_args(args: argparse.Namespace):
-    from sitrobot.sim.trial_config import TrialConfig, parse_count_range
+    from sitrobot.sim.trial_config import TrialConfig, check_seed, check_time_limit, parse_count_range
 
-    extra = {} if args.time_limit is None else {"time_limit_s": args.time_limit}
+    check_seed(args.seed, "--seed")
+    extra = {}
+    if args.time_limit is not None:
+        extra["time_limit_s"] = check_time_limit(args.time_limit, "--time-limit")
     return TrialConfig(
         condition=args.condition,
         strategy=args.strategy,

@@ -30,8 +30,19 @@ def run(args: argparse.Namespace) -> int:
 
     if args.victims < 0 or args.hazards < 0:
         raise UsageError(f"--victims and --hazards must be >= 0, got {args.victims} and {args.hazards}")
+    if args.seed < 0:
+        raise UsageError(f"--seed must be a non-negative integer, got {args.seed}")
     objects = {"victim_light": args.victims, "victim_heavy": args.victims,
                "hazard_light": args.hazards, "hazard_heavy": args.hazards}
+    # the spawner's area check before building: compiling thousands of props first took minutes
+    from sitrobot.sim.props import prop_geometry
+    from sitrobot.sim.spawner import sample_placements
+
+    try:
+        sample_placements([(prop_geometry(k).half_x_m, prop_geometry(k).half_y_m)
+                           for k, n in objects.items() for _ in range(n)], np.random.RandomState(0))
+    except SitrobotError as error:
+        raise UsageError(f"--victims {args.victims} --hazards {args.hazards}: {error}") from None
     scene = build_scene(objects)
     physics = scene.physics()
     scene.reset(physics, np.random.RandomState(np.random.SeedSequence(args.seed).generate_state(1)[0]))

@@ -173,14 +173,20 @@ JOB_PARAMS = {"trials", "seed", "victims", "hazards", "perception", "time_limit_
 
 def run_job(params: dict[str, Any], out: Path, options: Any) -> dict[str, Any]:
     """The spec job kind "cleanup" (tasks/cleanup_rescue.toml)."""
+    from sitrobot.sim.trial_config import check_seed
     from sitrobot.specs import check_params
 
     check_params("cleanup", params, JOB_PARAMS)
-    trials = int(params.pop("trials", DEFAULT_TRIALS))
+    trials = params.pop("trials", DEFAULT_TRIALS)
+    if isinstance(trials, bool) or not isinstance(trials, int):
+        raise UsageError(f"job 'cleanup': trials must be a whole number, got {trials!r}")
     if options.quick:
         trials = min(trials, 2)
+    seed = check_seed(params.pop("seed", DEFAULT_SEED), "job 'cleanup': seed")
+    scheduler = params.pop("scheduler", None)
+    if scheduler is not None and not isinstance(scheduler, str):
+        raise UsageError(f"job 'cleanup': scheduler must be an address string, got {scheduler!r}")
     summary = run_experiment(
-        out, trials=trials, seed=int(params.pop("seed", DEFAULT_SEED)), jobs=options.jobs,
-        scheduler=params.pop("scheduler", None), progress=True, **params,
+        out, trials=trials, seed=seed, jobs=options.jobs, scheduler=scheduler, progress=True, **params,
     )
     return {**summary, "text": format_summary(summary)}

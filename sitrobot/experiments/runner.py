@@ -36,6 +36,7 @@ TrialFunction = Callable[[Any, np.random.SeedSequence], dict[str, Any]]
 RESULTS_FILE = "results.jsonl"
 MANIFEST_FILE = "manifest.json"
 KEY = "condition_name"  # the record key naming the experiment's condition (trial results may use "condition")
+MAX_TRIALS = 100_000  # per condition: more only exhausts memory spawning seeds (1e10 hung the command)
 SCHEDULER_TIMEOUT_S = 10.0  # how long to wait for a Dask scheduler to answer, in [s]
 
 
@@ -51,8 +52,8 @@ class Trial:
 
 def plan(conditions: Mapping[str, Any], n_trials: int, seed: int) -> list[Trial]:
     """All trials, interleaved by index (k=0 of every condition first) so a partial run stays balanced."""
-    if n_trials < 1:
-        raise UsageError(f"the number of trials must be at least 1, got {n_trials}")
+    if not 1 <= n_trials <= MAX_TRIALS:
+        raise UsageError(f"the number of trials must lie within 1..{MAX_TRIALS}, got {n_trials}")
     if not conditions:
         raise UsageError("an experiment needs at least one condition")
     children = np.random.SeedSequence(seed).spawn(n_trials)
@@ -183,7 +184,10 @@ def run_trials(
     """
     if jobs < 1:
         raise UsageError(f"--jobs must be at least 1, got {jobs}")
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:  # e.g. --out names an existing file
+        raise UsageError(f"cannot make the results folder {out}: {error.strerror or error}") from None
     if manifest is not None:
         check_manifest(out, manifest)
     path = out / RESULTS_FILE
@@ -244,9 +248,10 @@ def _dask(trial_fn: TrialFunction, todo: list[Trial], scheduler: str) -> Iterato
         raise UsageError(
             "--scheduler needs Dask distributed: pip install 'sitrobot[dask]'"
         ) from None
+    _check_address(scheduler)
     try:
         client = Client(scheduler, timeout=SCHEDULER_TIMEOUT_S, set_as_default=False)
-    except (OSError, TimeoutError) as error:
+    except (OSError, TimeoutError, ValueError) as error:
         raise UsageError(f"cannot reach the Dask scheduler at {scheduler}: {error}") from None
     try:
         futures = [client.submit(execute, trial_fn, trial, pure=False) for trial in todo]
@@ -254,3 +259,17 @@ def _dask(trial_fn: TrialFunction, todo: list[Trial], scheduler: str) -> Iterato
             yield future.result()
     finally:
         client.close()
+
+
+def _check_address(scheduler: str) -> None:
+    """Refuse a malformed --scheduler before a Client is made (a half-made Client prints a traceback)."""
+    from distributed.comm.addressing import parse_address, parse_host_port
+
+    try:
+        scheme, location = parse_address(scheduler)
+        if scheme in ("tcp", "tls", "ws", "wss"):
+            parse_host_port(location)
+    except (ValueError, TypeError) as error:
+        raise UsageError(
+            f"--scheduler {scheduler!r} is not a scheduler address like tcp://host:8786: {error}"
+        ) from None

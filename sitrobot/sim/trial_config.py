@@ -16,14 +16,31 @@ MAX_PER_KIND = 6  # the paper's range of victims and of hazards: 1..6 each
 
 def count_range(value: int | tuple[int, int] | list[int], what: str) -> tuple[int, int]:
     """An inclusive (low, high) range of object counts from a count or a pair; refuses bad ranges."""
-    if isinstance(value, bool):
-        raise UsageError(f"{what} must be a count or a range low..high, got {value!r}")
-    low, high = (value, value) if isinstance(value, int) else tuple(value)
-    if not (isinstance(low, int) and isinstance(high, int)):
+    if isinstance(value, int) and not isinstance(value, bool):
+        low, high = value, value
+    elif isinstance(value, (list, tuple)) and len(value) == 2:
+        low, high = value
+    else:
+        raise UsageError(f"{what} must be a count or a [low, high] range, got {value!r}")
+    if not all(isinstance(n, int) and not isinstance(n, bool) for n in (low, high)):
         raise UsageError(f"{what} must be whole numbers, got {value!r}")
     if not 1 <= low <= high <= MAX_PER_KIND:
         raise UsageError(f"{what} must lie within 1..{MAX_PER_KIND} with low <= high, got {low}..{high}")
     return (low, high)
+
+
+def check_time_limit(value: Any, what: str) -> float:
+    """A time limit in [s]: a positive number (infinity allowed: no limit); refuses the rest naming `what`."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
+        raise UsageError(f"{what} must be a positive number of seconds, got {value!r}")
+    return float(value)
+
+
+def check_seed(value: Any, what: str) -> int:
+    """A seed for numpy's SeedSequence: a non-negative whole number; refuses the rest naming `what`."""
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        raise UsageError(f"{what} must be a non-negative integer, got {value!r}")
+    return value
 
 
 def parse_count_range(text: str, what: str) -> tuple[int, int]:
@@ -73,8 +90,7 @@ class TrialConfig:
         _one_of("strategy", self.strategy, ("situation", *TRANSFORMATION_NAMES))
         object.__setattr__(self, "victims", count_range(self.victims, "victims"))
         object.__setattr__(self, "hazards", count_range(self.hazards, "hazards"))
-        if not self.time_limit_s > 0:
-            raise UsageError(f"time_limit_s must be positive, got {self.time_limit_s}")
+        check_time_limit(self.time_limit_s, "time_limit_s")
 
     def to_dict(self) -> dict[str, Any]:
         data = asdict(self)

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from sitrobot.cli import main
 
 
@@ -17,9 +19,36 @@ def test_bench_physics_prints_the_issue_figures(capsys):
     assert figures["drive_speed_rel_error"] < 0.05 and figures["steps_per_s"] > 0
 
 
-def test_bench_physics_refuses_a_non_positive_duration(capsys):
-    assert main(["bench", "physics", "--seconds", "0"]) == 2
-    assert "--seconds must be > 0, got 0.0" in capsys.readouterr().err
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["bench", "physics", "--seconds", "0"], "--seconds must lie in (0, 3600]"),
+        (["bench", "physics", "--seconds", "inf"], "--seconds must lie in (0, 3600]"),  # was a traceback
+        (["bench", "physics", "--seed", "-1"], "--seed must be a non-negative integer"),
+        (["view", "--seed", "-1"], "--seed must be a non-negative integer"),
+        (["view", "--victims", "1000"], "--victims 1000 --hazards 3: 2006 objects need"),  # was minutes
+        (["trial", "--condition", "independent", "--strategy", "max_own", "--seed", "-1"], "--seed must"),
+        (["trial", "--condition", "independent", "--strategy", "max_own", "--time-limit", "0"],
+         "--time-limit must be a positive number of seconds"),
+        (["experiment", "cleanup", "--seed", "-1"], "--seed must be a non-negative integer"),
+        (["experiment", "cleanup", "--time-limit", "nan"], "--time-limit must be a positive number"),
+        (["experiment", "cleanup", "--trials", "10000000000"], "the number of trials must lie within"),
+        (["experiment", "cleanup", "--scheduler", "bogus"], "--scheduler 'bogus' is not a scheduler address"),
+    ],
+)
+def test_bad_input_is_refused_in_one_line(argv, message, capsys, tmp_path):
+    if argv[0] == "experiment":
+        argv = [*argv, "--out", str(tmp_path / "out"), "--no-progress"]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert message in err and len(err.strip().splitlines()) == 1, err
+
+
+def test_experiment_refuses_an_out_that_is_a_file(capsys, tmp_path):
+    (tmp_path / "file").write_text("x")
+    argv = ["experiment", "cleanup", "--out", str(tmp_path / "file"), "--trials", "1", "--no-progress"]
+    assert main(argv) == 2
+    assert "cannot make the results folder" in capsys.readouterr().err
 
 
 def test_view_says_plainly_that_it_needs_a_display(capsys, monkeypatch):

@@ -75,6 +75,27 @@ def test_the_job_refuses_unknown_parameters(tmp_path: Path):
         run_job({"trails": 3}, tmp_path, RunOptions())
 
 
+@pytest.mark.parametrize(
+    ("params", "message"),
+    [
+        ({"trials": 1.5}, "trials must be a whole number"),  # was run as 1 trial
+        ({"trials": True}, "trials must be a whole number"),
+        ({"seed": 1.5}, "seed must be a non-negative integer"),  # was run as seed 1
+        ({"seed": -1}, "seed must be a non-negative integer"),
+        ({"scheduler": 5}, "scheduler must be an address string"),  # was a traceback
+        ({"victims": "a"}, "victims must be a count or a \\[low, high\\] range"),
+        ({"victims": [1, 2, 3]}, "victims must be a count or a"),
+        ({"hazards": 1.5}, "hazards must be a count or a"),  # was a traceback
+        ({"time_limit_s": "x"}, "time_limit_s must be a positive number of seconds"),  # was a traceback
+    ],
+)
+def test_the_job_refuses_bad_values_naming_the_parameter(params, message, tmp_path: Path):
+    from sitrobot.experiments.cleanup import run_job
+
+    with pytest.raises(UsageError, match=message):
+        run_job({"trials": 1, **params}, tmp_path, RunOptions())
+
+
 def _physical(records):
     """Records without what may differ between runs (wall time) or backends (nothing else)."""
     return [{k: v for k, v in r.items() if k != "wall_time_s"} for r in records]

@@ -47,8 +47,10 @@ def test_plan_interleaves_conditions_and_pairs_seeds():
 
 
 def test_plan_refuses_no_trials():
-    with pytest.raises(UsageError, match="at least 1"):
+    with pytest.raises(UsageError, match="must lie within 1..100000, got 0"):
         plan(CONDITIONS, 0, seed=1)
+    with pytest.raises(UsageError, match="must lie within 1..100000, got 100001"):
+        plan(CONDITIONS, 100_001, seed=1)
 
 
 def test_execute_records_a_failure_with_its_reason():
