@@ -42,6 +42,9 @@ def test_plan_interleaves_conditions_and_pairs_seeds():
     ]
     # trial k of each condition sees the same seed, and it does not depend on the number of trials
     assert trials[0].seed.spawn_key == trials[1].seed.spawn_key == (0,)
+    assert trials[0].seed.entropy == trials[1].seed.entropy == 7  # the experiment's seed, for every condition
+    assert draw_trial({"scale": 1}, trials[2].seed) == draw_trial({"scale": 1}, trials[3].seed)
+    assert draw_trial({"scale": 1}, trials[0].seed) != draw_trial({"scale": 1}, trials[2].seed)
     longer = plan(CONDITIONS, 10, seed=7)
     assert draw_trial({"scale": 1}, longer[4].seed) == draw_trial({"scale": 1}, trials[4].seed)
 
