@@ -11,8 +11,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sitrobot.sim.robot import TRACK_M, WHEEL_RADIUS_M
-
 
 @dataclass(frozen=True)
 class DriveResult:
@@ -49,9 +47,7 @@ def drive_trial(v: float, omega: float, duration_s: float = 3.0, window_s: float
     robot.set_pose(physics, position=(0.0, 0.0, 0.0), quaternion=(1.0, 0.0, 0.0, 0.0))
     robot.set_home(physics)
     physics.forward()
-    left = (v - 0.5 * omega * TRACK_M) / WHEEL_RADIUS_M
-    right = (v + 0.5 * omega * TRACK_M) / WHEEL_RADIUS_M
-    robot.set_wheel_speeds(physics, left, right)
+    robot.drive(physics, v, omega)  # the robot's own kinematics, the ones the behaviours use
     dt = physics.model.opt.timestep
     n_total, n_window = int(round(duration_s / dt)), int(round(window_s / dt))
     yaws, positions = [], []

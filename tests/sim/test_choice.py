@@ -25,15 +25,20 @@ def test_situation_analysis_coordinates_in_the_dependent_situation():
     assert choice.cell() == (2.5, 5.0)  # robot V/2, operator V
 
 
-def test_prompt_operator_reads_the_action_from_standard_input():
-    stdin, stdout = io.StringIO("fly\nCLEANUP\n"), io.StringIO()
+@pytest.mark.parametrize(
+    ("typed", "action", "cell"),
+    [("fly\nCLEANUP\n", "cleanup", (4.0, 2.0)),  # robot H, operator H/2
+     ("fly\nr\n", "rescue", (4.0, 3.0))],  # robot H, operator V
+)
+def test_prompt_operator_reads_the_action_from_standard_input(typed, action, cell):
+    stdin, stdout = io.StringIO(typed), io.StringIO()
     choice = choose("independent", victims=3, hazards=4, strategy="max_own", operator="prompt",
                     stdin=stdin, stdout=stdout)
-    assert choice.operator_action == "cleanup"
+    assert choice.operator_action == action
     assert choice.robot_action == "cleanup"
     text = stdout.getvalue()
     assert "'fly' is not an action" in text and text.count("[cleanup/rescue]") == 2
-    assert choice.cell() == (4.0, 2.0)  # robot H, operator H/2
+    assert choice.cell() == cell
 
 
 def test_prompt_operator_without_an_answer_is_a_clear_error():
