@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass
 from typing import Any
 
@@ -30,8 +31,9 @@ def count_range(value: int | tuple[int, int] | list[int], what: str) -> tuple[in
 
 
 def check_time_limit(value: Any, what: str) -> float:
-    """A time limit in [s]: a positive number (infinity allowed: no limit); refuses the rest naming `what`."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
+    """A time limit in [s]: a positive finite number; refuses the rest naming `what` (no infinity: a stuck
+    robot would then run forever, and JSON has no infinity for the manifest and results)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 < value < math.inf:
         raise UsageError(f"{what} must be a positive number of seconds, got {value!r}")
     return float(value)
 

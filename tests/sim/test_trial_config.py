@@ -51,6 +51,7 @@ def test_unparseable_ranges_are_refused(text):
         ("perception", "bogus", "unknown perception 'bogus'; known: state, camera"),
         ("time_limit_s", 0.0, "time_limit_s must be a positive number of seconds"),
         ("time_limit_s", float("nan"), "time_limit_s must be a positive number of seconds"),
+        ("time_limit_s", float("inf"), "time_limit_s must be a positive number of seconds"),
         ("time_limit_s", "x", "time_limit_s must be a positive number of seconds"),
     ],
 )
