@@ -28,6 +28,13 @@ def draw_trial(config: dict, seed: np.random.SeedSequence) -> dict:
     return {"value": value, "scale": config["scale"] * value, "wall_time_s": 0.0}
 
 
+def worker_trial(config: dict, seed: np.random.SeedSequence) -> dict:
+    """draw_trial plus the address of the Dask worker that ran it."""
+    from distributed import get_worker
+
+    return {**draw_trial(config, seed), "worker": get_worker().address}
+
+
 CONDITIONS = {"a": {"scale": 1}, "b": {"scale": 2}}
 
 
@@ -104,8 +111,11 @@ def test_dask_local_cluster_runs_trials(tmp_path: Path):
         dashboard_address=None,
     ) as cluster:
         remote = run_trials(
-            draw_trial, trials, tmp_path / "dask", scheduler=cluster.scheduler_address, progress=False
+            worker_trial, trials, tmp_path / "dask", scheduler=cluster.scheduler_address, progress=False
         )
+        workers = {worker.address for worker in cluster.workers.values()}
+    # the trials really ran on the cluster's worker (outside a worker, get_worker raises: status "error")
+    assert {r["status"] for r in remote} == {"ok"} and {r.pop("worker") for r in remote} <= workers
     assert _strip(remote) == _strip(serial)
     assert len(read_results(tmp_path / "dask" / RESULTS_FILE)) == len(trials)
 
