@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 import numpy as np
@@ -26,6 +27,11 @@ def draw_trial(config: dict, seed: np.random.SeedSequence) -> dict:
     if config.get("fail_when_odd") and value % 2:
         raise RuntimeError("simulation unstable")
     return {"value": value, "scale": config["scale"] * value, "wall_time_s": 0.0}
+
+
+def pid_trial(config: dict, seed: np.random.SeedSequence) -> dict:
+    """draw_trial plus the id of the process that ran it."""
+    return {**draw_trial(config, seed), "pid": os.getpid()}
 
 
 def worker_trial(config: dict, seed: np.random.SeedSequence) -> dict:
@@ -98,7 +104,9 @@ def test_a_folder_of_another_experiment_is_refused(tmp_path: Path):
 def test_joblib_processes_give_the_same_results(tmp_path: Path):
     trials = plan(CONDITIONS, 3, seed=5)
     serial = run_trials(draw_trial, trials, tmp_path / "one", jobs=1, progress=False)
-    parallel = run_trials(draw_trial, trials, tmp_path / "two", jobs=2, progress=False)
+    parallel = run_trials(pid_trial, trials, tmp_path / "two", jobs=2, progress=False)
+    pids = {r.pop("pid") for r in parallel}
+    assert os.getpid() not in pids and len(pids) >= 1  # worker processes ran them, not this one
     assert _strip(parallel) == _strip(serial)
 
 
