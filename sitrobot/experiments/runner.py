@@ -153,7 +153,12 @@ def check_manifest(out: Path, manifest: dict[str, Any]) -> None:
     path = out / MANIFEST_FILE
     text = json.dumps(manifest, indent=2, sort_keys=True, default=str)
     if path.exists():
-        old = json.loads(path.read_text())
+        try:
+            old = json.loads(path.read_text())
+        except (json.JSONDecodeError, UnicodeDecodeError):
+            old = None
+        if not isinstance(old, dict):
+            raise UsageError(f"{path} is not a run's manifest (not a JSON object); remove the folder")
         new = json.loads(text)
         differing = sorted(key for key in set(old) | set(new) if old.get(key) != new.get(key))
         if differing:

@@ -128,6 +128,13 @@ def test_dask_local_cluster_runs_trials(tmp_path: Path):
     assert len(read_results(tmp_path / "dask" / RESULTS_FILE)) == len(trials)
 
 
+@pytest.mark.parametrize("text", ["{broken", "[1, 2]"])
+def test_a_corrupt_manifest_is_named(tmp_path: Path, text: str):
+    (tmp_path / "manifest.json").write_text(text)
+    with pytest.raises(UsageError, match="manifest.json is not a run's manifest"):
+        run_trials(draw_trial, plan(CONDITIONS, 1, seed=1), tmp_path, manifest={"seed": 1}, progress=False)
+
+
 def test_an_unreachable_scheduler_is_one_clear_error(tmp_path: Path, monkeypatch):
     pytest.importorskip("distributed")
     monkeypatch.setattr(runner, "SCHEDULER_TIMEOUT_S", 1.0)
