@@ -140,11 +140,14 @@ def read_results(path: Path) -> list[dict[str, Any]]:
         if not line.strip():
             continue
         try:
-            records.append(json.loads(line))
+            record = json.loads(line)
         except json.JSONDecodeError:
             if number == len(lines):
                 break  # the last line of a killed run
             raise UsageError(f"{path}: line {number} is not valid JSON") from None
+        if not isinstance(record, dict):
+            raise UsageError(f"{path}: line {number} is not a trial's record (a JSON object)")
+        records.append(record)
     return records
 
 

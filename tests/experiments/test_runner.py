@@ -135,6 +135,12 @@ def test_a_corrupt_manifest_is_named(tmp_path: Path, text: str):
         run_trials(draw_trial, plan(CONDITIONS, 1, seed=1), tmp_path, manifest={"seed": 1}, progress=False)
 
 
+def test_a_results_line_that_is_not_a_record_is_named(tmp_path: Path):
+    (tmp_path / RESULTS_FILE).write_text('{"condition_name": "a", "trial": 0}\n[1, 2]\n')
+    with pytest.raises(UsageError, match="line 2 is not a trial's record"):
+        run_trials(draw_trial, plan(CONDITIONS, 1, seed=1), tmp_path, progress=False)
+
+
 def test_an_unreachable_scheduler_is_one_clear_error(tmp_path: Path, monkeypatch):
     pytest.importorskip("distributed")
     monkeypatch.setattr(runner, "SCHEDULER_TIMEOUT_S", 1.0)
