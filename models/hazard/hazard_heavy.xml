@@ -30,8 +30,13 @@
   <worldbody>
     <body name="hazard_heavy" childclass="hazard_heavy">
       <freejoint name="root"/>
+      <!-- The drum's wall and lid (1.275 kg) and its liquid contents (7.5 kg, filling the bottom
+           0.38 m): the centre of mass lies at the handles' height (0.20 m), so the load hangs from the
+           handle axis and does not roll the drum about the bars in the grippers. -->
       <geom name="drum" class="collision" type="cylinder" size="0.25 0.25"
-            pos="0 0 0.25" mass="8.775"/>
+            pos="0 0 0.25" mass="1.275"/>
+      <geom name="contents" type="cylinder" size="0.24 0.19" pos="0 0 0.19" mass="7.5"
+            contype="0" conaffinity="0" group="3"/>
       <geom class="visual" type="cylinder" size="0.25 0.25" pos="0 0 0.25" material="drum"/>
       <geom class="visual" type="cylinder" size="0.253 0.025" pos="0 0 0.4" material="band"/>
       <geom class="visual" type="cylinder" size="0.253 0.025" pos="0 0 0.15" material="band"/>
