@@ -72,7 +72,9 @@ def load_spec(path: str | Path, _seen: tuple[Path, ...] = ()) -> list[Job]:
         raise UsageError(f"{path}: not valid TOML: {error}") from None
     unknown = set(data) - {"description", "include", "job"}
     if unknown:
-        raise UsageError(f"{path}: unknown top-level key(s) {sorted(unknown)}; known: description, include, job")
+        raise UsageError(
+            f"{path}: unknown top-level key(s) {sorted(unknown)}; known: description, include, job"
+        )
     jobs: list[Job] = []
     for include in data.get("include", []):
         jobs.extend(load_spec(path.parent / include, (*_seen, resolved)))

@@ -24,7 +24,9 @@ def test_every_committed_spec_loads():
 def test_includes_run_first_and_in_order(tmp_path):
     write(tmp_path / "a.toml", '[[job]]\nkind = "figure1_sweep"\nout = "A"\n')
     write(tmp_path / "b.toml", '[[job]]\nkind = "figure1_sweep"\nout = "B"\n')
-    top = write(tmp_path / "top.toml", 'include = ["a.toml", "b.toml"]\n[[job]]\nkind = "figure1_sweep"\nout = "C"\n')
+    top = write(
+        tmp_path / "top.toml", 'include = ["a.toml", "b.toml"]\n[[job]]\nkind = "figure1_sweep"\nout = "C"\n'
+    )
     assert [job.out.name for job in load_spec(top)] == ["A", "B", "C"]
 
 
