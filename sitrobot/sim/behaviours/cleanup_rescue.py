@@ -26,7 +26,7 @@ from sitrobot.sim.behaviours.context import (
 from sitrobot.sim.behaviours.grasp import PropIO, SlipMonitor, grasp_target, lifted
 from sitrobot.sim.behaviours.navigation import NavParams, UnicycleController, park_pose, wrap_angle
 from sitrobot.sim.behaviours.robot_io import STOW_POSE
-from sitrobot.sim.behaviours.state_machine import STATES, StateMachine, StateSpec
+from sitrobot.sim.behaviours.state_machine import STATES, BehaviourStatus, StateMachine, StateSpec
 
 GRASP_GAP_MIN_M = 0.02  # [m] a gap below this after closing means the fingers missed the 3 cm bar
 
@@ -48,7 +48,7 @@ def state_specs(params) -> list[StateSpec]:
     return [StateSpec(s, getattr(params, f"{s}_s"), reasons[s]) for s in STATES]
 
 
-class PickCarry:
+class PickCarry(BehaviourStatus):
     """One robot's cleanup or rescue behaviour.
 
     Args:
@@ -91,27 +91,7 @@ class PickCarry:
         self._line: tuple[float, float, float] = (0.0, 0.0, 0.0)
         self.turner = UnicycleController(NavParams(max_turn_rad_s=1.5))
 
-    # --- what the task reads -------------------------------------------------------------------
-    @property
-    def state(self) -> str:
-        return self.machine.state
-
-    @property
-    def done(self) -> bool:
-        return self.machine.done
-
-    @property
-    def success(self) -> bool | None:
-        return self.machine.success
-
-    @property
-    def failure_reason(self) -> str:
-        return self.machine.failure_reason
-
-    @property
-    def object_name(self) -> str | None:
-        return self.prop.name if self.prop is not None else None
-
+    # --- what the task reads (state, done, success, failure_reason, object_name: BehaviourStatus) -
     @property
     def max_slip_m(self) -> float:
         return self.slip.max_slip_m

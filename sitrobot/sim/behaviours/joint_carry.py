@@ -32,7 +32,7 @@ from sitrobot.sim.behaviours.navigation import (
     wrap_angle,
 )
 from sitrobot.sim.behaviours.robot_io import STOW_POSE
-from sitrobot.sim.behaviours.state_machine import StateMachine
+from sitrobot.sim.behaviours.state_machine import BehaviourStatus, StateMachine
 
 
 class _Arm:
@@ -51,7 +51,7 @@ class _Arm:
         self.line = (0.0, 0.0, 0.0)
 
 
-class JointCarry:
+class JointCarry(BehaviourStatus):
     """A joint carry of one (heavy) prop of the action's category by two robots.
 
     Args:
@@ -91,27 +91,7 @@ class JointCarry:
         self._progress = (math.inf, 0.0)
         self.turner = UnicycleController(NavParams(max_turn_rad_s=1.0))
 
-    # --- what the task reads (as PickCarry) ------------------------------------------------------
-    @property
-    def state(self) -> str:
-        return self.machine.state
-
-    @property
-    def done(self) -> bool:
-        return self.machine.done
-
-    @property
-    def success(self) -> bool | None:
-        return self.machine.success
-
-    @property
-    def failure_reason(self) -> str:
-        return self.machine.failure_reason
-
-    @property
-    def object_name(self) -> str | None:
-        return self.prop.name if self.prop is not None else None
-
+    # --- what the task reads (as PickCarry; the rest in BehaviourStatus) -------------------------
     @property
     def max_slip_m(self) -> float:
         return max([a.slip.max_slip_m for a in self.arms], default=0.0)

@@ -124,3 +124,33 @@ class StateMachine:
     def log(self) -> list[dict[str, object]]:
         """The transitions so far as JSON-ready dicts."""
         return [t.to_dict() for t in self.transitions]
+
+
+class BehaviourStatus:
+    """What the task reads of a behaviour, from its state machine and the prop it handles.
+
+    A subclass sets `machine` (its StateMachine) and `prop` (the prop it went for, or None).
+    """
+
+    machine: StateMachine
+    prop: object | None
+
+    @property
+    def state(self) -> str:
+        return self.machine.state
+
+    @property
+    def done(self) -> bool:
+        return self.machine.done
+
+    @property
+    def success(self) -> bool | None:
+        return self.machine.success
+
+    @property
+    def failure_reason(self) -> str:
+        return self.machine.failure_reason
+
+    @property
+    def object_name(self) -> str | None:
+        return getattr(self.prop, "name", None) if self.prop is not None else None
