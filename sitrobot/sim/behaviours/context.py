@@ -222,22 +222,51 @@ class NavLeg:
         if distance < self.progress[0] - 0.05:
             self.progress = (distance, now)
         if now < self.backing_until:
-            io.drive(physics, -0.15, 0.0, dt, self.accel)
-            return False
+            if not self._rear_blocked(physics, pose):
+                io.drive(physics, -0.15, 0.0, dt, self.accel)
+                return False
+            self.backing_until = now  # something behind: stop backing (it would be pushed) and replan
+            self.progress = (distance, now)
         if now - self.progress[1] > STALL_S:
             rank = list(self.context.robots).index(self.robot)
             self.backing_until = now + 1.5 + 1.5 * rank
             self.progress = (distance, self.backing_until)
             self.follower = None
             self.back_offs += 1
-            io.drive(physics, -0.15, 0.0, dt, self.accel)
-            return False
+            if not self._rear_blocked(physics, pose):
+                io.drive(physics, -0.15, 0.0, dt, self.accel)
+                return False
+            self.backing_until = now
+            self.progress = (distance, now)
         if self.follower is None or now - self.planned_at > self.context.params.replan_s:
             self._plan(physics, now, pose)
         v, omega = self._follow(physics, pose, point)
         if (v > 0 and self._must_yield(physics, pose)) or self._sweep_blocked(physics, pose, v, omega):
             v, omega = 0.0, 0.0
         io.drive(physics, v, omega, dt, self.accel)
+        return False
+
+    def _rear_blocked(self, physics, pose, reach_m: float = 0.15) -> bool:
+        """Whether a prop (other than the one carried) or the other robot lies within `reach_m` [m]
+        behind the base: backing off blind would push it across the floor (a prop set down for a
+        regrasp, or the one the other robot is about to grasp)."""
+        base = np.asarray(pose[:2], dtype=float)
+        rear = base - ROBOT_RADIUS_M * np.array([math.cos(pose[2]), math.sin(pose[2])])
+        carried = self.context.carried.get(self.robot)
+        for prop in self.context.props:
+            if carried is not None and prop.name == carried.name:
+                continue
+            r = prop.rect(physics, 0.0)
+            dx, dy = rear[0] - r.x, rear[1] - r.y
+            c, s = math.cos(r.yaw), math.sin(r.yaw)
+            lx, ly = abs(c * dx + s * dy) - r.half_x, abs(-s * dx + c * dy) - r.half_y
+            if math.hypot(max(lx, 0.0), max(ly, 0.0)) < reach_m:
+                return True
+        for other, io in self.context.robots.items():
+            if other != self.robot:
+                x, y, _ = io.base_pose(physics)
+                if math.hypot(rear[0] - x, rear[1] - y) < ROBOT_RADIUS_M + reach_m:
+                    return True
         return False
 
     def _footprint(self, physics, robot: str, pose) -> list[tuple[np.ndarray, float]]:
