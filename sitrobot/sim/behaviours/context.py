@@ -34,6 +34,7 @@ STALL_S = 3.0  # [s] without 5 cm of progress toward a goal counts as stuck
 YIELD_GAP_M = 0.4  # [m] the later robot waits while the earlier one is this close ahead
 SAFETY_GAP_M = 0.2  # [m] any robot stops rather than drive closer than this to the other one
 YIELD_CARRY_GAP_M = 0.7  # [m] the same when either carries a prop (props swing wide in turns)
+PARK_YAW_TOLERANCE_RAD = 0.07  # [rad] (4 deg) a park pose reached more askew is approached again
 CARRY_RADIUS_M = 0.45  # [m] planning radius while carrying (the prop rides ahead of the base)
 
 
@@ -380,6 +381,7 @@ class ParkManeuver:
         self.turner = UnicycleController(NavParams(max_turn_rad_s=1.5))
         self.phase = "path"
         self.phase_s = -math.inf
+        self.redos = 0  # approaches done again because the base ended askew
 
     @property
     def done(self) -> bool:
@@ -413,7 +415,22 @@ class ParkManeuver:
             io.drive(physics, v, omega)
             if along < 0.01:
                 io.stop(physics)
-                self.phase, self.phase_s = "settle", now
+                # parked askew (the approach began off the line and the line law turned the base to
+                # reach it): back out along the line and come in again, since a handle reached at an
+                # angle is held askew (in a joint carry the pair's common heading then wrenches it)
+                askew = abs(math.remainder(yaw - pose[2], 2 * math.pi)) > PARK_YAW_TOLERANCE_RAD
+                if askew and self.redos < 2:
+                    self.redos += 1
+                    self.phase, self.phase_s = "back_up", now
+                else:
+                    self.phase, self.phase_s = "settle", now
+        elif self.phase == "back_up":
+            along = (x - pose[0]) * math.cos(yaw) + (y - pose[1]) * math.sin(yaw)
+            v, omega = self.turner.straight(pose, (x, y), yaw, -0.15)
+            io.drive(physics, v, omega)
+            if along >= self.context.params.approach_back_m or now - self.phase_s > 4.0:
+                io.stop(physics)
+                self.phase = "align"
         elif self.phase == "settle":
             io.stop(physics)
             if now - self.phase_s > 0.3:
