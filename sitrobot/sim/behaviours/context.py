@@ -285,15 +285,24 @@ class NavLeg:
         if prop is None:
             return False
         base = np.asarray(pose[:2], dtype=float)
-        sweep = float(np.hypot(*(prop.position(physics)[:2] - base))) + math.hypot(prop.half_x, prop.half_y)
+        arm = prop.position(physics)[:2] - base
+        prop_radius = math.hypot(prop.half_x, prop.half_y)
+        sweep = float(np.hypot(*arm)) + prop_radius
         if abs(omega) * sweep <= abs(v):
             return False
+        # only the arc the prop swings through next (a quarter turn in the direction of the turn)
+        # matters: a neighbour on the other side is no reason to wait (both robots waiting on each
+        # other was a deadlock)
+        angles = np.copysign(np.linspace(0.0, math.pi / 2, 7), omega)
+        swung = base + np.stack([np.cos(angles) * arm[0] - np.sin(angles) * arm[1],
+                                 np.sin(angles) * arm[0] + np.cos(angles) * arm[1]], axis=1)
         for other in self.context.robots:
             if other == self.robot:
                 continue
             other_pose = self.context.robots[other].base_pose(physics)
             for centre, radius in self._footprint(physics, other, other_pose):
-                if float(np.hypot(*(centre - base))) - radius < sweep + 0.1:
+                gaps = np.hypot(*(swung - centre).T) - radius - prop_radius
+                if float(gaps.min()) < 0.1:
                     return True
         return False
 
