@@ -100,23 +100,6 @@ class PickCarry(BehaviourStatus):
     def robots(self) -> tuple[str, ...]:
         return (self.robot,)
 
-    def summary(self) -> dict:
-        """JSON-ready result: action, robot(s), object, success, failure reason, slip, time, the log."""
-        elapsed = None  # [s] simulated, from the first step to done (None while running)
-        if self.started_s is not None and self.finished_s is not None:
-            elapsed = self.finished_s - self.started_s
-        return {
-            "behaviour": self.action,
-            "robots": list(self.robots),
-            "object": self.object_name,
-            "success": self.success,
-            "failure_reason": self.failure_reason,
-            "grasp_attempts": self.attempts,
-            "max_slip_m": round(self.max_slip_m, 5),
-            "sim_time_s": None if elapsed is None else round(elapsed, 3),
-            "transitions": self.machine.log(),
-        }
-
     # --- stepping ------------------------------------------------------------------------------
     def step(self, physics) -> None:
         """Advance one control step at simulated time physics.data.time: read, decide, write controls."""

@@ -60,6 +60,8 @@ class JointCarry(BehaviourStatus):
         category to the pair).
     """
 
+    _summary_extra = {"joint_carry": True}
+
     def __init__(self, context: BehaviourContext, robots: tuple[str, str], action: str,
                  target: str | None = None):
         if len(robots) != 2 or robots[0] == robots[1]:
@@ -95,23 +97,6 @@ class JointCarry(BehaviourStatus):
     @property
     def max_slip_m(self) -> float:
         return max([a.slip.max_slip_m for a in self.arms], default=0.0)
-
-    def summary(self) -> dict:
-        elapsed = None
-        if self.started_s is not None and self.finished_s is not None:
-            elapsed = self.finished_s - self.started_s
-        return {
-            "behaviour": self.action,
-            "robots": list(self.robots),
-            "joint_carry": True,
-            "object": self.object_name,
-            "success": self.success,
-            "failure_reason": self.failure_reason,
-            "grasp_attempts": self.attempts,
-            "max_slip_m": round(self.max_slip_m, 5),
-            "sim_time_s": None if elapsed is None else round(elapsed, 3),
-            "transitions": self.machine.log(),
-        }
 
     # --- stepping ------------------------------------------------------------------------------
     def step(self, physics) -> None:

@@ -134,6 +134,7 @@ class BehaviourStatus:
 
     machine: StateMachine
     prop: object | None
+    _summary_extra: dict = {}  # keys a subclass adds to its summary (e.g. joint_carry)
 
     @property
     def state(self) -> str:
@@ -154,3 +155,24 @@ class BehaviourStatus:
     @property
     def object_name(self) -> str | None:
         return getattr(self.prop, "name", None) if self.prop is not None else None
+
+    def summary(self) -> dict:
+        """JSON-ready result: action, robot(s), object, success, failure reason, slip, time, the log.
+
+        Reads the subclass's `action`, `robots`, `attempts`, `max_slip_m`, `started_s`, `finished_s`.
+        """
+        elapsed = None  # [s] simulated, from the first step to done (None while running)
+        if self.started_s is not None and self.finished_s is not None:
+            elapsed = self.finished_s - self.started_s
+        return {
+            "behaviour": self.action,
+            "robots": list(self.robots),
+            **self._summary_extra,
+            "object": self.object_name,
+            "success": self.success,
+            "failure_reason": self.failure_reason,
+            "grasp_attempts": self.attempts,
+            "max_slip_m": round(self.max_slip_m, 5),
+            "sim_time_s": None if elapsed is None else round(elapsed, 3),
+            "transitions": self.machine.log(),
+        }
