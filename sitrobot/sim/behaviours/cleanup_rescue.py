@@ -103,13 +103,8 @@ class PickCarry(BehaviourStatus):
     # --- stepping ------------------------------------------------------------------------------
     def step(self, physics) -> None:
         """Advance one control step at simulated time physics.data.time: read, decide, write controls."""
-        now = float(physics.data.time)
-        if self._last_s is not None and 0 < now - self._last_s < 0.5:
-            self.dt = now - self._last_s
-        self._last_s = now
-        if self.started_s is None:
-            self.started_s = now
-            self.machine.entered_s = now
+        now, first = self._advance_clock(physics)
+        if first:
             self._q = self.io.arm_target(physics)
         if self.done:
             self.io.stop(physics)

@@ -101,13 +101,8 @@ class JointCarry(BehaviourStatus):
     # --- stepping ------------------------------------------------------------------------------
     def step(self, physics) -> None:
         """Advance one control step for both robots (writes both robots' controls)."""
-        now = float(physics.data.time)
-        if self._last_s is not None and 0 < now - self._last_s < 0.5:
-            self.dt = now - self._last_s
-        self._last_s = now
-        if self.started_s is None:
-            self.started_s = now
-            self.machine.entered_s = now
+        now, first = self._advance_clock(physics)
+        if first:
             self.arms = [_Arm(self.context.robot(r), self.context.robot(r).arm_target(physics))
                          for r in self.robots]
         if self.done:

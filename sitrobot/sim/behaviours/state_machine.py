@@ -156,6 +156,19 @@ class BehaviourStatus:
     def object_name(self) -> str | None:
         return getattr(self.prop, "name", None) if self.prop is not None else None
 
+    def _advance_clock(self, physics) -> tuple[float, bool]:
+        """Read simulated time [s]; update `dt` (the last control period) and, on the first step, the
+        start times. Returns (now, first step?). Reads/sets `_last_s`, `dt`, `started_s`."""
+        now = float(physics.data.time)
+        if self._last_s is not None and 0 < now - self._last_s < 0.5:
+            self.dt = now - self._last_s
+        self._last_s = now
+        if self.started_s is not None:
+            return now, False
+        self.started_s = now
+        self.machine.entered_s = now
+        return now, True
+
     def summary(self) -> dict:
         """JSON-ready result: action, robot(s), object, success, failure reason, slip, time, the log.
 
