@@ -7,11 +7,14 @@ needs to run between substeps, that is when no task or entity overrides ``before
 ``after_substep``, no extra substep hooks were added, and every enabled observable is sampled only at
 the end of the control step (the default update_interval 1, delay 0, buffer_size 1), the same result
 comes from ``physics.step(n)``: one call that runs the identical sequence of mj_step2 / mj_step /
-mj_step1 (the test suite checks trajectories and observations are bit-identical). Otherwise, or for
+mj_step1, and the observation updater's substep count advances by n - 1 at once, since none of its
+observables is scheduled before the last substep (the test suite checks trajectories and
+observations are bit-identical). Otherwise, or for
 any other configuration, `step` is composer's own.
 
 This relies on composer.Environment's internals (dm_control 1.0.x): `_hooks`, `_observation_updater`,
-`_physics`, `_physics_proxy`, `_n_sub_steps`, `_reset_next_step`, `_time_limit`; `batched` is False
+`_physics`, `_physics_proxy`, `_n_sub_steps`, `_reset_next_step`, `_time_limit`, and the updater's
+`_step_counter`; `batched` is False
 whenever one of them is missing, and composer's step runs.
 """
 
@@ -49,6 +52,8 @@ class Environment(composer.Environment):
         """Whether `step` advances the substeps of a control step in one physics call."""
         if not all(hasattr(self, name) for name in _INTERNALS):
             return False
+        if not hasattr(self._observation_updater, "_step_counter"):
+            return False
         task = self.task
         for name in ("before_substep", "after_substep"):
             if getattr(type(task), name) is not getattr(composer.Task, name):
@@ -85,8 +90,9 @@ class Environment(composer.Environment):
                 raise
             logging.warning(error)
             divergent = True
-        for _ in range(self._n_sub_steps - 1):
-            updater.update()  # keeps the updater's step count; nothing is sampled before the last substep
+        # Nothing is scheduled before the last substep (each observable samples once, at the end of
+        # the control step), so the substeps' updates would only count: count them at once.
+        updater._step_counter += self._n_sub_steps - 1
         self._hooks.after_step(proxy, self._random_state)
         updater.update()
         if divergent:
