@@ -53,6 +53,7 @@ class GridPlanner:
         xs = x_min + (np.arange(self.nx) + 0.5) * resolution
         ys = y_min + (np.arange(self.ny) + 0.5) * resolution
         self._cx, self._cy = np.meshgrid(xs, ys, indexing="ij")  # cell centres, shape (nx, ny)
+        self._wall_cache: dict[float, np.ndarray] = {}
 
     def cell(self, point: Sequence[float]) -> tuple[int, int]:
         """The grid cell (i, j) holding `point`, clipped into the grid."""
@@ -64,24 +65,56 @@ class GridPlanner:
         return float(self._cx[cell]), float(self._cy[cell])
 
     def occupancy(self, rects: Sequence[Rect], discs: Sequence[Disc], inflate: float) -> np.ndarray:
-        """Boolean grid: True where a disc robot of radius `inflate` [m] would touch an obstacle or wall."""
-        x_min, x_max, y_min, y_max = self.bounds
-        occupied = (
-            (self._cx < x_min + inflate)
-            | (self._cx > x_max - inflate)
-            | (self._cy < y_min + inflate)
-            | (self._cy > y_max - inflate)
-        )
+        """Boolean grid: True where a disc robot of radius `inflate` [m] would touch an obstacle or wall.
+
+        Each obstacle is tested only on the cells of its bounding square (grown by `inflate` and a cell):
+        a plan replans every couple of seconds among a dozen props, and testing all 12 000 cells for each
+        of them cost more than the search itself. Cells outside the square cannot touch the obstacle, so
+        the grid is the same as testing every cell."""
+        occupied = self._walls(inflate).copy()
         for r in rects:
+            window = self._window(r.x, r.y, math.hypot(r.half_x, r.half_y) + inflate)
+            if window is None:
+                continue
             c, s = math.cos(r.yaw), math.sin(r.yaw)
-            dx, dy = self._cx - r.x, self._cy - r.y
+            dx, dy = self._cx[window] - r.x, self._cy[window] - r.y
             lx = np.maximum(np.abs(c * dx + s * dy) - r.half_x, 0.0)
             ly = np.maximum(np.abs(-s * dx + c * dy) - r.half_y, 0.0)
-            occupied |= lx * lx + ly * ly < inflate * inflate
+            occupied[window] |= lx * lx + ly * ly < inflate * inflate
         for d in discs:
             reach = d.radius + inflate
-            occupied |= (self._cx - d.x) ** 2 + (self._cy - d.y) ** 2 < reach * reach
+            window = self._window(d.x, d.y, reach)
+            if window is None:
+                continue
+            occupied[window] |= (self._cx[window] - d.x) ** 2 + (self._cy[window] - d.y) ** 2 < reach * reach
         return occupied
+
+    def _walls(self, inflate: float) -> np.ndarray:
+        """The cells within `inflate` [m] of the bounds (cached per radius: the walls never move)."""
+        walls = self._wall_cache.get(inflate)
+        if walls is None:
+            x_min, x_max, y_min, y_max = self.bounds
+            walls = (
+                (self._cx < x_min + inflate)
+                | (self._cx > x_max - inflate)
+                | (self._cy < y_min + inflate)
+                | (self._cy > y_max - inflate)
+            )
+            walls.flags.writeable = False
+            self._wall_cache[inflate] = walls
+        return walls
+
+    def _window(self, x: float, y: float, radius: float) -> tuple[slice, slice] | None:
+        """Index slices of the cells whose centres may lie within `radius` [m] of (x, y), one cell of
+        margin included; None when that square misses the grid."""
+        x_min, _, y_min, _ = self.bounds
+        i0 = max(int(math.floor((x - radius - x_min) / self.resolution)) - 1, 0)
+        i1 = min(int(math.ceil((x + radius - x_min) / self.resolution)) + 1, self.nx)
+        j0 = max(int(math.floor((y - radius - y_min) / self.resolution)) - 1, 0)
+        j1 = min(int(math.ceil((y + radius - y_min) / self.resolution)) + 1, self.ny)
+        if i0 >= i1 or j0 >= j1:
+            return None
+        return slice(i0, i1), slice(j0, j1)
 
     def plan(
         self, start: Sequence[float], goal: Sequence[float], occupied: np.ndarray,

@@ -3,6 +3,8 @@
 import math
 
 import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from sitrobot.sim.behaviours.planner import Disc, GridPlanner, Rect
 
@@ -37,3 +39,33 @@ def test_no_path_when_the_goal_is_walled_in():
            Rect(0.4, 0.0, 0.0, 0.05, 0.8)]
     occupied = PLANNER.occupancy(box, [], inflate=0.1)
     assert PLANNER.plan((-2.0, 0.0), (1.2, 0.0), occupied) is None
+
+
+def _occupancy_every_cell(planner, rects, discs, inflate):
+    """The occupancy grid tested on every cell (what the windowed `occupancy` must equal)."""
+    x_min, x_max, y_min, y_max = planner.bounds
+    cx, cy = planner._cx, planner._cy
+    occupied = (cx < x_min + inflate) | (cx > x_max - inflate) | (cy < y_min + inflate) | (cy > y_max - inflate)
+    for r in rects:
+        c, s = math.cos(r.yaw), math.sin(r.yaw)
+        lx = np.maximum(np.abs(c * (cx - r.x) + s * (cy - r.y)) - r.half_x, 0.0)
+        ly = np.maximum(np.abs(-s * (cx - r.x) + c * (cy - r.y)) - r.half_y, 0.0)
+        occupied |= lx * lx + ly * ly < inflate * inflate
+    for d in discs:
+        occupied |= (cx - d.x) ** 2 + (cy - d.y) ** 2 < (d.radius + inflate) ** 2
+    return occupied
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    rects=st.lists(st.tuples(st.floats(-7, 7), st.floats(-6, 6), st.floats(-4, 4), st.floats(0.01, 1.0),
+                             st.floats(0.01, 1.0)), max_size=6),
+    discs=st.lists(st.tuples(st.floats(-7, 7), st.floats(-6, 6), st.floats(0.0, 0.6)), max_size=3),
+    inflate=st.floats(0.0, 0.8),
+)
+def test_windowed_occupancy_equals_testing_every_cell(rects, discs, inflate):
+    rects = [Rect(*r) for r in rects]  # some reach past the walls, some lie wholly outside the grid
+    discs = [Disc(*d) for d in discs]
+    expected = _occupancy_every_cell(PLANNER, rects, discs, inflate)
+    np.testing.assert_array_equal(PLANNER.occupancy(rects, discs, inflate), expected)
+    np.testing.assert_array_equal(PLANNER.occupancy(rects, discs, inflate), expected)  # cached walls
