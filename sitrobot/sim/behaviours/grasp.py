@@ -14,6 +14,7 @@ import numpy as np
 
 from sitrobot.sim.behaviours.ik import invert, pose_matrix
 from sitrobot.sim.behaviours.planner import Rect
+from sitrobot.sim.behaviours.views import DataViews
 
 # A top grasp: grasp_site at the handle site, grasp z = -handle z, grasp y = -handle y (prop docs).
 TOP_GRASP = np.diag([1.0, -1.0, -1.0])
@@ -21,7 +22,8 @@ TOP_GRASP_FLIPPED = np.diag([-1.0, 1.0, -1.0])  # the same grasp turned by pi ab
 
 
 class PropIO:
-    """One prop (a `Prop` entity) in `physics`: its body, handles, geoms and footprint."""
+    """One prop (a `Prop` entity) in `physics`: its body, handles, geoms and footprint. Its methods read
+    views of the MjData arrays taken when it is built (`DataViews`): pass the physics it was built for."""
 
     def __init__(self, physics, prop):
         self.prop = prop
@@ -41,40 +43,37 @@ class PropIO:
         geometry = prop.geometry
         self.half_x, self.half_y = geometry.half_x_m, geometry.half_y_m
         self.mass_kg = geometry.mass_kg
+        self.views = DataViews(physics)
 
     def position(self, physics) -> np.ndarray:
-        return physics.data.xpos[self.body_id].copy()
+        return self.views.xpos[self.body_id].copy()
 
     def yaw(self, physics) -> float:
-        xmat = physics.data.xmat[self.body_id]
+        xmat = self.views.xmat[self.body_id]
         return math.atan2(xmat[3], xmat[0])
 
     def rect(self, physics, grow: float = 0.0) -> Rect:
         """The footprint (handles included) as a planner rectangle, grown by `grow` [m]."""
-        x, y, _ = physics.data.xpos[self.body_id]
+        x, y, _ = self.views.xpos[self.body_id]
         return Rect(float(x), float(y), self.yaw(physics), self.half_x + grow, self.half_y + grow)
 
     def handle_matrix(self, physics, handle: int) -> np.ndarray:
         """4x4 world pose of handle site `handle` (0 or 1)."""
         site = self.handle_site_ids[handle]
-        return pose_matrix(physics.data.site_xpos[site], physics.data.site_xmat[site])
+        return pose_matrix(self.views.site_xpos[site], self.views.site_xmat[site])
 
     def tilt(self, physics) -> float:
         """Angle [rad] between the prop's z axis and the vertical."""
-        return math.acos(max(-1.0, min(1.0, float(physics.data.xmat[self.body_id][8]))))
+        return math.acos(max(-1.0, min(1.0, float(self.views.xmat[self.body_id][8]))))
 
     def supported(self, physics, holders: np.ndarray) -> bool:
         """Whether any geom of the prop touches a geom not in `holders` (the grippers holding it):
         the floor, a wall, another prop or a robot's body. False means the prop is lifted."""
-        ncon = physics.data.ncon
-        if ncon == 0:
+        contacts = self.views.contacts()
+        if contacts is None:
             return False
-        g1 = physics.data.contact.geom1[:ncon]
-        g2 = physics.data.contact.geom2[:ncon]
-        mine = np.zeros(physics.model.ngeom, dtype=bool)
-        mine[self.geoms] = True
-        held_by = np.zeros(physics.model.ngeom, dtype=bool)
-        held_by[holders] = True
+        g1, g2 = contacts
+        mine, held_by = self.views.mask(self.geoms), self.views.mask(holders)
         mine1, mine2 = mine[g1], mine[g2]
         other = np.where(mine1, g2, g1)
         touching = (mine1 ^ mine2) & ~held_by[other]

@@ -2,7 +2,8 @@
 
 A behaviour reads the base pose, arm joints, grasp site and finger contacts and writes wheel, arm and
 gripper commands every control step; `physics.bind` costs tens of microseconds per call, so the indices
-are resolved once here and the hot path touches `physics.data` arrays directly.
+are resolved once here, and the hot path reads and writes views of the MjData arrays (`DataViews`) taken
+when the RobotIO is built: the `physics` its methods take must be the one it was built for.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import numpy as np
 from sitrobot.sim.assets import model_path
 from sitrobot.sim.behaviours.ik import ArmIK, pose_matrix
 from sitrobot.sim.behaviours.navigation import DriveGeometry
+from sitrobot.sim.behaviours.views import DataViews
 from sitrobot.sim.robot import (
     ARM_JOINTS,
     GRIPPER_CLOSED,
@@ -64,48 +66,46 @@ class RobotIO:
             bind(gripper_body.find_all("geom")).element_id, dtype=int
         ).ravel()
         self.ik = make_arm_ik()
+        self.views = DataViews(physics)
         self.twist = (0.0, 0.0)  # the last commanded (v [m/s], omega [rad/s])
 
     # --- reading -------------------------------------------------------------------------------
     def base_pose(self, physics) -> tuple[float, float, float]:
         """(x [m], y [m], yaw [rad]) of the base on the floor."""
-        xmat = physics.data.xmat[self.base_id]
-        xpos = physics.data.xpos[self.base_id]
+        xmat = self.views.xmat[self.base_id]
+        xpos = self.views.xpos[self.base_id]
         return float(xpos[0]), float(xpos[1]), math.atan2(xmat[3], xmat[0])
 
     def base_matrix(self, physics) -> np.ndarray:
         """4x4 world pose of the base body."""
-        return pose_matrix(physics.data.xpos[self.base_id], physics.data.xmat[self.base_id])
+        return pose_matrix(self.views.xpos[self.base_id], self.views.xmat[self.base_id])
 
     def base_tilt(self, physics) -> float:
         """Angle [rad] between the base's z axis and the world's (0 when upright)."""
-        return math.acos(max(-1.0, min(1.0, float(physics.data.xmat[self.base_id][8]))))
+        return math.acos(max(-1.0, min(1.0, float(self.views.xmat[self.base_id][8]))))
 
     def arm_q(self, physics) -> np.ndarray:
-        return physics.data.qpos[self.arm_qpos].copy()
+        return self.views.qpos[self.arm_qpos]
 
     def site_matrix(self, physics) -> np.ndarray:
         """4x4 world pose of the grasp site."""
-        return pose_matrix(physics.data.site_xpos[self.site_id], physics.data.site_xmat[self.site_id])
+        return pose_matrix(self.views.site_xpos[self.site_id], self.views.site_xmat[self.site_id])
 
     def gripper_gap(self, physics) -> float:
         """[m] gap between the finger pads."""
-        return float(np.sum(physics.data.qpos[self.finger_qpos]))
+        return float(np.sum(self.views.qpos[self.finger_qpos]))
 
     def pad_contacts(self, physics, geoms: np.ndarray) -> tuple[bool, bool]:
         """Whether the left and right pads each touch one of `geoms` (ids) now."""
-        ncon = physics.data.ncon
-        if ncon == 0:
+        contacts = self.views.contacts()
+        if contacts is None:
             return False, False
-        g1 = physics.data.contact.geom1[:ncon]
-        g2 = physics.data.contact.geom2[:ncon]
-        wanted = np.zeros(physics.model.ngeom, dtype=bool)
-        wanted[geoms] = True
-        hits = []
-        for pad in self.pad_geoms:
-            hit = ((g1 == pad) & wanted[g2]) | ((g2 == pad) & wanted[g1])
-            hits.append(bool(hit.any()))
-        return hits[0], hits[1]
+        g1, g2 = contacts
+        wanted = self.views.mask(geoms)
+        wanted1, wanted2 = wanted[g1], wanted[g2]
+        left, right = self.pad_geoms
+        return (bool((((g1 == left) & wanted2) | ((g2 == left) & wanted1)).any()),
+                bool((((g1 == right) & wanted2) | ((g2 == right) & wanted1)).any()))
 
     # --- writing -------------------------------------------------------------------------------
     def drive(self, physics, v: float, omega: float, dt: float | None = None,
@@ -119,21 +119,23 @@ class RobotIO:
             v = self.twist[0] + min(max(v - self.twist[0], -dv), dv)
             omega = self.twist[1] + min(max(omega - self.twist[1], -dw), dw)
         self.twist = (v, omega)
-        physics.data.ctrl[self.wheel_ctrl] = DRIVE.wheel_speeds(v, omega)
+        left, right = DRIVE.wheel_speeds(v, omega)
+        ctrl, wheels = self.views.ctrl, self.wheel_ctrl
+        ctrl[wheels[0]], ctrl[wheels[1]] = left, right
 
     def stop(self, physics) -> None:
         self.twist = (0.0, 0.0)
-        physics.data.ctrl[self.wheel_ctrl] = 0.0
+        self.views.ctrl[self.wheel_ctrl] = 0.0
 
     def command_arm(self, physics, q: np.ndarray) -> None:
         """Arm joint targets [rad] for the position actuators."""
-        physics.data.ctrl[self.arm_ctrl] = q
+        self.views.ctrl[self.arm_ctrl] = q
 
     def arm_target(self, physics) -> np.ndarray:
-        return physics.data.ctrl[self.arm_ctrl].copy()
+        return self.views.ctrl[self.arm_ctrl]
 
     def open_gripper(self, physics) -> None:
-        physics.data.ctrl[self.gripper_ctrl] = GRIPPER_OPEN
+        self.views.ctrl[self.gripper_ctrl] = GRIPPER_OPEN
 
     def close_gripper(self, physics) -> None:
-        physics.data.ctrl[self.gripper_ctrl] = GRIPPER_CLOSED
+        self.views.ctrl[self.gripper_ctrl] = GRIPPER_CLOSED
