@@ -36,6 +36,9 @@ SAFETY_GAP_M = 0.2  # [m] any robot stops rather than drive closer than this to 
 YIELD_CARRY_GAP_M = 0.7  # [m] the same when either carries a prop (props swing wide in turns)
 PARK_YAW_TOLERANCE_RAD = 0.07  # [rad] (4 deg) a park pose reached more askew is approached again
 CARRY_RADIUS_M = 0.45  # [m] planning radius while carrying (the prop rides ahead of the base)
+# the quarter turn a carried prop sweeps next, in 7 steps (for the turning check of NavLeg)
+_SWEEP_COS = np.cos(np.linspace(0.0, math.pi / 2, 7))
+_SWEEP_SIN = np.sin(np.linspace(0.0, math.pi / 2, 7))
 
 
 @dataclass(frozen=True)
@@ -270,12 +273,13 @@ class NavLeg:
                     return True
         return False
 
-    def _footprint(self, physics, robot: str, pose) -> list[tuple[np.ndarray, float]]:
-        """Discs covering a robot and the prop it carries: [(centre, radius [m])]."""
-        discs = [(np.asarray(pose[:2], dtype=float), ROBOT_RADIUS_M)]
+    def _footprint(self, physics, robot: str, pose) -> list[tuple[float, float, float]]:
+        """Discs covering a robot and the prop it carries: [(x [m], y [m], radius [m])]."""
+        discs = [(float(pose[0]), float(pose[1]), ROBOT_RADIUS_M)]
         prop = self.context.carried.get(robot)
         if prop is not None:
-            discs.append((prop.position(physics)[:2], math.hypot(prop.half_x, prop.half_y)))
+            x, y, _ = prop.views.xpos[prop.body_id]
+            discs.append((float(x), float(y), math.hypot(prop.half_x, prop.half_y)))
         return discs
 
     def _sweep_blocked(self, physics, pose, v: float, omega: float) -> bool:
@@ -284,24 +288,24 @@ class NavLeg:
         prop = self.context.carried.get(self.robot)
         if prop is None:
             return False
-        base = np.asarray(pose[:2], dtype=float)
-        arm = prop.position(physics)[:2] - base
+        px, py, _ = prop.views.xpos[prop.body_id]
+        arm_x, arm_y = float(px) - pose[0], float(py) - pose[1]
         prop_radius = math.hypot(prop.half_x, prop.half_y)
-        sweep = float(np.hypot(*arm)) + prop_radius
+        sweep = math.hypot(arm_x, arm_y) + prop_radius
         if abs(omega) * sweep <= abs(v):
             return False
         # only the arc the prop swings through next (a quarter turn in the direction of the turn)
         # matters: a neighbour on the other side is no reason to wait (both robots waiting on each
         # other was a deadlock)
-        angles = np.copysign(np.linspace(0.0, math.pi / 2, 7), omega)
-        swung = base + np.stack([np.cos(angles) * arm[0] - np.sin(angles) * arm[1],
-                                 np.sin(angles) * arm[0] + np.cos(angles) * arm[1]], axis=1)
+        sin = _SWEEP_SIN if omega >= 0 else -_SWEEP_SIN
+        swung_x = pose[0] + _SWEEP_COS * arm_x - sin * arm_y
+        swung_y = pose[1] + sin * arm_x + _SWEEP_COS * arm_y
         for other in self.context.robots:
             if other == self.robot:
                 continue
             other_pose = self.context.robots[other].base_pose(physics)
-            for centre, radius in self._footprint(physics, other, other_pose):
-                gaps = np.hypot(*(swung - centre).T) - radius - prop_radius
+            for x, y, radius in self._footprint(physics, other, other_pose):
+                gaps = np.hypot(swung_x - x, swung_y - y) - radius - prop_radius
                 if float(gaps.min()) < 0.1:
                     return True
         return False
@@ -312,28 +316,26 @@ class NavLeg:
         which swings wide in turns); the earlier one plans around it."""
         names = list(self.context.robots)
         mine = self._footprint(physics, self.robot, pose)
-        forward = np.array([math.cos(pose[2]), math.sin(pose[2])])
+        cos, sin = math.cos(pose[2]), math.sin(pose[2])
         for other in names:  # whoever has the right of way: never drive into the other robot
             if other == self.robot:
                 continue
             theirs = self._footprint(physics, other, self.context.robots[other].base_pose(physics))
-            for centre, radius in mine:
-                for other_centre, other_radius in theirs:
-                    offset = other_centre - centre
-                    if (float(np.hypot(*offset)) - radius - other_radius < SAFETY_GAP_M
-                            and float(np.dot(offset, forward)) > 0.0):
+            for x, y, radius in mine:
+                for other_x, other_y, other_radius in theirs:
+                    dx, dy = other_x - x, other_y - y
+                    if math.hypot(dx, dy) - radius - other_radius < SAFETY_GAP_M and dx * cos + dy * sin > 0.0:
                         return True
         for other in names[: names.index(self.robot)]:
             if abs(self.context.robots[other].twist[0]) < 0.05:
                 continue  # a robot standing still is an obstacle to plan around, not one to wait for
             theirs = self._footprint(physics, other, self.context.robots[other].base_pose(physics))
-            for centre, radius in mine:
-                for other_centre, other_radius in theirs:
-                    offset = other_centre - centre
-                    gap = float(np.hypot(*offset)) - radius - other_radius
-                    carrying = self.robot in self.context.carried or other in self.context.carried
-                    ahead = float(np.dot(offset, forward)) > 0.0
-                    if ahead and gap < (YIELD_CARRY_GAP_M if carrying else YIELD_GAP_M):
+            carrying = self.robot in self.context.carried or other in self.context.carried
+            limit = YIELD_CARRY_GAP_M if carrying else YIELD_GAP_M
+            for x, y, radius in mine:
+                for other_x, other_y, other_radius in theirs:
+                    dx, dy = other_x - x, other_y - y
+                    if dx * cos + dy * sin > 0.0 and math.hypot(dx, dy) - radius - other_radius < limit:
                         return True
         return False
 

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from sitrobot.sim.behaviours.ik import invert, pose_matrix
+from sitrobot.sim.behaviours.ik import pose_matrix
 from sitrobot.sim.behaviours.planner import Rect
 from sitrobot.sim.behaviours.views import DataViews
 
@@ -105,14 +105,20 @@ class SlipMonitor:
         self.max_slip_m = 0.0
         self.last_slip_m = 0.0
 
+    @staticmethod
+    def _in_site_frame(site: np.ndarray, handle: np.ndarray) -> np.ndarray:
+        """The handle's position in the site's frame [m] (site and handle: 4x4 world poses)."""
+        return site[:3, :3].T @ (handle[:3, 3] - site[:3, 3])
+
     def start(self, site: np.ndarray, handle: np.ndarray) -> None:
-        self.reference = (invert(site) @ handle)[:3, 3]
+        self.reference = self._in_site_frame(site, handle)
         self.last_slip_m = 0.0
 
     def update(self, site: np.ndarray, handle: np.ndarray) -> float:
         if self.reference is None:
             return 0.0
-        self.last_slip_m = float(np.linalg.norm((invert(site) @ handle)[:3, 3] - self.reference))
+        offset = self._in_site_frame(site, handle) - self.reference
+        self.last_slip_m = math.sqrt(float(offset @ offset))
         self.max_slip_m = max(self.max_slip_m, self.last_slip_m)
         return self.last_slip_m
 

@@ -21,20 +21,25 @@ import numpy as np
 from sitrobot.errors import SitrobotError
 
 
+_BOTTOM_ROW = np.array([0.0, 0.0, 0.0, 1.0])  # of every homogeneous transform
+
+
 def pose_matrix(position: np.ndarray, rotation: np.ndarray) -> np.ndarray:
     """4x4 homogeneous transform from a position (3,) [m] and a rotation matrix (3, 3) or (9,)."""
-    transform = np.eye(4)
-    transform[:3, :3] = np.asarray(rotation, dtype=float).reshape(3, 3)
+    transform = np.empty((4, 4))
+    transform[:3, :3] = np.reshape(rotation, (3, 3))
     transform[:3, 3] = position
+    transform[3] = _BOTTOM_ROW
     return transform
 
 
 def invert(transform: np.ndarray) -> np.ndarray:
     """Inverse of a rigid 4x4 transform."""
-    out = np.eye(4)
+    out = np.empty((4, 4))
     rotation = transform[:3, :3]
     out[:3, :3] = rotation.T
     out[:3, 3] = -rotation.T @ transform[:3, 3]
+    out[3] = _BOTTOM_ROW
     return out
 
 
