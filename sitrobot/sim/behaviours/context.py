@@ -324,7 +324,8 @@ class NavLeg:
             for x, y, radius in mine:
                 for other_x, other_y, other_radius in theirs:
                     dx, dy = other_x - x, other_y - y
-                    if math.hypot(dx, dy) - radius - other_radius < SAFETY_GAP_M and dx * cos + dy * sin > 0.0:
+                    close = math.hypot(dx, dy) - radius - other_radius < SAFETY_GAP_M
+                    if close and dx * cos + dy * sin > 0.0:
                         return True
         for other in names[: names.index(self.robot)]:
             if abs(self.context.robots[other].twist[0]) < 0.05:
@@ -456,7 +457,7 @@ def track_arm(physics, io: RobotIO, target: np.ndarray, q_command: np.ndarray, m
     values copied from the scene, the command moved toward the solution by at most `max_step` [rad].
     Returns (new command, IK result)."""
     result: IKResult = io.ik.solve(io.arm_q(physics), target, io.base_matrix(physics))
-    step = np.clip(result.q - q_command, -max_step, max_step)
+    step = np.minimum(np.maximum(result.q - q_command, -max_step), max_step)  # np.clip, without its overhead
     command = q_command + step
     io.command_arm(physics, command)
     return command, result
@@ -465,7 +466,7 @@ def track_arm(physics, io: RobotIO, target: np.ndarray, q_command: np.ndarray, m
 def move_joints(physics, io: RobotIO, goal: np.ndarray, q_command: np.ndarray, max_step: float):
     """One control step of joint-space motion toward `goal` [rad]; returns (new command, remaining max
     joint error of the command [rad])."""
-    step = np.clip(goal - q_command, -max_step, max_step)
+    step = np.minimum(np.maximum(goal - q_command, -max_step), max_step)  # np.clip, without its overhead
     command = q_command + step
     io.command_arm(physics, command)
-    return command, float(np.max(np.abs(goal - command)))
+    return command, float(np.abs(goal - command).max())

@@ -20,7 +20,6 @@ import numpy as np
 
 from sitrobot.errors import SitrobotError
 
-
 _BOTTOM_ROW = np.array([0.0, 0.0, 0.0, 1.0])  # of every homogeneous transform
 
 

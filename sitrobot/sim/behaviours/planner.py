@@ -188,10 +188,14 @@ class GridPlanner:
         return None
 
     def _visible(self, a: tuple[int, int], b: tuple[int, int], occupied: np.ndarray) -> bool:
+        """Whether the straight segment between cells `a` and `b` crosses only free cells (sampled
+        twice per cell; the samples are numpy's linspace, computed as it does, for both axes at once)."""
         n = int(max(abs(b[0] - a[0]), abs(b[1] - a[1])) * 2) + 1
-        ii = np.rint(np.linspace(a[0], b[0], n + 1)).astype(int)
-        jj = np.rint(np.linspace(a[1], b[1], n + 1)).astype(int)
-        return not occupied[ii, jj].any()
+        start, stop = np.array(a, dtype=float), np.array(b, dtype=float)
+        samples = np.arange(n + 1, dtype=float)[:, None] * ((stop - start) / n) + start
+        samples[-1] = stop
+        cells = np.rint(samples).astype(int)
+        return not occupied[cells[:, 0], cells[:, 1]].any()
 
     def _shortcut(self, cells: list[tuple[int, int]], occupied: np.ndarray) -> list[tuple[int, int]]:
         out = [cells[0]]

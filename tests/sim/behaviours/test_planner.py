@@ -45,7 +45,8 @@ def _occupancy_every_cell(planner, rects, discs, inflate):
     """The occupancy grid tested on every cell (what the windowed `occupancy` must equal)."""
     x_min, x_max, y_min, y_max = planner.bounds
     cx, cy = planner._cx, planner._cy
-    occupied = (cx < x_min + inflate) | (cx > x_max - inflate) | (cy < y_min + inflate) | (cy > y_max - inflate)
+    occupied = (cx < x_min + inflate) | (cx > x_max - inflate)
+    occupied |= (cy < y_min + inflate) | (cy > y_max - inflate)
     for r in rects:
         c, s = math.cos(r.yaw), math.sin(r.yaw)
         lx = np.maximum(np.abs(c * (cx - r.x) + s * (cy - r.y)) - r.half_x, 0.0)
