@@ -188,22 +188,39 @@ class GridPlanner:
         return None
 
     def _visible(self, a: tuple[int, int], b: tuple[int, int], occupied: np.ndarray) -> bool:
-        """Whether the straight segment between cells `a` and `b` crosses only free cells (sampled
-        twice per cell; the samples are numpy's linspace, computed as it does, for both axes at once)."""
-        n = int(max(abs(b[0] - a[0]), abs(b[1] - a[1])) * 2) + 1
-        start, stop = np.array(a, dtype=float), np.array(b, dtype=float)
-        samples = np.arange(n + 1, dtype=float)[:, None] * ((stop - start) / n) + start
-        samples[-1] = stop
+        """Whether the straight segment between cells `a` and `b` crosses only free cells."""
+        return bool(self._visible_from(a, [b], occupied)[0])
+
+    @staticmethod
+    def _visible_from(
+        a: tuple[int, int], ends: Sequence[tuple[int, int]], occupied: np.ndarray
+    ) -> np.ndarray:
+        """For each cell in `ends`, whether the segment from `a` to it crosses only free cells: each
+        segment sampled twice per cell it spans, at numpy linspace's points (computed as linspace does,
+        for all segments in one pass)."""
+        start = np.array(a, dtype=float)
+        stops = np.array(ends, dtype=float).reshape(-1, 2)
+        counts = (np.abs(stops - start).max(axis=1) * 2).astype(int) + 1  # samples - 1 per segment
+        steps = (stops - start) / counts[:, None]
+        segment = np.repeat(np.arange(len(stops)), counts + 1)
+        first = np.concatenate(([0], np.cumsum(counts + 1)[:-1]))
+        index = np.arange(len(segment)) - first[segment]  # 0..count within each segment
+        samples = index[:, None].astype(float) * steps[segment] + start
+        last = first + counts
+        samples[last] = stops  # linspace ends exactly at the stop
         cells = np.rint(samples).astype(int)
-        return not occupied[cells[:, 0], cells[:, 1]].any()
+        blocked = occupied[cells[:, 0], cells[:, 1]]
+        return ~np.logical_or.reduceat(blocked, first)
 
     def _shortcut(self, cells: list[tuple[int, int]], occupied: np.ndarray) -> list[tuple[int, int]]:
+        """Greedy line-of-sight shortening: from each kept cell jump to the farthest cell of the path
+        it sees (the next cell when it sees none farther)."""
         out = [cells[0]]
         k = 0
         while k < len(cells) - 1:
-            far = len(cells) - 1
-            while far > k + 1 and not self._visible(cells[k], cells[far], occupied):
-                far -= 1
+            seen = self._visible_from(cells[k], cells[k + 2:], occupied) if k + 2 < len(cells) else []
+            farther = np.flatnonzero(seen)
+            far = k + 2 + int(farther[-1]) if len(farther) else k + 1
             out.append(cells[far])
             k = far
         return out

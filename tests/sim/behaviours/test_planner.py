@@ -70,3 +70,19 @@ def test_windowed_occupancy_equals_testing_every_cell(rects, discs, inflate):
     expected = _occupancy_every_cell(PLANNER, rects, discs, inflate)
     np.testing.assert_array_equal(PLANNER.occupancy(rects, discs, inflate), expected)
     np.testing.assert_array_equal(PLANNER.occupancy(rects, discs, inflate), expected)  # cached walls
+
+
+cells = st.tuples(st.integers(0, PLANNER.nx - 1), st.integers(0, PLANNER.ny - 1))
+
+
+@settings(max_examples=60, deadline=None)
+@given(start=cells, ends=st.lists(cells, min_size=1, max_size=25), seed=st.integers(0, 2**31))
+def test_line_of_sight_of_many_segments_equals_sampling_each_alone(start, ends, seed):
+    occupied = np.random.default_rng(seed).random((PLANNER.nx, PLANNER.ny)) < 0.03
+    expected = []
+    for end in ends:  # each segment sampled alone, twice per cell, with numpy's linspace
+        n = int(max(abs(end[0] - start[0]), abs(end[1] - start[1])) * 2) + 1
+        ii = np.rint(np.linspace(start[0], end[0], n + 1)).astype(int)
+        jj = np.rint(np.linspace(start[1], end[1], n + 1)).astype(int)
+        expected.append(not occupied[ii, jj].any())
+    assert PLANNER._visible_from(start, ends, occupied).tolist() == expected
