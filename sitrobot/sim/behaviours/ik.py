@@ -69,6 +69,8 @@ class ArmIK:
         posture: preferred arm joint values (same order), pulled toward with `posture_cost`.
         dt: integration step of one IK iteration [s]; with gain 1 a task error shrinks ~fully per step.
         max_iterations / tol_m / tol_rad: a solve stops when both errors are below the tolerances.
+        warm_start / warm_start_m: start from the previous solution when the target moved less than
+            `warm_start_m` [m] since (see `solve`).
         orientation_cost: 0 ignores the grasp site's orientation (a 4-DoF arm cannot reach every pose).
     """
 
@@ -88,6 +90,8 @@ class ArmIK:
         max_iterations: int = 20,
         tol_m: float = 2e-3,
         tol_rad: float = 0.05,
+        warm_start: bool = True,
+        warm_start_m: float = 0.05,
     ):
         self.model = model
         self.site = site
@@ -118,6 +122,10 @@ class ArmIK:
         self.max_iterations = max_iterations
         self.tol_m = tol_m
         self.tol_rad = tol_rad
+        self.warm_start = warm_start
+        self.warm_start_m = warm_start_m
+        self._last_target: np.ndarray | None = None  # of the previous solve, in the model frame
+        self._orientation_free = orientation_cost == 0
         self.configuration.update(self._q)
         # the base body's pose inside the robot-only model (usually identity, or a fixed height)
         self._base_in_model = pose_matrix(
@@ -149,15 +157,26 @@ class ArmIK:
         self, q_arm: np.ndarray, world_target: np.ndarray, world_base: np.ndarray
     ) -> IKResult:
         """Arm joint values that put the grasp site at `world_target` (4x4), from the current values
-        `q_arm` copied from the scene and the base's world pose `world_base` (4x4)."""
+        `q_arm` copied from the scene and the base's world pose `world_base` (4x4).
+
+        With `warm_start` the solve starts from the previous solution instead when the target (in the
+        base frame) lies within `warm_start_m` of the previous one: tracking a target that moves a
+        little each control step then takes one iteration, and one that has not moved none (only the
+        forward kinematics), where a solve from the lagging arm values takes several."""
         target = self.to_model_frame(world_target, world_base)
         self.frame_task.set_target(mink.SE3.from_matrix(target))
-        self._q[self.arm_qpos] = q_arm
+        near = self._last_target is not None and self.warm_start and (
+            float(np.linalg.norm(target[:3, 3] - self._last_target[:3, 3])) < self.warm_start_m
+            and rotation_error(target[:3, :3], self._last_target[:3, :3]) < 10 * self.tol_rad
+        )
+        if not near:
+            self._q[self.arm_qpos] = q_arm
+        self._last_target = target
         self.configuration.update(self._q)
         tasks = [self.frame_task, self.posture_task]
-        position_error = rot_error = np.inf
         iterations = 0
-        while iterations < self.max_iterations:
+        position_error, rot_error = self._errors(target)
+        while not self._converged(position_error, rot_error) and iterations < self.max_iterations:
             iterations += 1
             velocity = mink.solve_ik(
                 self.configuration,
@@ -169,13 +188,16 @@ class ArmIK:
                 constraints=self.constraints,
             )
             self.configuration.integrate_inplace(velocity, self.dt)
-            data = self.configuration.data
-            position_error = float(np.linalg.norm(data.site_xpos[self._site_id] - target[:3, 3]))
-            rot_error = rotation_error(data.site_xmat[self._site_id].reshape(3, 3), target[:3, :3])
-            if position_error < self.tol_m and (
-                np.max(self.frame_task.orientation_cost) == 0 or rot_error < self.tol_rad
-            ):
-                break
+            position_error, rot_error = self._errors(target)
         q = self.configuration.q[self.arm_qpos].copy()
         self._q[:] = self.configuration.q
         return IKResult(q, position_error, rot_error, iterations)
+
+    def _errors(self, target: np.ndarray) -> tuple[float, float]:
+        """(position [m], rotation [rad]) error of the grasp site in the configuration now."""
+        data = self.configuration.data
+        position_error = float(np.linalg.norm(data.site_xpos[self._site_id] - target[:3, 3]))
+        return position_error, rotation_error(data.site_xmat[self._site_id].reshape(3, 3), target[:3, :3])
+
+    def _converged(self, position_error: float, rot_error: float) -> bool:
+        return position_error < self.tol_m and (self._orientation_free or rot_error < self.tol_rad)

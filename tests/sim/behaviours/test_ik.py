@@ -50,3 +50,31 @@ def test_position_actuators_take_the_arm_there_within_1_cm(parked):
                 physics.step()
     assert np.linalg.norm(io.site_matrix(physics)[:3, 3] - handle[:3, 3]) < 0.01
     assert np.sum(physics.data.warning.number) == 0
+
+
+def test_a_warm_start_tracks_a_moving_target_in_one_iteration_and_a_still_one_in_none():
+    from sitrobot.sim.behaviours.robot_io import make_arm_ik
+
+    warm, cold = make_arm_ik(), make_arm_ik()
+    cold.warm_start = False
+    stowed = np.array([0.0, -0.6, 2.4, 1.2, 0.0])
+    base = np.eye(4)
+    target = warm.site_pose(np.array([0.1, 0.7, 1.1, 1.3, 0.0]))
+    first = warm.solve(stowed, target, base)
+    assert first.iterations > 1 and first.position_error_m < warm.tol_m
+    # the arm lags behind (still stowed): the target met again costs no iteration, same solution
+    again = warm.solve(stowed, target, base)
+    assert again.iterations == 0
+    np.testing.assert_array_equal(again.q, first.q)
+    # the target rises 1 cm a control step (a lift): one iteration each, on target, where a solve from
+    # the lagging arm values needs more
+    for step in range(1, 6):
+        raised = lifted(target, 0.01 * step)
+        tracked = warm.solve(stowed, raised, base)
+        from_arm = cold.solve(stowed, raised, base)
+        assert tracked.iterations == 1 and tracked.position_error_m < warm.tol_m
+        assert from_arm.iterations > 1
+        assert np.linalg.norm(warm.site_pose(tracked.q)[:3, 3] - raised[:3, 3]) < warm.tol_m
+    # a target far from the last one is solved from the arm's values, as without a warm start
+    far = warm.site_pose(np.array([-0.4, 0.9, 0.9, 1.0, 0.2]))
+    np.testing.assert_array_equal(warm.solve(stowed, far, base).q, cold.solve(stowed, far, base).q)
