@@ -150,41 +150,56 @@ class GridPlanner:
         return points or [(float(goal[0]), float(goal[1]))]
 
     def _astar(self, start, goal, occupied) -> list[tuple[int, int]] | None:
+        """Cells from `start` to `goal` (both (i, j)) through free cells, or None.
+
+        Weighted A* on flat cell indices k = i * ny + j (which order like the (i, j) pairs, so ties
+        break as they would on the pairs), with costs and parents in flat lists: the search is pure
+        Python, and tuples and dicts per cell cost it about half its time."""
         nx, ny = self.nx, self.ny
+        diagonal = math.sqrt(2)
         steps = [(1, 0, 1.0), (-1, 0, 1.0), (0, 1, 1.0), (0, -1, 1.0),
-                 (1, 1, math.sqrt(2)), (1, -1, math.sqrt(2)), (-1, 1, math.sqrt(2)), (-1, -1, math.sqrt(2))]
-        blocked = occupied.tolist()  # nested lists index faster than numpy scalars in a Python loop
+                 (1, 1, diagonal), (1, -1, diagonal), (-1, 1, diagonal), (-1, -1, diagonal)]
+        blocked = occupied.ravel().tolist()  # a Python list indexes faster than numpy in this loop
         gi, gj = goal
+        goal_k = gi * ny + gj
+        hypot = math.hypot
 
         def h(i: int, j: int) -> float:
             # weighted A* (x1.5): a few percent longer paths at most, far fewer expansions in clutter
-            return 1.5 * math.hypot(i - gi, j - gj)
+            return 1.5 * hypot(i - gi, j - gj)
 
-        best = {start: 0.0}
-        parent: dict[tuple[int, int], tuple[int, int]] = {}
-        frontier = [(h(*start), 0.0, start)]
+        inf = math.inf
+        best = [inf] * (nx * ny)
+        parent = [-1] * (nx * ny)
+        start_k = start[0] * ny + start[1]
+        best[start_k] = 0.0
+        frontier = [(h(*start), 0.0, start_k)]
+        pop, push = heapq.heappop, heapq.heappush
         while frontier:
-            _, cost, node = heapq.heappop(frontier)
-            if node == goal:
-                path = [node]
-                while node in parent:
-                    node = parent[node]
-                    path.append(node)
-                return path[::-1]
-            if cost > best.get(node, math.inf):
+            _, cost, k = pop(frontier)
+            if k == goal_k:
+                path = [k]
+                while parent[k] >= 0:
+                    k = parent[k]
+                    path.append(k)
+                return [divmod(k, ny) for k in reversed(path)]
+            if cost > best[k]:
                 continue
-            i, j = node
+            i, j = divmod(k, ny)
             for di, dj, step in steps:
                 a, b = i + di, j + dj
-                if not (0 <= a < nx and 0 <= b < ny) or blocked[a][b]:
+                if not (0 <= a < nx and 0 <= b < ny):
                     continue
-                if di and dj and (blocked[i][b] or blocked[a][j]):
+                n = a * ny + b
+                if blocked[n]:
+                    continue
+                if di and dj and (blocked[i * ny + b] or blocked[a * ny + j]):
                     continue  # no corner cutting
                 new = cost + step
-                if new < best.get((a, b), math.inf):
-                    best[(a, b)] = new
-                    parent[(a, b)] = node
-                    heapq.heappush(frontier, (new + h(a, b), new, (a, b)))
+                if new < best[n]:
+                    best[n] = new
+                    parent[n] = k
+                    push(frontier, (new + h(a, b), new, n))
         return None
 
     def _visible(self, a: tuple[int, int], b: tuple[int, int], occupied: np.ndarray) -> bool:

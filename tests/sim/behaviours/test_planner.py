@@ -86,3 +86,31 @@ def test_line_of_sight_of_many_segments_equals_sampling_each_alone(start, ends, 
         jj = np.rint(np.linspace(start[1], end[1], n + 1)).astype(int)
         expected.append(not occupied[ii, jj].any())
     assert PLANNER._visible_from(start, ends, occupied).tolist() == expected
+
+
+SMALL = GridPlanner((0.0, 2.0, 0.0, 1.6), resolution=0.1)  # 20 x 16 cells
+small_cells = st.tuples(st.integers(0, SMALL.nx - 1), st.integers(0, SMALL.ny - 1))
+
+
+@settings(max_examples=80, deadline=None)
+@given(start=small_cells, goal=small_cells, density=st.floats(0.0, 0.45), seed=st.integers(0, 2**31))
+def test_astar_paths_are_free_connected_without_corner_cuts_and_found_when_one_exists(start, goal, density,
+                                                                                       seed):
+    from scipy import ndimage
+
+    occupied = np.random.default_rng(seed).random((SMALL.nx, SMALL.ny)) < density
+    occupied[start] = occupied[goal] = False
+    path = SMALL._astar(start, goal, occupied)
+    four, _ = ndimage.label(~occupied)  # 4-connected free regions: a path exists within one
+    eight, _ = ndimage.label(~occupied, structure=np.ones((3, 3)))  # none can leave an 8-connected one
+    if four[start] == four[goal]:
+        assert path is not None
+    if eight[start] != eight[goal]:
+        assert path is None
+    if path is None:
+        return
+    assert path[0] == start and path[-1] == goal
+    for (i, j), (a, b) in zip(path, path[1:], strict=False):
+        assert max(abs(a - i), abs(b - j)) == 1 and not occupied[a, b]
+        if a != i and b != j:
+            assert not occupied[i, b] and not occupied[a, j]  # no corner cutting
