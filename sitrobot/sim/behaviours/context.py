@@ -219,7 +219,7 @@ class NavLeg:
         io = self.context.robots[self.robot]
         pose = io.base_pose(physics)
         point = self._point(physics, pose)
-        distance = float(np.hypot(*(self.goal - point)))
+        distance = math.hypot(self.goal[0] - point[0], self.goal[1] - point[1])
         if distance < tolerance_m:
             io.stop(physics)
             return True
@@ -407,7 +407,7 @@ class ParkManeuver:
         if self.phase == "path":
             if self.phase_s == -math.inf:
                 self.phase_s = now
-            near = float(np.hypot(*(self.leg.goal - pose[:2])))
+            near = math.hypot(self.leg.goal[0] - pose[0], self.leg.goal[1] - pose[1])
             # a goal wedged between props may be unreachable to the planner's disc: close enough, late
             # enough, start the straight approach anyway (the IK absorbs a few centimetres)
             if self.leg.step(physics, now, 0.08, dt) or (near < 0.3 and now - self.phase_s > 20.0):

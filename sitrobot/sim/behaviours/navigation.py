@@ -16,6 +16,11 @@ import numpy as np
 from sitrobot.errors import SitrobotError
 
 
+def _offset(point: Sequence[float], x: float, y: float) -> tuple[float, float]:
+    """`point` minus (x, y), as floats [m]."""
+    return point[0] - x, point[1] - y
+
+
 def wrap_angle(angle: float) -> float:
     """`angle` [rad] wrapped into [-pi, pi)."""
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
@@ -98,33 +103,36 @@ class UnicycleController:
         self.params = params
         self.robot_radius_m = robot_radius_m
 
-    def avoidance(self, position: np.ndarray, obstacles: Sequence[Obstacle], goal_dir: np.ndarray):
+    def avoidance(self, position: Sequence[float], obstacles: Sequence[Obstacle], goal_dir: Sequence[float]):
         """(push vector, [(unit vector obstacle->robot, clearance [m])]) for the robot disc at `position`.
 
         The push is away from each near obstacle plus a tangential part that turns the robot around it
         on the side of the goal, so a robot does not stall in front of an obstacle on its straight line.
+        (Scalar arithmetic: this runs every control step, usually with no obstacle near.)
         """
         p = self.params
-        push = np.zeros(2)
+        push_x = push_y = 0.0
+        gx, gy = float(goal_dir[0]), float(goal_dir[1])
         near: list[tuple[np.ndarray, float]] = []
         for obstacle in obstacles:
-            offset = position - np.array([obstacle.x, obstacle.y])
-            distance = float(np.hypot(*offset))
+            ox, oy = float(position[0]) - obstacle.x, float(position[1]) - obstacle.y
+            distance = math.hypot(ox, oy)
             gap = distance - obstacle.radius - self.robot_radius_m
             if gap >= p.influence_m or distance < 1e-9:
                 continue
-            away = offset / distance
-            near.append((away, gap))
-            if float(np.dot(away, goal_dir)) > 0.3:
+            ax, ay = ox / distance, oy / distance
+            near.append((np.array([ax, ay]), gap))
+            if ax * gx + ay * gy > 0.3:
                 continue  # the obstacle is behind the robot relative to the goal
             weight = p.avoid_gain * (p.influence_m - gap) / p.influence_m
-            tangent = np.array([-away[1], away[0]])
-            if float(np.dot(tangent, goal_dir)) < 0:
-                tangent = -tangent
+            tx, ty = -ay, ax
+            if tx * gx + ty * gy < 0:
+                tx, ty = -tx, -ty
             # the radial part grows without bound toward contact, so circling never cuts into it
             radial = p.avoid_gain * 0.15 * (p.influence_m / max(gap, 0.01) - 1.0)
-            push += weight * 1.5 * tangent + (weight + radial) * away
-        return push, near
+            push_x += weight * 1.5 * tx + (weight + radial) * ax
+            push_y += weight * 1.5 * ty + (weight + radial) * ay
+        return np.array([push_x, push_y]), near
 
     def drive_to(
         self,
@@ -136,23 +144,22 @@ class UnicycleController:
         """Twist (v, omega) toward the point `goal` and the remaining distance [m]."""
         p = self.params
         x, y, yaw = pose
-        to_goal = np.array([goal[0] - x, goal[1] - y])
-        distance = float(np.hypot(*to_goal))
+        dx, dy = float(goal[0]) - x, float(goal[1]) - y
+        distance = math.hypot(dx, dy)
         if distance < 1e-9:
             return 0.0, 0.0, 0.0
-        goal_dir = to_goal / distance
-        push, near = self.avoidance(np.array([x, y]), obstacles, goal_dir)
-        direction = goal_dir + push
-        heading = math.atan2(direction[1], direction[0])
+        goal_dir = (dx / distance, dy / distance)
+        push, near = self.avoidance((x, y), obstacles, goal_dir)
+        heading = math.atan2(goal_dir[1] + float(push[1]), goal_dir[0] + float(push[0]))
         error = wrap_angle(heading - yaw)
         omega = min(max(p.k_heading * error, -p.max_turn_rad_s), p.max_turn_rad_s)
         top = p.max_speed_m_s if max_speed_m_s is None else max_speed_m_s
         speed = top * min(1.0, max(distance / p.slow_radius_m, p.min_speed_m_s / top))
-        forward = np.array([math.cos(yaw), math.sin(yaw)])
+        cos, sin = math.cos(yaw), math.sin(yaw)
         for away, gap in near:  # slow down when closing in on an obstacle, stop before touching it
-            closing = float(np.dot(forward, -away))
+            closing = -(cos * float(away[0]) + sin * float(away[1]))
             if closing > 0:
-                room = float(np.clip((gap - p.min_clearance_m) / (p.influence_m - p.min_clearance_m), 0, 1))
+                room = min(max((gap - p.min_clearance_m) / (p.influence_m - p.min_clearance_m), 0.0), 1.0)
                 speed *= 1.0 - closing * (1.0 - room)
         if abs(error) > p.turn_in_place_rad:
             speed = 0.0
@@ -212,28 +219,27 @@ class PathFollower:
     def __init__(self, controller: UnicycleController, waypoints: Sequence[Sequence[float]],
                  lookahead_m: float = 0.5):
         self.controller = controller
-        self.waypoints = [np.asarray(w, dtype=float) for w in waypoints]
+        self.waypoints = [(float(w[0]), float(w[1])) for w in waypoints]
         self.lookahead_m = lookahead_m
         self.index = 0
 
     @property
-    def goal(self) -> np.ndarray:
+    def goal(self) -> tuple[float, float]:
         return self.waypoints[-1]
 
     def step(
         self, pose: Sequence[float], obstacles: Sequence[Obstacle] = (), max_speed_m_s: float | None = None
     ) -> tuple[float, float, float]:
         """Twist (v, omega) and the remaining straight-line distance to the goal [m]."""
-        position = np.array(pose[:2])
+        x, y = float(pose[0]), float(pose[1])
         # advance past waypoints already within the lookahead
-        while self.index < len(self.waypoints) - 1 and (
-            np.hypot(*(self.waypoints[self.index] - position)) < self.lookahead_m
-        ):
+        last = len(self.waypoints) - 1
+        while self.index < last and math.hypot(*_offset(self.waypoints[self.index], x, y)) < self.lookahead_m:
             self.index += 1
         target = self.waypoints[self.index]
         # intermediate targets stay >= lookahead away, so the controller only slows down on the last leg
         v, omega, _ = self.controller.drive_to(pose, target, obstacles, max_speed_m_s)
-        return v, omega, float(np.hypot(*(self.goal - position)))
+        return v, omega, math.hypot(self.goal[0] - x, self.goal[1] - y)
 
 
 def point_twist(
@@ -267,7 +273,7 @@ class PointFollower:
 
     def __init__(self, waypoints: Sequence[Sequence[float]], speed_m_s: float, lookahead_m: float = 0.5,
                  slow_radius_m: float = 0.5, max_turn_rad_s: float = 0.6):
-        self.waypoints = [np.asarray(w, dtype=float) for w in waypoints]
+        self.waypoints = [(float(w[0]), float(w[1])) for w in waypoints]
         self.speed_m_s = speed_m_s
         self.lookahead_m = lookahead_m
         self.slow_radius_m = slow_radius_m
@@ -275,7 +281,7 @@ class PointFollower:
         self.index = 0
 
     @property
-    def goal(self) -> np.ndarray:
+    def goal(self) -> tuple[float, float]:
         return self.waypoints[-1]
 
     def step(
@@ -283,17 +289,17 @@ class PointFollower:
     ) -> tuple[float, float, float]:
         """Twist (v, omega) for base `pose` whose carried point is at `point`; and the point's distance
         to the goal [m]."""
-        p = np.asarray(point[:2], dtype=float)
-        while self.index < len(self.waypoints) - 1 and (
-            np.hypot(*(self.waypoints[self.index] - p)) < self.lookahead_m
-        ):
+        px, py = float(point[0]), float(point[1])
+        last = len(self.waypoints) - 1
+        ahead = self.lookahead_m
+        while self.index < last and math.hypot(*_offset(self.waypoints[self.index], px, py)) < ahead:
             self.index += 1
         target = self.waypoints[self.index]
-        to_target = target - p
-        distance_goal = float(np.hypot(*(self.goal - p)))
-        norm = float(np.hypot(*to_target))
+        tx, ty = float(target[0]) - px, float(target[1]) - py
+        distance_goal = math.hypot(self.goal[0] - px, self.goal[1] - py)
+        norm = math.hypot(tx, ty)
         if norm < 1e-9:
             return 0.0, 0.0, distance_goal
         speed = self.speed_m_s * min(1.0, max(distance_goal / self.slow_radius_m, 0.1))
-        v, omega = point_twist(pose, offset_m, to_target / norm * speed, self.max_turn_rad_s)
+        v, omega = point_twist(pose, offset_m, (tx / norm * speed, ty / norm * speed), self.max_turn_rad_s)
         return v, omega, distance_goal
