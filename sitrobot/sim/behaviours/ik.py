@@ -11,6 +11,7 @@ The solution is meant to be sent as position-actuator targets.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -44,8 +45,8 @@ def invert(transform: np.ndarray) -> np.ndarray:
 
 def rotation_error(a: np.ndarray, b: np.ndarray) -> float:
     """Angle [rad] of the rotation between rotation matrices `a` and `b`."""
-    cos = (np.trace(a.T @ b) - 1.0) / 2.0
-    return float(np.arccos(np.clip(cos, -1.0, 1.0)))
+    cos = (float(np.vdot(a, b)) - 1.0) / 2.0  # trace(a.T @ b) is the sum of the elementwise products
+    return math.acos(min(max(cos, -1.0), 1.0))
 
 
 @dataclass(frozen=True)
@@ -166,7 +167,7 @@ class ArmIK:
         target = self.to_model_frame(world_target, world_base)
         self.frame_task.set_target(mink.SE3.from_matrix(target))
         near = self._last_target is not None and self.warm_start and (
-            float(np.linalg.norm(target[:3, 3] - self._last_target[:3, 3])) < self.warm_start_m
+            math.dist(target[:3, 3], self._last_target[:3, 3]) < self.warm_start_m
             and rotation_error(target[:3, :3], self._last_target[:3, :3]) < 10 * self.tol_rad
         )
         if not near:
@@ -196,7 +197,8 @@ class ArmIK:
     def _errors(self, target: np.ndarray) -> tuple[float, float]:
         """(position [m], rotation [rad]) error of the grasp site in the configuration now."""
         data = self.configuration.data
-        position_error = float(np.linalg.norm(data.site_xpos[self._site_id] - target[:3, 3]))
+        offset = data.site_xpos[self._site_id] - target[:3, 3]
+        position_error = math.sqrt(float(offset @ offset))
         return position_error, rotation_error(data.site_xmat[self._site_id].reshape(3, 3), target[:3, :3])
 
     def _converged(self, position_error: float, rot_error: float) -> bool:

@@ -4,6 +4,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from sitrobot.sim.behaviours.grasp import PropIO, grasp_target, lifted
 from sitrobot.sim.behaviours.ik import rotation_error
@@ -78,3 +80,21 @@ def test_a_warm_start_tracks_a_moving_target_in_one_iteration_and_a_still_one_in
     # a target far from the last one is solved from the arm's values, as without a warm start
     far = warm.site_pose(np.array([-0.4, 0.9, 0.9, 1.0, 0.2]))
     np.testing.assert_array_equal(warm.solve(stowed, far, base).q, cold.solve(stowed, far, base).q)
+
+
+@settings(max_examples=60, deadline=None)
+@given(axis=st.tuples(*[st.floats(-1, 1)] * 3).filter(lambda v: np.linalg.norm(v) > 0.1),
+       angle=st.floats(0.0, 3.1), start=st.tuples(*[st.floats(-3, 3)] * 3))
+def test_rotation_error_is_the_angle_between_two_rotations(axis, angle, start):
+    def rodrigues(vector):
+        theta = np.linalg.norm(vector)
+        if theta == 0:
+            return np.eye(3)
+        k = np.array(vector) / theta
+        skew = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+        return np.eye(3) + np.sin(theta) * skew + (1 - np.cos(theta)) * skew @ skew
+
+    a = rodrigues(start)
+    b = a @ rodrigues(np.array(axis) / np.linalg.norm(axis) * angle)
+    assert abs(rotation_error(a, b) - angle) < 1e-6
+    assert rotation_error(a, a) < 1e-6
