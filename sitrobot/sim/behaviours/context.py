@@ -25,6 +25,7 @@ from sitrobot.sim.behaviours.navigation import (
 )
 from sitrobot.sim.behaviours.planner import Disc, GridPlanner
 from sitrobot.sim.behaviours.robot_io import RobotIO
+from sitrobot.sim.behaviours.views import DataViews
 
 # action -> (prop category, destination zone): section 4.1's two behaviours
 ACTIONS: dict[str, tuple[str, str]] = {"cleanup": ("hazard", "disposal"), "rescue": ("victim", "triage")}
@@ -90,8 +91,9 @@ class BehaviourContext:
 
         self.scene = scene
         self.params = params
-        self.robots = {name: RobotIO(physics, robot) for name, robot in scene.robots.items()}
-        self.props = [PropIO(physics, prop) for prop in scene.props]
+        self.views = DataViews(physics)  # one contact table per control step for every check
+        self.robots = {name: RobotIO(physics, robot, self.views) for name, robot in scene.robots.items()}
+        self.props = [PropIO(physics, prop, self.views) for prop in scene.props]
         self.staging = {name: STAGING_POSES.get(name, next(iter(STAGING_POSES.values())))
                         for name in self.robots}
         half_x, half_y = FLOOR_HALF_EXTENTS

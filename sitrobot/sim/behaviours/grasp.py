@@ -25,7 +25,7 @@ class PropIO:
     """One prop (a `Prop` entity) in `physics`: its body, handles, geoms and footprint. Its methods read
     views of the MjData arrays taken when it is built (`DataViews`): pass the physics it was built for."""
 
-    def __init__(self, physics, prop):
+    def __init__(self, physics, prop, views: DataViews | None = None):
         self.prop = prop
         self.name = prop.mjcf_model.model
         self.category = prop.category
@@ -43,7 +43,7 @@ class PropIO:
         geometry = prop.geometry
         self.half_x, self.half_y = geometry.half_x_m, geometry.half_y_m
         self.mass_kg = geometry.mass_kg
-        self.views = DataViews(physics)
+        self.views = views if views is not None else DataViews(physics)
 
     def position(self, physics) -> np.ndarray:
         return self.views.xpos[self.body_id].copy()
@@ -69,15 +69,12 @@ class PropIO:
     def supported(self, physics, holders: np.ndarray) -> bool:
         """Whether any geom of the prop touches a geom not in `holders` (the grippers holding it):
         the floor, a wall, another prop or a robot's body. False means the prop is lifted."""
-        contacts = self.views.contacts()
-        if contacts is None:
-            return False
-        g1, g2 = contacts
-        mine, held_by = self.views.mask(self.geoms), self.views.mask(holders)
-        mine1, mine2 = mine[g1], mine[g2]
-        other = np.where(mine1, g2, g1)
-        touching = (mine1 ^ mine2) & ~held_by[other]
-        return bool(touching.any())
+        touching = self.views.touching()
+        mine, held_by = self.views.geom_set(self.geoms), self.views.geom_set(holders)
+        return any(
+            other not in mine and other not in held_by
+            for geom in mine for other in touching.get(geom, ())
+        )
 
 
 def grasp_target(handle: np.ndarray, current_site: np.ndarray) -> np.ndarray:

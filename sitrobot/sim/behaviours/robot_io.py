@@ -45,9 +45,10 @@ def make_arm_ik() -> ArmIK:
 
 
 class RobotIO:
-    """Indices of one robot (a `WheeledManipulator` entity) in `physics`; reads and writes its state."""
+    """Indices of one robot (a `WheeledManipulator` entity) in `physics`; reads and writes its state
+    through `views` (the physics' `DataViews`, shared by everything built for that physics)."""
 
-    def __init__(self, physics, robot):
+    def __init__(self, physics, robot, views: DataViews | None = None):
         self.robot = robot
         self.name = robot.mjcf_model.model
         bind = physics.bind
@@ -66,7 +67,7 @@ class RobotIO:
             bind(gripper_body.find_all("geom")).element_id, dtype=int
         ).ravel()
         self.ik = make_arm_ik()
-        self.views = DataViews(physics)
+        self.views = views if views is not None else DataViews(physics)  # one shared per scene is cheaper
         self.twist = (0.0, 0.0)  # the last commanded (v [m/s], omega [rad/s])
 
     # --- reading -------------------------------------------------------------------------------
@@ -97,15 +98,10 @@ class RobotIO:
 
     def pad_contacts(self, physics, geoms: np.ndarray) -> tuple[bool, bool]:
         """Whether the left and right pads each touch one of `geoms` (ids) now."""
-        contacts = self.views.contacts()
-        if contacts is None:
-            return False, False
-        g1, g2 = contacts
-        wanted = self.views.mask(geoms)
-        wanted1, wanted2 = wanted[g1], wanted[g2]
-        left, right = self.pad_geoms
-        return (bool((((g1 == left) & wanted2) | ((g2 == left) & wanted1)).any()),
-                bool((((g1 == right) & wanted2) | ((g2 == right) & wanted1)).any()))
+        touching = self.views.touching()
+        wanted = self.views.geom_set(geoms)
+        left, right = (any(g in wanted for g in touching.get(int(pad), ())) for pad in self.pad_geoms)
+        return left, right
 
     # --- writing -------------------------------------------------------------------------------
     def drive(self, physics, v: float, omega: float, dt: float | None = None,

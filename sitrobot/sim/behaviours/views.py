@@ -18,7 +18,8 @@ class DataViews:
         physics: a dm_control Physics; the views follow its MjData as it steps.
     """
 
-    __slots__ = ("data", "xpos", "xmat", "site_xpos", "site_xmat", "qpos", "ctrl", "ngeom", "_masks")
+    __slots__ = ("data", "xpos", "xmat", "site_xpos", "site_xmat", "qpos", "ctrl", "_sets", "_touching",
+                 "_touching_at")
 
     def __init__(self, physics):
         data = physics.data.ptr
@@ -26,23 +27,34 @@ class DataViews:
         self.xpos, self.xmat = data.xpos, data.xmat
         self.site_xpos, self.site_xmat = data.site_xpos, data.site_xmat
         self.qpos, self.ctrl = data.qpos, data.ctrl
-        self.ngeom = int(physics.model.ngeom)
-        self._masks: dict[bytes, np.ndarray] = {}
+        self._sets: dict[bytes, frozenset[int]] = {}
+        self._touching: dict[int, list[int]] = {}
+        self._touching_at: tuple[float, int] | None = None
 
-    def contacts(self) -> tuple[np.ndarray, np.ndarray] | None:
-        """(geom1, geom2) ids of the active contacts, or None when there are none."""
-        if self.data.ncon == 0:
-            return None
-        contact = self.data.contact
-        return contact.geom1, contact.geom2
-
-    def mask(self, geoms: np.ndarray) -> np.ndarray:
-        """Boolean (ngeom,) array, True at `geoms` (ids); cached, since callers ask for a few fixed sets."""
+    def geom_set(self, geoms: np.ndarray) -> frozenset[int]:
+        """`geoms` (ids) as a set; cached, since callers ask for a few fixed sets."""
         key = np.asarray(geoms, dtype=np.int64).tobytes()
-        mask = self._masks.get(key)
-        if mask is None:
-            mask = np.zeros(self.ngeom, dtype=bool)
-            mask[np.asarray(geoms, dtype=int)] = True
-            mask.flags.writeable = False
-            self._masks[key] = mask
-        return mask
+        found = self._sets.get(key)
+        if found is None:
+            found = self._sets[key] = frozenset(int(g) for g in np.ravel(geoms))
+        return found
+
+    def touching(self) -> dict[int, list[int]]:
+        """geom id -> the geoms it is in contact with now (only geoms with a contact are keys).
+
+        Built once per physics time: contacts change only when the physics steps, and every check of
+        one control step (pads on a handle, a prop lifted, for each robot) then reads the same table.
+        (After changing the state by hand without stepping, call `physics.forward()` and step, or
+        build a new DataViews.)"""
+        data = self.data
+        key = (float(data.time), int(data.ncon))
+        if key != self._touching_at:
+            table: dict[int, list[int]] = {}
+            if data.ncon:
+                contact = data.contact
+                for a, b in zip(contact.geom1.tolist(), contact.geom2.tolist(), strict=True):
+                    table.setdefault(a, []).append(b)
+                    table.setdefault(b, []).append(a)
+            self._touching, self._touching_at = table, key
+        return self._touching
+
