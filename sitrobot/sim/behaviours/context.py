@@ -38,8 +38,7 @@ YIELD_CARRY_GAP_M = 0.7  # [m] the same when either carries a prop (props swing 
 PARK_YAW_TOLERANCE_RAD = 0.07  # [rad] (4 deg) a park pose reached more askew is approached again
 CARRY_RADIUS_M = 0.45  # [m] planning radius while carrying (the prop rides ahead of the base)
 # the quarter turn a carried prop sweeps next, in 7 steps (for the turning check of NavLeg)
-_SWEEP_COS = np.cos(np.linspace(0.0, math.pi / 2, 7))
-_SWEEP_SIN = np.sin(np.linspace(0.0, math.pi / 2, 7))
+_SWEEP_ARC = tuple((math.cos(a), math.sin(a)) for a in np.linspace(0.0, math.pi / 2, 7).tolist())
 
 
 @dataclass(frozen=True)
@@ -299,16 +298,16 @@ class NavLeg:
         # only the arc the prop swings through next (a quarter turn in the direction of the turn)
         # matters: a neighbour on the other side is no reason to wait (both robots waiting on each
         # other was a deadlock)
-        sin = _SWEEP_SIN if omega >= 0 else -_SWEEP_SIN
-        swung_x = pose[0] + _SWEEP_COS * arm_x - sin * arm_y
-        swung_y = pose[1] + sin * arm_x + _SWEEP_COS * arm_y
+        turn = 1.0 if omega >= 0 else -1.0
+        swung = [(pose[0] + c * arm_x - turn * s * arm_y, pose[1] + turn * s * arm_x + c * arm_y)
+                 for c, s in _SWEEP_ARC]
         for other in self.context.robots:
             if other == self.robot:
                 continue
             other_pose = self.context.robots[other].base_pose(physics)
             for x, y, radius in self._footprint(physics, other, other_pose):
-                gaps = np.hypot(swung_x - x, swung_y - y) - radius - prop_radius
-                if float(gaps.min()) < 0.1:
+                reach = radius + prop_radius + 0.1
+                if any(math.hypot(sx - x, sy - y) < reach for sx, sy in swung):
                     return True
         return False
 
