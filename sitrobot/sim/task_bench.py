@@ -73,5 +73,15 @@ def task_over_raw(
 
 
 def task_figures(args) -> dict[str, Any]:
-    """`sitrobot bench physics`'s task figures: `--seconds` of a seeded independent-condition trial."""
-    return task_over_raw(sim_seconds=float(args.seconds), seed=int(args.seed))
+    """`sitrobot bench physics`'s task figures: `--seconds` of a seeded trial in each condition (the
+    dependent one runs joint carries); `task_over_raw` is the larger of the two."""
+    figures: dict[str, Any] = {}
+    for condition in ("independent", "dependent"):
+        result = task_over_raw(sim_seconds=float(args.seconds), seed=int(args.seed), condition=condition)
+        figures[f"task_over_raw_{condition}"] = result["task_over_raw"]
+        figures[f"task_over_raw_wall_{condition}"] = result["task_over_raw_wall"]
+        figures[f"task_steps_per_cpu_s_{condition}"] = result["task_steps_per_cpu_s"]
+        figures[f"raw_steps_per_cpu_s_{condition}"] = result["raw_steps_per_cpu_s"]
+        figures[f"task_sim_time_s_{condition}"] = result["task_sim_time_s"]
+    figures["task_over_raw"] = max(figures["task_over_raw_independent"], figures["task_over_raw_dependent"])
+    return figures

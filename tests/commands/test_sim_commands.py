@@ -17,6 +17,9 @@ def test_bench_physics_prints_the_issue_figures(capsys):
     assert figures["n_robots"] == 2 and figures["n_objects"] == 12
     assert figures["warnings"] == 0 and figures["rest_drift_m"] < 0.002
     assert figures["drive_speed_rel_error"] < 0.05 and figures["steps_per_s"] > 0
+    # the task's cost over raw stepping, in both conditions (a ratio of CPU times: > 1, finite)
+    ratios = [figures[f"task_over_raw_{c}"] for c in ("independent", "dependent")]
+    assert figures["task_over_raw"] == max(ratios) and all(1.0 < r < 10.0 for r in ratios)
 
 
 @pytest.mark.parametrize(
