@@ -25,8 +25,9 @@ def run(args: argparse.Namespace) -> int:
 
     if args.trials < 1:
         raise UsageError(f"--trials must be >= 1, got {args.trials}")
-    if args.jobs < 1:
-        raise UsageError(f"--jobs must be >= 1, got {args.jobs}")
+    from sitrobot.experiments.runner import worker_count
+
+    args.jobs = worker_count(args.jobs)
     result = run_benchmark(args.trials, args.seed, args.jobs)
     if args.json:
         print(json.dumps(result))

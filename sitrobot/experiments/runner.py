@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import json
 import os
+import sys
 import time
 import traceback
 from collections.abc import Callable, Iterable, Iterator, Mapping
@@ -173,6 +174,20 @@ def check_manifest(out: Path, manifest: dict[str, Any]) -> None:
     path.write_text(text + "\n")
 
 
+def worker_count(jobs: int) -> int:
+    """The worker processes to start for `--jobs`: at least 1 (else UsageError), at most the CPUs this
+    process may use (each worker holds its own MuJoCo scene; more than the CPUs only adds memory and
+    switching), which is said in one line on stderr when it caps the request."""
+    if jobs < 1:
+        raise UsageError(f"--jobs must be at least 1, got {jobs}")
+    available = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    if jobs > available:
+        print(f"sitrobot: --jobs {jobs} is more than the {available} CPUs here: running {available} workers",
+              file=sys.stderr)
+        return available
+    return jobs
+
+
 def run_trials(
     trial_fn: TrialFunction,
     trials: list[Trial],
@@ -190,7 +205,9 @@ def run_trials(
     scheduler: the address of a Dask distributed scheduler ("tcp://host:8786"); workers there run the
         trials, this process streams their results to the file.
     """
-    if jobs < 1:
+    if scheduler is None:
+        jobs = worker_count(jobs)
+    elif jobs < 1:
         raise UsageError(f"--jobs must be at least 1, got {jobs}")
     try:
         out.mkdir(parents=True, exist_ok=True)

@@ -11,7 +11,7 @@ def test_bad_counts_are_one_line_errors(capsys):
     assert main(["bench", "grasp", "--trials", "0"]) == 2
     assert capsys.readouterr().err.strip() == "sitrobot bench: error: --trials must be >= 1, got 0"
     assert main(["bench", "grasp", "--jobs", "0"]) == 2
-    assert "--jobs must be >= 1" in capsys.readouterr().err
+    assert "--jobs must be at least 1" in capsys.readouterr().err
 
 
 @pytest.mark.slow

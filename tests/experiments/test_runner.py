@@ -146,3 +146,15 @@ def test_an_unreachable_scheduler_is_one_clear_error(tmp_path: Path, monkeypatch
     monkeypatch.setattr(runner, "SCHEDULER_TIMEOUT_S", 1.0)
     with pytest.raises(UsageError, match="cannot reach the Dask scheduler"):
         run_trials(draw_trial, plan(CONDITIONS, 1, seed=1), tmp_path, scheduler="tcp://127.0.0.1:9")
+
+
+def test_more_jobs_than_cpus_run_as_many_workers_as_cpus_and_say_so(tmp_path: Path, monkeypatch, capsys):
+    monkeypatch.setattr(runner.os, "sched_getaffinity", lambda pid: {0, 1}, raising=False)
+    assert runner.worker_count(2) == 2 and capsys.readouterr().err == ""
+    assert runner.worker_count(64) == 2
+    assert "--jobs 64 is more than the 2 CPUs here: running 2 workers" in capsys.readouterr().err
+    with pytest.raises(UsageError, match="--jobs must be at least 1, got 0"):
+        runner.worker_count(0)
+    trials = plan(CONDITIONS, 2, seed=5)
+    capped = run_trials(draw_trial, trials, tmp_path / "capped", jobs=500, progress=False)
+    assert _strip(capped) == _strip(run_trials(draw_trial, trials, tmp_path / "one", jobs=1, progress=False))
