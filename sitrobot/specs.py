@@ -108,7 +108,13 @@ def run_job(job: Job, options: RunOptions) -> dict[str, Any]:
     except OSError as error:  # e.g. `out` names an existing file
         raise UsageError(f"job {job.kind!r}: cannot make output folder {job.out}: "
                          f"{error.strerror or error}") from None
-    summary = job_function(job.kind)(dict(job.params), job.out, options)
+    try:
+        summary = job_function(job.kind)(dict(job.params), job.out, options)
+    except UsageError as error:  # a bad parameter value: say which job of which spec it came from
+        message = str(error)
+        if not message.startswith("job "):
+            message = f"job {job.kind!r} ({job.source}): {message}"
+        raise UsageError(message) from None
     return {"kind": job.kind, "out": str(job.out), **summary}
 
 

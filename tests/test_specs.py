@@ -58,3 +58,12 @@ def test_cli_reports_a_missing_spec_in_one_line(capsys):
     assert main(["run", "no/such/spec.toml"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "spec file not found: no/such/spec.toml" in err
+
+
+def test_a_bad_parameter_value_names_the_job_and_its_spec(tmp_path, capsys):
+    spec = write(tmp_path / "bad.toml", f'[[job]]\nkind = "cleanup"\nout = "{tmp_path / "o"}"\n'
+                 "params = { trials = 0 }\n")
+    assert main(["run", str(spec)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert f"job 'cleanup' ({spec}): the number of trials must lie within 1..100000, got 0" in err
