@@ -18,13 +18,23 @@
   </visual>
 
   <default>
+    <!-- As in MuJoCo Menagerie: visual geoms (group 2) never collide; collision geoms (group 3, hidden
+         in renders) carry the contacts. The floor is both, like a Menagerie scene's floor. -->
     <default class="arena">
-      <default class="zone">
-        <!-- Zones are paint on the floor: visual only, a hair above it. -->
-        <geom type="box" contype="0" conaffinity="0" group="1"/>
+      <default class="visual">
+        <geom type="box" contype="0" conaffinity="0" group="2"/>
+        <default class="zone">
+          <!-- Zones are paint on the floor, a hair above it. -->
+        </default>
+        <default class="wall_visual">
+          <geom rgba="0.55 0.55 0.58 1"/>
+        </default>
       </default>
-      <default class="wall">
-        <geom type="box" rgba="0.55 0.55 0.58 1" friction="0.5 0.005 0.0001"/>
+      <default class="collision">
+        <geom type="box" group="3"/>
+        <default class="wall">
+          <geom friction="0.5 0.005 0.0001" rgba="0.55 0.55 0.58 1"/>
+        </default>
       </default>
     </default>
   </default>
@@ -48,11 +58,16 @@
     <geom name="zone_triage" class="zone" pos="4.6 1.3 0.0005" size="1.1 2.5 0.0005" rgba="0.9 0.2 0.2 0.35"/>
     <geom name="zone_staging" class="zone" pos="-4.85 -3.45 0.0005" size="0.85 1.25 0.0005" rgba="0.2 0.5 0.9 0.35"/>
 
-    <!-- Walls: 0.3 m high, 0.1 m thick, around the 12 m x 10 m floor. -->
+    <!-- Walls: 0.3 m high, 0.1 m thick, around the 12 m x 10 m floor; each a collision box and its
+         visual twin. -->
     <geom name="wall_north" class="wall" pos="0 5.05 0.15" size="6.1 0.05 0.15"/>
     <geom name="wall_south" class="wall" pos="0 -5.05 0.15" size="6.1 0.05 0.15"/>
     <geom name="wall_east" class="wall" pos="6.05 0 0.15" size="0.05 5.0 0.15"/>
     <geom name="wall_west" class="wall" pos="-6.05 0 0.15" size="0.05 5.0 0.15"/>
+    <geom class="wall_visual" pos="0 5.05 0.15" size="6.1 0.05 0.15"/>
+    <geom class="wall_visual" pos="0 -5.05 0.15" size="6.1 0.05 0.15"/>
+    <geom class="wall_visual" pos="6.05 0 0.15" size="0.05 5.0 0.15"/>
+    <geom class="wall_visual" pos="-6.05 0 0.15" size="0.05 5.0 0.15"/>
 
     <!-- Overhead camera: straight down, image x = world x, image up = world y; fovy 45 frames the whole
          12 m x 10 m arena at 4:3. The angled camera looks from the south-west corner. -->
