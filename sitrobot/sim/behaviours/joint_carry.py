@@ -34,6 +34,10 @@ from sitrobot.sim.behaviours.navigation import (
 from sitrobot.sim.behaviours.robot_io import STOW_POSE
 from sitrobot.sim.behaviours.state_machine import BehaviourStatus, StateMachine
 
+# [m/s^2], [rad/s^2] limits on the pair's twist while carrying; a robot 0.78 m off the pair's centre
+# then sees at most 0.3 + 0.3 x 0.78 = 0.53 m/s^2
+PAIR_ACCEL = (0.3, 0.3)
+
 
 class _Arm:
     """Per-robot arm state inside a joint carry."""
@@ -90,7 +94,8 @@ class JointCarry(BehaviourStatus):
         self._follower: PointFollower | None = None
         self._planned_s = -math.inf
         self._drop = np.zeros(2)
-        self._progress = (math.inf, 0.0)
+        self._progress = (math.inf, 0.0, 0.0)  # (best distance, time it was reached, pair heading then)
+        self._twist = (0.0, 0.0)  # the pair's last commanded (v, omega), rate limited as one body
         self.turner = UnicycleController(NavParams(max_turn_rad_s=1.0))
 
     # --- what the task reads (as PickCarry; the rest in BehaviourStatus) -------------------------
@@ -320,7 +325,7 @@ class JointCarry(BehaviourStatus):
         point = self.prop.position(physics)[:2]
         if self._phase == "plan":
             self._drop = self.context.drop_point(physics, self.zone, point, self._footprint())
-            self._progress = (math.inf, now)
+            self._progress = (math.inf, now, self._pair_frame(physics)[1])
         if self.zone.contains(point, 0.5 * self._footprint() + 0.1):
             for arm in self.arms:
                 arm.io.stop(physics)
@@ -340,14 +345,16 @@ class JointCarry(BehaviourStatus):
                        f"transport: {self.prop.name} slipped out of a gripper (slip {slip:.3f} m)")
             return
         control, radius, offset = self._ensemble(physics)
+        centre, heading, offsets, poses = self._pair_frame(physics)
         distance = float(np.hypot(*(self._drop - point)))
-        if distance < self._progress[0] - 0.05:
-            self._progress = (distance, now)
+        # progress: 5 cm nearer the drop point, or a turn of the pair toward the path (turning on the
+        # spot is not being stuck)
+        if distance < self._progress[0] - 0.05 or abs(wrap_angle(heading - self._progress[2])) > 0.25:
+            self._progress = (min(distance, self._progress[0]), now, heading)
         if self._phase == "carry" and now - self._progress[1] > 4.0:
             # stuck against something: back the pair off, then plan again with the full corridor
             self._phase, self._phase_s = "back_off", now
-            self._progress = (distance, now + 3.0)
-        centre, heading, offsets, poses = self._pair_frame(physics)
+            self._progress = (distance, now + 3.0, heading)
         if self._phase == "back_off":
             v, omega = -0.12, 0.0
             if now - self._phase_s > 2.5:
@@ -359,6 +366,16 @@ class JointCarry(BehaviourStatus):
             pair_pose = (float(control[0] - offset * math.cos(heading)),
                          float(control[1] - offset * math.sin(heading)), heading)
             v, omega, _ = self._follower.step(pair_pose, control, max(offset, 0.25))
+        # Rate limit the pair's twist, once, as one rigid body. Limiting each robot's own twist instead
+        # (as a lone carrier does) broke the formation whenever omega changed: the outer robot's speed
+        # v - omega * y_i must then change by |y_i| (0.78 m) times omega's change, more than the
+        # per-robot limit allowed, so one robot ran up to 0.24 m ahead of the other, the rigid prop
+        # was yawed ~9 degrees against both grips, and a heavy victim (centre of mass ~5 cm above its
+        # handle axis) rolled over in the pads and slipped out.
+        dv, dw = PAIR_ACCEL[0] * self.dt, PAIR_ACCEL[1] * self.dt
+        v = self._twist[0] + min(max(v - self._twist[0], -dv), dv)
+        omega = self._twist[1] + min(max(omega - self._twist[1], -dw), dw)
+        self._twist = (v, omega)
         forward = np.array([math.cos(heading), math.sin(heading)])
         for arm, y_i, pose in zip(self.arms, offsets, poses, strict=True):
             # the pair's twist at this robot, plus formation keeping: heading toward the pair's, and
@@ -366,7 +383,7 @@ class JointCarry(BehaviourStatus):
             along = float(np.dot(np.array(pose[:2]) - centre, forward))
             v_i = v - omega * y_i - 0.8 * along
             omega_i = omega + 1.5 * wrap_angle(heading - pose[2])
-            arm.io.drive(physics, v_i, omega_i, self.dt, (0.3, 0.6))
+            arm.io.drive(physics, v_i, omega_i)
 
     def _plan_pair(self, physics, control, radius: float, now: float) -> None:
         """Plan the ensemble's centre to the point that puts the prop on the drop point."""
