@@ -393,7 +393,11 @@ class JointCarry(BehaviourStatus):
         path = None
         for scale in (1.0, 0.8, 0.6):  # narrow the corridor if the disaster area is too cluttered
             occupied = self.context.planner.occupancy(rects, discs, radius * scale)
-            path = self.context.planner.plan(control, goal, occupied)
+            # the pair stands where it is now: the cells within the corridor radius of the start count
+            # as free (as for NavLeg); otherwise, with props within 1.25 m of the pair, the full
+            # corridor never had a path and the pair was steered along a narrowed one (or straight at
+            # the goal) that its wheels and the carried prop did not clear
+            path = self.context.planner.plan(control, goal, occupied, start_clearance_m=radius * scale)
             if path is not None:
                 break
         if path is None:
