@@ -55,6 +55,18 @@ def test_dependent_matching_actions_carry_together():
     assert result["outcome"] == {"robot": 4.0, "operator": 2.0}  # both get their cell (H, H/2)
 
 
+def test_dependent_joint_carry_of_a_heavy_victim_through_clutter():
+    # Figure 8 trial 2008/6: V=6, H=4, both robots rescue, and the pair carries a 9 kg stretcher out
+    # from among nine other heavy props. Its wheels and the stretcher used to bump into them and one
+    # robot ran ahead of the other, until the victim rolled over in the pads and slipped out
+    config = TrialConfig(condition="dependent", strategy="situation")
+    result = run_trial(config, np.random.SeedSequence(2008, spawn_key=(6,)))
+    assert result["joint_carry"] and result["robot_action"] == "rescue"
+    assert result["failures"] == {"robot": "", "operator": ""}
+    assert result["delivered"]["victims"] == 1 and result["arrived"]["robot"]
+    assert result["behaviours"]["robot"]["max_slip_m"] < 0.02
+
+
 def test_prompt_operator_through_standard_input(monkeypatch, capsys):
     # the person types "cleanup": robot (max_own) and operator both clean up, each its own hazard
     monkeypatch.setattr("sys.stdin", io.StringIO("cleanup\n"))
