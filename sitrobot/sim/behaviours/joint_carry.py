@@ -310,10 +310,11 @@ class JointCarry(BehaviourStatus):
         offsets = [float(np.dot(np.array(p[:2]) - centre, left)) for p in poses]
         return centre, heading, offsets, poses
 
-    def _ensemble(self, physics):
+    def _ensemble(self, physics, frame=None):
         """The disc that bounds the pair and its prop: (centre (2,), radius [m], offset of the centre
-        ahead of the pair's midpoint [m]); the pair is steered by this point."""
-        centre, heading, offsets, _ = self._pair_frame(physics)
+        ahead of the pair's midpoint [m]); the pair is steered by this point. `frame`: the pair's
+        `_pair_frame` now, when the caller has it already."""
+        centre, heading, offsets, _ = frame if frame is not None else self._pair_frame(physics)
         forward = np.array([math.cos(heading), math.sin(heading)])
         ahead = max(0.0, float(np.dot(self.prop.position(physics)[:2] - centre, forward)))
         half_width = 0.5 * abs(offsets[0] - offsets[1]) + ROBOT_RADIUS_M
@@ -344,8 +345,9 @@ class JointCarry(BehaviourStatus):
             self._fail(physics, now,
                        f"transport: {self.prop.name} slipped out of a gripper (slip {slip:.3f} m)")
             return
-        control, radius, offset = self._ensemble(physics)
-        centre, heading, offsets, poses = self._pair_frame(physics)
+        frame = self._pair_frame(physics)
+        control, radius, offset = self._ensemble(physics, frame)
+        centre, heading, offsets, poses = frame
         distance = float(np.hypot(*(self._drop - point)))
         # progress: 5 cm nearer the drop point, or a turn of the pair toward the path (turning on the
         # spot is not being stuck)
