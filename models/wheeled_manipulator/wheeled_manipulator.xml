@@ -14,12 +14,12 @@
         <geom group="3" density="0" friction="1.0 0.005 0.0001" solref="0.004 1"/>
         <default class="caster">
           <!-- A ball caster: a passive, frictionless support (condim 1: normal force only). -->
-          <geom type="sphere" size="0.03" condim="1" priority="1"/>
+          <geom type="sphere" size="0.03" condim="1" priority="1" solref="0.01 1"/>
         </default>
         <default class="wheel">
           <!-- A sphere touches the floor at one point straight below the axle, so the wheel rolls
                without the edge chatter of a cylinder on a plane. -->
-          <geom type="sphere" size="0.08" condim="3" friction="1.0 0.005 0.0001"/>
+          <geom type="sphere" size="0.08" condim="3" friction="1.0 0.005 0.0001" priority="1"/>
         </default>
         <default class="finger_pad">
           <!-- facts.md: friction 1.5 with an elliptic cone and impratio 10 holds friction grasps.
