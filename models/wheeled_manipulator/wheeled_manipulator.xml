@@ -13,12 +13,19 @@
       <default class="collision">
         <geom group="3" density="0" friction="1.0 0.005 0.0001" solref="0.004 1"/>
         <default class="caster">
-          <!-- A ball caster: a passive, frictionless support (condim 1: normal force only). -->
-          <geom type="sphere" size="0.03" condim="1" priority="1" solref="0.01 1"/>
+          <!-- A sprung ball caster: a passive, frictionless support (condim 1: normal force only). Its
+               contact (priority 1: its own solref) is 0.010 s, ~6x softer than a wheel's 0.004 s: a
+               light suspension, so the wheels carry the weight (rest: wheels 75 N each, casters 13 +
+               32 N of 196 N; the arm is gravity-compensated) and both casters stay loaded (>= 3 N)
+               through the behaviours' 1 m/s^2 drive ramps (0.012 s lets the front one lift off). -->
+          <geom type="sphere" size="0.03" condim="1" priority="1" solref="0.010 1"/>
         </default>
         <default class="wheel">
           <!-- A sphere touches the floor at one point straight below the axle, so the wheel rolls
-               without the edge chatter of a cylinder on a plane. -->
+               without the edge chatter of a cylinder on a plane. priority 1: the tyre's contact uses
+               its own stiff solref (0.004 s, from `collision`); at equal priority it was mixed with the
+               floor's default 0.02 s into a ~9x softer contact and the stiff casters took the weight
+               (wheels 5.5 N each: ~5 N of traction). -->
           <geom type="sphere" size="0.08" condim="3" friction="1.0 0.005 0.0001" priority="1"/>
         </default>
         <default class="finger_pad">
