@@ -202,10 +202,6 @@ class GridPlanner:
                     push(frontier, (new + h(a, b), new, n))
         return None
 
-    def _visible(self, a: tuple[int, int], b: tuple[int, int], occupied: np.ndarray) -> bool:
-        """Whether the straight segment between cells `a` and `b` crosses only free cells."""
-        return bool(self._visible_from(a, [b], occupied)[0])
-
     @staticmethod
     def _visible_from(
         a: tuple[int, int], ends: Sequence[tuple[int, int]], occupied: np.ndarray
