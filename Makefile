@@ -1,35 +1,52 @@
-# Two entry points (see README): `make run` and `make test`. Both create .venv when it is missing.
-PYTHON ?= python3
-VENV   ?= .venv
-PY     := $(VENV)/bin/python
-export MUJOCO_GL ?= egl
-JOBS   ?= $(shell nproc 2>/dev/null || echo 1)
+# Two entry points (see README): `make run` and `make test`. Both build .venv from the committed lock
+# (requirements.lock) when it is missing or older than the lock.
+PYTHON     ?= python3
+VENV       ?= .venv
+PY         := $(VENV)/bin/python
+UV         := $(VENV)/bin/uv
+# uv installs the lock; this version bootstraps it (the lock pins the same one, so sync keeps it).
+UV_VERSION := 0.13.15
+JOBS       ?= $(shell nproc 2>/dev/null || echo 1)
+LATEST     ?= .venv-latest
 
-.PHONY: run test install dev lint clean
+.PHONY: run test install lint typecheck lock test-latest clean
 
-$(PY):
+$(UV):
 	$(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q --disable-pip-version-check uv==$(UV_VERSION)
 
-$(VENV)/.installed: pyproject.toml | $(PY)
-	$(PY) -m pip install -q -e .
+# `uv pip sync` makes the venv hold exactly the locked versions (it removes anything else).
+$(VENV)/.installed: requirements.lock pyproject.toml | $(UV)
+	$(UV) pip sync -q --python $(PY) --require-hashes requirements.lock
+	$(UV) pip install -q --python $(PY) --no-deps -e .
 	touch $@
 
-$(VENV)/.installed-dev: pyproject.toml | $(PY)
-	$(PY) -m pip install -q -e '.[dev]'
-	touch $@ $(VENV)/.installed
-
 install: $(VENV)/.installed
-dev: $(VENV)/.installed-dev
 
 run: install
 	$(VENV)/bin/sitrobot run tasks/paper.toml --jobs $(JOBS)
 
-test: dev
+test: lint
 	$(PY) -m pytest -q -n 2
 
-lint: dev
+lint: install
 	$(VENV)/bin/ruff check .
 
+# Regenerate the lock from pyproject.toml's lower bounds: the newest versions they allow today, for
+# every platform and Python >= 3.11, with hashes. Run `make test-latest` first (see README).
+lock: | $(UV)
+	$(UV) pip compile pyproject.toml --all-extras --universal --python-version 3.11 \
+	    --generate-hashes --no-header -o requirements.lock
+
+# The newest versions the lower bounds allow, in a venv of their own, against the whole test suite:
+# upstream drift shows here before a refreshed lock passes it on to users.
+test-latest:
+	rm -rf $(LATEST)
+	$(PYTHON) -m venv $(LATEST)
+	$(LATEST)/bin/python -m pip install -q --disable-pip-version-check uv==$(UV_VERSION)
+	$(LATEST)/bin/uv pip install -q --python $(LATEST)/bin/python --refresh -e '.[dev,envs,dask]'
+	$(LATEST)/bin/uv pip list --python $(LATEST)/bin/python
+	$(LATEST)/bin/python -m pytest -q -n 2
+
 clean:
-	rm -rf $(VENV) results .pytest_cache .hypothesis
+	rm -rf $(VENV) $(LATEST) results .pytest_cache .hypothesis .mypy_cache
