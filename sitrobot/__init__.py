@@ -8,10 +8,11 @@ Sub-packages:
     sitrobot.render      -- off-screen rendering and MP4 video.
 """
 
-import os as _os
+from sitrobot.render import backend as _backend
 
-# Off-screen rendering must be chosen before MuJoCo or dm_control is first imported; EGL works on
-# GPUs and, through Mesa's software EGL, on CPU-only machines. A user's own choice wins.
-_os.environ.setdefault("MUJOCO_GL", "egl")
+# With MUJOCO_GL unset, render off-screen through EGL (GPUs and, through Mesa's software EGL, CPU-only
+# machines), opened on the first render so that simulating alone never needs libEGL. A user's own
+# MUJOCO_GL wins. See sitrobot/render/backend.py.
+_backend.install()
 
 __version__ = "0.1.0"

@@ -16,6 +16,7 @@ import mujoco
 import numpy as np
 
 from sitrobot.errors import UsageError
+from sitrobot.render.gl import require_rendering
 from sitrobot.sim.arena import zone
 
 CAMERA_WIDTH, CAMERA_HEIGHT = 320, 240  # segmentation render size [px]: ~4 cm per pixel on the floor
@@ -41,6 +42,7 @@ def state_counts(physics, scene) -> dict[str, int]:
 
 def camera_counts(physics, scene, width: int = CAMERA_WIDTH, height: int = CAMERA_HEIGHT) -> dict[str, int]:
     """Props per category seen by the overhead camera's segmentation render inside the disaster area."""
+    require_rendering("camera perception")
     camera_id = int(physics.bind(scene.arena.overhead_camera).element_id)
     segmentation = physics.render(height=height, width=width, camera_id=camera_id, segmentation=True)
     ids, types = segmentation[..., 0], segmentation[..., 1]

@@ -3,10 +3,6 @@ driven along +x by a velocity servo, and a second (blue) free box standing still
 
 from __future__ import annotations
 
-import os
-
-os.environ.setdefault("MUJOCO_GL", "egl")  # before dm_control is imported
-
 import imageio_ffmpeg  # noqa: E402
 import numpy as np  # noqa: E402
 
