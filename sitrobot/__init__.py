@@ -4,8 +4,14 @@ Sub-packages:
     sitrobot.situation   -- outcome matrices, Kelley & Thibaut deconstruction, interdependence space,
                             transformations and the decide() process (numpy only, no MuJoCo).
     sitrobot.experiments -- the paper's numerical experiments (Table 3, Figure 9, finer mappings).
-    sitrobot.sim         -- MuJoCo / dm_control entities, behaviours, the cleanup-and-rescue task.
+    sitrobot.world       -- composer entities: the robot, victims and hazards, the arena, the scene.
+    sitrobot.skills      -- planning, navigation, arm IK and motion, grasps, state machines.
+    sitrobot.adapters    -- a built scene's robots and props as views of MuJoCo's arrays.
+    sitrobot.behaviours  -- the robots' behaviours (one robot's pick-carry, two robots' joint carry).
+    sitrobot.tasks       -- composer tasks: the cleanup-and-rescue interaction and its trial runner.
+    sitrobot.bench       -- benchmark harnesses (lift, drive, grasp-and-carry, task overhead).
     sitrobot.render      -- off-screen rendering and MP4 video.
+    sitrobot.plugin      -- situation analysis as a dm_control / Gymnasium / PettingZoo plug-in.
 """
 
 import os as _os

@@ -70,8 +70,8 @@ class _Fingerprint:
 
 def fingerprint(name: str) -> dict[str, Any]:
     """The fingerprint of trial `name`: steps, checkpoints, final hash and the JSON result."""
-    from sitrobot.sim.trial import run_trial
-    from sitrobot.sim.trial_config import TrialConfig
+    from sitrobot.tasks.cleanup_rescue.trial import run_trial
+    from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig
 
     keywords, (entropy, spawn_key), answer = TRIALS[name]
     recorder = _Fingerprint()

@@ -1,6 +1,6 @@
 """`sitrobot bench grasp`: success rates, slip and time of the behaviours' friction grasps and carries.
 
-Full physical trials (sitrobot.sim.behaviours.bench): `--trials` pickup trials (two light props carried
+Full physical trials (sitrobot.bench.grasp): `--trials` pickup trials (two light props carried
 at once by the two robots, so two pickups per trial), `--trials` joint carries of a heavy prop and
 `--trials` lone robots trying a heavy prop. Targets (issue 5): pickup >= 98 %, joint carry >= 95 %,
 lone heavy lift 0 %, carry slip < 1 cm.
@@ -20,8 +20,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from sitrobot.bench.grasp import run_benchmark
     from sitrobot.errors import UsageError
-    from sitrobot.sim.behaviours.bench import run_benchmark
 
     if args.trials < 1:
         raise UsageError(f"--trials must be >= 1, got {args.trials}")

@@ -1,7 +1,7 @@
 """`sitrobot bench physics`: speed and quality of the simulation's physics (no rendering, no task).
 
 Figures, each from one function in FIGURES (a new figure is one more function appended there):
-- scene_figures: the full scene (2 robots, 12 objects from sitrobot.sim.scene.DEFAULT_OBJECTS) built and
+- scene_figures: the full scene (2 robots, 12 objects from sitrobot.world.scene.DEFAULT_OBJECTS) built and
   compiled (`compile_s`), reset from the seed, then stepped for `--seconds` of simulated time with both
   robots turning in place in the staging area while the objects rest: `steps_per_s` (raw mj_step through
   dm_control's Physics, one thread; `steps_per_cpu_s` counts this process's CPU time only, steadier on
@@ -10,10 +10,10 @@ Figures, each from one function in FIGURES (a new figure is one more function ap
   run without MuJoCo 4's sleeping gives `steps_per_s_no_sleep`, so `sleep_speedup` says what sleeping buys.
 - drive_figures: a straight drive at 0.4 m/s for 3 s (`drive_speed_rel_error` over the last second,
   `drive_heading_change_rad`) and a turn in place at 1 rad/s (`turn_rate_rel_error`, `turn_displacement_m`).
-- lift_figures: one robot's lift capacity `lift_capacity_kg` (bisection, sitrobot.sim.lift) against the
+- lift_figures: one robot's lift capacity `lift_capacity_kg` (bisection, sitrobot.bench.lift) against the
   props' masses; `heavy_needs_two_robots` is M/2 < C < M.
 - task_figures: `task_over_raw`, the cleanup-and-rescue task's stepping (composer, behaviours, IK,
-  observables) over raw mj_step of the same model, same controls, same steps (sitrobot.sim.task_bench).
+  observables) over raw mj_step of the same model, same controls, same steps (sitrobot.bench.task_overhead).
 """
 
 from __future__ import annotations
@@ -34,7 +34,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def _scene_run(seconds: float, seed: int, sleep: bool) -> dict:
     import numpy as np
 
-    from sitrobot.sim.scene import build_scene, warning_count
+    from sitrobot.world.scene import build_scene, warning_count
 
     start = time.perf_counter()
     scene = build_scene(sleep=sleep)
@@ -84,7 +84,7 @@ def scene_figures(args: argparse.Namespace) -> dict:
 
 def drive_figures(args: argparse.Namespace) -> dict:
     """Straight-drive speed error and heading, turn-in-place rate and displacement."""
-    from sitrobot.sim.drive import drive_trial
+    from sitrobot.bench.drive import drive_trial
 
     straight = drive_trial(v=0.4, omega=0.0, duration_s=3.0)
     turn = drive_trial(v=0.0, omega=1.0, duration_s=3.0)
@@ -100,8 +100,8 @@ def drive_figures(args: argparse.Namespace) -> dict:
 def lift_figures(args: argparse.Namespace) -> dict:
     """One robot's lift capacity C by bisection on the per-gripper load of a two-robot drum lift
     (0.05 kg resolution), against the light and heavy props' masses."""
-    from sitrobot.sim.lift import lift_capacity_sweep
-    from sitrobot.sim.props import PROP_KINDS, prop_geometry
+    from sitrobot.bench.lift import lift_capacity_sweep
+    from sitrobot.world.props import PROP_KINDS, prop_geometry
 
     held, dropped = 3.0, 10.0  # [kg] per gripper: bracket (checked below)
     if not lift_capacity_sweep([held])[0][1] or lift_capacity_sweep([dropped])[0][1]:
@@ -123,8 +123,8 @@ def lift_figures(args: argparse.Namespace) -> dict:
 
 
 def task_figures(args: argparse.Namespace) -> dict:
-    """`task_over_raw`: the CleanupRescue task's stepping over raw mj_step (sitrobot.sim.task_bench)."""
-    from sitrobot.sim.task_bench import task_figures as figures
+    """`task_over_raw`: the CleanupRescue task's stepping over raw mj_step (sitrobot.bench.task_overhead)."""
+    from sitrobot.bench.task_overhead import task_figures as figures
 
     return figures(args)
 

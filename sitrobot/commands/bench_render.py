@@ -1,6 +1,6 @@
 """`sitrobot bench render`: frames per second of rendering, and of rendering + H.264 encoding.
 
-The trial scene (sitrobot.sim.scene: arena, both robots, 12 victims and hazards spawned in the disaster
+The trial scene (sitrobot.world.scene: arena, both robots, 12 victims and hazards spawned in the disaster
 zone, the robots driving curves out of the staging area) is rendered through
 the same path a trial's video uses: `fps_render` times CameraView.render + the heads-up overlay,
 `fps_with_encoding` times VideoRecorder.capture (render + overlay + streaming to ffmpeg) including the
@@ -43,10 +43,10 @@ _STEPS_PER_FRAME = 17  # 2 ms physics steps between frames at 30 fps (~1/30 s of
 
 
 def trial_scene(seed: int = 0):
-    """(scene, physics) of a trial's start: sitrobot.sim's scene, reset from `seed`."""
+    """(scene, physics) of a trial's start: sitrobot.world's scene, reset from `seed`."""
     import numpy as np
 
-    from sitrobot.sim.scene import build_scene
+    from sitrobot.world.scene import build_scene
 
     scene = build_scene()
     physics = scene.physics()

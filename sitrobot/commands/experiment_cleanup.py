@@ -36,7 +36,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from sitrobot.experiments.cleanup import format_summary, run_experiment
     from sitrobot.render.cli_options import video_settings
-    from sitrobot.sim.trial_config import check_seed, check_time_limit, parse_count_range
+    from sitrobot.tasks.cleanup_rescue.trial_config import check_seed, check_time_limit, parse_count_range
 
     check_seed(args.seed, "--seed")
     extra = {}

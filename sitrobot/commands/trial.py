@@ -32,7 +32,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def config_from_args(args: argparse.Namespace):
-    from sitrobot.sim.trial_config import TrialConfig, check_seed, check_time_limit, parse_count_range
+    from sitrobot.tasks.cleanup_rescue.trial_config import (
+        TrialConfig,
+        check_seed,
+        check_time_limit,
+        parse_count_range,
+    )
 
     check_seed(args.seed, "--seed")
     extra = {}
@@ -53,7 +58,7 @@ def run(args: argparse.Namespace) -> int:
     import numpy as np
 
     from sitrobot.render.cli_options import recorder_from_args
-    from sitrobot.sim.trial import run_trial
+    from sitrobot.tasks.cleanup_rescue.trial import run_trial
 
     config = config_from_args(args)
     recorder = recorder_from_args(args)  # None without --video; validates the options first

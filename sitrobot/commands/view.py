@@ -26,7 +26,7 @@ def run(args: argparse.Namespace) -> int:
     import numpy as np
 
     from sitrobot.errors import SitrobotError, UsageError
-    from sitrobot.sim.scene import build_scene
+    from sitrobot.world.scene import build_scene
 
     if args.victims < 0 or args.hazards < 0:
         raise UsageError(f"--victims and --hazards must be >= 0, got {args.victims} and {args.hazards}")
@@ -35,8 +35,8 @@ def run(args: argparse.Namespace) -> int:
     objects = {"victim_light": args.victims, "victim_heavy": args.victims,
                "hazard_light": args.hazards, "hazard_heavy": args.hazards}
     # the spawner's area check before building: compiling thousands of props first took minutes
-    from sitrobot.sim.props import prop_geometry
-    from sitrobot.sim.spawner import sample_placements
+    from sitrobot.world.props import prop_geometry
+    from sitrobot.world.spawner import sample_placements
 
     try:
         sample_placements([(prop_geometry(k).half_x_m, prop_geometry(k).half_y_m)

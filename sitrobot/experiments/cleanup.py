@@ -2,8 +2,9 @@
 
 Four conditions (independent and dependent situations, each with situation analysis and with the max_own
 control strategy for the autonomous robot), the teleoperated robot's operator always max_own, ``trials``
-interactions per condition. Each trial is one physical interaction (`sitrobot.sim.trial.run_trial`); the
-runner (`sitrobot.experiments.runner`) seeds, parallelises, streams and resumes them. This module defines
+interactions per condition. Each trial is one physical interaction
+(`sitrobot.tasks.cleanup_rescue.trial.run_trial`); the runner (`sitrobot.experiments.runner`) seeds,
+parallelises, streams and resumes them. This module defines
 the conditions, sums the results per condition (summary.json) and draws figure8.png.
 """
 
@@ -16,7 +17,7 @@ from typing import Any
 
 from sitrobot.errors import UsageError
 from sitrobot.experiments.runner import KEY, plan, run_trials
-from sitrobot.sim.trial_config import ACTIONS, TrialConfig
+from sitrobot.tasks.cleanup_rescue.trial_config import ACTIONS, TrialConfig
 
 # (situation, strategy) in the order of the paper's Figure 8: independent first, test before control
 FIGURE8_CONDITIONS = (
@@ -62,7 +63,7 @@ def run_experiment(
     ``out/{condition}-{strategy}-trial-{k}.mp4`` (sitrobot.render.trial_videos), with VideoRecorder
     keywords ``video_settings``.
     """
-    from sitrobot.sim.trial import run_trial
+    from sitrobot.tasks.cleanup_rescue.trial import run_trial
 
     trial_fn = run_trial
     if videos:
@@ -173,8 +174,8 @@ JOB_PARAMS = {"trials", "seed", "victims", "hazards", "perception", "time_limit_
 
 def run_job(params: dict[str, Any], out: Path, options: Any) -> dict[str, Any]:
     """The spec job kind "cleanup" (tasks/cleanup_rescue.toml)."""
-    from sitrobot.sim.trial_config import check_seed
     from sitrobot.specs import check_params
+    from sitrobot.tasks.cleanup_rescue.trial_config import check_seed
 
     check_params("cleanup", params, JOB_PARAMS)
     trials = params.pop("trials", DEFAULT_TRIALS)

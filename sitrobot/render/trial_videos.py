@@ -30,8 +30,9 @@ def trial_index(seed: np.random.SeedSequence) -> int:
 class RecordingTrial:
     """A trial function recording the first `videos` trials of each condition into `folder`.
 
-    trial_fn: `(config, seed, recorder=None) -> dict` (sitrobot.sim.trial.run_trial). config must have
-    `condition` and `strategy`. settings: VideoRecorder keywords (fps, width, height, camera, quality).
+    trial_fn: `(config, seed, recorder=None) -> dict` (sitrobot.tasks.cleanup_rescue.trial.run_trial).
+    config must have `condition` and `strategy`. settings: VideoRecorder keywords (fps, width, height,
+    camera, quality).
     """
 
     trial_fn: Callable[..., dict[str, Any]]

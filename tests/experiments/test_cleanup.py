@@ -106,7 +106,7 @@ def test_physical_trials_resume_and_match_across_jobs(tmp_path: Path):
     one trial per condition and resumed to two with --jobs 1 equals a fresh run with --jobs 2."""
     from sitrobot.experiments.cleanup import figure8_conditions
     from sitrobot.experiments.runner import RESULTS_FILE, plan, read_results, run_trials
-    from sitrobot.sim.trial import run_trial
+    from sitrobot.tasks.cleanup_rescue.trial import run_trial
 
     everything = figure8_conditions(time_limit_s=1.0, victims=(1, 2), hazards=(1, 2))
     conditions = {name: everything[name] for name in ("independent-situation", "dependent-situation")}
@@ -125,7 +125,7 @@ def test_physical_trials_on_a_dask_local_cluster(tmp_path: Path):
     distributed = pytest.importorskip("distributed")
     from sitrobot.experiments.cleanup import figure8_conditions
     from sitrobot.experiments.runner import plan, run_trials
-    from sitrobot.sim.trial import run_trial
+    from sitrobot.tasks.cleanup_rescue.trial import run_trial
 
     conditions = dict(list(figure8_conditions(time_limit_s=1.0, victims=(1, 2), hazards=(1, 2)).items())[2:])
     trials = plan(conditions, 1, seed=3)

@@ -1,0 +1,137 @@
+"""One robot's sensors and actuators in a built scene, as flat indices into MuJoCo's arrays.
+
+A behaviour reads the base pose, arm joints, grasp site and finger contacts and writes wheel, arm and
+gripper commands every control step; `physics.bind` costs tens of microseconds per call, so the indices
+are resolved once here, and the hot path reads and writes views of the MjData arrays (`DataViews`) taken
+when the RobotIO is built: the `physics` its methods take must be the one it was built for.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+
+import mujoco
+import numpy as np
+
+from sitrobot.adapters.views import DataViews
+from sitrobot.skills.ik import ArmIK, pose_matrix
+from sitrobot.skills.navigation import DriveGeometry
+from sitrobot.world.assets import model_path
+from sitrobot.world.robot import (
+    ARM_JOINTS,
+    GRIPPER_CLOSED,
+    GRIPPER_OPEN,
+    MAX_WHEEL_SPEED,
+    TRACK_M,
+    WHEEL_RADIUS_M,
+)
+
+DRIVE = DriveGeometry(WHEEL_RADIUS_M, TRACK_M, MAX_WHEEL_SPEED)
+# The arm folded over the base (the model's `home` keyframe), used while driving empty.
+STOW_POSE = np.array([0.0, -0.6, 2.4, 1.2, 0.0])
+
+
+@functools.cache
+def robot_only_model() -> mujoco.MjModel:
+    """The robot's MJCF compiled alone (free base, wheels, arm, fingers), shared by every ArmIK."""
+    return mujoco.MjModel.from_xml_path(str(model_path("wheeled_manipulator", "wheeled_manipulator.xml")))
+
+
+def make_arm_ik() -> ArmIK:
+    """mink IK on the robot-only model: base, wheels and fingers frozen, posture pulled toward a
+    forward-reaching arm (elbow up) so solutions stay on one branch."""
+    return ArmIK(robot_only_model(), "grasp_site", ARM_JOINTS, "base", posture=(0.0, 0.8, 1.2, 1.2, 0.0))
+
+
+class RobotIO:
+    """Indices of one robot (a `WheeledManipulator` entity) in `physics`; reads and writes its state
+    through `views` (the physics' `DataViews`, shared by everything built for that physics)."""
+
+    def __init__(self, physics, robot, views: DataViews | None = None):
+        self.robot = robot
+        self.name = robot.mjcf_model.model
+        bind = physics.bind
+        self.base_id = int(bind(robot.base).element_id)
+        self.site_id = int(bind(robot.grasp_site).element_id)
+        self.arm_qpos = np.array(bind(robot.arm_joints).qposadr, dtype=int).ravel()
+        self.finger_qpos = np.array(bind(robot.finger_joints).qposadr, dtype=int).ravel()
+        self.wheel_ctrl = np.array(bind(robot.wheel_actuators).element_id, dtype=int).ravel()
+        self.arm_ctrl = np.array(bind(robot.arm_actuators).element_id, dtype=int).ravel()
+        self.gripper_ctrl = int(bind(robot.gripper_actuator).element_id)
+        self.pad_geoms = np.array(bind(robot.finger_geoms).element_id, dtype=int).ravel()
+        # every geom of this robot (for contact filtering), and those of its gripper (palm + pads)
+        self.geoms = np.array(bind(robot.mjcf_model.find_all("geom")).element_id, dtype=int).ravel()
+        gripper_body = robot.mjcf_model.find("body", "gripper")
+        self.gripper_geoms = np.array(
+            bind(gripper_body.find_all("geom")).element_id, dtype=int
+        ).ravel()
+        self.ik = make_arm_ik()
+        self.views = views if views is not None else DataViews(physics)  # one shared per scene is cheaper
+        self.twist = (0.0, 0.0)  # the last commanded (v [m/s], omega [rad/s])
+
+    # --- reading -------------------------------------------------------------------------------
+    def base_pose(self, physics) -> tuple[float, float, float]:
+        """(x [m], y [m], yaw [rad]) of the base on the floor."""
+        xmat = self.views.xmat[self.base_id]
+        xpos = self.views.xpos[self.base_id]
+        return float(xpos[0]), float(xpos[1]), math.atan2(xmat[3], xmat[0])
+
+    def base_matrix(self, physics) -> np.ndarray:
+        """4x4 world pose of the base body."""
+        return pose_matrix(self.views.xpos[self.base_id], self.views.xmat[self.base_id])
+
+    def base_tilt(self, physics) -> float:
+        """Angle [rad] between the base's z axis and the world's (0 when upright)."""
+        return math.acos(max(-1.0, min(1.0, float(self.views.xmat[self.base_id][8]))))
+
+    def arm_q(self, physics) -> np.ndarray:
+        return self.views.qpos[self.arm_qpos]
+
+    def site_matrix(self, physics) -> np.ndarray:
+        """4x4 world pose of the grasp site."""
+        return pose_matrix(self.views.site_xpos[self.site_id], self.views.site_xmat[self.site_id])
+
+    def gripper_gap(self, physics) -> float:
+        """[m] gap between the finger pads."""
+        return float(np.sum(self.views.qpos[self.finger_qpos]))
+
+    def pad_contacts(self, physics, geoms: np.ndarray) -> tuple[bool, bool]:
+        """Whether the left and right pads each touch one of `geoms` (ids) now."""
+        touching = self.views.touching()
+        wanted = self.views.geom_set(geoms)
+        left, right = (any(g in wanted for g in touching.get(int(pad), ())) for pad in self.pad_geoms)
+        return left, right
+
+    # --- writing -------------------------------------------------------------------------------
+    def drive(self, physics, v: float, omega: float, dt: float | None = None,
+              accel: tuple[float, float] | None = None) -> None:
+        """Command the base twist (v [m/s], omega [rad/s]); wheel limits keep the curvature.
+
+        With `dt` [s] and `accel` = (linear [m/s^2], angular [rad/s^2]) limits the change from the
+        previous command, so a carried prop is not flung about by a sudden start or turn."""
+        if dt is not None and accel is not None:
+            dv, dw = accel[0] * dt, accel[1] * dt
+            v = self.twist[0] + min(max(v - self.twist[0], -dv), dv)
+            omega = self.twist[1] + min(max(omega - self.twist[1], -dw), dw)
+        self.twist = (v, omega)
+        left, right = DRIVE.wheel_speeds(v, omega)
+        ctrl, wheels = self.views.ctrl, self.wheel_ctrl
+        ctrl[wheels[0]], ctrl[wheels[1]] = left, right
+
+    def stop(self, physics) -> None:
+        self.twist = (0.0, 0.0)
+        self.views.ctrl[self.wheel_ctrl] = 0.0
+
+    def command_arm(self, physics, q: np.ndarray) -> None:
+        """Arm joint targets [rad] for the position actuators."""
+        self.views.ctrl[self.arm_ctrl] = q
+
+    def arm_target(self, physics) -> np.ndarray:
+        return self.views.ctrl[self.arm_ctrl]
+
+    def open_gripper(self, physics) -> None:
+        self.views.ctrl[self.gripper_ctrl] = GRIPPER_OPEN
+
+    def close_gripper(self, physics) -> None:
+        self.views.ctrl[self.gripper_ctrl] = GRIPPER_CLOSED

@@ -1,0 +1,143 @@
+"""What every behaviour in one scene shares: the robots' and props' indices, the zones, a path planner,
+which props are claimed and which are carried, and the behaviours' parameters.
+
+Built once per physics (`BehaviourContext(scene, physics)`); behaviours made from the same context
+see each other's claims, so two robots never go for the same light prop.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from sitrobot.adapters.prop_io import PropIO
+from sitrobot.adapters.robot_io import RobotIO
+from sitrobot.adapters.views import DataViews
+from sitrobot.errors import SitrobotError
+from sitrobot.skills.planner import Disc, GridPlanner
+from sitrobot.world.arena import FLOOR_HALF_EXTENTS, ZONES, Zone
+from sitrobot.world.robot import ROBOT_RADIUS_M
+
+# action -> (prop category, destination zone): section 4.1's two behaviours
+ACTIONS: dict[str, tuple[str, str]] = {"cleanup": ("hazard", "disposal"), "rescue": ("victim", "triage")}
+
+
+
+@dataclass(frozen=True)
+class BehaviourParams:
+    """Speeds [m/s], distances [m], times [s] and limits of the behaviours (defaults tuned for the
+    wheeled_manipulator model: wheel speed limit 0.8 m/s, arm reach ~0.55 m)."""
+
+    drive_speed_m_s: float = 0.8  # the wheels' limit (10 rad/s x 0.08 m)
+    carry_speed_m_s: float = 0.6
+    approach_speed_m_s: float = 0.22
+    reach_m: float = 0.52  # handle this far ahead of the base origin when parked
+    joint_reach_m: float = 0.60  # the same beside a heavy prop (its body then clears the chassis front)
+    approach_back_m: float = 0.35  # the final straight approach starts this far behind the park pose
+    pre_grasp_height_m: float = 0.12
+    descend_speed_m_s: float = 0.25
+    lift_m: float = 0.15
+    lift_speed_m_s: float = 0.2
+    carry_turn_rad_s: float = 0.6
+    carry_accel: tuple[float, float] = (0.4, 0.8)  # [m/s^2], [rad/s^2] limits while carrying
+    joint_speed_rad_s: float = 2.0  # rate limit on arm commands
+    grasp_attempts: int = 3  # a failed grasp or lift is retried up to this many attempts in all
+    replan_s: float = 2.0
+    zone_margin_m: float = 0.35  # a dropped prop's footprint stays this far inside the zone
+    drop_spacing_m: float = 0.5  # free space kept between a drop point and props already there
+    # state timeouts [s]
+    locate_s: float = 1.0
+    go_to_s: float = 60.0
+    pre_grasp_s: float = 5.0
+    grasp_s: float = 5.0
+    lift_s: float = 4.0
+    transport_s: float = 80.0
+    place_s: float = 5.0
+    release_s: float = 2.0
+    retreat_s: float = 5.0
+    return_s: float = 80.0
+
+
+class BehaviourContext:
+    """The shared view of one built scene for its behaviours.
+
+    Args:
+        scene: a `sitrobot.world.scene.Scene` (robots and props attached).
+        physics: its Physics.
+        params: behaviour parameters shared by every behaviour made from this context.
+    """
+
+    def __init__(self, scene, physics, params: BehaviourParams = BehaviourParams()):
+        from sitrobot.world.scene import STAGING_POSES
+
+        self.scene = scene
+        self.params = params
+        self.views = DataViews(physics)  # one contact table per control step for every check
+        self.robots = {name: RobotIO(physics, robot, self.views) for name, robot in scene.robots.items()}
+        self.props = [PropIO(physics, prop, self.views) for prop in scene.props]
+        self.staging = {name: STAGING_POSES.get(name, next(iter(STAGING_POSES.values())))
+                        for name in self.robots}
+        half_x, half_y = FLOOR_HALF_EXTENTS
+        self.planner = GridPlanner((-half_x, half_x, -half_y, half_y), resolution=0.1)
+        self.claims: dict[str, str] = {}  # prop name -> robot name(s) that claimed it
+        self.carried: dict[str, PropIO] = {}  # robot name -> the prop it holds aloft now
+        self.floor_geom = int(physics.model.name2id("floor", "geom"))
+        all_gripper_geoms = [io.gripper_geoms for io in self.robots.values()]
+        self.gripper_geoms = np.concatenate(all_gripper_geoms) if all_gripper_geoms else np.zeros(0, int)
+
+    def robot(self, name: str) -> RobotIO:
+        if name not in self.robots:
+            raise SitrobotError(f"no robot named {name!r} in the scene; robots: {', '.join(self.robots)}")
+        return self.robots[name]
+
+    @staticmethod
+    def action(action: str) -> tuple[str, Zone]:
+        """(prop category, destination zone) of an action; SitrobotError naming the known actions."""
+        if action not in ACTIONS:
+            raise SitrobotError(f"unknown behaviour {action!r}; known: {', '.join(ACTIONS)}")
+        category, zone_name = ACTIONS[action]
+        return category, ZONES[zone_name]
+
+    def candidates(self, physics, category: str, near: np.ndarray, heavy: bool | None = None) -> list[PropIO]:
+        """Unclaimed props of `category` not yet in their destination zone, nearest to `near` first."""
+        zone = ZONES[dict(ACTIONS.values())[category]]
+        found = [
+            p for p in self.props
+            if p.category == category and p.name not in self.claims
+            and (heavy is None or p.heavy == heavy) and not zone.contains(p.position(physics))
+        ]
+        return sorted(found, key=lambda p: float(np.hypot(*(p.position(physics)[:2] - near[:2]))))
+
+    def obstacles(self, physics, exclude_props=(), exclude_robots=(), grow: float = 0.05):
+        """(rectangles of props, discs of robots) for planning, leaving out the named ones."""
+        rects = [p.rect(physics, grow) for p in self.props if p.name not in exclude_props]
+        discs = []
+        for name, io in self.robots.items():
+            if name not in exclude_robots:
+                x, y, _ = io.base_pose(physics)
+                discs.append(Disc(x, y, ROBOT_RADIUS_M))
+        return rects, discs
+
+    def drop_point(self, physics, zone: Zone, start: np.ndarray, footprint_m: float) -> np.ndarray:
+        """A point in `zone` where a prop of radius `footprint_m` fits, clear of props already lying in
+        the zone, nearest to `start` [m]."""
+        margin = footprint_m + self.params.zone_margin_m
+        xs = np.arange(zone.x_min + margin, zone.x_max - margin + 1e-9, 0.2)
+        ys = np.arange(zone.y_min + margin, zone.y_max - margin + 1e-9, 0.2)
+        if len(xs) == 0 or len(ys) == 0:
+            return np.array(zone.center)
+        gx, gy = np.meshgrid(xs, ys, indexing="ij")
+        points = np.stack([gx.ravel(), gy.ravel()], axis=1)
+        ok = np.ones(len(points), dtype=bool)
+        for prop in self.props:
+            position = prop.position(physics)[:2]
+            if zone.contains(position, -1.0):
+                radius = math.hypot(prop.half_x, prop.half_y)
+                gap = np.hypot(*(points - position).T) - radius - footprint_m
+                ok &= gap > self.params.drop_spacing_m
+        if ok.any():
+            points = points[ok]
+        distance = np.hypot(*(points - start[:2]).T)
+        return points[int(np.argmin(distance))]

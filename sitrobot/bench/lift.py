@@ -1,0 +1,175 @@
+"""Lift trials: one or two robots grasp a prop's handles and raise their arms, under physics alone.
+
+This is how the lift capacity C of one robot is measured (models/victim/README.md): the robot stands
+with its gripper around `handle_0` (poses from a small least-squares IK on the robot's own model), closes
+the gripper, raises the grasp point by `lift_m` and holds; the prop counts as lifted when none of its
+geoms touches the floor at the end. With two robots the second stands facing the first at `handle_1`.
+The arm and gripper are driven only through their (torque-limited) actuators: what lifts or fails to
+lift is the physics of the arm and the friction grasp.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+from scipy.optimize import least_squares
+
+from sitrobot.errors import SitrobotError
+from sitrobot.world.assets import model_path
+from sitrobot.world.props import Prop
+from sitrobot.world.robot import ARM_JOINTS, GRIPPER_CLOSED, GRIPPER_OPEN
+
+# [kg] One robot's lift capacity: the largest load per gripper that stays held when two robots lift a
+# re-weighted hazard_heavy drum 0.3 m (`lift_capacity_sweep` in 0.05 kg steps: every load up to 6.1 kg
+# held, every load from 6.3 kg slipped out, 6.15-6.25 kg either way).
+# The friction bound 2 x mu x squeeze / g = 2 x 1.5 x 26 N / g = 8.0 kg is not reached: the pads also
+# hold the bar's tilt. Light props (1.0 kg) lie below C, heavy ones (9.0 kg) satisfy M/2 < C < M.
+LIFT_CAPACITY_KG = 6.2
+GRASP_REACH_M = 0.55  # [m] grasp point ahead of the base origin (0.43 m ahead of the arm's axis)
+GRASP_HEIGHT_M = 0.20  # [m] handle height of every prop
+
+
+@functools.cache
+def top_grasp_arm_pose(reach_m: float, height_m: float) -> tuple[float, ...]:
+    """Arm joint values [rad] (ARM_JOINTS order) putting grasp_site at (reach, 0, height) in the base
+    frame, approach straight down, fingers closing along the base's y axis. SitrobotError if unreachable."""
+    model = mujoco.MjModel.from_xml_path(str(model_path("wheeled_manipulator", "scene.xml")))
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+    site = model.site("grasp_site").id
+    joint_ids = [model.joint(n).id for n in ARM_JOINTS]
+    adr = model.jnt_qposadr[joint_ids]
+    target = np.array([reach_m, 0.0, height_m])
+
+    def residual(q: np.ndarray) -> np.ndarray:
+        data.qpos[adr] = q
+        mujoco.mj_kinematics(model, data)
+        rot = data.site_xmat[site].reshape(3, 3)
+        return np.concatenate([data.site_xpos[site] - target, 0.3 * (rot[:, 2] - (0, 0, -1)),
+                               0.3 * (rot[:, 1] - (0, 1, 0))])
+
+    start = np.array([0.0, 0.8, 1.2, 1.2, 0.0])
+    bounds = (model.jnt_range[joint_ids, 0], model.jnt_range[joint_ids, 1])
+    fit = least_squares(residual, start, bounds=bounds)
+    if np.abs(fit.fun).max() > 1e-4:
+        raise SitrobotError(f"grasp point ({reach_m}, 0, {height_m}) m is out of the arm's reach")
+    return tuple(float(v) for v in fit.x)
+
+
+@dataclass(frozen=True)
+class LiftResult:
+    """Outcome of a lift trial: whether the prop left the floor, how far the grasped handle(s) and the prop
+    frame rose [m], the largest handle-to-grasp-site distance at the end [m], how far the prop travelled
+    horizontally [m] (a carry), MuJoCo warnings."""
+
+    lifted: bool
+    handle_rise_m: float
+    prop_rise_m: float
+    handle_slip_m: float
+    warnings: int
+    travel_m: float = 0.0
+
+
+def lift_trial(kind: str, n_robots: int = 1, mass_kg: float | None = None, lift_m: float = 0.15,
+               hold_s: float = 1.0, carry_v: float = 0.0, carry_s: float = 0.0) -> LiftResult:
+    """Grasp `kind` (a PROP_KINDS name, optionally re-weighted to mass_kg) with 1 or 2 robots and lift;
+    then, for carry_s [s], drive the robots together along world x at carry_v [m/s] (robot 0 faces +x,
+    robot 1 faces it from the far handle), speeding up and slowing down smoothly over 0.5 s each."""
+    from sitrobot.world.scene import build_scene  # scene imports props; keep the import graph one-way
+
+    if n_robots not in (1, 2):
+        raise SitrobotError(f"a lift trial uses 1 or 2 robots, got {n_robots}")
+    scene = build_scene([], robots=("autonomous", "teleoperated")[:n_robots], sleep=False)
+    prop = Prop(kind=kind, name="load", mass_kg=mass_kg)
+    scene.arena.add_free_entity(prop)
+    scene.props.append(prop)
+    physics = scene.physics()
+
+    grasp = np.array(top_grasp_arm_pose(GRASP_REACH_M, GRASP_HEIGHT_M))
+    raised = np.array(top_grasp_arm_pose(GRASP_REACH_M, GRASP_HEIGHT_M + lift_m))
+    # Prop turned by pi so handle_0 (at its +x) faces robot 0 at the origin; robot 1 faces robot 0.
+    handle_local = np.array(physics.bind(prop.handle_sites[0]).pos)
+    prop_pos = np.array([GRASP_REACH_M + handle_local[0], 0.0, 0.0])
+    prop.set_pose(physics, position=prop_pos, quaternion=(0.0, 0.0, 0.0, 1.0))
+    robots = list(scene.robots.values())
+    poses = [((0.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0)),
+             ((prop_pos[0] + handle_local[0] + GRASP_REACH_M, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))]
+    for robot, (position, quaternion) in zip(robots, poses, strict=False):
+        robot.set_pose(physics, position=position, quaternion=quaternion)
+        robot.set_home(physics)
+        physics.bind(robot.arm_joints).qpos = grasp
+        _command(physics, robot, grasp, GRIPPER_OPEN)
+    physics.forward()
+    start = np.array(physics.bind(prop.body).xpos)
+    start_z = float(start[2])
+    handles = prop.handle_sites[:n_robots]
+    start_handle_z = physics.bind(handles).xpos[:, 2].copy()
+
+    dt = physics.model.opt.timestep
+    phases = [(0.3, None), (0.7, "close"), (1.0, "lift"), (hold_s, "hold")]
+    if carry_s > 0:
+        phases += [(carry_s, "carry"), (0.5, "hold")]
+    for duration, phase in phases:
+        steps = max(1, int(round(duration / dt)))
+        for k in range(steps):
+            for robot in robots:
+                if phase is None:
+                    _command(physics, robot, grasp, GRIPPER_OPEN)
+                elif phase == "close":
+                    _command(physics, robot, grasp, GRIPPER_CLOSED)
+                elif phase == "lift":
+                    s = 0.5 - 0.5 * math.cos(math.pi * (k + 1) / steps)  # smooth start and stop
+                    _command(physics, robot, grasp + s * (raised - grasp), GRIPPER_CLOSED)
+                elif phase == "hold":
+                    _command(physics, robot, raised, GRIPPER_CLOSED)
+                elif phase == "carry":
+                    t = (k + 1) * dt
+                    ramp = min(1.0, t / 0.5, max(0.0, (duration - t) / 0.5))
+                    _command(physics, robot, raised, GRIPPER_CLOSED)
+                    sign = 1.0 if robot is robots[0] else -1.0  # robot 1 faces -x
+                    robot.drive(physics, sign * carry_v * ramp, 0.0)
+            physics.step()
+
+    slip = max(
+        float(np.linalg.norm(physics.bind(h).xpos - physics.bind(r.grasp_site).xpos))
+        for h, r in zip(handles, robots, strict=True)
+    )
+    return LiftResult(
+        lifted=_floor_contacts(physics, prop) == 0,
+        handle_rise_m=float(np.min(physics.bind(handles).xpos[:, 2] - start_handle_z)),
+        prop_rise_m=float(physics.bind(prop.body).xpos[2] - start_z),
+        handle_slip_m=slip,
+        warnings=int(np.sum(physics.data.warning.number)),
+        travel_m=float(np.linalg.norm((np.array(physics.bind(prop.body).xpos) - start)[:2])),
+    )
+
+
+def _command(physics, robot, arm: np.ndarray, gripper: float) -> None:
+    physics.bind(robot.arm_actuators).ctrl = arm
+    physics.bind(robot.gripper_actuator).ctrl = gripper
+    physics.bind(robot.wheel_actuators).ctrl = 0.0
+
+
+def _floor_contacts(physics, prop: Prop) -> int:
+    floor = physics.model.geom("floor").id
+    prop_geoms = set(physics.bind(prop.mjcf_model.find_all("geom")).element_id.tolist())
+    count = 0
+    for contact in physics.data.contact:
+        pair = {int(contact.geom1), int(contact.geom2)}
+        if floor in pair and pair & prop_geoms:
+            count += 1
+    return count
+
+
+def lift_capacity_sweep(
+    masses_kg, kind: str = "hazard_heavy", lift_m: float = 0.3
+) -> list[tuple[float, bool]]:
+    """(per-robot load [kg], held) for two-robot lifts of `kind` re-weighted to 2 x each mass."""
+    results = []
+    for m in masses_kg:
+        results.append((float(m), lift_trial(kind, n_robots=2, mass_kg=2.0 * m, lift_m=lift_m).lifted))
+    return results

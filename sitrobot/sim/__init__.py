@@ -1,1 +1,0 @@
-"""MuJoCo / dm_control simulation: robot, props, arena, spawner, scene (entities), behaviours, task."""

@@ -1,0 +1,323 @@
+"""Drives of one robot in a scene: a planned leg to a point, a leg that brings a carried prop to a
+point, and the park manoeuvre that puts the base where its arm reaches a handle.
+
+Each is stepped once per control step by a behaviour and writes only its own robot's wheel commands;
+they read the scene through the behaviours' shared context (robots, props, planner, what is carried).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from sitrobot.adapters.prop_io import PropIO
+from sitrobot.skills.navigation import NavParams, Obstacle, PathFollower, PointFollower, UnicycleController
+from sitrobot.world.robot import ROBOT_RADIUS_M
+
+if TYPE_CHECKING:
+    from sitrobot.behaviours.context import BehaviourContext
+
+STALL_S = 3.0  # [s] without 5 cm of progress toward a goal counts as stuck
+YIELD_GAP_M = 0.4  # [m] the later robot waits while the earlier one is this close ahead
+SAFETY_GAP_M = 0.2  # [m] any robot stops rather than drive closer than this to the other one
+YIELD_CARRY_GAP_M = 0.7  # [m] the same when either carries a prop (props swing wide in turns)
+PARK_YAW_TOLERANCE_RAD = 0.07  # [rad] (4 deg) a park pose reached more askew is approached again
+CARRY_RADIUS_M = 0.45  # [m] planning radius while carrying (the prop rides ahead of the base)
+# the quarter turn a carried prop sweeps next, in 7 steps (for the turning check of NavLeg)
+_SWEEP_ARC = tuple((math.cos(a), math.sin(a)) for a in np.linspace(0.0, math.pi / 2, 7).tolist())
+
+
+class NavLeg:
+    """One planned drive to a goal point: plans on the grid, follows by pure pursuit, replans every
+    `replan_s` and when it stops making progress.
+
+    Args:
+        context: the shared scene view.
+        robot: the driving robot's name.
+        goal: (x, y) [m].
+        radius_m: the robot's planning radius [m].
+        exclude_props: props that are not obstacles (the one carried or about to be grasped).
+    """
+
+    def __init__(self, context: BehaviourContext, robot: str, goal, radius_m: float,
+                 exclude_props=(), speed_m_s: float = 0.75, turn_rad_s: float = 2.0,
+                 accel: tuple[float, float] = (1.0, 3.0)):
+        self.context = context
+        self.robot = robot
+        self.goal = np.asarray(goal, dtype=float)
+        self.radius_m = radius_m
+        self.exclude_props = tuple(exclude_props)
+        self.speed_m_s = speed_m_s
+        self.accel = accel
+        self.controller = UnicycleController(
+            NavParams(max_speed_m_s=speed_m_s, max_turn_rad_s=turn_rad_s), robot_radius_m=radius_m
+        )
+        self.follower: PathFollower | None = None
+        self.planned_at = -math.inf
+        self.progress = (math.inf, math.inf)  # (best distance so far, time it was reached)
+        self.failed_plans = 0
+        self.back_offs = 0
+        self.backing_until = -math.inf
+
+    def _point(self, physics, pose) -> np.ndarray:
+        """The point brought to the goal: the base (a CarryLeg: the carried prop)."""
+        return np.asarray(pose[:2], dtype=float)
+
+    def _plan(self, physics, now: float, pose) -> None:
+        rects, discs = self.context.obstacles(physics, self.exclude_props, (self.robot,))
+        occupied = self.context.planner.occupancy(rects, discs, self.radius_m)
+        path = self.context.planner.plan(pose[:2], self.goal, occupied, start_clearance_m=self.radius_m)
+        if path is None:
+            self.failed_plans += 1
+            path = [tuple(self.goal)]  # no free path: head straight for it and let physics decide
+        self.follower = PathFollower(self.controller, path, lookahead_m=0.45)
+        self.planned_at = now
+
+    def _follow(self, physics, pose, point) -> tuple[float, float]:
+        others = [Obstacle(*self.context.robots[n].base_pose(physics)[:2], ROBOT_RADIUS_M)
+                  for n in self.context.robots if n != self.robot]
+        v, omega, _ = self.follower.step(pose, others)
+        return v, omega
+
+    def step(self, physics, now: float, tolerance_m: float = 0.08, dt: float = 0.05) -> bool:
+        """Drive one control step; True when the point is within `tolerance_m` of the goal (then stopped).
+
+        No progress for `STALL_S` means the robot is pushing against something (often the other robot,
+        itself stuck): it backs off for a while (longer for the second robot, which breaks the symmetry
+        of two robots stuck against each other) and then plans afresh."""
+        io = self.context.robots[self.robot]
+        pose = io.base_pose(physics)
+        point = self._point(physics, pose)
+        distance = math.hypot(self.goal[0] - point[0], self.goal[1] - point[1])
+        if distance < tolerance_m:
+            io.stop(physics)
+            return True
+        if distance < self.progress[0] - 0.05:
+            self.progress = (distance, now)
+        if now < self.backing_until:
+            if not self._rear_blocked(physics, pose):
+                io.drive(physics, -0.15, 0.0, dt, self.accel)
+                return False
+            self.backing_until = now  # something behind: stop backing (it would be pushed) and replan
+            self.progress = (distance, now)
+        if now - self.progress[1] > STALL_S:
+            rank = list(self.context.robots).index(self.robot)
+            self.backing_until = now + 1.5 + 1.5 * rank
+            self.progress = (distance, self.backing_until)
+            self.follower = None
+            self.back_offs += 1
+            if not self._rear_blocked(physics, pose):
+                io.drive(physics, -0.15, 0.0, dt, self.accel)
+                return False
+            self.backing_until = now
+            self.progress = (distance, now)
+        if self.follower is None or now - self.planned_at > self.context.params.replan_s:
+            self._plan(physics, now, pose)
+        v, omega = self._follow(physics, pose, point)
+        if (v > 0 and self._must_yield(physics, pose)) or self._sweep_blocked(physics, pose, v, omega):
+            v, omega = 0.0, 0.0
+        io.drive(physics, v, omega, dt, self.accel)
+        return False
+
+    def _rear_blocked(self, physics, pose, reach_m: float = 0.15) -> bool:
+        """Whether a prop (other than the one carried) or the other robot lies within `reach_m` [m]
+        behind the base: backing off blind would push it across the floor (a prop set down for a
+        regrasp, or the one the other robot is about to grasp)."""
+        base = np.asarray(pose[:2], dtype=float)
+        rear = base - ROBOT_RADIUS_M * np.array([math.cos(pose[2]), math.sin(pose[2])])
+        carried = self.context.carried.get(self.robot)
+        for prop in self.context.props:
+            if carried is not None and prop.name == carried.name:
+                continue
+            r = prop.rect(physics, 0.0)
+            dx, dy = rear[0] - r.x, rear[1] - r.y
+            c, s = math.cos(r.yaw), math.sin(r.yaw)
+            lx, ly = abs(c * dx + s * dy) - r.half_x, abs(-s * dx + c * dy) - r.half_y
+            if math.hypot(max(lx, 0.0), max(ly, 0.0)) < reach_m:
+                return True
+        for other, io in self.context.robots.items():
+            if other != self.robot:
+                x, y, _ = io.base_pose(physics)
+                if math.hypot(rear[0] - x, rear[1] - y) < ROBOT_RADIUS_M + reach_m:
+                    return True
+        return False
+
+    def _footprint(self, physics, robot: str, pose) -> list[tuple[float, float, float]]:
+        """Discs covering a robot and the prop it carries: [(x [m], y [m], radius [m])]."""
+        discs = [(float(pose[0]), float(pose[1]), ROBOT_RADIUS_M)]
+        prop = self.context.carried.get(robot)
+        if prop is not None:
+            x, y, _ = prop.views.xpos[prop.body_id]
+            discs.append((float(x), float(y), math.hypot(prop.half_x, prop.half_y)))
+        return discs
+
+    def _sweep_blocked(self, physics, pose, v: float, omega: float) -> bool:
+        """While carrying and turning more than driving, whether the other robot or its prop lies in
+        the disc the carried prop sweeps round the base (then wait: a swinging prop would hit it)."""
+        prop = self.context.carried.get(self.robot)
+        if prop is None:
+            return False
+        px, py, _ = prop.views.xpos[prop.body_id]
+        arm_x, arm_y = float(px) - pose[0], float(py) - pose[1]
+        prop_radius = math.hypot(prop.half_x, prop.half_y)
+        sweep = math.hypot(arm_x, arm_y) + prop_radius
+        if abs(omega) * sweep <= abs(v):
+            return False
+        # only the arc the prop swings through next (a quarter turn in the direction of the turn)
+        # matters: a neighbour on the other side is no reason to wait (both robots waiting on each
+        # other was a deadlock)
+        turn = 1.0 if omega >= 0 else -1.0
+        swung = [(pose[0] + c * arm_x - turn * s * arm_y, pose[1] + turn * s * arm_x + c * arm_y)
+                 for c, s in _SWEEP_ARC]
+        for other in self.context.robots:
+            if other == self.robot:
+                continue
+            other_pose = self.context.robots[other].base_pose(physics)
+            for x, y, radius in self._footprint(physics, other, other_pose):
+                reach = radius + prop_radius + 0.1
+                if any(math.hypot(sx - x, sy - y) < reach for sx, sy in swung):
+                    return True
+        return False
+
+    def _must_yield(self, physics, pose) -> bool:
+        """A traffic rule between the two robots: the later-listed robot waits while a robot listed
+        before it (with what it carries) is close ahead of it (closer still when either carries a prop,
+        which swings wide in turns); the earlier one plans around it."""
+        names = list(self.context.robots)
+        mine = self._footprint(physics, self.robot, pose)
+        cos, sin = math.cos(pose[2]), math.sin(pose[2])
+        for other in names:  # whoever has the right of way: never drive into the other robot
+            if other == self.robot:
+                continue
+            theirs = self._footprint(physics, other, self.context.robots[other].base_pose(physics))
+            for x, y, radius in mine:
+                for other_x, other_y, other_radius in theirs:
+                    dx, dy = other_x - x, other_y - y
+                    close = math.hypot(dx, dy) - radius - other_radius < SAFETY_GAP_M
+                    if close and dx * cos + dy * sin > 0.0:
+                        return True
+        for other in names[: names.index(self.robot)]:
+            if abs(self.context.robots[other].twist[0]) < 0.05:
+                continue  # a robot standing still is an obstacle to plan around, not one to wait for
+            theirs = self._footprint(physics, other, self.context.robots[other].base_pose(physics))
+            carrying = self.robot in self.context.carried or other in self.context.carried
+            limit = YIELD_CARRY_GAP_M if carrying else YIELD_GAP_M
+            for x, y, radius in mine:
+                for other_x, other_y, other_radius in theirs:
+                    dx, dy = other_x - x, other_y - y
+                    if dx * cos + dy * sin > 0.0 and math.hypot(dx, dy) - radius - other_radius < limit:
+                        return True
+        return False
+
+
+class CarryLeg(NavLeg):
+    """A drive that brings a carried prop's centre to a goal: the path is planned for the prop (grown by
+    its half-width) and followed by off-axle point control, so the prop, which rides ahead of the base,
+    is what keeps clear of the other props."""
+
+    def __init__(self, context: BehaviourContext, robot: str, prop: PropIO, goal, radius_m: float,
+                 speed_m_s: float, turn_rad_s: float, accel: tuple[float, float]):
+        super().__init__(context, robot, goal, radius_m, (prop.name,), speed_m_s, turn_rad_s, accel)
+        self.prop = prop
+        self.follower: PointFollower | None = None
+
+    def _point(self, physics, pose) -> np.ndarray:
+        return self.prop.position(physics)[:2]
+
+    def _plan(self, physics, now: float, pose) -> None:
+        rects, discs = self.context.obstacles(physics, self.exclude_props, (self.robot,))
+        occupied = self.context.planner.occupancy(rects, discs, self.radius_m)
+        point = self._point(physics, pose)
+        path = self.context.planner.plan(point, self.goal, occupied, start_clearance_m=self.radius_m)
+        if path is None:
+            self.failed_plans += 1
+            path = [tuple(self.goal)]
+        self.follower = PointFollower(path, self.speed_m_s, lookahead_m=0.5,
+                                      max_turn_rad_s=self.controller.params.max_turn_rad_s)
+        self.planned_at = now
+
+    def _follow(self, physics, pose, point) -> tuple[float, float]:
+        offset = max(0.3, (point[0] - pose[0]) * math.cos(pose[2]) + (point[1] - pose[1]) * math.sin(pose[2]))
+        v, omega, _ = self.follower.step(pose, point, offset)
+        return v, omega
+
+
+class ParkManeuver:
+    """Drive to a park pose (x, y, yaw) from which the arm reaches a handle: plan and follow a path to a
+    point `back_m` behind it, turn to `yaw`, creep straight in along the line, settle.
+
+    Args:
+        context: the shared scene view; robot: the robot's name; park: (x [m], y [m], yaw [rad]).
+    """
+
+    def __init__(self, context: BehaviourContext, robot: str, park: tuple[float, float, float]):
+        self.context = context
+        self.robot = robot
+        self.park = park
+        params = context.params
+        x, y, yaw = park
+        back_m = params.approach_back_m
+        back = np.array([x - back_m * math.cos(yaw), y - back_m * math.sin(yaw)])
+        self.leg = NavLeg(context, robot, back, ROBOT_RADIUS_M, speed_m_s=params.drive_speed_m_s)
+        self.turner = UnicycleController(NavParams(max_turn_rad_s=1.5))
+        self.phase = "path"
+        self.phase_s = -math.inf
+        self.redos = 0  # approaches done again because the base ended askew
+
+    @property
+    def done(self) -> bool:
+        return self.phase == "parked"
+
+    def step(self, physics, now: float, dt: float) -> bool:
+        """One control step; True once parked (then the wheels are stopped)."""
+        io = self.context.robots[self.robot]
+        pose = io.base_pose(physics)
+        x, y, yaw = self.park
+        if self.phase == "path":
+            if self.phase_s == -math.inf:
+                self.phase_s = now
+            near = math.hypot(self.leg.goal[0] - pose[0], self.leg.goal[1] - pose[1])
+            # a goal wedged between props may be unreachable to the planner's disc: close enough, late
+            # enough, start the straight approach anyway (the IK absorbs a few centimetres)
+            if self.leg.step(physics, now, 0.08, dt) or (near < 0.3 and now - self.phase_s > 20.0):
+                io.stop(physics)
+                self.phase = "align"
+        elif self.phase == "align":
+            _, omega, error = self.turner.turn_to(pose, yaw)
+            io.drive(physics, 0.0, omega)
+            if abs(error) < 0.04:
+                io.stop(physics)
+                self.phase = "approach"
+        elif self.phase == "approach":
+            # straight in along the park line, slowly; the remaining distance is measured along it
+            along = (x - pose[0]) * math.cos(yaw) + (y - pose[1]) * math.sin(yaw)
+            speed = float(np.clip(1.5 * along, 0.03, self.context.params.approach_speed_m_s))
+            v, omega = self.turner.straight(pose, (x, y), yaw, speed)
+            io.drive(physics, v, omega)
+            if along < 0.01:
+                io.stop(physics)
+                # parked askew (the approach began off the line and the line law turned the base to
+                # reach it): back out along the line and come in again, since a handle reached at an
+                # angle is held askew (in a joint carry the pair's common heading then wrenches it)
+                askew = abs(math.remainder(yaw - pose[2], 2 * math.pi)) > PARK_YAW_TOLERANCE_RAD
+                if askew and self.redos < 2:
+                    self.redos += 1
+                    self.phase, self.phase_s = "back_up", now
+                else:
+                    self.phase, self.phase_s = "settle", now
+        elif self.phase == "back_up":
+            along = (x - pose[0]) * math.cos(yaw) + (y - pose[1]) * math.sin(yaw)
+            v, omega = self.turner.straight(pose, (x, y), yaw, -0.15)
+            io.drive(physics, v, omega)
+            if along >= self.context.params.approach_back_m or now - self.phase_s > 4.0:
+                io.stop(physics)
+                self.phase = "align"
+        elif self.phase == "settle":
+            io.stop(physics)
+            if now - self.phase_s > 0.3:
+                self.phase = "parked"
+        else:
+            io.stop(physics)
+        return self.done

@@ -1,0 +1,92 @@
+"""Steps 2 and 3 of a trial: both robots choose their action from the Figure 1 outcome matrix.
+
+The autonomous robot builds the matrix from the counts it perceived and lets the situation module decide
+(Figure 5's process, or a fixed transformation as a control); the teleoperated robot's operator picks
+max_own on its own outcomes (the paper's static human strategy) or a person types the action at a prompt.
+All matrix algebra is the situation module's; this module only wires it up and talks to the person.
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass
+from typing import Any, TextIO
+
+from sitrobot.errors import UsageError
+from sitrobot.tasks.cleanup_rescue.trial_config import ACTIONS
+
+PROMPT_ATTEMPTS = 5  # wrong answers accepted before the prompt gives up
+
+
+@dataclass(frozen=True)
+class Choice:
+    """What both robots chose, and why (the JSON parts of a trial result)."""
+
+    matrix: Any  # sitrobot.situation.OutcomeMatrix
+    decision: Any  # sitrobot.situation.Decision
+    robot_action: str
+    operator_action: str
+
+    @property
+    def robot_index(self) -> int:
+        return ACTIONS.index(self.robot_action)
+
+    @property
+    def operator_index(self) -> int:
+        return ACTIONS.index(self.operator_action)
+
+    def cell(self) -> tuple[float, float]:
+        """(robot, operator) outcomes of the realised action pair."""
+        i, j = self.robot_index, self.operator_index
+        return float(self.matrix.robot[i][j]), float(self.matrix.human[i][j])
+
+
+def choose(
+    condition: str,
+    victims: int,
+    hazards: int,
+    strategy: str,
+    operator: str,
+    convention: str = "kelley",
+    stdin: TextIO | None = None,
+    stdout: TextIO | None = None,
+) -> Choice:
+    """Build the Figure 1 matrix for the perceived counts and choose both robots' actions."""
+    from sitrobot.situation import decide, figure1
+
+    matrix = figure1(condition, victims=victims, hazards=hazards)
+    fixed = None if strategy == "situation" else strategy
+    decision = decide(matrix, convention=convention, transformation=fixed)
+    robot_action = ACTIONS[int(decision.action_index)]
+    if operator == "max_own":
+        operator_action = ACTIONS[int(decide(matrix.swapped(), transformation="max_own").action_index)]
+    elif operator == "prompt":
+        operator_action = prompt_operator(matrix, stdin or sys.stdin, stdout or sys.stderr)
+    else:
+        raise UsageError(f"unknown operator {operator!r}; known: max_own, prompt")
+    return Choice(matrix, decision, robot_action, operator_action)
+
+
+def prompt_operator(matrix: Any, stdin: TextIO, stdout: TextIO) -> str:
+    """Ask the person teleoperating the second robot for its action; 'cleanup'/'rescue' (or c/r, 0/1).
+
+    The question goes to ``stdout`` (standard error by default, so that ``--json`` output stays clean).
+    """
+    stdout.write(
+        "Teleoperated robot: your outcomes (rows: autonomous robot's action, columns: yours)\n"
+        f"{'':>10}{ACTIONS[0]:>10}{ACTIONS[1]:>10}\n"
+    )
+    for i, label in enumerate(ACTIONS):
+        stdout.write(f"{label:>10}" + "".join(f"{matrix.human[i][j]:>10g}" for j in range(2)) + "\n")
+    answers = {key: action for action in ACTIONS for key in (action, action[0], str(ACTIONS.index(action)))}
+    for _ in range(PROMPT_ATTEMPTS):
+        stdout.write("teleoperated robot's action [cleanup/rescue]: ")
+        stdout.flush()
+        line = stdin.readline()
+        if not line:
+            raise UsageError("the operator prompt got no answer (standard input ended)")
+        answer = answers.get(line.strip().lower())
+        if answer is not None:
+            return answer
+        stdout.write(f"  {line.strip()!r} is not an action; type cleanup or rescue\n")
+    raise UsageError(f"the operator prompt got no valid action in {PROMPT_ATTEMPTS} tries")

@@ -1,0 +1,201 @@
+"""The wheeled mobile manipulator as a dm_control composer Entity (model: models/wheeled_manipulator).
+
+Attach it twice with different names (`WheeledManipulator(name="autonomous")`): PyMJCF prefixes every
+element with `<name>/`, so the same MJCF names (below) serve both robots. The MJCF's free joint and
+`home` keyframe are removed on load because PyMJCF only allows a free joint at the top level: the arena
+adds one to the attachment frame (`arena.add_free_entity(robot)`), and `set_home` puts the joints at
+the keyframe's values.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+from dm_control import composer, mjcf
+from dm_control.composer.observation import observable
+
+from sitrobot.errors import SitrobotError
+from sitrobot.world.assets import model_path
+
+WHEEL_RADIUS_M = 0.08  # [m] wheel radius (models/wheeled_manipulator README)
+TRACK_M = 0.46  # [m] distance between the wheel centres
+MAX_WHEEL_SPEED = 10.0  # [rad/s] the wheel actuators' ctrlrange
+GRIPPER_OPEN = 0.045  # [m] gripper actuator command for fully open (mean finger opening; gap = 2x)
+GRIPPER_CLOSED = 0.0  # [m] command for closed: on a 3 cm handle the fingers then squeeze with 18 N
+ROBOT_RADIUS_M = 0.34  # [m] disc bounding the base (0.5 x 0.5 m with wheels), for planning and spacing
+
+WHEEL_JOINTS = ("left_wheel", "right_wheel")
+ARM_JOINTS = ("arm_yaw", "shoulder", "elbow", "wrist_pitch", "wrist_roll")
+FINGER_JOINTS = ("left_finger", "right_finger")
+WHEEL_ACTUATORS = ("left_wheel", "right_wheel")
+ARM_ACTUATORS = ARM_JOINTS
+GRIPPER_ACTUATOR = "gripper"
+
+# Robot colours (rgba) by role: the chassis and arm links are painted with it.
+ROBOT_COLOURS: dict[str, tuple[float, float, float, float]] = {
+    "autonomous": (0.15, 0.35, 0.85, 1.0),
+    "teleoperated": (0.85, 0.3, 0.65, 1.0),
+}
+
+
+class WheeledManipulatorObservables(composer.Observables):
+    """Base pose and velocity (world frame), arm joints, gripper opening, finger contacts, camera."""
+
+    @composer.observable
+    def base_position(self):
+        """[m] position of the base frame (on the floor, between the wheels)."""
+        return observable.MJCFFeature("sensordata", self._entity.mjcf_model.find("sensor", "base_pos"))
+
+    @composer.observable
+    def base_quaternion(self):
+        """(w, x, y, z) orientation of the base."""
+        return observable.MJCFFeature("sensordata", self._entity.mjcf_model.find("sensor", "base_quat"))
+
+    @composer.observable
+    def base_linear_velocity(self):
+        """[m/s] linear velocity of the base frame, world axes."""
+        return observable.MJCFFeature("sensordata", self._entity.mjcf_model.find("sensor", "base_linvel"))
+
+    @composer.observable
+    def base_angular_velocity(self):
+        """[rad/s] angular velocity of the base, world axes."""
+        return observable.MJCFFeature("sensordata", self._entity.mjcf_model.find("sensor", "base_angvel"))
+
+    @composer.observable
+    def arm_joint_positions(self):
+        """[rad] arm joints in ARM_JOINTS order."""
+        return observable.MJCFFeature("qpos", self._entity.arm_joints)
+
+    @composer.observable
+    def gripper_opening(self):
+        """[m] gap between the finger pads (sum of both finger joints)."""
+        joints = self._entity.finger_joints
+        return observable.Generic(lambda physics: np.array([np.sum(physics.bind(joints).qpos)]))
+
+    @composer.observable
+    def finger_contacts(self):
+        """[N] normal contact force on the left and right finger pads (touch sensors)."""
+        sensors = [self._entity.mjcf_model.find("sensor", n) for n in ("left_touch", "right_touch")]
+        return observable.MJCFFeature("sensordata", sensors)
+
+    @composer.observable
+    def camera(self):
+        """The robot's forward camera, 64 x 48 RGB (disabled unless enabled: rendering is slow on CPU)."""
+        return observable.MJCFCamera(self._entity.camera, width=64, height=48)
+
+
+class WheeledManipulator(composer.Entity):
+    """A differential-drive base (two velocity-servoed wheels, two ball casters) with a 5-DoF arm and a
+    parallel-jaw gripper. Controls (physics.bind(robot.actuators).ctrl): left, right wheel [rad/s],
+    arm_yaw, shoulder, elbow, wrist_pitch, wrist_roll [rad], gripper [m, mean finger opening]."""
+
+    def _build(self, name: str = "robot", rgba: Sequence[float] | None = None) -> None:
+        """name: the attachment prefix ("autonomous", "teleoperated"); rgba: paint colour, default by role."""
+        if "/" in name or not name:
+            raise SitrobotError(f"robot name must be non-empty without '/': {name!r}")
+        self._mjcf_root = mjcf.from_path(str(model_path("wheeled_manipulator", "wheeled_manipulator.xml")))
+        self._mjcf_root.model = name
+        key = self._mjcf_root.find("key", "home")
+        # The keyframe covers the free joint (7 values) then the hinge/slide joints in tree order.
+        self._home_qpos = np.asarray(key.qpos[7:], dtype=float)
+        self._home_ctrl = np.asarray(key.ctrl, dtype=float)
+        key.remove()
+        self._mjcf_root.find("body", "base").freejoint.remove()
+        colour = rgba if rgba is not None else ROBOT_COLOURS.get(name, (0.5, 0.5, 0.5, 1.0))
+        if len(colour) != 4:
+            raise SitrobotError(f"robot colour must be rgba (4 numbers): {colour!r}")
+        self._mjcf_root.find("material", "paint").rgba = colour
+        self._joints = tuple(self._mjcf_root.find_all("joint"))
+        self._actuators = tuple(self._mjcf_root.find_all("actuator"))
+
+    def _build_observables(self) -> WheeledManipulatorObservables:
+        return WheeledManipulatorObservables(self)
+
+    @property
+    def mjcf_model(self):
+        return self._mjcf_root
+
+    @property
+    def base(self):
+        """The base body (the free joint sits on its attachment frame)."""
+        return self._mjcf_root.find("body", "base")
+
+    @property
+    def joints(self) -> tuple:
+        """All hinge/slide joints: wheels, arm, fingers (keyframe order)."""
+        return self._joints
+
+    @property
+    def wheel_joints(self) -> list:
+        return [self._mjcf_root.find("joint", n) for n in WHEEL_JOINTS]
+
+    @property
+    def arm_joints(self) -> list:
+        return [self._mjcf_root.find("joint", n) for n in ARM_JOINTS]
+
+    @property
+    def finger_joints(self) -> list:
+        return [self._mjcf_root.find("joint", n) for n in FINGER_JOINTS]
+
+    @property
+    def actuators(self) -> tuple:
+        """All actuators: left_wheel, right_wheel, 5 arm joints, gripper."""
+        return self._actuators
+
+    @property
+    def wheel_actuators(self) -> list:
+        return [self._mjcf_root.find("actuator", n) for n in WHEEL_ACTUATORS]
+
+    @property
+    def arm_actuators(self) -> list:
+        return [self._mjcf_root.find("actuator", n) for n in ARM_ACTUATORS]
+
+    @property
+    def gripper_actuator(self):
+        return self._mjcf_root.find("actuator", GRIPPER_ACTUATOR)
+
+    @property
+    def grasp_site(self):
+        """Between the fingertips; frame: z = approach direction out of the palm, y = finger closing axis."""
+        return self._mjcf_root.find("site", "grasp_site")
+
+    @property
+    def finger_geoms(self) -> list:
+        return [self._mjcf_root.find("geom", n) for n in ("left_pad", "right_pad")]
+
+    @property
+    def camera(self):
+        return self._mjcf_root.find("camera", "robot_camera")
+
+    @property
+    def home_qpos(self) -> np.ndarray:
+        """Joint values of the `home` keyframe, in `joints` order."""
+        return self._home_qpos.copy()
+
+    @property
+    def home_ctrl(self) -> np.ndarray:
+        """Actuator commands of the `home` keyframe, in `actuators` order (wheels still)."""
+        return self._home_ctrl.copy()
+
+    def set_home(self, physics) -> None:
+        """Joints and commands to the `home` keyframe (arm folded, gripper open, wheels still)."""
+        physics.bind(self._joints).qpos = self._home_qpos
+        physics.bind(self._joints).qvel = 0.0
+        physics.bind(self._actuators).ctrl = self._home_ctrl
+
+    def set_wheel_speeds(self, physics, left: float, right: float) -> None:
+        """Wheel speed commands [rad/s] (clipped by the actuators' ctrlrange)."""
+        physics.bind(self.wheel_actuators).ctrl = (left, right)
+
+    def drive(self, physics, v: float, omega: float) -> None:
+        """Command the base twist v [m/s] forward, omega [rad/s] counter-clockwise (no speed scaling)."""
+        left = (v - 0.5 * omega * TRACK_M) / WHEEL_RADIUS_M
+        right = (v + 0.5 * omega * TRACK_M) / WHEEL_RADIUS_M
+        self.set_wheel_speeds(physics, left, right)
+
+    def base_pose(self, physics) -> tuple[float, float, float]:
+        """(x [m], y [m], yaw [rad]) of the base on the floor."""
+        xpos = physics.bind(self.base).xpos
+        xmat = physics.bind(self.base).xmat.reshape(3, 3)
+        return float(xpos[0]), float(xpos[1]), float(np.arctan2(xmat[1, 0], xmat[0, 0]))

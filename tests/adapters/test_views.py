@@ -1,0 +1,33 @@
+"""DataViews: live views of MjData and the per-step contact table the grasp checks read."""
+
+import numpy as np
+
+from sitrobot.adapters.views import DataViews
+from sitrobot.world.scene import build_scene
+
+
+def _pairs(physics) -> set[frozenset[int]]:
+    contact = physics.data.contact
+    return {frozenset((int(a), int(b))) for a, b in zip(contact.geom1, contact.geom2, strict=True)}
+
+
+def test_views_follow_the_physics_and_the_contact_table_is_rebuilt_after_each_step():
+    scene = build_scene(["hazard_light", "victim_heavy"], robots=("autonomous",))
+    physics = scene.physics()
+    scene.reset(physics, np.random.default_rng(5))
+    views = DataViews(physics)
+    seen_changes = 0
+    previous = None
+    for _ in range(40):  # the props settle onto the floor: contacts appear and change
+        physics.step(5)
+        np.testing.assert_array_equal(views.xpos, physics.data.xpos)  # views, not copies
+        table = views.touching()
+        pairs = {frozenset((a, b)) for a, others in table.items() for b in others}
+        assert pairs == _pairs(physics)
+        assert all(a in table.get(b, ()) for a, others in table.items() for b in others)  # symmetric
+        assert views.touching() is table  # the same step: the same table
+        seen_changes += previous is not None and pairs != previous
+        previous = pairs
+    assert physics.data.ncon > 0 and seen_changes > 0
+    geoms = np.array([3, 1, 3])
+    assert views.geom_set(geoms) == {1, 3} and views.geom_set(geoms) is views.geom_set(geoms.copy())

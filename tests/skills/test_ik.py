@@ -1,0 +1,101 @@
+"""mink IK on the robot-only model: a handle's grasp pose reached within 1 cm, in IK and in physics."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from sitrobot.adapters.prop_io import PropIO
+from sitrobot.adapters.robot_io import RobotIO
+from sitrobot.skills.grasp import grasp_target, lifted
+from sitrobot.skills.ik import rotation_error
+from sitrobot.world.scene import build_scene
+
+
+@pytest.fixture(scope="module")
+def parked():
+    """A robot placed (set-up, before any trial) so that a light hazard's handle_1 is 0.52 m ahead."""
+    scene = build_scene(["hazard_light"], robots=("autonomous",))
+    physics = scene.physics()
+    scene.reset(physics, np.random.default_rng(3))
+    prop = PropIO(physics, scene.props[0])
+    handle = prop.handle_matrix(physics, 1)
+    outward = handle[:2, 0] / np.linalg.norm(handle[:2, 0])
+    base_xy = handle[:2, 3] + 0.52 * outward
+    yaw = math.atan2(-outward[1], -outward[0])
+    scene.robots["autonomous"].set_pose(physics, position=(*base_xy, 0.0),
+                                        quaternion=(math.cos(yaw / 2), 0, 0, math.sin(yaw / 2)))
+    physics.forward()
+    return scene, physics, RobotIO(physics, scene.robots["autonomous"]), prop
+
+
+def test_ik_solution_puts_the_grasp_site_on_the_handle(parked):
+    _, physics, io, prop = parked
+    target = grasp_target(prop.handle_matrix(physics, 1), io.site_matrix(physics))
+    result = io.ik.solve(io.arm_q(physics), target, io.base_matrix(physics))
+    assert result.position_error_m < 0.01 and result.rotation_error_rad < 0.05
+    reached = io.ik.site_pose(result.q, io.base_matrix(physics))  # forward kinematics, world frame
+    assert np.linalg.norm(reached[:3, 3] - target[:3, 3]) < 0.01
+    assert rotation_error(reached[:3, :3], target[:3, :3]) < 0.05
+
+
+def test_position_actuators_take_the_arm_there_within_1_cm(parked):
+    _, physics, io, prop = parked
+    handle = prop.handle_matrix(physics, 1)
+    for dz in (0.12, 0.0):  # pre-grasp above the handle, then down onto it, IK at a 50 ms control rate
+        target = lifted(grasp_target(handle, io.site_matrix(physics)), dz)
+        for _ in range(30):
+            result = io.ik.solve(io.arm_q(physics), target, io.base_matrix(physics))
+            io.command_arm(physics, result.q)
+            for _ in range(25):
+                physics.step()
+    assert np.linalg.norm(io.site_matrix(physics)[:3, 3] - handle[:3, 3]) < 0.01
+    assert np.sum(physics.data.warning.number) == 0
+
+
+def test_a_warm_start_tracks_a_moving_target_in_one_iteration_and_a_still_one_in_none():
+    from sitrobot.adapters.robot_io import make_arm_ik
+
+    warm, cold = make_arm_ik(), make_arm_ik()
+    cold.warm_start = False
+    stowed = np.array([0.0, -0.6, 2.4, 1.2, 0.0])
+    base = np.eye(4)
+    target = warm.site_pose(np.array([0.1, 0.7, 1.1, 1.3, 0.0]))
+    first = warm.solve(stowed, target, base)
+    assert first.iterations > 1 and first.position_error_m < warm.tol_m
+    # the arm lags behind (still stowed): the target met again costs no iteration, same solution
+    again = warm.solve(stowed, target, base)
+    assert again.iterations == 0
+    np.testing.assert_array_equal(again.q, first.q)
+    # the target rises 1 cm a control step (a lift): one iteration each, on target, where a solve from
+    # the lagging arm values needs more
+    for step in range(1, 6):
+        raised = lifted(target, 0.01 * step)
+        tracked = warm.solve(stowed, raised, base)
+        from_arm = cold.solve(stowed, raised, base)
+        assert tracked.iterations == 1 and tracked.position_error_m < warm.tol_m
+        assert from_arm.iterations > 1
+        assert np.linalg.norm(warm.site_pose(tracked.q)[:3, 3] - raised[:3, 3]) < warm.tol_m
+    # a target far from the last one is solved from the arm's values, as without a warm start
+    far = warm.site_pose(np.array([-0.4, 0.9, 0.9, 1.0, 0.2]))
+    np.testing.assert_array_equal(warm.solve(stowed, far, base).q, cold.solve(stowed, far, base).q)
+
+
+@settings(max_examples=60, deadline=None)
+@given(axis=st.tuples(*[st.floats(-1, 1)] * 3).filter(lambda v: np.linalg.norm(v) > 0.1),
+       angle=st.floats(0.0, 3.1), start=st.tuples(*[st.floats(-3, 3)] * 3))
+def test_rotation_error_is_the_angle_between_two_rotations(axis, angle, start):
+    def rodrigues(vector):
+        theta = np.linalg.norm(vector)
+        if theta == 0:
+            return np.eye(3)
+        k = np.array(vector) / theta
+        skew = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+        return np.eye(3) + np.sin(theta) * skew + (1 - np.cos(theta)) * skew @ skew
+
+    a = rodrigues(start)
+    b = a @ rodrigues(np.array(axis) / np.linalg.norm(axis) * angle)
+    assert abs(rotation_error(a, b) - angle) < 1e-6
+    assert rotation_error(a, a) < 1e-6

@@ -1,0 +1,116 @@
+"""The grid planner: occupancy of grown obstacles, paths around them, no path when walled in."""
+
+import math
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from sitrobot.skills.planner import Disc, GridPlanner, Rect
+
+PLANNER = GridPlanner((-3.0, 3.0, -2.0, 2.0), resolution=0.1)
+
+
+def test_occupancy_grows_rectangles_by_the_radius_and_marks_walls():
+    occupied = PLANNER.occupancy([Rect(0.0, 0.0, 0.0, 0.5, 0.2)], [], inflate=0.3)
+    assert occupied[PLANNER.cell((0.75, 0.0))]  # 0.25 from the long end: within 0.3
+    assert not occupied[PLANNER.cell((0.85, 0.0))]  # 0.35 away
+    assert occupied[PLANNER.cell((0.0, 0.45))] and not occupied[PLANNER.cell((0.0, 0.55))]
+    assert occupied[PLANNER.cell((-2.95, 0.0))]  # the wall band
+    turned = PLANNER.occupancy([Rect(0.0, 0.0, math.pi / 2, 0.5, 0.2)], [], inflate=0.3)
+    assert turned[PLANNER.cell((0.0, 0.75))] and not turned[PLANNER.cell((0.75, 0.0))]
+
+
+def test_path_goes_around_a_wall_of_obstacles_and_keeps_clear():
+    wall = Rect(0.0, -0.5, 0.0, 0.1, 1.5)  # from y=-2 to y=1: the gap is at the top
+    occupied = PLANNER.occupancy([wall], [Disc(1.5, 1.0, 0.2)], inflate=0.3)
+    path = PLANNER.plan((-2.0, -1.0), (2.0, -1.0), occupied)
+    assert path is not None and path[-1] == (2.0, -1.0)
+    points = np.array([(-2.0, -1.0), *path])
+    # densely sample the segments: every sample must be in a free cell
+    for a, b in zip(points[:-1], points[1:], strict=True):
+        for s in np.linspace(0, 1, 30):
+            assert not occupied[PLANNER.cell(a + s * (b - a))]
+    assert max(p[1] for p in path) > 1.0  # it went over the top of the wall
+
+
+def test_no_path_when_the_goal_is_walled_in():
+    box = [Rect(2.0, 0.0, 0.0, 0.05, 0.8), Rect(1.2, 0.8, 0.0, 0.85, 0.05), Rect(1.2, -0.8, 0.0, 0.85, 0.05),
+           Rect(0.4, 0.0, 0.0, 0.05, 0.8)]
+    occupied = PLANNER.occupancy(box, [], inflate=0.1)
+    assert PLANNER.plan((-2.0, 0.0), (1.2, 0.0), occupied) is None
+
+
+def _occupancy_every_cell(planner, rects, discs, inflate):
+    """The occupancy grid tested on every cell (what the windowed `occupancy` must equal)."""
+    x_min, x_max, y_min, y_max = planner.bounds
+    cx, cy = planner._cx, planner._cy
+    occupied = (cx < x_min + inflate) | (cx > x_max - inflate)
+    occupied |= (cy < y_min + inflate) | (cy > y_max - inflate)
+    for r in rects:
+        c, s = math.cos(r.yaw), math.sin(r.yaw)
+        lx = np.maximum(np.abs(c * (cx - r.x) + s * (cy - r.y)) - r.half_x, 0.0)
+        ly = np.maximum(np.abs(-s * (cx - r.x) + c * (cy - r.y)) - r.half_y, 0.0)
+        occupied |= lx * lx + ly * ly < inflate * inflate
+    for d in discs:
+        occupied |= (cx - d.x) ** 2 + (cy - d.y) ** 2 < (d.radius + inflate) ** 2
+    return occupied
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    rects=st.lists(st.tuples(st.floats(-7, 7), st.floats(-6, 6), st.floats(-4, 4), st.floats(0.01, 1.0),
+                             st.floats(0.01, 1.0)), max_size=6),
+    discs=st.lists(st.tuples(st.floats(-7, 7), st.floats(-6, 6), st.floats(0.0, 0.6)), max_size=3),
+    inflate=st.floats(0.0, 0.8),
+)
+def test_windowed_occupancy_equals_testing_every_cell(rects, discs, inflate):
+    rects = [Rect(*r) for r in rects]  # some reach past the walls, some lie wholly outside the grid
+    discs = [Disc(*d) for d in discs]
+    expected = _occupancy_every_cell(PLANNER, rects, discs, inflate)
+    np.testing.assert_array_equal(PLANNER.occupancy(rects, discs, inflate), expected)
+    np.testing.assert_array_equal(PLANNER.occupancy(rects, discs, inflate), expected)  # cached walls
+
+
+cells = st.tuples(st.integers(0, PLANNER.nx - 1), st.integers(0, PLANNER.ny - 1))
+
+
+@settings(max_examples=60, deadline=None)
+@given(start=cells, ends=st.lists(cells, min_size=1, max_size=25), seed=st.integers(0, 2**31))
+def test_line_of_sight_of_many_segments_equals_sampling_each_alone(start, ends, seed):
+    occupied = np.random.default_rng(seed).random((PLANNER.nx, PLANNER.ny)) < 0.03
+    expected = []
+    for end in ends:  # each segment sampled alone, twice per cell, with numpy's linspace
+        n = int(max(abs(end[0] - start[0]), abs(end[1] - start[1])) * 2) + 1
+        ii = np.rint(np.linspace(start[0], end[0], n + 1)).astype(int)
+        jj = np.rint(np.linspace(start[1], end[1], n + 1)).astype(int)
+        expected.append(not occupied[ii, jj].any())
+    assert PLANNER._visible_from(start, ends, occupied).tolist() == expected
+
+
+SMALL = GridPlanner((0.0, 2.0, 0.0, 1.6), resolution=0.1)  # 20 x 16 cells
+small_cells = st.tuples(st.integers(0, SMALL.nx - 1), st.integers(0, SMALL.ny - 1))
+
+
+@settings(max_examples=80, deadline=None)
+@given(start=small_cells, goal=small_cells, density=st.floats(0.0, 0.45), seed=st.integers(0, 2**31))
+def test_astar_paths_are_free_connected_without_corner_cuts_and_found_when_one_exists(start, goal, density,
+                                                                                       seed):
+    from scipy import ndimage
+
+    occupied = np.random.default_rng(seed).random((SMALL.nx, SMALL.ny)) < density
+    occupied[start] = occupied[goal] = False
+    path = SMALL._astar(start, goal, occupied)
+    four, _ = ndimage.label(~occupied)  # 4-connected free regions: a path exists within one
+    eight, _ = ndimage.label(~occupied, structure=np.ones((3, 3)))  # none can leave an 8-connected one
+    if four[start] == four[goal]:
+        assert path is not None
+    if eight[start] != eight[goal]:
+        assert path is None
+    if path is None:
+        return
+    assert path[0] == start and path[-1] == goal
+    for (i, j), (a, b) in zip(path, path[1:], strict=False):
+        assert max(abs(a - i), abs(b - j)) == 1 and not occupied[a, b]
+        if a != i and b != j:
+            assert not occupied[i, b] and not occupied[a, j]  # no corner cutting

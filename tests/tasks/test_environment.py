@@ -1,0 +1,65 @@
+"""The batched-substep Environment gives exactly composer.Environment's trajectory, or steps as it."""
+
+from __future__ import annotations
+
+import numpy as np
+from dm_control import composer
+
+from sitrobot.tasks.cleanup_rescue.task import CleanupRescue
+from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig
+from sitrobot.tasks.environment import Environment
+
+CONFIG = TrialConfig(condition="independent", strategy="max_own", time_limit_s=30.0)
+
+
+def _run(environment_class, task_class=CleanupRescue, steps=60):
+    task = task_class(CONFIG, 2, 2)
+    env = environment_class(task, time_limit=CONFIG.time_limit_s, random_state=np.random.RandomState(3),
+                            strip_singleton_obs_buffer_dim=True)
+    timestep = env.reset()
+    observations, rewards = [timestep.observation], []
+    for _ in range(steps):  # 3 s: the behaviours plan, drive and start reaching
+        timestep = env.step(np.zeros(0))
+        observations.append(timestep.observation)
+        rewards.append(timestep.reward)
+    return env, observations, rewards
+
+
+def test_batched_steps_are_bit_identical_to_composer():
+    reference, ref_obs, ref_rewards = _run(composer.Environment)
+    batched, obs, rewards = _run(Environment)
+    assert batched.batched
+    np.testing.assert_array_equal(batched.physics.data.qpos, reference.physics.data.qpos)
+    np.testing.assert_array_equal(batched.physics.data.qvel, reference.physics.data.qvel)
+    assert batched.physics.data.time == reference.physics.data.time
+    assert rewards == ref_rewards
+    for mine, theirs in zip(obs, ref_obs, strict=True):
+        assert mine.keys() == theirs.keys()
+        for key in mine:
+            np.testing.assert_array_equal(mine[key], theirs[key])
+
+
+class _WithSubstepHook(CleanupRescue):
+    def before_substep(self, physics, action, random_state):
+        self.substeps = getattr(self, "substeps", 0) + 1
+
+
+def test_a_substep_hook_gets_composers_own_stepping():
+    env, _, _ = _run(Environment, _WithSubstepHook, steps=2)
+    assert not env.batched
+    assert env.task.substeps == 2 * env.task.physics_steps_per_control_step
+
+
+def test_a_static_model_is_compiled_once_and_episodes_still_reset():
+    task = CleanupRescue(CONFIG, 1, 1)
+    env = Environment(task, time_limit=1.0, random_state=np.random.RandomState(2),
+                      recompile_mjcf_every_episode=False)
+    physics = env.physics
+    env.reset()
+    assert env.physics is physics  # the constructor's compilation serves the first episode
+    first = env.physics.data.qpos.copy()
+    for _ in range(3):
+        env.step(np.zeros(0))
+    env.reset()  # a second episode: new placements from the same random_state stream
+    assert env.physics.data.time == 0.0
+    assert not np.array_equal(env.physics.data.qpos, first)

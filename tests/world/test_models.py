@@ -1,0 +1,79 @@
+"""Every MJCF model compiles and steps 1 s under random controls without a MuJoCo warning
+(MuJoCo Menagerie's model test), and the full scene does too."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from sitrobot.world.assets import MODELS_DIR
+from sitrobot.world.scene import build_scene, warning_count
+
+MODEL_FILES = sorted(str(p.relative_to(MODELS_DIR)) for p in MODELS_DIR.glob("*/*.xml"))
+
+
+def _random_controls(model: mujoco.MjModel, data: mujoco.MjData, seconds: float, seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    low, high = model.actuator_ctrlrange[:, 0], model.actuator_ctrlrange[:, 1]
+    steps_per_change = int(0.1 / model.opt.timestep)
+    for step in range(int(seconds / model.opt.timestep)):
+        if model.nu and step % steps_per_change == 0:
+            data.ctrl[:] = rng.uniform(low, high)
+        mujoco.mj_step(model, data)
+
+
+def test_all_models_are_found():
+    assert {"wheeled_manipulator/wheeled_manipulator.xml", "arena/arena.xml", "victim/victim_heavy.xml",
+            "hazard/hazard_light.xml"} <= set(MODEL_FILES)
+
+
+@pytest.mark.parametrize("path", MODEL_FILES)
+def test_model_steps_under_random_controls_without_warnings(path):
+    model = mujoco.MjModel.from_xml_path(str(MODELS_DIR / path))
+    data = mujoco.MjData(model)
+    if model.nkey:
+        mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+    if "scene" in path or "arena" in path:  # the files that set the physics options
+        assert model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC and model.opt.impratio == pytest.approx(10.0)
+    _random_controls(model, data, 1.0, seed=len(path))
+    assert np.all(np.isfinite(data.qpos))
+    raised = [mujoco.mjtWarning(i).name for i in np.flatnonzero(data.warning.number)]
+    assert not raised, raised
+
+
+def test_full_scene_steps_under_random_controls_without_warnings():
+    scene = build_scene()
+    physics = scene.physics()
+    scene.reset(physics, np.random.RandomState(3))
+    assert physics.model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
+    assert physics.model.opt.impratio == pytest.approx(10.0)
+    _random_controls(physics.model.ptr, physics.data.ptr, 1.0, seed=3)
+    assert np.all(np.isfinite(physics.data.qpos))
+    assert warning_count(physics) == 0
+
+
+def test_resting_objects_drift_less_than_2_mm_over_20_s():
+    scene = build_scene()
+    physics = scene.physics()
+    scene.reset(physics, np.random.RandomState(11))
+    while physics.data.time < 0.5:  # settle into the floor's soft contact first
+        physics.step()
+    start = np.array([p.position(physics) for p in scene.props])
+    while physics.data.time < 20.5:
+        physics.step()
+    drift = np.linalg.norm(np.array([p.position(physics) for p in scene.props]) - start, axis=1)
+    assert drift.max() < 0.002
+    assert warning_count(physics) == 0
+
+
+def test_same_seed_same_trajectory():
+    """robosuite's determinism check: two scenes from one seed and one control sequence stay equal."""
+    states = []
+    for _ in range(2):
+        scene = build_scene({"victim_light": 2, "hazard_heavy": 2})
+        physics = scene.physics()
+        scene.reset(physics, np.random.RandomState(21))
+        _random_controls(physics.model.ptr, physics.data.ptr, 0.5, seed=21)
+        states.append(physics.data.qpos.copy())
+    np.testing.assert_array_equal(states[0], states[1])
