@@ -60,7 +60,7 @@ def _run_manual(steps: int, period: float, seed: int) -> tuple[float, object, li
         actions = []
         for k in range(4):
             if chosen[k] is None or now >= due[k] - 1e-9:
-                chosen[k] = decide(situations[k](timestep.observation[k])).action_label
+                chosen[k] = decide(situations[k](timestep.observation[k]), tie="partner").action_label
                 due[k] = now + period
             actions.append(BEHAVIOURS[chosen[k]](timestep.observation[k]))
         log.append(actions)

@@ -3,7 +3,8 @@
 For every condition (independent, dependent) and every perceived count V (victims) and H (hazards) in
 the given inclusive ranges: the situation's location, area, transformation, the robot's action under
 situation analysis and under the max_own control, the human's max_own action, and both outcomes.
-Writes `figure1.json` (one record per case) into the job's folder.
+Writes `figure1.json` (one record per case) into the job's folder. `tie` is the robot's tie rule
+("first", the paper's, by default; "partner" is the one the physical task uses, sitrobot.situation.ties).
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from typing import Any
 from sitrobot.errors import UsageError
 from sitrobot.specs import RunOptions, check_params
 
-DEFAULTS: dict[str, Any] = {"victims": [1, 6], "hazards": [1, 6], "convention": "kelley"}
+DEFAULTS: dict[str, Any] = {"victims": [1, 6], "hazards": [1, 6], "convention": "kelley", "tie": "first"}
 
 
 def _range(params: dict[str, Any], key: str) -> range:
@@ -28,8 +29,9 @@ def _range(params: dict[str, Any], key: str) -> range:
     return range(value[0], value[1] + 1)
 
 
-def sweep(victims: range, hazards: range, convention: str = "kelley") -> list[dict[str, Any]]:
-    """One record per (condition, V, H)."""
+def sweep(victims: range, hazards: range, convention: str = "kelley",
+          tie: str = "first") -> list[dict[str, Any]]:
+    """One record per (condition, V, H); `tie` is the robot's tie rule (situation and control alike)."""
     from sitrobot.situation import CONDITIONS, decide, figure1
 
     records = []
@@ -37,8 +39,8 @@ def sweep(victims: range, hazards: range, convention: str = "kelley") -> list[di
         for v in victims:
             for h in hazards:
                 m = figure1(condition, victims=v, hazards=h)
-                d = decide(m, convention=convention)
-                control = decide(m, convention=convention, transformation="max_own")
+                d = decide(m, convention=convention, tie=tie)
+                control = decide(m, convention=convention, transformation="max_own", tie=tie)
                 human = decide(m.swapped(), convention=convention, transformation="max_own").action_index
                 records.append({
                     "condition": condition, "victims": v, "hazards": h, **d.location.to_dict(),
@@ -72,10 +74,16 @@ def run_job(params: dict[str, Any], out: Path, options: RunOptions) -> dict[str,
     victims, hazards = _range(merged, "victims"), _range(merged, "hazards")
     if options.quick:
         victims, hazards = victims[:3], hazards[:3]
-    records = sweep(victims, hazards, merged["convention"])
+    from sitrobot.situation import TIE_RULES
+
+    if merged["tie"] not in TIE_RULES:
+        raise UsageError(f"job 'figure1_sweep': unknown tie rule {merged['tie']!r}; known: "
+                         f"{', '.join(TIE_RULES)}")
+    records = sweep(victims, hazards, merged["convention"], merged["tie"])
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "figure1.json").write_text(json.dumps({"convention": merged["convention"], "cases": records},
+    (out / "figure1.json").write_text(json.dumps({"convention": merged["convention"], "tie": merged["tie"],
+                                                  "cases": records},
                                                  indent=1) + "\n")
     by_condition = {}
     for condition in ("independent", "dependent"):

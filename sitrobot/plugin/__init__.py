@@ -14,14 +14,21 @@
 * `SituationWrapper`: a dm_env wrapper for suite and composer environments (single- or multi-agent)
   that acts through controllers and adds each decision to the observation.
 * `observe_decisions`: adds the decision to a composer task's own observables.
-* `DecisionRecord`: what hooks receive; `decision_arrays` / `decision_specs`: the observation entries.
+* `DecisionRecord`: what hooks receive; `decision_arrays` / `decision_specs`: the observation entries,
+  `LOCATION_KEYS`, `area_name(code)` and `transformation_name(code)` decode them (docs/plugin.md).
 
 `sitrobot.plugin.soccer` is a worked example on dm_control's locomotion soccer (job kind
 `plugin_soccer`, tasks/plugin_soccer.toml). The composer parts import dm_control lazily.
 """
 
 from sitrobot.plugin.controller import DecisionRecord, SituationController
-from sitrobot.plugin.encoding import decision_arrays, decision_specs
+from sitrobot.plugin.encoding import (
+    LOCATION_KEYS,
+    area_name,
+    decision_arrays,
+    decision_specs,
+    transformation_name,
+)
 
 
 def __getattr__(name: str):
@@ -37,5 +44,5 @@ def __getattr__(name: str):
     raise AttributeError(f"module 'sitrobot.plugin' has no attribute {name!r}")
 
 
-__all__ = ["DecisionRecord", "SituationController", "SituationWrapper", "decision_arrays", "decision_specs",
-           "observe_decisions"]
+__all__ = ["LOCATION_KEYS", "DecisionRecord", "SituationController", "SituationWrapper", "area_name",
+           "decision_arrays", "decision_specs", "observe_decisions", "transformation_name"]

@@ -27,7 +27,14 @@ from typing import Any, Literal
 import numpy as np
 
 from sitrobot.errors import UsageError
-from sitrobot.situation import DEFAULT_MAPPING, OutcomeMatrix, decide, get_convention, get_transformation
+from sitrobot.situation import (
+    DEFAULT_MAPPING,
+    TIE_RULES,
+    OutcomeMatrix,
+    decide,
+    get_convention,
+    get_transformation,
+)
 
 Behaviour = Callable[[Any], Any]
 SituationFunction = Callable[[Any], OutcomeMatrix]
@@ -95,10 +102,14 @@ class SituationController:
         reads: what `situation` and the behaviours receive: ``"physics"`` or ``"observation"``.
         period_s: simulated time between decisions [s]; 0 decides at every control step.
         mapping: a `sitrobot.situation.Mapping` (area -> transformation); None: the paper's.
-        transformation: a fixed transformation name instead of the mapping (a control strategy).
+        transformation: a fixed transformation name instead of the mapping (a control strategy); giving
+            both is refused, as the mapping would never be used.
         convention: the analysis' orientation, ``"kelley"`` (default) or ``"paper"``.
+        tie: how equally good robot actions are told apart (`sitrobot.situation.ties`): ``"partner"``
+            (default: among the tied actions, the one best against the partner's predicted action, its
+            max_own on the matrix; then the first) or ``"first"`` (the lowest row, as in the paper).
         on_decision: hooks called with each new `DecisionRecord`, i.e. once every `period_s`.
-        seed: None (default): ties between equally good actions go to the first; a seed: ties are
+        seed: None (default): actions still tied after the tie rule go to the first; a seed: they are
             broken at random from `numpy.random.SeedSequence(seed)` (re-seeded every episode's reset).
         name: how errors and summaries name this controller (e.g. the player it drives).
     """
@@ -113,6 +124,7 @@ class SituationController:
         mapping: Any = None,
         transformation: str | None = None,
         convention: str = "kelley",
+        tie: str = "partner",
         on_decision: DecisionHook | Sequence[DecisionHook] = (),
         seed: int | np.random.SeedSequence | None = None,
         name: str = "controller",
@@ -129,6 +141,11 @@ class SituationController:
                                         and callable(getattr(mapping, "transformation", None))):
             raise UsageError(f"{name}: mapping must be a sitrobot.situation.Mapping (or have area(location) "
                              f"and transformation(area) methods), got {type(mapping).__name__}")
+        if mapping is not None and transformation is not None:
+            raise UsageError(f"{name}: give mapping= or transformation=, not both (a fixed transformation "
+                             "never uses the mapping)")
+        if not isinstance(tie, str) or tie not in TIE_RULES:
+            raise UsageError(f"{name}: unknown tie rule {tie!r}; known: {', '.join(TIE_RULES)}")
         try:  # fail at construction, naming the known ones, not at the first decision
             get_convention(convention)
             if transformation is not None:
@@ -142,6 +159,7 @@ class SituationController:
         self.mapping = mapping
         self.transformation = transformation
         self.convention = convention
+        self.tie = tie
         self._labels, self._behaviours = self._check_behaviours(behaviours)
         hooks = [on_decision] if callable(on_decision) else list(on_decision)
         for hook in hooks:
@@ -184,8 +202,36 @@ class SituationController:
         """Check every behaviour's action against `spec` (a dm_env Array / BoundedArray) from now on."""
         self._bounds = None if spec is None else _Bounds.of(spec)
 
+    def check_behaviours(self, state: Any) -> None:
+        """Run every behaviour once on `state` and check its action (shape, finite, within the bound
+        action spec), so that a broken behaviour fails at the episode's start even if situation analysis
+        never chooses it. SituationWrapper calls this at each reset; behaviours should therefore not
+        count on being called only when chosen."""
+        for index, behaviour in enumerate(self._behaviours):
+            label = self._labels[index] if self._labels is not None else str(index)
+            self._check_action(behaviour(state), behaviour, index, label)
+
     def reset(self) -> None:
-        """Forget the episode's decisions: the next call decides at once (call at each episode start)."""
+        """Forget the episode's decisions: the next call decides at once (call at each episode start).
+
+        When the environment itself started the episode (`observe_decisions` resets the controller at
+        each episode start) and the only decision since is the one on the episode's first state, with
+        no time gone by, this keeps that decision: deciding again would count, and report to the hooks,
+        the same first decision twice.
+        """
+        current = getattr(self, "_current", None)
+        if (getattr(self, "_started_by_environment", False) and current is not None and self._index == 1
+                and self._last_s <= current.time_s + _TIME_TOLERANCE_S):
+            return
+        self._restart()
+        self._started_by_environment = False
+
+    def start_episode(self) -> None:
+        """Reset at an episode start signalled by the environment (observe_decisions' hook)."""
+        self._restart()
+        self._started_by_environment = True
+
+    def _restart(self) -> None:
         self._current: DecisionRecord | None = None
         self._due_s = -math.inf
         self._last_s = -math.inf  # latest simulated time asked about [s]
@@ -218,7 +264,7 @@ class SituationController:
                              "expected a sitrobot.situation.OutcomeMatrix")
         index = self._behaviour_index_table(matrix)
         decision = decide(matrix, convention=self.convention, mapping=self.mapping or DEFAULT_MAPPING,
-                          transformation=self.transformation, rng=self._rng)
+                          transformation=self.transformation, rng=self._rng, tie=self.tie)
         row = int(decision.action_index)
         record = DecisionRecord(time_s=float(time_s), index=self._index, matrix=matrix, decision=decision,
                                 behaviour=self._name_of(index[row], matrix.robot_actions[row]))
@@ -258,12 +304,11 @@ class SituationController:
         table = self._behaviour_index_table(record.matrix)
         behaviour_index = table[record.action_index]
         behaviour = self._behaviours[behaviour_index]
-        return self._check_action(behaviour(state), behaviour, behaviour_index, record)
+        return self._check_action(behaviour(state), behaviour, behaviour_index, record.behaviour)
 
-    def _check_action(self, action: Any, behaviour: Behaviour, index: int,
-                      record: DecisionRecord) -> np.ndarray:
+    def _check_action(self, action: Any, behaviour: Behaviour, index: int, label: str) -> np.ndarray:
         def who() -> str:  # built only when an error is raised: this runs every control step
-            return f"{self.name}: behaviour {record.behaviour!r} ({_behaviour_name(behaviour, index)})"
+            return f"{self.name}: behaviour {label!r} ({_behaviour_name(behaviour, index)})"
 
         try:
             array = np.asarray(action, dtype=np.float64)

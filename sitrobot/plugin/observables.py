@@ -6,7 +6,8 @@ added to an entity (the task's root entity, or e.g. a soccer player's walker, wh
 player's observation) as `observable.Generic` callables of physics. The controller decides inside them
 when its period has passed; an agent loop then gets the same decision's action from
 ``controller.act(env.physics.time(), env.physics)``. Episode starts reset the controller through the
-environment's extra hooks.
+environment's extra hooks (a `controller.reset()` of your own right after `env.reset()` then changes
+nothing: the decision on the episode's first state is made and counted once).
 """
 
 from __future__ import annotations
@@ -50,7 +51,7 @@ def observe_decisions(env: composer.Environment, controller: SituationController
         live["episode"] = False
 
     def _start_episode(physics: Any, random_state: Any) -> None:
-        controller.reset()
+        controller.start_episode()
         live["episode"] = True
 
     env.add_extra_hook("initialize_episode_mjcf", _before_compile)

@@ -1,11 +1,19 @@
 """SituationWrapper: a dm_env wrapper that lets SituationControllers act in any dm_control environment.
 
 Works on `dm_control.suite` environments and on composer environments alike, single- or multi-agent
-(composer tasks such as soccer whose action spec is a list, one spec per player). The wrapped task is
-not changed or subclassed: each control step the wrapper asks each controller for its agent's action
-(the controller decides when its period has passed), steps the environment, and adds the decision in
-force on the new state to the observation (`sitrobot.plugin.encoding`), so an agent or a logger sees
-location, area, transformation and chosen action at every step.
+(composer tasks whose action spec is a list, one spec per agent). The wrapped task is not changed or
+subclassed: each control step the wrapper asks each controller for its agent's action (the controller
+decides when its period has passed), steps the environment, and adds the decision in force on the new
+state to the observation (`sitrobot.plugin.encoding`), so an agent or a logger sees location, area,
+transformation and chosen action at every step.
+
+Multi-agent observations come in two layouts, told apart by the environment's observation spec:
+
+* per agent (a list of dicts, one per agent, as soccer's task returns): agent k's controller reads
+  ``observation[k]`` and its decision is added to that dict as ``situation_location`` ...;
+* flat (one dict for everyone, composer's default): every controller reads the whole dict and agent k's
+  decision is added to it with the agent's index in the name: ``situation_<k>_location``,
+  ``situation_<k>_area``, ``situation_<k>_transformation``, ``situation_<k>_action``.
 """
 
 from __future__ import annotations
@@ -33,11 +41,16 @@ class SituationWrapper(dm_env.Environment):
         env: a dm_control environment (suite `control.Environment` or `composer.Environment`).
         controllers: one SituationController for a single-agent environment, or a dict
             agent index -> SituationController for a multi-agent one (action spec a list).
-        prefix: the observation entries' name prefix (``<prefix>_location`` ...).
+        prefix: the observation entries' name prefix (``<prefix>_location`` ..., or in a flat multi-agent
+            observation ``<prefix>_<agent>_location`` ...).
 
     `step(action)`: for a single-agent environment call ``step()`` (the controller chooses the whole
     action); for a multi-agent one pass the list of all agents' actions, with anything (e.g. None) in
     the slots the controllers fill, or ``step()`` when every agent has a controller.
+
+    `reset()` also runs every controller's behaviours once on the first state and checks their actions
+    against the agent's action spec (`SituationController.check_behaviours`), so a broken behaviour
+    fails at once even if situation analysis would never choose it.
     """
 
     def __init__(self, env: Any, controllers: SituationController | Mapping[int, SituationController],
@@ -69,15 +82,51 @@ class SituationWrapper(dm_env.Environment):
             raise UsageError("controllers must be a SituationController or a non-empty dict "
                              f"agent index -> SituationController, got {type(controllers).__name__}")
         self._n_agents = len(spec) if _is_multi(spec) else None
+        self._flat = self._n_agents is None or not _is_multi(env.observation_spec())
+        observed = env.observation_spec()
+        if not self._flat and len(observed) != self._n_agents:
+            raise UsageError(f"this environment has {self._n_agents} agents but its observation is a list of "
+                             f"{len(observed)}; expected one observation per agent, or one dict")
+        # the entries' prefix per agent: the agent's index is in the name when all share one dict
+        self._prefixes = {agent: prefix if (agent is None or not self._flat) else f"{prefix}_{agent}"
+                          for agent in self._controllers}
+        self._refuse_clashes(observed)
         self._last: dm_env.TimeStep | None = None  # as returned, with the decision entries
         self._raw: dm_env.TimeStep | None = None  # as the environment returned it
         self._encoded: dict[int | None, tuple[Any, dict[str, Any]]] = {}
+
+    def _refuse_clashes(self, spec: Any) -> None:
+        """A decision entry must not hide one of the environment's own observations."""
+        for agent in self._controllers:
+            own = spec if self._flat else spec[agent]
+            clash = sorted(set(decision_specs(self._prefixes[agent])) & set(own))
+            if clash:
+                raise UsageError(f"the environment's observation already has {', '.join(clash)}: choose "
+                                 "another prefix= for the decision entries")
+
+    @property
+    def layout(self) -> str:
+        """How decisions appear: "single" (one agent), "per_agent" (one dict each) or "flat" (one dict)."""
+        if self._n_agents is None:
+            return "single"
+        return "flat" if self._flat else "per_agent"
+
+    def observation_keys(self, agent: int | None = None) -> tuple[str, ...]:
+        """The names of `agent`'s decision entries (None for a single-agent environment)."""
+        if agent not in self._controllers:
+            raise UsageError(f"agent {agent!r} has no controller; agents with one: "
+                             f"{', '.join(map(str, self._controllers))}")
+        return tuple(decision_specs(self._prefixes[agent]))
 
     # -- dm_env.Environment ------------------------------------------------------------------------
     def reset(self) -> dm_env.TimeStep:
         for controller in self._controllers.values():
             controller.reset()
-        return self._annotate(self._env.reset())
+        timestep = self._env.reset()
+        physics = self._env.physics
+        for agent, controller in self._controllers.items():
+            controller.check_behaviours(self._state(controller, agent, physics, timestep))
+        return self._annotate(timestep)
 
     def step(self, action: Any = None) -> dm_env.TimeStep:
         if self._last is None or self._last.last():
@@ -114,15 +163,16 @@ class SituationWrapper(dm_env.Environment):
                timestep: dm_env.TimeStep) -> Any:
         if controller.reads == "physics":
             return physics
-        return timestep.observation if agent is None else timestep.observation[agent]
+        return timestep.observation if self._flat else timestep.observation[agent]
 
     def _annotate(self, timestep: dm_env.TimeStep) -> dm_env.TimeStep:
         """Decide on the new state where due and add each agent's decision to the observation."""
         time_s = float(self._env.physics.time())
         observation = timestep.observation
-        if self._n_agents is None:
+        if self._flat:
             observation = OrderedDict(observation)
-            observation.update(self._entries(None, time_s, timestep))
+            for agent in self._controllers:
+                observation.update(self._entries(agent, time_s, timestep))
         else:
             observation = list(observation)
             for agent in self._controllers:
@@ -139,19 +189,21 @@ class SituationWrapper(dm_env.Environment):
         record = controller.decision(time_s, self._state(controller, agent, self._env.physics, timestep))
         cached = self._encoded.get(agent)
         if cached is None or cached[0] is not record:
-            cached = (record, decision_arrays(record, controller.mapping, self._prefix))
+            cached = (record, decision_arrays(record, controller.mapping, self._prefixes[agent]))
             self._encoded[agent] = cached
-        location = f"{self._prefix}_location"
+        location = f"{self._prefixes[agent]}_location"
         return {**cached[1], location: cached[1][location].copy()}  # the agent may write to its arrays
 
     def observation_spec(self) -> Any:
         spec = self._env.observation_spec()
-        extra = decision_specs(self._prefix)
-        if self._n_agents is None:
-            return OrderedDict(**spec, **extra)
+        if self._flat:
+            spec = OrderedDict(spec)
+            for agent in self._controllers:
+                spec.update(decision_specs(self._prefixes[agent]))
+            return spec
         spec = [OrderedDict(s) for s in spec]
         for agent in self._controllers:
-            spec[agent].update(extra)
+            spec[agent].update(decision_specs(self._prefixes[agent]))
         return spec
 
     def action_spec(self) -> Any:

@@ -56,7 +56,8 @@ def choose(
 
     matrix = figure1(condition, victims=victims, hazards=hazards)
     fixed = None if strategy == "situation" else strategy
-    decision = decide(matrix, convention=convention, transformation=fixed)
+    # ties go to the action best against the operator's max_own action (sitrobot.situation.ties)
+    decision = decide(matrix, convention=convention, transformation=fixed, tie="partner")
     robot_action = ACTIONS[int(decision.action_index)]
     if operator == "max_own":
         operator_action = ACTIONS[int(decide(matrix.swapped(), transformation="max_own").action_index)]

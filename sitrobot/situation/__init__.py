@@ -31,6 +31,7 @@ from sitrobot.situation.location import LOCATION_FIELDS, Location, LocationArray
 from sitrobot.situation.mapping import AREA_NAMES, DEFAULT_MAPPING, Mapping
 from sitrobot.situation.matrix import OutcomeMatrix
 from sitrobot.situation.process import Decision, analyze, decide, transform
+from sitrobot.situation.ties import TIE_RULES
 from sitrobot.situation.transformations import (
     TRANSFORMATION_NAMES,
     get_transformation,
@@ -42,7 +43,8 @@ from sitrobot.situation.transformations import (
 
 __all__ = [
     "ACTIONS", "AREA_NAMES", "CONDITIONS", "CONVENTIONS", "DEFAULT_MAPPING", "LOCATION_FIELDS",
-    "TRANSFORMATION_NAMES", "BatchAnalysis", "BatchDecision", "Components2x2", "Convention", "Decision",
+    "TIE_RULES", "TRANSFORMATION_NAMES", "BatchAnalysis", "BatchDecision", "Components2x2", "Convention",
+    "Decision",
     "Location", "LocationArrays", "Mapping", "Moments", "OutcomeMatrix", "PersonDecomposition", "analyze",
     "analyze_batch", "components_2x2", "decide", "decide_batch", "decompose", "figure1", "get_convention",
     "get_transformation", "known_transformations", "location_arrays", "moments_from_components",

@@ -17,7 +17,9 @@ from sitrobot.situation.decomposition import components_2x2, moments_from_compon
 from sitrobot.situation.formulas import LARGEST_OUTCOME
 from sitrobot.situation.location import LOCATION_FIELDS, Location, LocationArrays, location_arrays
 from sitrobot.situation.mapping import DEFAULT_MAPPING, Mapping
-from sitrobot.situation.transformations import apply, select_actions
+from sitrobot.situation.ties import check_tie, select_actions_tied
+from sitrobot.situation.ties import partner_actions as _partner_actions
+from sitrobot.situation.transformations import apply
 
 # numpy backend: matrices per chunk, so the ~40 temporaries of a chunk stay in a core's L2 cache
 CHUNK = 4096
@@ -150,14 +152,20 @@ def decide_batch(
     mapping: Mapping = DEFAULT_MAPPING,
     transformation: str | None = None,
     rng: np.random.Generator | None = None,
+    tie: str = "first",
 ) -> BatchDecision:
-    """decide() for N matrices (N, n, m); transformation=None uses f(location), else that control."""
+    """decide() for N matrices (N, n, m); transformation=None uses f(location), else that control.
+
+    `tie`: how equally good robot actions are told apart, "first" or "partner" (sitrobot.situation.ties).
+    """
     conv = get_convention(convention)
+    check_tie(tie)
     robot, human = _check_batch(robot, human)
     if transformation is not None:
         effective = apply(transformation, robot, human, conv.absolute_max_diff)
         codes = np.zeros(robot.shape[0], dtype=np.int64)
-        return BatchDecision(None, (transformation,), codes, select_actions(effective, rng))
+        return BatchDecision(None, (transformation,), codes,
+                             select_actions_tied(effective, robot, human, tie, rng))
     analysis = analyze_batch(robot, human, conv, mapping)
     names = tuple(dict.fromkeys(mapping.transformation(a) for a in mapping.area_names))
     area_to_code = np.array([names.index(mapping.transformation(a)) for a in mapping.area_names])
@@ -167,7 +175,7 @@ def decide_batch(
         chosen = codes == code
         if chosen.any():
             effective = apply(name, robot[chosen], human[chosen], conv.absolute_max_diff)
-            actions[chosen] = select_actions(effective, rng)
+            actions[chosen] = select_actions_tied(effective, robot[chosen], human[chosen], tie, rng)
     return BatchDecision(analysis, names, codes, actions)
 
 
@@ -182,7 +190,4 @@ def partner_actions(
     original matrix, seen from its side (as decide(m.swapped(), transformation=...))."""
     robot, human = _check_batch(robot, human)
     conv = get_convention(convention)
-    # swapped(): the human becomes the row chooser of the transposed matrices
-    effective = apply(transformation, np.swapaxes(human, 1, 2), np.swapaxes(robot, 1, 2),
-                      conv.absolute_max_diff)
-    return select_actions(effective, rng)
+    return _partner_actions(robot, human, transformation, rng, conv.absolute_max_diff)

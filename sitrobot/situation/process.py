@@ -2,7 +2,7 @@
 
 1. the outcome matrix (given), 2. its deconstruction (Figure 3), 3. its location (Table 1),
 4. the transformation f(location) (Figure 4), 5. the effective matrix, 6. the robot's action: the row of
-the effective matrix's greatest cell.
+the effective matrix's greatest cell (ties by a documented rule, sitrobot.situation.ties).
 """
 
 from __future__ import annotations
@@ -23,7 +23,8 @@ from sitrobot.situation.decomposition import (
 from sitrobot.situation.location import Location, location_arrays
 from sitrobot.situation.mapping import DEFAULT_MAPPING, Mapping
 from sitrobot.situation.matrix import OutcomeMatrix
-from sitrobot.situation.transformations import apply, select_action
+from sitrobot.situation.ties import check_tie, select_actions_tied
+from sitrobot.situation.transformations import apply
 
 
 @dataclass(frozen=True)
@@ -39,6 +40,7 @@ class Decision:
     effective: np.ndarray  # (n, m) effective matrix of the robot
     action_index: int  # the robot's action (row)
     action_label: str
+    tie: str = "first"  # the tie rule the action was chosen by (sitrobot.situation.ties)
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -48,6 +50,7 @@ class Decision:
             "transformation": self.transformation,
             "robot_action": self.action_label,
             "robot_action_index": self.action_index,
+            "tie": self.tie,
             "components": dict(self.components),
             "effective": self.effective.tolist(),
             "matrix": self.matrix.to_dict(),
@@ -82,19 +85,23 @@ def decide(
     mapping: Mapping = DEFAULT_MAPPING,
     transformation: str | None = None,
     rng: np.random.Generator | None = None,
+    tie: str = "first",
 ) -> Decision:
     """Figure 5 for one matrix. transformation=None: f(location) picks it; a name: that fixed control.
 
-    Ties between equally good actions go to the lowest index, or at random when `rng` is given.
+    Ties between equally good actions: tie="first" (default) gives the lowest row; tie="partner" the
+    tied row best in the column the partner takes acting max_own on this matrix, then the lowest
+    (sitrobot.situation.ties). With `rng`, rows still tied are broken at random instead.
     """
     if not isinstance(matrix, OutcomeMatrix):
         raise ValueError(f"decide() needs an OutcomeMatrix, got {type(matrix).__name__}")
+    check_tie(tie)
     conv = get_convention(convention)
     components, location = analyze(matrix, conv)
     area = mapping.area(location)
     name = mapping.transformation(area) if transformation is None else transformation
     effective = transform(name, matrix, conv)
     effective.setflags(write=False)
-    action = select_action(effective, rng)
+    action = int(select_actions_tied(effective, matrix.robot, matrix.human, tie, rng))
     return Decision(matrix, conv.name, components, location, area, name, effective, action,
-                    matrix.robot_actions[action])
+                    matrix.robot_actions[action], tie)

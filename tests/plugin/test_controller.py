@@ -38,7 +38,7 @@ def test_each_area_maps_to_the_papers_transformation_and_its_action(matrix, area
     controller.bind_action_spec(SPEC)
     action = controller.act(0.0, state=None)
     record = controller.current
-    expected = decide(matrix)
+    expected = decide(matrix, tie="partner")  # the plug-in's default tie rule
     assert (record.area, record.transformation) == (area, transformation)
     assert record.action_index == expected.action_index
     np.testing.assert_allclose(action, [expected.action_index / 10, -expected.action_index / 10])
@@ -54,7 +54,7 @@ def test_decisions_follow_the_matrices_the_function_returns(robot, human, conven
     matrix = OutcomeMatrix(np.reshape(robot, (2, 2)), np.reshape(human, (2, 2)))
     controller = SituationController(fixed(matrix), behaviours(), convention=convention)
     action = controller.act(0.0, None)
-    expected = decide(matrix, convention=convention)
+    expected = decide(matrix, convention=convention, tie="partner")
     assert controller.current.decision.action_index == expected.action_index
     assert controller.current.area == expected.area
     assert controller.current.transformation == expected.transformation
@@ -179,6 +179,9 @@ def test_bad_user_functions_fail_with_one_clear_message(situation, behaviour_lis
     ({"on_decision": [print, 3]}, "on_decision hooks must be callables, got int"),
     ({"period_s": True}, "period_s must be a finite number of seconds >= 0, got True"),
     ({"mapping": {"l_l": "max_own"}}, "mapping must be a sitrobot.situation.Mapping (or have area(location)"),
+    ({"mapping": Mapping(), "transformation": "max_own"},
+     "give mapping= or transformation=, not both (a fixed transformation never uses the mapping)"),
+    ({"tie": "random"}, "unknown tie rule 'random'; known: first, partner"),
 ])
 def test_bad_arguments_are_refused_at_construction(kwargs, message):
     arguments = {"situation": fixed(OWN_CHOICE), "behaviours": behaviours(), **kwargs}
@@ -189,7 +192,7 @@ def test_bad_arguments_are_refused_at_construction(kwargs, message):
 
 @pytest.mark.parametrize("matrix", [HIGH_CORRESPONDENCE, ZERO_SUM, OWN_CHOICE])
 def test_observation_entries_encode_the_decision_of_each_area(matrix):
-    from sitrobot.plugin import decision_arrays
+    from sitrobot.plugin import LOCATION_KEYS, decision_arrays
     from sitrobot.situation import AREA_NAMES, known_transformations
 
     record = SituationController(fixed(matrix), behaviours()).decision(0.0, None)
@@ -197,5 +200,18 @@ def test_observation_entries_encode_the_decision_of_each_area(matrix):
     assert AREA_NAMES[int(entries["situation_area"])] == record.area
     assert known_transformations()[int(entries["situation_transformation"])] == record.transformation
     assert int(entries["situation_action"]) == record.action_index
+    location = record.location.to_dict()
     np.testing.assert_array_equal(entries["situation_location"],
-                                  [np.nan if v is None else v for v in record.location_tuple()])
+                                  [np.nan if location[k] is None else location[k] for k in LOCATION_KEYS])
+
+
+def test_ties_go_to_the_action_best_against_the_partners_by_default():
+    # coordination: max_joint [[0, 20], [20, 0]] ties; the partner's max_own takes column 0 (its first
+    # best cell), where row 1 pays 20: the default rule meets it, "first" misses it (row 0: 0)
+    partner = SituationController(fixed(HIGH_CORRESPONDENCE), behaviours()).decision(0, None)
+    first = SituationController(fixed(HIGH_CORRESPONDENCE), behaviours(), tie="first").decision(0, None)
+    assert (partner.transformation, partner.action_index, partner.decision.tie) == ("max_joint", 1, "partner")
+    assert (first.action_index, first.decision.tie) == (0, "first")
+    column = decide(HIGH_CORRESPONDENCE.swapped(), transformation="max_own").action_index
+    assert (HIGH_CORRESPONDENCE.robot[partner.action_index, column],
+            HIGH_CORRESPONDENCE.robot[first.action_index, column]) == (10, 0)

@@ -6,7 +6,7 @@ from dm_control import suite
 from dm_control.locomotion import soccer
 
 from sitrobot.errors import UsageError
-from sitrobot.plugin import SituationController, observe_decisions
+from sitrobot.plugin import LOCATION_KEYS, SituationController, observe_decisions
 from sitrobot.situation import OutcomeMatrix
 
 
@@ -45,7 +45,8 @@ def test_the_decision_is_in_the_players_own_observation_at_the_chosen_rate():
             steps += 1
             obs = timestep.observation[0]
             assert int(np.ravel(obs["situation_action"])[0]) == controller.current.action_index
-            expected = [np.nan if v is None else v for v in controller.current.location_tuple()]
+            location = controller.current.location.to_dict()
+            expected = [np.nan if location[k] is None else location[k] for k in LOCATION_KEYS]
             np.testing.assert_allclose(np.ravel(obs["situation_location"]), expected)
         assert steps == 40  # 1 s at 0.025 s per control step
     # every 0.1 s of each 1 s episode (t = 0 .. 1.0), never twice at one instant, never at compile time
@@ -61,3 +62,20 @@ def test_observables_need_a_composer_environment_and_physics_reading():
     env = soccer.load(team_size=1, time_limit=1.0, random_state=0)
     with pytest.raises(UsageError, match="composer observables see only physics"):
         observe_decisions(env, SituationController(lambda o: None, [print, print], reads="observation"))
+
+
+def test_a_reset_of_ones_own_after_the_environments_counts_the_first_decision_once():
+    fired = []
+    env, controller, _ = build(period_s=0.1, fired=fired)
+    for _ in range(2):
+        timestep = env.reset()  # the environment resets the controller and decides on the first state
+        controller.reset()  # what a user's loop may well do too: it changes nothing now
+        observed = int(np.ravel(timestep.observation[0]["situation_action"])[0])
+        assert observed == controller.current.action_index
+        for _ in range(4):  # 0.1 s: decisions at t = 0 and t = 0.1
+            action = controller.act(float(env.physics.time()), env.physics)
+            timestep = env.step([action, np.zeros(3)])
+    assert [round(r.time_s, 6) for r in fired] == [0.0, 0.1] * 2
+    assert controller.totals.decisions == 4 and [r.index for r in fired] == [0, 1] * 2
+    controller.reset()  # once time has moved on, reset() forgets the episode as before
+    assert controller.current is None

@@ -34,4 +34,7 @@ def test_readme_example_runs_as_written(capsys):
         if catch != 0:
             assert d.behaviour == ("right" if catch > 0 else "left")
     location = namespace["timestep"].observation["situation_location"]
-    assert location.shape == (6,) and location[0] == pytest.approx(decisions[-1].location.alpha_robot)
+    # alpha_R, alpha_H, beta, gamma_star, delta: every entry bounded (eq. 3's gamma is not)
+    last = decisions[-1].location
+    assert location.shape == (5,) and location[0] == pytest.approx(last.alpha_robot)
+    assert location[3] == pytest.approx(last.gamma_star) and -1 <= location[3] <= 1

@@ -6,7 +6,7 @@ from dm_control import suite
 from dm_control.locomotion import soccer
 
 from sitrobot.errors import UsageError
-from sitrobot.plugin import SituationController, SituationWrapper
+from sitrobot.plugin import LOCATION_KEYS, SituationController, SituationWrapper
 from sitrobot.situation import AREA_NAMES, OutcomeMatrix, decide, known_transformations
 
 LEFT, RIGHT = np.array([-0.4]), np.array([0.4])
@@ -45,11 +45,12 @@ def test_decisions_act_on_the_physics_and_appear_in_the_observation():
         assert int(obs["situation_action"]) == record.action_index
         assert AREA_NAMES[int(obs["situation_area"])] == record.area
         assert known_transformations()[int(obs["situation_transformation"])] == record.transformation
+        location = record.location.to_dict()
         np.testing.assert_array_equal(obs["situation_location"],
-                                      [np.nan if v is None else v for v in record.location_tuple()])
+                                      [np.nan if location[k] is None else location[k] for k in LOCATION_KEYS])
     # each decision followed the matrix of the state it was made on: left while right of centre
     for record, x in fired:
-        assert record.action_index == decide(record.matrix).action_index == (0 if x > 0 else 1)
+        assert record.action_index == decide(record.matrix, tie="partner").action_index == (0 if x > 0 else 1)
     # the hook fired every 0.05 s = 5 control steps of 0.01 s: at steps 0, 5, ..., 60
     assert [round(r.time_s, 6) for r, _ in fired] == [round(0.05 * k, 6) for k in range(13)]
     # the chosen behaviours keep the cart near the centre (a bang-bang controller on its position)
@@ -76,13 +77,14 @@ def test_a_new_episode_resets_the_controllers_and_observation_mode_reads_the_tim
     env.step()
     env.reset()
     assert controller.current.index == 0 and controller.current.time_s == 0.0
-    # situation function and behaviours both read the suite's own observation (no situation_* entries)
-    assert len(seen) == 3 and all(keys == {"position", "velocity"} for keys in seen)
+    # situation function and behaviours both read the suite's own observation (no situation_* entries):
+    # per reset both behaviours once (the check against the action spec) and the situation; the step's
+    # behaviour once (the decision of t = 0 still holds)
+    assert len(seen) == 7 and all(keys == {"position", "velocity"} for keys in seen)
 
 
 def test_single_agent_errors():
-    controller = SituationController(cart_situation, [lambda p: LEFT, lambda p: np.array([0.1, 0.2])],
-                                     name="cart")
+    controller = SituationController(cart_situation, [lambda p: LEFT, lambda p: RIGHT], name="cart")
     env = SituationWrapper(cartpole(), controller)
     env.reset()
     with pytest.raises(UsageError, match="call step\\(\\) without an action"):
@@ -90,10 +92,9 @@ def test_single_agent_errors():
     env = SituationWrapper(cartpole(), SituationController(
         lambda p: OutcomeMatrix([[0, 0], [9, 9]], [[0, 0], [0, 0]]),
         [lambda p: LEFT, lambda p: np.array([0.1, 0.2])], name="cart"))
-    env.reset()
     with pytest.raises(UsageError, match=r"cart: behaviour '1' \(<lambda>\) returned an action of shape "
                                          r"\(2,\), but the environment's action spec has shape \(1,\)"):
-        env.step()
+        env.reset()
     with pytest.raises(UsageError, match="this environment has a single agent"):
         SituationWrapper(cartpole(), {0: controller})
 
@@ -133,3 +134,103 @@ def test_multi_agent_controller_fills_its_slot_and_leaves_the_others_to_the_call
         SituationWrapper(soccer_1v1, {5: controller})
     with pytest.raises(UsageError, match="give controllers as a dict agent index -> SituationController"):
         SituationWrapper(soccer_1v1, controller)
+
+
+# -- a two-agent composer task with composer's default flat observation ---------------------------------
+def cart_controller(k, seen=None, name=None):
+    """Cart k approaches the other cart while they are apart (row 0), else waits (row 1)."""
+    own, other = f"cart_{k}/position", f"cart_{1 - k}/position"
+
+    def situation(observation):
+        if seen is not None:
+            seen.append(set(observation))
+        gap = abs(float(np.ravel(observation[other])[0]) - float(np.ravel(observation[own])[0]))
+        apart = gap > 0.3
+        return OutcomeMatrix([[2, 2], [0, 0]] if apart else [[0, 0], [2, 2]], [[1, 0], [0, 1]],
+                             robot_actions=("approach", "wait"))
+
+    def approach(observation):
+        towards = np.sign(float(np.ravel(observation[other])[0]) - float(np.ravel(observation[own])[0]))
+        return np.array([0.8 * towards])
+
+    return SituationController(situation, {"approach": approach, "wait": lambda o: np.zeros(1)},
+                               reads="observation", period_s=0.1, name=name or f"cart {k}")
+
+
+def test_two_agents_sharing_one_flat_observation_dict():
+    from two_agent_task import load
+
+    seen = []
+    env = SituationWrapper(load(), {0: cart_controller(0, seen), 1: cart_controller(1, seen)})
+    assert env.layout == "flat"
+    assert env.observation_keys(1) == ("situation_1_location", "situation_1_area",
+                                       "situation_1_transformation", "situation_1_action")
+    timestep = env.reset()
+    obs = timestep.observation
+    own = {"cart_0/position", "cart_0/velocity", "cart_1/position", "cart_1/velocity"}
+    assert set(obs) == own | set(env.observation_keys(0)) | set(env.observation_keys(1))
+    for _ in range(40):
+        timestep = env.step()
+        obs = timestep.observation
+        for k, controller in env.controllers.items():
+            assert int(obs[f"situation_{k}_action"]) == controller.current.action_index
+            assert obs[f"situation_{k}_location"].shape == (5,)
+    # both carts pushed towards each other until they met, then waited
+    x = [float(np.ravel(obs[f"cart_{k}/position"])[0]) for k in range(2)]
+    assert abs(x[0] - x[1]) < 0.45 and x[0] > -0.45 and x[1] < 0.45
+    assert {r for c in env.controllers.values() for r in c.totals.behaviours} == {"approach", "wait"}
+    # each controller read the task's own flat dict, never the added decision entries
+    assert seen and all(keys == own for keys in seen)
+    spec = env.observation_spec()
+    assert set(spec) == set(obs)
+    for key in env.observation_keys(0) + env.observation_keys(1):
+        spec[key].validate(obs[key])
+
+
+def test_flat_layout_with_one_controller_and_the_caller_acting_for_the_other_agent():
+    from two_agent_task import load
+
+    env = SituationWrapper(load(), {1: cart_controller(1)})
+    timestep = env.reset()
+    assert "situation_1_area" in timestep.observation and "situation_0_area" not in timestep.observation
+    for _ in range(5):
+        timestep = env.step([np.zeros(1), None])
+    with pytest.raises(UsageError, match=r"agents \[0\] have no controller"):
+        env.step()
+    with pytest.raises(UsageError, match="agent 0 has no controller; agents with one: 1"):
+        env.observation_keys(0)
+
+
+def test_a_decision_entry_may_not_hide_an_observation_of_the_task():
+    inner = SituationWrapper(cartpole(), SituationController(cart_situation, [lambda p: LEFT] * 2))
+    controller = SituationController(cart_situation, [lambda p: RIGHT] * 2)
+    with pytest.raises(UsageError, match="already has situation_action, situation_area, situation_location, "
+                                         "situation_transformation: choose another prefix="):
+        SituationWrapper(inner, controller)
+    outer = SituationWrapper(inner, controller, prefix="outer")
+    assert {"situation_area", "outer_area"} <= set(outer.reset().observation)
+
+
+def test_a_broken_behaviour_is_reported_at_reset_though_it_is_never_chosen():
+    from two_agent_task import load
+
+    # cart_situation chooses by the cart's side; the behaviour out of bounds is caught either way
+    bounded = SituationController(cart_situation, [lambda p: LEFT, lambda p: np.array([7.0])], name="cart")
+    with pytest.raises(UsageError, match="element 0 is 7, allowed \\[-1, 1\\]"):
+        SituationWrapper(cartpole(), bounded).reset()
+    always_first = SituationController(lambda o: OutcomeMatrix([[9, 9], [0, 0]], [[0, 0], [0, 0]]),
+                                       [lambda o: np.zeros(1), lambda o: np.zeros(3)], reads="observation",
+                                       name="cart 0")
+    env = SituationWrapper(load(), {0: always_first})
+    with pytest.raises(UsageError, match=r"cart 0: behaviour '1' \(<lambda>\) returned an action of shape "
+                                         r"\(3,\), but the environment's action spec has shape \(1,\)"):
+        env.reset()
+
+
+def test_per_agent_layout_is_told_apart_from_the_flat_one(soccer_1v1):
+    controller = SituationController(lambda o: OutcomeMatrix([[1, 0], [0, 1]], [[1, 0], [0, 1]]),
+                                     [ball_chaser, lambda o: np.zeros(3)], reads="observation")
+    env = SituationWrapper(soccer_1v1, {1: controller})
+    assert env.layout == "per_agent" and env.observation_keys(1)[0] == "situation_location"
+    assert SituationWrapper(cartpole(), SituationController(cart_situation, [lambda p: LEFT] * 2)).layout \
+        == "single"

@@ -25,6 +25,16 @@ def test_situation_analysis_coordinates_in_the_dependent_situation():
     assert choice.cell() == (2.5, 5.0)  # robot V/2, operator V
 
 
+@pytest.mark.parametrize("count", [1, 3, 6])
+def test_a_tie_of_the_robots_actions_goes_to_the_operators_action(count):
+    # V = H: max_joint gives [[1.5 H, 0], [0, 1.5 V]], a tie; the operator's max_own rescues (V > H/2),
+    # so the robot joins it instead of leaving both lone lifts to fail
+    choice = choose("dependent", victims=count, hazards=count, strategy="situation", operator="max_own")
+    assert choice.decision.transformation == "max_joint" and choice.decision.tie == "partner"
+    assert (choice.robot_action, choice.operator_action) == ("rescue", "rescue")
+    assert choice.cell() == (count / 2, float(count))
+
+
 @pytest.mark.parametrize(
     ("typed", "action", "cell"),
     [("fly\nCLEANUP\n", "cleanup", (4.0, 2.0)),  # robot H, operator H/2

@@ -95,6 +95,25 @@ def test_figure1_sweep_job(tmp_path):
         run_job({"victims": [3, 1]}, tmp_path, RunOptions())
 
 
+def test_figure1_sweep_tie_rule(tmp_path):
+    from sitrobot.experiments.figure1_sweep import run_job
+    from sitrobot.specs import RunOptions
+
+    def robot_actions(tie):
+        run_job({"victims": [1, 6], "hazards": [1, 6], "tie": tie}, tmp_path, RunOptions())
+        data = json.loads((tmp_path / "figure1.json").read_text())
+        assert data["tie"] == tie
+        return {(c["condition"], c["victims"], c["hazards"]): c["robot_action"] for c in data["cases"]}
+
+    first, partner = robot_actions("first"), robot_actions("partner")
+    # only the dependent V = H cells tie (max_joint [[1.5 H, 0], [0, 1.5 V]]): partner joins the rescue
+    changed = sorted(key for key in first if first[key] != partner[key])
+    assert changed == [("dependent", k, k) for k in range(1, 7)]
+    assert all(first[key] == "cleanup" and partner[key] == "rescue" for key in changed)
+    with pytest.raises(ValueError, match="unknown tie rule 'last'; known: first, partner"):
+        run_job({"tie": "last"}, tmp_path, RunOptions())
+
+
 def test_import_loads_no_mujoco_scipy_or_numba():
     code = ("import sys, sitrobot.situation as s; s.decide(s.figure1('dependent', 2, 3)); "
             "print(sorted(m for m in ('mujoco', 'dm_control', 'scipy', 'numba') if m in sys.modules))")
