@@ -26,7 +26,8 @@ from sitrobot.situation.decomposition import (
     moments_from_components,
     moments_general,
 )
-from sitrobot.situation.figure1 import ACTIONS, CONDITIONS, figure1
+from sitrobot.situation.figure1 import ACTIONS, CONDITIONS, OBJECT_CLASSES, TARGET_CLASS, VALUES, figure1
+from sitrobot.situation.learned import Deliveries, DeliveryPosterior
 from sitrobot.situation.location import LOCATION_FIELDS, Location, LocationArrays, location_arrays
 from sitrobot.situation.mapping import AREA_NAMES, DEFAULT_MAPPING, Mapping
 from sitrobot.situation.matrix import OutcomeMatrix
@@ -40,14 +41,23 @@ from sitrobot.situation.transformations import (
     select_action,
     select_actions,
 )
+from sitrobot.situation.uncertainty import (
+    DIMENSIONS,
+    UNCERTAIN_RULES,
+    LocationDistribution,
+    UncertainDecision,
+    decide_uncertain,
+    location_distribution,
+)
 
 __all__ = [
-    "ACTIONS", "AREA_NAMES", "CONDITIONS", "CONVENTIONS", "DEFAULT_MAPPING", "LOCATION_FIELDS",
-    "TIE_RULES", "TRANSFORMATION_NAMES", "BatchAnalysis", "BatchDecision", "Components2x2", "Convention",
-    "Decision",
-    "Location", "LocationArrays", "Mapping", "Moments", "OutcomeMatrix", "PersonDecomposition", "analyze",
-    "analyze_batch", "components_2x2", "decide", "decide_batch", "decompose", "figure1", "get_convention",
-    "get_transformation", "known_transformations", "location_arrays", "moments_from_components",
-    "moments_general", "partner_actions", "register_transformation", "select_action", "select_actions",
-    "transform",
+    "ACTIONS", "AREA_NAMES", "CONDITIONS", "CONVENTIONS", "DEFAULT_MAPPING", "DIMENSIONS", "LOCATION_FIELDS",
+    "OBJECT_CLASSES", "TARGET_CLASS", "TIE_RULES", "TRANSFORMATION_NAMES", "UNCERTAIN_RULES", "VALUES",
+    "BatchAnalysis", "BatchDecision", "Components2x2", "Convention", "Decision", "Deliveries",
+    "DeliveryPosterior", "Location", "LocationArrays", "LocationDistribution", "Mapping", "Moments",
+    "OutcomeMatrix", "PersonDecomposition", "UncertainDecision", "analyze", "analyze_batch",
+    "components_2x2", "decide", "decide_batch", "decide_uncertain", "decompose", "figure1",
+    "get_convention", "get_transformation", "known_transformations", "location_arrays",
+    "location_distribution", "moments_from_components", "moments_general", "partner_actions",
+    "register_transformation", "select_action", "select_actions", "transform",
 ]
