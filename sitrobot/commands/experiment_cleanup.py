@@ -26,6 +26,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--time-limit", type=float, default=None, metavar="S", help="simulated seconds per trial"
     )
+    from sitrobot.commands.trial import add_situation_arguments
+
+    add_situation_arguments(parser)  # --situation --posterior --rule --samples (one posterior for all trials)
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
     from sitrobot.render.cli_options import add_video_arguments
@@ -34,6 +37,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from sitrobot.commands.trial import situation_config
     from sitrobot.experiments.cleanup import format_summary, run_experiment
     from sitrobot.render.cli_options import video_settings
     from sitrobot.tasks.cleanup_rescue.trial_config import check_seed, check_time_limit, parse_count_range
@@ -54,6 +58,7 @@ def run(args: argparse.Namespace) -> int:
         perception=args.perception,
         videos=args.videos,
         video_settings=video_settings(args),
+        **situation_config(args),
         **extra,
     )
     if args.json:

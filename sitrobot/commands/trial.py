@@ -25,10 +25,37 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--time-limit", type=float, default=None, metavar="S", help="simulated seconds before the trial ends"
     )
+    add_situation_arguments(parser)
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
     from sitrobot.render.cli_options import add_video_arguments
 
     add_video_arguments(parser)  # --video PATH --camera --width --height --fps --quality
+
+
+def add_situation_arguments(parser: argparse.ArgumentParser) -> None:
+    """--situation, --posterior, --rule, --samples: where the robot's outcome matrix comes from."""
+    parser.add_argument(
+        "--situation", default="figure1",
+        help="the robot's outcome matrix: figure1 (given, default) or learned (from --posterior)",
+    )
+    parser.add_argument(
+        "--posterior", metavar="FILE", help="a delivery posterior saved by `sitrobot experiment learn`"
+    )
+    parser.add_argument(
+        "--rule", default="expected_outcome",
+        help="a learned robot's decision rule: expected_outcome (default) | most_probable_area",
+    )
+    parser.add_argument(
+        "--samples", type=int, default=1000, help="posterior samples of a learned decision (default 1000)"
+    )
+
+
+def situation_config(args: argparse.Namespace) -> dict[str, Any]:
+    """TrialConfig keywords of the situation arguments (the defaults are left out)."""
+    extra: dict[str, Any] = {"situation": args.situation, "decision_rule": args.rule, "samples": args.samples}
+    if args.posterior is not None:
+        extra["posterior"] = args.posterior
+    return extra
 
 
 def config_from_args(args: argparse.Namespace):
@@ -50,6 +77,7 @@ def config_from_args(args: argparse.Namespace):
         victims=parse_count_range(args.victims, "--victims"),
         hazards=parse_count_range(args.hazards, "--hazards"),
         perception=args.perception,
+        **situation_config(args),
         **extra,
     )
 
@@ -91,6 +119,7 @@ def format_result(result: dict[str, Any]) -> str:
         columns = range(len(m["human_actions"]))
         cells = "  ".join(f"({m['robot'][i][j]:g}, {m['human'][i][j]:g})" for j in columns)
         lines.append(f"  {label:>8}: {cells}")
+    lines += learned_lines(result.get("learned"))
     location = result["location"]
     tuple_text = ", ".join(
         f"{k}={'undefined' if v is None else format(v, '.3f')}" for k, v in result["location_tuple"].items()
@@ -109,3 +138,28 @@ def format_result(result: dict[str, Any]) -> str:
         f"status {result['status']}; {result['sim_time_s']:.1f} s simulated in {result['wall_time_s']:.1f} s"
     )
     return "\n".join(lines)
+
+
+def learned_lines(learned: dict[str, Any] | None) -> list[str]:
+    """A learned robot's belief for people: its mean matrix, P(area), intervals and reason."""
+    if not learned:
+        return []
+    m = learned["matrix"]
+    trials = ", ".join(f"{k} {v}" for k, v in learned["posterior"]["trials"].items())
+    lines = [f"learned matrix (posterior mean of {learned['posterior']['file']}, trials: {trials}):"]
+    for i, label in enumerate(m["robot_actions"]):
+        columns = range(len(m["human_actions"]))
+        cells = "  ".join(f"({m['robot'][i][j]:.3g}, {m['human'][i][j]:.3g})" for j in columns)
+        lines.append(f"  {label:>8}: {cells}")
+    location = learned["location"]
+    p_area = ", ".join(f"{k} {v:.3f}" for k, v in learned["p_area"].items())
+    intervals = ", ".join(
+        f"{k} {'undefined' if v is None else f'[{v[0]:.2f}, {v[1]:.2f}]'}"
+        for k, v in location["intervals"].items()
+    )
+    lines += [
+        f"P(area) over {learned['samples']} samples: {p_area}",
+        f"{location['level']:.0%} credible intervals: {intervals}",
+        f"rule {learned['rule']}: {learned['reason']}",
+    ]
+    return lines

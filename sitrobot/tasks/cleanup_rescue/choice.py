@@ -1,8 +1,10 @@
 """Steps 2 and 3 of a trial: both robots choose their action from the Figure 1 outcome matrix.
 
 The autonomous robot builds the matrix from the counts it perceived and lets the situation module decide
-(Figure 5's process, or a fixed transformation as a control); the teleoperated robot's operator picks
-max_own on its own outcomes (the paper's static human strategy) or a person types the action at a prompt.
+(Figure 5's process, or a fixed transformation as a control), or decides from a learned matrix and its
+uncertainty (`learned_choice`); the teleoperated robot's operator picks max_own on its own outcomes (the
+paper's static human strategy) or a person types the action at a prompt. Either may be scripted to take
+one action (learning trials explore every action pair so).
 All matrix algebra is the situation module's; this module only wires it up and talks to the person.
 """
 
@@ -26,6 +28,7 @@ class Choice:
     decision: Any  # sitrobot.situation.Decision
     robot_action: str
     operator_action: str
+    learned: Any = None  # a learned_choice.LearnedDecision when the robot's matrix is learned
 
     @property
     def robot_index(self) -> int:
@@ -50,22 +53,42 @@ def choose(
     convention: str = "kelley",
     stdin: TextIO | None = None,
     stdout: TextIO | None = None,
+    learned: Any = None,
 ) -> Choice:
-    """Build the Figure 1 matrix for the perceived counts and choose both robots' actions."""
+    """Build the Figure 1 matrix for the perceived counts and choose both robots' actions.
+
+    learned: a `learned_choice.LearnedSituation`: the robot decides from it instead of Figure 1 (the
+    Figure 1 matrix stays what the realised cell is scored by and what the operator knows).
+    """
     from sitrobot.situation import decide, figure1
 
     matrix = figure1(condition, victims=victims, hazards=hazards)
-    fixed = None if strategy == "situation" else strategy
-    # ties go to the action best against the operator's max_own action (sitrobot.situation.ties)
-    decision = decide(matrix, convention=convention, transformation=fixed, tie="partner")
-    robot_action = ACTIONS[int(decision.action_index)]
-    if operator == "max_own":
+    belief = None
+    if learned is not None:
+        belief = learned.decide(condition, victims, hazards, strategy, convention)
+        decision = belief.decision
+    else:
+        decision = robot_decision(matrix, strategy, convention)
+    robot_action = strategy if strategy in ACTIONS else ACTIONS[int(decision.action_index)]
+    if operator in ACTIONS:
+        operator_action = operator
+    elif operator == "max_own":
         operator_action = ACTIONS[int(decide(matrix.swapped(), transformation="max_own").action_index)]
     elif operator == "prompt":
         operator_action = prompt_operator(matrix, stdin or sys.stdin, stdout or sys.stderr)
     else:
-        raise UsageError(f"unknown operator {operator!r}; known: max_own, prompt")
-    return Choice(matrix, decision, robot_action, operator_action)
+        raise UsageError(f"unknown operator {operator!r}; known: max_own, prompt, {', '.join(ACTIONS)}")
+    return Choice(matrix, decision, robot_action, operator_action, belief)
+
+
+def robot_decision(matrix: Any, strategy: str, convention: str = "kelley") -> Any:
+    """The robot's Decision on a given matrix: Figure 5's process for "situation" (and for a scripted
+    action, whose analysis is reported), else the fixed transformation `strategy`."""
+    from sitrobot.situation import decide
+
+    fixed = None if strategy == "situation" or strategy in ACTIONS else strategy
+    # ties go to the action best against the operator's max_own action (sitrobot.situation.ties)
+    return decide(matrix, convention=convention, transformation=fixed, tie="partner")
 
 
 def prompt_operator(matrix: Any, stdin: TextIO, stdout: TextIO) -> str:

@@ -74,6 +74,8 @@ class CleanupRescue(composer.Task):
     make_behaviours: (scene, physics, {robot name: action}, joint) -> {robot name: behaviour}; default
         `start_behaviours` (the behaviours of `sitrobot.behaviours`).
     stdin, stdout: where the prompt operator reads and writes (default standard input / error).
+    learned: a `learned_choice.LearnedSituation` when the robot's matrix is learned (config.situation
+        "learned"; `trial.make_environment` builds it from the config and the trial's seed).
     """
 
     def __init__(
@@ -85,8 +87,12 @@ class CleanupRescue(composer.Task):
         stdin: TextIO | None = None,
         stdout: TextIO | None = None,
         control_timestep: float = CONTROL_TIMESTEP_S,
+        learned: Any = None,
     ):
+        if config.situation == "learned" and learned is None:
+            raise SitrobotError("a learned situation needs its LearnedSituation (trial.make_environment)")
         self.config = config
+        self.learned = learned
         self.counts = {"victim": int(victims), "hazard": int(hazards)}
         weight = "heavy" if config.condition == "dependent" else "light"
         self.scene: Scene = build_scene({f"victim_{weight}": victims, f"hazard_{weight}": hazards})
@@ -139,6 +145,7 @@ class CleanupRescue(composer.Task):
         state.choice = choose(
             self.config.condition, state.perceived["victim"], state.perceived["hazard"], self.config.strategy,
             self.config.operator, self.config.convention, stdin=self._stdin, stdout=self._stdout,
+            learned=self.learned,
         )
         actions = {ROBOT: state.choice.robot_action, OPERATOR: state.choice.operator_action}
         joint = self.config.condition == "dependent" and actions[ROBOT] == actions[OPERATOR]

@@ -1,9 +1,9 @@
 """`run_trial`: one physical cleanup-and-rescue interaction, from a config and a seed to a JSON result.
 
-The seed fixes everything random in the trial through two children of its SeedSequence: child 0 draws
+The seed fixes everything random in the trial through children of its SeedSequence: child 0 draws
 how many victims and hazards are spawned (within the config's ranges), child 1 seeds the environment's
-random_state (where they are placed). The environment is built here, inside whatever process runs the
-trial (composer environments cannot be pickled).
+random_state (where they are placed), child 2 a learned robot's posterior samples. The environment is
+built here, inside whatever process runs the trial (composer environments cannot be pickled).
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ import numpy as np
 from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig
 
 # Children of the trial's SeedSequence, by purpose (never reorder: results depend on them).
-_COUNTS, _SCENE = 0, 1
+_COUNTS, _SCENE, _DECISION = 0, 1, 2
 
 
 def child_seed(seed: np.random.SeedSequence, index: int) -> np.random.SeedSequence:
@@ -40,11 +40,13 @@ def make_environment(
     stdout: TextIO | None = None,
 ):
     """The composer Environment of one trial (and its task): counts and placements from `seed`."""
+    from sitrobot.tasks.cleanup_rescue.learned_choice import learned_situation
     from sitrobot.tasks.cleanup_rescue.task import CleanupRescue
     from sitrobot.tasks.environment import Environment
 
     victims, hazards = draw_counts(config, seed)
-    task = CleanupRescue(config, victims, hazards, stdin=stdin, stdout=stdout)
+    learned = learned_situation(config, child_seed(seed, _DECISION))
+    task = CleanupRescue(config, victims, hazards, stdin=stdin, stdout=stdout, learned=learned)
     random_state = np.random.RandomState(child_seed(seed, _SCENE).generate_state(4))
     env = Environment(
         task, time_limit=config.time_limit_s, random_state=random_state, strip_singleton_obs_buffer_dim=True,
@@ -100,7 +102,7 @@ def trial_result(config: TrialConfig, seed: np.random.SeedSequence, task, physic
     decision = choice.decision if choice is not None else None
     outcomes = task.outcomes(physics)
     behaviours = episode.behaviours
-    return {
+    result = {
         "condition": config.condition,
         "strategy": config.strategy,
         "operator_strategy": config.operator,
@@ -137,6 +139,20 @@ def trial_result(config: TrialConfig, seed: np.random.SeedSequence, task, physic
         },
         "sim_time_s": float(physics.data.time),
     }
+    result.update(learning_parts(config, task, physics))
+    return result
+
+
+def learning_parts(config: TrialConfig, task, physics) -> dict[str, Any]:
+    """What a delivery posterior learns from the trial (`sent_for`: each robot's object, its class,
+    whether it arrived), and with a learned situation what the robot believed (`learned`)."""
+    from sitrobot.tasks.cleanup_rescue.experience import sent_for
+
+    parts: dict[str, Any] = {"situation": config.situation, "sent_for": sent_for(task, physics)}
+    choice = task.episode.choice
+    if task.learned is not None and choice is not None and choice.learned is not None:
+        parts["learned"] = {"posterior": task.learned.describe(), **_strict_json(choice.learned.to_dict())}
+    return parts
 
 
 def _name(prop) -> str | None:

@@ -9,10 +9,18 @@ from typing import Any
 from sitrobot.errors import UsageError
 
 CONDITIONS = ("independent", "dependent")
-OPERATORS = ("max_own", "prompt")
-PERCEPTIONS = ("state", "camera")
 ACTIONS = ("cleanup", "rescue")  # index 0, 1 of the Figure 1 matrices
+# an action's name as the operator (or the robot's strategy): scripted, it takes that action whatever the
+# situation (the learning trials of `sitrobot experiment learn` explore every action pair this way)
+OPERATORS = ("max_own", "prompt", *ACTIONS)
+PERCEPTIONS = ("state", "camera")
+SITUATIONS = ("figure1", "learned")  # the robot's outcome matrix: given (Figure 1) or learned (a posterior)
+DECISION_RULES = ("expected_outcome", "most_probable_area")  # sitrobot.situation.uncertainty's rules
 MAX_PER_KIND = 6  # the paper's range of victims and of hazards: 1..6 each
+MAX_SAMPLES = 100_000  # posterior samples of a learned decision: more only costs memory
+# fields written into to_dict() only when they differ from these defaults, so that the manifest of a run
+# made before they existed still matches (and the run resumes)
+_OPTIONAL = {"situation": "figure1", "posterior": None, "decision_rule": "expected_outcome", "samples": 1000}
 
 
 def count_range(value: int | tuple[int, int] | list[int], what: str) -> tuple[int, int]:
@@ -63,15 +71,21 @@ class TrialConfig:
 
     condition: "independent" (light objects, one robot carries one) or "dependent" (heavy objects, two
         robots needed).
-    strategy: "situation" (the Figure 5 process chooses the transformation) or the name of a
-        transformation applied as a fixed control (e.g. "max_own").
-    operator: "max_own" (the paper's static human strategy) or "prompt" (a person types the
-        teleoperated robot's action on standard input).
+    strategy: "situation" (the Figure 5 process chooses the transformation), the name of a
+        transformation applied as a fixed control (e.g. "max_own"), or an action ("cleanup", "rescue"):
+        a scripted robot that takes it (its analysis is still made and reported).
+    operator: "max_own" (the paper's static human strategy), "prompt" (a person types the
+        teleoperated robot's action on standard input) or an action (a scripted operator).
     victims, hazards: inclusive ranges of how many are spawned (the count is drawn from the seed).
     perception: "state" (counts from the simulator's state) or "camera" (counts from a segmentation
         render of the overhead camera).
     time_limit_s: simulated time after which the trial ends, in [s].
     convention: the situation module's convention for the robot's control components.
+    situation: the robot's outcome matrix: "figure1" (given) or "learned": the posterior mean of the
+        delivery posterior saved in the file `posterior` (sitrobot.situation.learned), with `samples`
+        posterior samples deciding by `decision_rule` (sitrobot.situation.uncertainty). The outcomes a
+        trial scores stay Figure 1's: they are what a delivered object is worth, which the robot is given;
+        what it learns is which action pairs deliver.
     """
 
     condition: str = "independent"
@@ -82,6 +96,10 @@ class TrialConfig:
     perception: str = "state"
     time_limit_s: float = 180.0  # a trial takes ~55 s; the limit only stops robots that are stuck
     convention: str = "kelley"
+    situation: str = "figure1"
+    posterior: str | None = None
+    decision_rule: str = "expected_outcome"
+    samples: int = 1000
 
     def __post_init__(self) -> None:
         _one_of("condition", self.condition, CONDITIONS)
@@ -89,14 +107,27 @@ class TrialConfig:
         _one_of("perception", self.perception, PERCEPTIONS)
         from sitrobot.situation import TRANSFORMATION_NAMES
 
-        _one_of("strategy", self.strategy, ("situation", *TRANSFORMATION_NAMES))
+        _one_of("strategy", self.strategy, ("situation", *TRANSFORMATION_NAMES, *ACTIONS))
         object.__setattr__(self, "victims", count_range(self.victims, "victims"))
         object.__setattr__(self, "hazards", count_range(self.hazards, "hazards"))
         check_time_limit(self.time_limit_s, "time_limit_s")
+        _one_of("situation", self.situation, SITUATIONS)
+        _one_of("decision rule", self.decision_rule, DECISION_RULES)
+        if self.situation == "learned" and not (isinstance(self.posterior, str) and self.posterior):
+            raise UsageError("situation 'learned' needs a posterior file (--posterior FILE)")
+        if self.situation != "learned" and self.posterior is not None:
+            raise UsageError(f"a posterior file is used only with situation 'learned', "
+                             f"not {self.situation!r}")
+        samples = self.samples
+        if isinstance(samples, bool) or not isinstance(samples, int) or not 1 <= samples <= MAX_SAMPLES:
+            raise UsageError(f"samples must be a whole number within 1..{MAX_SAMPLES}, got {samples!r}")
 
     def to_dict(self) -> dict[str, Any]:
         data = asdict(self)
         data["victims"], data["hazards"] = list(self.victims), list(self.hazards)
+        for key, default in _OPTIONAL.items():
+            if data[key] == default:
+                del data[key]
         return data
 
 
