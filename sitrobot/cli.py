@@ -35,6 +35,7 @@ EXPERIMENTS: dict[str, tuple[str, str]] = {
     "table3": ("sitrobot.commands.experiment_table3", "Table 3: mean outcome per transformation and area"),
     "space": ("sitrobot.commands.experiment_space", "Figure 9: situation analysis vs controls, whole space"),
     "mapping": ("sitrobot.commands.experiment_mapping", "beyond the paper: finer f, partner-aware robot"),
+    "learn": ("sitrobot.commands.experiment_learn", "beyond the paper: outcome matrices learned (physics)"),
 }
 
 # `sitrobot bench NAME`: name -> (module, help)

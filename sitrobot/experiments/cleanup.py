@@ -77,6 +77,13 @@ def run_experiment(
         "seed": seed,
         "conditions": {name: cfg.to_dict() for name, cfg in conditions.items()},
     }
+    if config.get("situation") == "learned":
+        # every trial decides from the same posterior file; a run resumes only with the same one (its
+        # trials must not depend on when they ran, nor on --jobs, so nothing is learned during a run)
+        from sitrobot.tasks.cleanup_rescue.learned_choice import file_sha256, load_posterior
+
+        load_posterior(config["posterior"])  # a bad file: one line now, not an error in every trial
+        manifest["posterior_sha256"] = file_sha256(config["posterior"])
     records = run_trials(
         trial_fn, plan(conditions, trials, seed), out, manifest=manifest, jobs=jobs,
         scheduler=scheduler, progress=progress, description="cleanup trials",
@@ -169,7 +176,8 @@ def format_summary(summary: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-JOB_PARAMS = {"trials", "seed", "victims", "hazards", "perception", "time_limit_s", "scheduler"}
+JOB_PARAMS = {"trials", "seed", "victims", "hazards", "perception", "time_limit_s", "scheduler",
+              "situation", "posterior", "decision_rule", "samples"}
 
 
 def run_job(params: dict[str, Any], out: Path, options: Any) -> dict[str, Any]:

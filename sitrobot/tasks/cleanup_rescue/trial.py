@@ -25,6 +25,11 @@ def child_seed(seed: np.random.SeedSequence, index: int) -> np.random.SeedSequen
     return np.random.SeedSequence(seed.entropy, spawn_key=(*seed.spawn_key, index), pool_size=seed.pool_size)
 
 
+def decision_seed(seed: np.random.SeedSequence) -> np.random.SeedSequence:
+    """The seed of a learned robot's posterior samples in the trial of `seed`."""
+    return child_seed(seed, _DECISION)
+
+
 def draw_counts(config: TrialConfig, seed: np.random.SeedSequence) -> tuple[int, int]:
     """(victims, hazards) for this trial, uniform within the config's inclusive ranges."""
     rng = np.random.default_rng(child_seed(seed, _COUNTS))
@@ -45,7 +50,7 @@ def make_environment(
     from sitrobot.tasks.environment import Environment
 
     victims, hazards = draw_counts(config, seed)
-    learned = learned_situation(config, child_seed(seed, _DECISION))
+    learned = learned_situation(config, decision_seed(seed))
     task = CleanupRescue(config, victims, hazards, stdin=stdin, stdout=stdout, learned=learned)
     random_state = np.random.RandomState(child_seed(seed, _SCENE).generate_state(4))
     env = Environment(
