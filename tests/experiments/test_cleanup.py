@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import imageio.v3 as iio
@@ -138,3 +139,26 @@ def test_physical_trials_on_a_dask_local_cluster(tmp_path: Path):
                             progress=False)
     assert [r["status"] for r in remote] == ["ok", "ok"]
     assert _physical(remote) == _physical(local)
+
+
+def test_a_learned_robot_runs_the_experiment_from_one_fixed_posterior(tmp_path: Path, capsys):
+    from sitrobot.cli import main
+    from sitrobot.situation import DeliveryPosterior
+
+    posterior = DeliveryPosterior().save(tmp_path / "posterior.json")
+    args = ["experiment", "cleanup", "--trials", "1", "--victims", "1", "--hazards", "1", "--time-limit", "1",
+            "--situation", "learned", "--posterior", str(posterior), "--out", str(tmp_path / "run"),
+            "--no-progress", "--json"]
+    assert main(args) == 0
+    capsys.readouterr()
+    manifest = json.loads((tmp_path / "run" / "manifest.json").read_text())
+    assert len(manifest["posterior_sha256"]) == 64
+    assert manifest["conditions"]["dependent-situation"]["situation"] == "learned"
+    records = [json.loads(line) for line in (tmp_path / "run" / "results.jsonl").read_text().splitlines()]
+    assert all(r["learned"]["posterior"]["sha256"] == manifest["posterior_sha256"] for r in records)
+    # another posterior in the same file: the run is not resumed with it (its trials would mix two robots)
+    model = DeliveryPosterior()
+    model.a[1] += 5
+    model.save(posterior)
+    assert main(args) == 2
+    assert "posterior_sha256" in capsys.readouterr().err
