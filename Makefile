@@ -9,7 +9,7 @@ UV_VERSION := 0.13.15
 JOBS       ?= $(shell nproc 2>/dev/null || echo 1)
 LATEST     ?= .venv-latest
 
-.PHONY: run test install lint typecheck lock test-latest clean
+.PHONY: run test install lint typecheck lock test-latest clean browser
 
 $(UV):
 	$(PYTHON) -m venv $(VENV)
@@ -26,8 +26,22 @@ install: $(VENV)/.installed
 run: install
 	$(VENV)/bin/sitrobot run tasks/paper.toml --jobs $(JOBS)
 
-test: lint
+test: lint browser
 	$(PY) -m pytest -q -n 2
+
+# Headless Chromium for the console's browser tests (Debian's chromium + chromium-driver): installed when
+# missing and this is root with apt-get, else nothing (the browser tests then skip, or fail under CI=true).
+browser:
+	@if [ ! -x /usr/bin/chromium ] || [ ! -x /usr/bin/chromedriver ]; then \
+	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+	    export DEBIAN_FRONTEND=noninteractive; \
+	    apt-get install -y -q chromium chromium-driver \
+	      || { apt-get update -q && apt-get install -y -q chromium chromium-driver; } \
+	      || echo "make browser: could not install chromium chromium-driver"; \
+	  else \
+	    echo "make browser: chromium or chromedriver missing and apt-get is not usable here (not root)"; \
+	  fi; \
+	fi
 
 lint: install
 	$(VENV)/bin/ruff check .

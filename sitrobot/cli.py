@@ -44,6 +44,7 @@ BENCHMARKS: dict[str, tuple[str, str]] = {
     "plugin": ("sitrobot.commands.bench_plugin", "steps/s of dm_control soccer with the situation plug-in"),
     "physics": ("sitrobot.commands.bench_physics", "steps/s, drift, drive accuracy of the physics scene"),
     "grasp": ("sitrobot.commands.bench_grasp", "success, slip and sim time of pickups and joint carries"),
+    "console": ("sitrobot.commands.bench_console", "frames/s of the operator's console stream (640x480)"),
 }
 
 

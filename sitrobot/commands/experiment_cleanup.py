@@ -7,6 +7,8 @@ import json
 import sys
 from pathlib import Path
 
+from sitrobot.errors import UsageError
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--trials", type=int, default=30, help="trials per condition (default 30)")
@@ -23,6 +25,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
             f"--{kind}", default="1..6", metavar="N|LO..HI", help=f"{kind} per trial (default 1..6)"
         )
     parser.add_argument("--perception", default="state", help="state | camera (default state)")
+    from sitrobot.console.cli_options import OPERATOR_HELP, add_console_arguments
+
+    parser.add_argument("--operator", default="max_own",
+                        help=f"the teleoperated robot's operator: {OPERATOR_HELP}")
     parser.add_argument(
         "--time-limit", type=float, default=None, metavar="S", help="simulated seconds per trial"
     )
@@ -31,9 +37,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     from sitrobot.render.cli_options import add_video_arguments
 
     add_video_arguments(parser, count=True)  # --videos K --camera --width --height --fps --quality
+    add_console_arguments(parser)  # --host --port --operator-timeout --speed
 
 
 def run(args: argparse.Namespace) -> int:
+    import contextlib
+
+    from sitrobot.console.cli_options import console_from_args
     from sitrobot.experiments.cleanup import format_summary, run_experiment
     from sitrobot.render.cli_options import video_settings
     from sitrobot.sim.trial_config import check_seed, check_time_limit, parse_count_range
@@ -42,8 +52,7 @@ def run(args: argparse.Namespace) -> int:
     extra = {}
     if args.time_limit is not None:
         extra["time_limit_s"] = check_time_limit(args.time_limit, "--time-limit")
-    summary = run_experiment(
-        Path(args.out),
+    params = dict(
         trials=args.trials,
         seed=args.seed,
         jobs=args.jobs,
@@ -54,8 +63,15 @@ def run(args: argparse.Namespace) -> int:
         perception=args.perception,
         videos=args.videos,
         video_settings=video_settings(args),
+        operator=args.operator,
         **extra,
     )
+    console = console_from_args(args)  # None unless --operator web / web-drive; validates its options
+    if console is not None and (args.jobs != 1 or args.scheduler):
+        raise UsageError("a person runs the trials one at a time: --operator web needs --jobs 1 and no "
+                         "--scheduler")
+    with console if console is not None else contextlib.nullcontext():
+        summary = run_experiment(Path(args.out), console=console, **params)
     if args.json:
         json.dump(summary, sys.stdout, indent=2)
         print()

@@ -9,9 +9,11 @@ from typing import Any
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--condition", required=True, help="independent | dependent")
+    parser.add_argument("--condition", default="independent",
+                        help="independent | dependent (default independent)")
     parser.add_argument(
-        "--strategy", required=True, help="situation, or a transformation as a fixed control (max_own ...)"
+        "--strategy", default="situation",
+        help="situation (default), or a transformation as a fixed control (max_own ...)",
     )
     for kind in ("victims", "hazards"):
         parser.add_argument(
@@ -19,9 +21,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         )
     parser.add_argument("--seed", type=int, default=0, help="the trial's seed (default 0)")
     parser.add_argument("--perception", default="state", help="state | camera (default state)")
-    parser.add_argument(
-        "--operator", default="max_own", help="max_own | prompt (a person types the action on stdin)"
-    )
+    from sitrobot.console.cli_options import OPERATOR_HELP, add_console_arguments
+
+    parser.add_argument("--operator", default="max_own", help=OPERATOR_HELP)
     parser.add_argument(
         "--time-limit", type=float, default=None, metavar="S", help="simulated seconds before the trial ends"
     )
@@ -29,6 +31,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     from sitrobot.render.cli_options import add_video_arguments
 
     add_video_arguments(parser)  # --video PATH --camera --width --height --fps --quality
+    add_console_arguments(parser)  # --host --port --operator-timeout --speed
 
 
 def config_from_args(args: argparse.Namespace):
@@ -50,18 +53,29 @@ def config_from_args(args: argparse.Namespace):
 
 
 def run(args: argparse.Namespace) -> int:
+    import contextlib
+
     import numpy as np
 
+    from sitrobot.console.cli_options import console_from_args
     from sitrobot.render.cli_options import recorder_from_args
     from sitrobot.sim.trial import run_trial
 
     config = config_from_args(args)
+    console = console_from_args(args)  # None unless --operator web / web-drive; validates its options
     recorder = recorder_from_args(args)  # None without --video; validates the options first
-    if recorder is None:
-        result = run_trial(config, np.random.SeedSequence(args.seed))
-    else:
-        with recorder:
-            result = run_trial(config, np.random.SeedSequence(args.seed), recorder)
+    with contextlib.ExitStack() as stack:
+        if recorder is not None:
+            stack.enter_context(recorder)
+        operator = None
+        if console is not None:
+            stack.enter_context(console)
+            label = f"{config.condition}-{config.strategy}, seed {args.seed}"
+            operator = console.operator(config.operator, label)
+        result = run_trial(config, np.random.SeedSequence(args.seed), recorder, operator=operator)
+        if console is not None:
+            console.show_result(result, final=True)
+    if recorder is not None:
         result["video"] = recorder.summary()
     if args.json:
         json.dump(result, sys.stdout, indent=2)

@@ -1,10 +1,11 @@
 """The paper's Figure 8: the cleanup-and-rescue experiment of section 4.1, as physical trials.
 
 Four conditions (independent and dependent situations, each with situation analysis and with the max_own
-control strategy for the autonomous robot), the teleoperated robot's operator always max_own, ``trials``
-interactions per condition. Each trial is one physical interaction (`sitrobot.sim.trial.run_trial`); the
-runner (`sitrobot.experiments.runner`) seeds, parallelises, streams and resumes them. This module defines
-the conditions, sums the results per condition (summary.json) and draws figure8.png.
+control strategy for the autonomous robot), the teleoperated robot's operator max_own as in the paper (or a
+person at the operator's console, sitrobot.console), ``trials`` interactions per condition. Each trial is
+one physical interaction (`sitrobot.sim.trial.run_trial`); the runner (`sitrobot.experiments.runner`)
+seeds, parallelises, streams and resumes them. This module defines the conditions, sums the results per
+condition (summary.json) and draws figure8.png.
 """
 
 from __future__ import annotations
@@ -33,13 +34,14 @@ def condition_name(condition: str, strategy: str) -> str:
     return f"{condition}-{strategy}"
 
 
-def figure8_conditions(**config: Any) -> dict[str, TrialConfig]:
-    """The four conditions; ``config`` (victims, hazards, perception, time_limit_s...) applies to all."""
-    for key in ("condition", "strategy", "operator"):
+def figure8_conditions(operator: str = "max_own", **config: Any) -> dict[str, TrialConfig]:
+    """The four conditions; ``config`` (victims, hazards, perception, time_limit_s...) applies to all.
+    operator: the teleoperated robot's operator (the paper's max_own; "web" / "web-drive": a person)."""
+    for key in ("condition", "strategy"):
         if key in config:
             raise UsageError(f"{key} is fixed by the Figure 8 experiment's conditions")
     return {
-        condition_name(c, s): TrialConfig(condition=c, strategy=s, operator="max_own", **config)
+        condition_name(c, s): TrialConfig(condition=c, strategy=s, operator=operator, **config)
         for c, s in FIGURE8_CONDITIONS
     }
 
@@ -54,6 +56,7 @@ def run_experiment(
     progress: bool = True,
     videos: int = 0,
     video_settings: dict[str, Any] | None = None,
+    console: Any = None,
     **config: Any,
 ) -> dict[str, Any]:
     """Run (or resume) the experiment into ``out``; write summary.json and figure8.png; return the summary.
@@ -61,23 +64,34 @@ def run_experiment(
     videos: record the first ``videos`` trials of each condition as
     ``out/{condition}-{strategy}-trial-{k}.mp4`` (sitrobot.render.trial_videos), with VideoRecorder
     keywords ``video_settings``.
+    console: the started `sitrobot.console.session.Console` when ``operator`` is "web" or "web-drive"
+        (one person: the trials run one at a time in this process).
     """
     from sitrobot.sim.trial import run_trial
 
-    trial_fn = run_trial
+    conditions = figure8_conditions(**config)
+    trials_planned = plan(conditions, trials, seed)
+    trial_fn: Any = run_trial
+    if console is not None:
+        from sitrobot.console.session import ConsoleTrial
+        from sitrobot.experiments.runner import pending
+
+        if jobs != 1 or scheduler is not None:
+            raise UsageError("a person runs the trials one at a time: the console needs --jobs 1 and no "
+                             "--scheduler")
+        trial_fn = ConsoleTrial(console, total=len(pending(trials_planned, out)))
     if videos:
         from sitrobot.render.trial_videos import RecordingTrial
 
-        trial_fn = RecordingTrial(run_trial, str(out), videos, dict(video_settings or {}))
+        trial_fn = RecordingTrial(trial_fn, str(out), videos, dict(video_settings or {}))
 
-    conditions = figure8_conditions(**config)
     manifest = {
         "experiment": "cleanup",
         "seed": seed,
         "conditions": {name: cfg.to_dict() for name, cfg in conditions.items()},
     }
     records = run_trials(
-        trial_fn, plan(conditions, trials, seed), out, manifest=manifest, jobs=jobs,
+        trial_fn, trials_planned, out, manifest=manifest, jobs=jobs,
         scheduler=scheduler, progress=progress, description="cleanup trials",
     )
     summary = {"seed": seed, "trials_per_condition": trials, "conditions": summarise(records, conditions)}

@@ -217,8 +217,7 @@ def run_trials(
         check_manifest(out, manifest)
     path = out / RESULTS_FILE
     _drop_partial_line(path)
-    known = {(trial.condition, trial.index) for trial in trials}
-    previous = [r for r in read_results(path) if (r.get(KEY), r.get("trial")) in known]
+    previous = _previous(trials, path)
     done = {(r[KEY], r["trial"]) for r in previous}
     todo = [trial for trial in trials if (trial.condition, trial.index) not in done]
     records = list(previous)
@@ -242,6 +241,18 @@ def run_trials(
     finally:
         bar.close()
     return sorted(records, key=lambda r: (str(r[KEY]), int(r["trial"])))
+
+
+def _previous(trials: list[Trial], path: Path) -> list[dict[str, Any]]:
+    """The records in the results file `path` of trials among `trials`."""
+    known = {(trial.condition, trial.index) for trial in trials}
+    return [r for r in read_results(path) if (r.get(KEY), r.get("trial")) in known]
+
+
+def pending(trials: list[Trial], out: Path) -> list[Trial]:
+    """The trials of `trials` that ``out/results.jsonl`` does not hold yet, in their order."""
+    done = {(r[KEY], r["trial"]) for r in _previous(trials, out / RESULTS_FILE)}
+    return [trial for trial in trials if (trial.condition, trial.index) not in done]
 
 
 def _backend(

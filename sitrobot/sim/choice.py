@@ -2,13 +2,15 @@
 
 The autonomous robot builds the matrix from the counts it perceived and lets the situation module decide
 (Figure 5's process, or a fixed transformation as a control); the teleoperated robot's operator picks
-max_own on its own outcomes (the paper's static human strategy) or a person types the action at a prompt.
+max_own on its own outcomes (the paper's static human strategy), a person types the action at a prompt, or
+a person answers at the operator's console (`ask`: sitrobot.console; no answer in time means max_own).
 All matrix algebra is the situation module's; this module only wires it up and talks to the person.
 """
 
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, TextIO
 
@@ -50,20 +52,32 @@ def choose(
     convention: str = "kelley",
     stdin: TextIO | None = None,
     stdout: TextIO | None = None,
+    ask: Callable[..., str | None] | None = None,
 ) -> Choice:
-    """Build the Figure 1 matrix for the perceived counts and choose both robots' actions."""
+    """Build the Figure 1 matrix for the perceived counts and choose both robots' actions.
+
+    ask: for the console operators ("web", "web-drive"): ``ask(matrix, situation) -> action or None``
+        (None: the person did not answer in time, and the operator acts max_own).
+    """
     from sitrobot.situation import decide, figure1
 
     matrix = figure1(condition, victims=victims, hazards=hazards)
     fixed = None if strategy == "situation" else strategy
     decision = decide(matrix, convention=convention, transformation=fixed)
     robot_action = ACTIONS[int(decision.action_index)]
+    max_own = ACTIONS[int(decide(matrix.swapped(), transformation="max_own").action_index)]
     if operator == "max_own":
-        operator_action = ACTIONS[int(decide(matrix.swapped(), transformation="max_own").action_index)]
+        operator_action = max_own
     elif operator == "prompt":
         operator_action = prompt_operator(matrix, stdin or sys.stdin, stdout or sys.stderr)
+    elif operator in ("web", "web-drive"):
+        if ask is None:
+            raise UsageError(f"operator {operator!r} needs the operator's console (sitrobot trial, "
+                             "experiment cleanup and study start one)")
+        situation = {"condition": condition, "victims": victims, "hazards": hazards}
+        operator_action = ask(matrix, situation) or max_own
     else:
-        raise UsageError(f"unknown operator {operator!r}; known: max_own, prompt")
+        raise UsageError(f"unknown operator {operator!r}; known: max_own, prompt, web, web-drive")
     return Choice(matrix, decision, robot_action, operator_action)
 
 

@@ -7,7 +7,8 @@ One episode is one interaction:
    home in the staging area;
 2. the autonomous robot perceives V and H (state or camera, `sitrobot.sim.perception`) and chooses its
    action from the Figure 1 matrix through the situation module (`sitrobot.sim.choice`);
-3. the teleoperated robot's operator chooses (max_own, or a person at a prompt);
+3. the teleoperated robot's operator chooses (max_own, a person at a prompt, or a person at the
+   operator's console, who may also drive the robot: sitrobot.console);
 4. both robots execute the chosen behaviours (`sitrobot.sim.behaviours`) physically, one control step
    per environment step; robots that chose the same heavy object carry it together;
 5. the episode ends when both behaviours are done (robots back at staging) or at the time limit.
@@ -22,6 +23,7 @@ made at the start of the episode. The reward of the last step is the autonomous 
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, TextIO
@@ -74,6 +76,9 @@ class CleanupRescue(composer.Task):
     make_behaviours: (scene, physics, {robot name: action}, joint) -> {robot name: behaviour}; default
         `start_behaviours` (the behaviours of `sitrobot.sim.behaviours`).
     stdin, stdout: where the prompt operator reads and writes (default standard input / error).
+    operator: the console operator (a `sitrobot.console.operator.WebOperator`) for the "web" operators:
+        its ``decide(physics, matrix, situation)`` answers at the decision point and its
+        ``make_behaviours`` (unless `make_behaviours` is given) makes the robots' behaviours.
     """
 
     def __init__(
@@ -85,6 +90,7 @@ class CleanupRescue(composer.Task):
         stdin: TextIO | None = None,
         stdout: TextIO | None = None,
         control_timestep: float = CONTROL_TIMESTEP_S,
+        operator: Any = None,
     ):
         self.config = config
         self.counts = {"victim": int(victims), "hazard": int(hazards)}
@@ -92,6 +98,7 @@ class CleanupRescue(composer.Task):
         self.scene: Scene = build_scene({f"victim_{weight}": victims, f"hazard_{weight}": hazards})
         self._make_behaviours = make_behaviours
         self._stdin, self._stdout = stdin, stdout
+        self._operator = operator
         self.episode = EpisodeState()
         self._task_observables = {
             "time": observable.Generic(lambda physics: np.array([physics.data.time])),
@@ -139,10 +146,11 @@ class CleanupRescue(composer.Task):
         state.choice = choose(
             self.config.condition, state.perceived["victim"], state.perceived["hazard"], self.config.strategy,
             self.config.operator, self.config.convention, stdin=self._stdin, stdout=self._stdout,
+            ask=None if self._operator is None else functools.partial(self._operator.decide, physics),
         )
         actions = {ROBOT: state.choice.robot_action, OPERATOR: state.choice.operator_action}
         joint = self.config.condition == "dependent" and actions[ROBOT] == actions[OPERATOR]
-        make = self._make_behaviours or start_behaviours
+        make = self._make_behaviours or getattr(self._operator, "make_behaviours", None) or start_behaviours
         state.behaviours = make(self.scene, physics, actions, joint)
         self.episode = state
 

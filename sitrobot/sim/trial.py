@@ -38,13 +38,15 @@ def make_environment(
     seed: np.random.SeedSequence,
     stdin: TextIO | None = None,
     stdout: TextIO | None = None,
+    operator=None,
 ):
-    """The composer Environment of one trial (and its task): counts and placements from `seed`."""
+    """The composer Environment of one trial (and its task): counts and placements from `seed`.
+    operator: the console operator of the "web" operators (see CleanupRescue)."""
     from sitrobot.sim.environment import Environment
     from sitrobot.sim.task import CleanupRescue
 
     victims, hazards = draw_counts(config, seed)
-    task = CleanupRescue(config, victims, hazards, stdin=stdin, stdout=stdout)
+    task = CleanupRescue(config, victims, hazards, stdin=stdin, stdout=stdout, operator=operator)
     random_state = np.random.RandomState(child_seed(seed, _SCENE).generate_state(4))
     env = Environment(
         task, time_limit=config.time_limit_s, random_state=random_state, strip_singleton_obs_buffer_dim=True,
@@ -60,12 +62,16 @@ def run_trial(
     *,
     stdin: TextIO | None = None,
     stdout: TextIO | None = None,
+    operator=None,
 ) -> dict[str, Any]:
     """Run one interaction and return the result of `sitrobot trial` (JSON-serialisable).
 
     recorder: a `sitrobot.render.video.VideoRecorder` (or anything with ``capture(physics, overlay)``),
         called once per control step.
     stdin, stdout: the prompt operator's input and output (default standard input / error).
+    operator: for the "web" operators, the person at the console (`sitrobot.console.operator.WebOperator`):
+        it answers at the decision point, sees every control step (``capture(physics, task)``) and adds
+        ``operator_inputs`` and ``operator_console`` to the result.
     A physically failed trial (an unstable simulation) returns ``status = "failed"`` and its reason.
     """
     from dm_control.rl.control import PhysicsError
@@ -73,14 +79,14 @@ def run_trial(
     if not isinstance(seed, np.random.SeedSequence):
         seed = np.random.SeedSequence(int(seed))
     start = time.perf_counter()
-    env, task = make_environment(config, seed, stdin=stdin, stdout=stdout)
+    env, task = make_environment(config, seed, stdin=stdin, stdout=stdout, operator=operator)
     status, reason = "ok", ""
     try:
         timestep = env.reset()
-        _capture(recorder, env.physics, task)
+        _capture(recorder, env.physics, task, operator)
         while not timestep.last():
             timestep = env.step(np.zeros(0))
-            _capture(recorder, env.physics, task)
+            _capture(recorder, env.physics, task, operator)
     except PhysicsError as error:
         status, reason = "failed", f"unstable simulation: {error}"
     physics = env.physics
@@ -88,6 +94,8 @@ def run_trial(
     result.update(status=status, wall_time_s=time.perf_counter() - start)
     if reason:
         result["reason"] = reason
+    if operator is not None:
+        result.update(operator.result_fields())
     return result
 
 
@@ -163,10 +171,11 @@ def _strict_json(value: Any) -> Any:
     return value
 
 
-def _capture(recorder, physics, task) -> None:
-    if recorder is None:
-        return
-    recorder.capture(physics, overlay_text(task, physics))
+def _capture(recorder, physics, task, operator=None) -> None:
+    if operator is not None:
+        operator.capture(physics, task)
+    if recorder is not None:
+        recorder.capture(physics, overlay_text(task, physics))
 
 
 def overlay_text(task, physics) -> dict[str, str]:

@@ -9,7 +9,7 @@ from typing import Any
 from sitrobot.errors import UsageError
 
 CONDITIONS = ("independent", "dependent")
-OPERATORS = ("max_own", "prompt")
+OPERATORS = ("max_own", "prompt", "web", "web-drive")
 PERCEPTIONS = ("state", "camera")
 ACTIONS = ("cleanup", "rescue")  # index 0, 1 of the Figure 1 matrices
 MAX_PER_KIND = 6  # the paper's range of victims and of hazards: 1..6 each
@@ -65,8 +65,9 @@ class TrialConfig:
         robots needed).
     strategy: "situation" (the Figure 5 process chooses the transformation) or the name of a
         transformation applied as a fixed control (e.g. "max_own").
-    operator: "max_own" (the paper's static human strategy) or "prompt" (a person types the
-        teleoperated robot's action on standard input).
+    operator: "max_own" (the paper's static human strategy), "prompt" (a person types the
+        teleoperated robot's action on standard input), "web" (a person chooses it at the operator's
+        console, sitrobot.console) or "web-drive" (a person chooses it and drives the robot there).
     victims, hazards: inclusive ranges of how many are spawned (the count is drawn from the seed).
     perception: "state" (counts from the simulator's state) or "camera" (counts from a segmentation
         render of the overhead camera).

@@ -110,6 +110,10 @@
     setText("victims", situation.victims);
     setText("hazards", situation.hazards);
     $("condition").textContent = situation.condition ? situation.condition + " condition" : "";
+    const robots = state.robots || {};
+    for (const who of ["yours", "autonomous"]) {
+      if (robots[who]) $("swatch-" + who).style.background = robots[who];
+    }
     renderMatrix();
     renderHud();
     $("decision").hidden = phase !== "decide";

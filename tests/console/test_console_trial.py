@@ -1,0 +1,133 @@
+"""Trials with a person at the console, the person played by a WebSocket client (no browser needed)."""
+
+from __future__ import annotations
+
+import io
+import json
+import socket
+import threading
+
+import numpy as np
+import pytest
+
+from sitrobot.cli import main
+from sitrobot.console.client import ConsoleClient
+from sitrobot.console.session import Console
+from sitrobot.experiments.runner import read_results
+from sitrobot.sim.trial import run_trial
+from sitrobot.sim.trial_config import TrialConfig
+
+SCENE = {"victims": (1, 1), "hazards": (1, 1)}
+
+
+def free_port() -> int:
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return int(probe.getsockname()[1])
+
+
+def test_the_person_decides_and_every_input_is_recorded():
+    config = TrialConfig(condition="independent", strategy="max_own", operator="web", time_limit_s=0.5,
+                         **SCENE)
+    with Console(port=0, timeout_s=20, speed=0, announce=io.StringIO()) as console:
+        client = ConsoleClient(console.url).start()
+        assert client.wait_for(lambda c: c.role == "control")
+        operator = console.operator("web", "test")
+        answer = threading.Thread(target=lambda: (
+            client.wait_for(lambda c: c.state.get("phase") == "decide"),
+            client.send({"type": "camera", "camera": "follow"}),
+            client.send("{bad"),
+            client.send({"type": "decide", "action": "cleanup"})))
+        answer.start()
+        result = run_trial(config, np.random.SeedSequence(3), operator=operator)
+        answer.join()
+        assert client.wait_for(lambda c: c.frames >= 2)
+        matrix = client.state.get("matrix")
+        client.close()
+    assert result["operator_action"] == "cleanup" and result["status"] == "ok"
+    kinds = [entry["type"] for entry in result["operator_inputs"]]
+    assert kinds == ["connect", "camera", "decide"]  # the malformed message was ignored, not recorded
+    decide = result["operator_inputs"][-1]
+    assert decide["phase"] == "decide" and decide["t_sim"] == 0.0 and 0.0 <= decide["latency_s"] < 20
+    assert result["operator_console"]["decided_by"] == "person"
+    # the page showed the person their own outcomes (the matrix's human side)
+    assert matrix["human"] == result["matrices"]["figure1"]["human"]
+
+
+def test_closing_the_tab_keeps_the_trial_going_to_the_timeout():
+    config = TrialConfig(condition="dependent", strategy="situation", operator="web", time_limit_s=0.5,
+                         **SCENE)
+    with Console(port=0, timeout_s=1.5, speed=0, announce=io.StringIO()) as console:
+        client = ConsoleClient(console.url).start()
+        assert client.wait_for(lambda c: c.role == "control")
+        operator = console.operator("web", "test")
+        closer = threading.Thread(target=lambda: (
+            client.wait_for(lambda c: c.state.get("phase") == "decide"), client.close()))
+        closer.start()
+        result = run_trial(config, np.random.SeedSequence(3), operator=operator)
+        closer.join()
+    kinds = [entry["type"] for entry in result["operator_inputs"]]
+    assert kinds == ["connect", "disconnect", "timeout"]
+    timeout = result["operator_inputs"][-1]
+    assert timeout["phase"] == "decide" and timeout["then"] == "max_own" and timeout["latency_s"] >= 1.5
+    assert result["operator_console"]["decided_by"] == "timeout" and result["status"] == "ok"
+    # max_own on the operator's own outcomes (dependent, V = H = 1: rescue gives V = 1 > H / 2)
+    assert result["operator_action"] == "rescue"
+
+
+def test_trial_with_nobody_at_the_console_records_the_timeout(capsys):
+    argv = ["trial", "--operator", "web", "--operator-timeout", "1", "--victims", "1", "--hazards", "1",
+            "--seed", "3", "--json", "--port", "0", "--speed", "0", "--time-limit", "0.5"]
+    assert main(argv) == 0
+    captured = capsys.readouterr()
+    result = json.loads(captured.out)
+    assert "sitrobot console: open http://127.0.0.1:" in captured.err
+    assert [e["type"] for e in result["operator_inputs"]] == ["timeout"]
+    console = result["operator_console"]
+    assert (console["mode"], console["decided_by"], console["timeout_s"]) == ("web", "timeout", 1.0)
+
+
+def test_an_experiment_at_the_console_shows_a_page_between_trials_and_resumes(tmp_path, capsys):
+    port = free_port()
+    out = tmp_path / "run"
+    argv = ["experiment", "cleanup", "--operator", "web", "--trials", "1", "--port", str(port),
+            "--speed", "0", "--time-limit", "0.3", "--victims", "1", "--hazards", "1", "--out", str(out),
+            "--no-progress", "--operator-timeout", "20", "--json"]
+    done = {}
+    runner = threading.Thread(target=lambda: done.setdefault("status", main(argv)))
+    runner.start()
+    for _ in range(100):  # the server starts when the command has parsed its options
+        client = ConsoleClient(f"http://127.0.0.1:{port}/", answer={"decide": "rescue", "next": True}).start()
+        if client.wait_for(lambda c: c.role is not None, 0.2):
+            break
+    runner.join(120)
+    client.close()
+    assert done["status"] == 0
+    records = read_results(out / "results.jsonl")
+    assert len(records) == 4 and {r["operator_action"] for r in records} == {"rescue"}
+    for record in records:
+        assert record["operator_console"]["decided_by"] == "person"
+    # from the second trial on, the page between trials came first and the person started the trial
+    starts = [[e for e in r["operator_inputs"] if e["type"] == "next"] for r in records]
+    assert sorted(len(s) for s in starts) == [0, 1, 1, 1]
+    capsys.readouterr()
+    assert main(argv) == 0  # resumed: nothing left to do, nobody is asked anything
+    assert len(read_results(out / "results.jsonl")) == 4
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["trial", "--operator", "web", "--operator-timeout", "0"], "--operator-timeout must be a positive"),
+        (["trial", "--operator", "web", "--port", "70000"], "--port must be a whole number in 0..65535"),
+        (["trial", "--operator", "web", "--speed", "-1"], "--speed must be a number >= 0"),
+        (["trial", "--operator", "webb"], "unknown operator 'webb'; known: max_own, prompt, web, web-drive"),
+        (["experiment", "cleanup", "--operator", "web", "--jobs", "2"], "--operator web needs --jobs 1"),
+    ],
+)
+def test_bad_console_options_are_refused_in_one_line(argv, message, capsys, tmp_path):
+    if argv[0] == "experiment":
+        argv = [*argv, "--out", str(tmp_path / "out"), "--no-progress"]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert message in err and len(err.strip().splitlines()) == 1, err
