@@ -134,6 +134,11 @@ class WebOperator:
         self._robot_action = actions[ROBOT]
         self._action = actions[OPERATOR]
         behaviours = start_behaviours(scene, physics, actions, joint)
+        if self.mode == "web-drive" and joint:
+            self.console.message = ("you both chose the same heavy object's action: the robots carry it "
+                                    "together, under the pair's controller")
+        elif self.mode == "web-drive" and self.decided_by != "person":
+            self.console.message += "; the scripted behaviour drives your robot"
         if self.mode == "web-drive" and not joint and self.decided_by == "person":
             from sitrobot.sim.behaviours.teleop import Teleop
 

@@ -20,7 +20,7 @@ import pytest
 # Google's services and the page stalls.
 CHROMIUM_FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                   "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                  "--disable-dev-shm-usage", "--window-size=1100,860")
+                  "--disable-dev-shm-usage", "--window-size=1100,900")
 URL_LINE = re.compile(r"sitrobot console: open (\S+) in a browser")
 
 

@@ -10,17 +10,19 @@ from pathlib import Path
 
 from console_pages import page_stats, wait_page
 
-SCREENSHOT_ENV = "SITROBOT_CONSOLE_SCREENSHOT"  # also write the console's screenshot there (docs/console.png)
+# Set to a path (docs/console.png) to keep the screenshot the test takes; ..._DRIVE: the driving one.
+SCREENSHOT_ENV = "SITROBOT_CONSOLE_SCREENSHOT"
 SCENE = ["--victims", "2", "--hazards", "2", "--seed", "3"]
 
 
-def save_screenshot(driver, tmp_path: Path) -> Path:
+def save_screenshot(driver, tmp_path: Path, copy_to: str | None = None) -> Path:
+    """The console's screenshot (a real PNG of the whole window); also copied to `copy_to` if given."""
     path = tmp_path / "console.png"
     assert driver.save_screenshot(str(path))
     data = path.read_bytes()
     assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 20_000
-    if os.environ.get(SCREENSHOT_ENV):
-        shutil.copyfile(path, os.environ[SCREENSHOT_ENV])
+    if copy_to:
+        shutil.copyfile(path, copy_to)
     return path
 
 
@@ -41,11 +43,12 @@ def test_the_page_shows_the_live_scene_and_clicking_rescue_is_recorded(chromium,
     wait_page(chromium, lambda s: s["state"].get("camera") == "overhead")
     before = page_stats(chromium)["distinct"]
     chromium.find_element("id", "rescue").click()
-    running = wait_page(chromium, lambda s: s["phase"] == "run" and s["distinct"] >= before + 5)
+    running = wait_page(chromium, lambda s: s["phase"] == "run" and s["distinct"] >= before + 5
+                        and float(s["state"]["hud"]["t"].split()[0]) >= 2.5)
     assert running["frames"] > stats["frames"] and running["state"]["operator_action"] == "rescue"
     row = ["cleanup", "rescue"].index(running["state"]["robot_action"])
     assert "played" in chromium.find_element("id", f"m-{row}-1").get_attribute("class")  # the cell played
-    save_screenshot(chromium, tmp_path)
+    save_screenshot(chromium, tmp_path, os.environ.get(SCREENSHOT_ENV))
     result = trial.result()
     assert result["operator_action"] == "rescue" and result["status"] == "ok"
     decisions = [e for e in result["operator_inputs"] if e["type"] == "decide"]
@@ -74,3 +77,30 @@ def test_a_request_without_the_token_is_refused(chromium, console_process):
     result = trial.result()
     assert result["operator_action"] == "cleanup"
     assert [e["type"] for e in result["operator_inputs"]] == ["connect", "decide"]
+
+
+def test_driving_with_the_keys_moves_the_teleoperated_robot(chromium, console_process, tmp_path):
+    from selenium.webdriver.common.action_chains import ActionChains
+    from selenium.webdriver.common.keys import Keys
+
+    trial = console_process("trial", "--operator", "web-drive", "--port", "0", "--operator-timeout", "60",
+                            "--time-limit", "9", "--json", *SCENE)
+    chromium.get(trial.url)
+    wait_page(chromium, lambda s: s["role"] == "control" and s["phase"] == "decide")
+    body = chromium.find_element("tag name", "body")
+    body.send_keys("r")
+    wait_page(chromium, lambda s: s["phase"] == "drive")
+    assert chromium.find_element("id", "drive").is_displayed()
+    body.send_keys("2")  # follow my robot
+    ActionChains(chromium).key_down(Keys.ARROW_UP).pause(3.0).key_up(Keys.ARROW_UP).perform()
+    save_screenshot(chromium, tmp_path, os.environ.get(SCREENSHOT_ENV + "_DRIVE"))
+    body.send_keys("f")
+    result = trial.result()
+    teleop = result["operator_console"]["teleop"]
+    assert teleop["distance_m"] > 0.5, teleop
+    start, end = teleop["start"], teleop["end"]
+    assert end[0] - start[0] > 0.5  # forward, +x from the staging area
+    drives = [(e["linear"], e["angular"]) for e in result["operator_inputs"] if e["type"] == "drive"]
+    assert drives == [(1.0, 0.0), (0.0, 0.0)]
+    assert [s["skill"] for s in teleop["skills"]] == ["finish"]
+    assert result["operator_action"] == "rescue" and result["behaviours"]["operator"]["driven_by"] == "person"

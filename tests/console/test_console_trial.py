@@ -131,3 +131,53 @@ def test_bad_console_options_are_refused_in_one_line(argv, message, capsys, tmp_
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert message in err and len(err.strip().splitlines()) == 1, err
+
+
+def drive_config(**overrides) -> TrialConfig:
+    settings = {"condition": "independent", "strategy": "situation", "operator": "web-drive",
+                "time_limit_s": 20.0, **SCENE, **overrides}
+    return TrialConfig(**settings)
+
+
+def test_web_drive_the_person_drives_the_teleoperated_robot_and_finishes():
+    with Console(port=0, timeout_s=20, speed=0, announce=io.StringIO()) as console:
+        client = ConsoleClient(console.url, answer={"decide": "rescue"}).start()
+        assert client.wait_for(lambda c: c.role == "control")
+        operator = console.operator("web-drive", "test")
+
+        def person():
+            assert client.wait_for(lambda c: c.state.get("phase") == "drive", 30)
+            client.send({"type": "drive", "linear": 1, "angular": 0})
+            assert client.wait_for(lambda c: float(c.state["hud"]["t"].split()[0]) > 3.0, 30)
+            client.send({"type": "drive", "linear": 0, "angular": 0})
+            client.send({"type": "grasp"})  # nothing in front of it: refused, and recorded
+            client.send({"type": "finish"})
+
+        thread = threading.Thread(target=person)
+        thread.start()
+        result = run_trial(drive_config(time_limit_s=8.0), np.random.SeedSequence(3), operator=operator)
+        thread.join()
+        client.close()
+    teleop = result["operator_console"]["teleop"]
+    assert teleop["distance_m"] > 0.5
+    assert [s["skill"] for s in teleop["skills"]] == ["grasp", "finish"]
+    assert "no handle within reach" in teleop["skills"][0]["result"]
+    drives = [e for e in result["operator_inputs"] if e["type"] == "drive"]
+    assert [(d["linear"], d["angular"]) for d in drives] == [(1.0, 0.0), (0.0, 0.0)]
+    assert all(d["phase"] == "drive" and d["t_sim"] > 0 and d["latency_s"] > 0 for d in drives)
+    assert result["behaviours"]["operator"]["driven_by"] == "person"
+    assert result["outcome"]["operator"] == 0.0  # nothing was carried anywhere
+
+
+def test_web_drive_with_nobody_at_the_keys_stops_after_the_timeout():
+    with Console(port=0, timeout_s=1.0, speed=0, announce=io.StringIO()) as console:
+        client = ConsoleClient(console.url, answer={"decide": "cleanup"}).start()
+        assert client.wait_for(lambda c: c.role == "control")
+        result = run_trial(drive_config(time_limit_s=6.0), np.random.SeedSequence(3),
+                           operator=console.operator("web-drive", "test"))
+        client.close()
+    timeouts = [e for e in result["operator_inputs"] if e["type"] == "timeout"]
+    assert [t["phase"] for t in timeouts] == ["drive"] and timeouts[0]["then"] == "finish"
+    assert result["operator_console"]["teleop"]["skills"][-1]["skill"] == "finish"
+    transitions = result["behaviours"]["operator"]["transitions"]
+    assert transitions[-1]["to"] == "done" and transitions[-1]["t"] < 6.0 and result["status"] == "ok"

@@ -1,0 +1,283 @@
+"""`Teleop`: the teleoperated robot driven by a person (the operator's console, `--operator web-drive`).
+
+The person holds a twist (arrow keys / WASD: fractions of the top speeds) and asks for arm skills; the
+robot does the rest with the behaviours' own parts, so a person's grasp is the same friction grasp as a
+scripted one:
+
+    drive        the base follows the person's twist, rate-limited as the behaviours' (NavLeg's limits
+                 empty, the carry limits holding a prop); the arm folds to its stowed pose
+    G (grasp)    the handle in front of the base, within the arm's reach, is grasped from above: mink IK
+                 to a pre-grasp pose, descent, fingers closed until both pads touch, lift, lift check
+                 (PickCarry's pre_grasp / grasp / lift states, its retries included); then "transport"
+    transport    the person drives with the prop aloft; a drop is detected as PickCarry detects it
+    P (put down) lower until the prop is supported, open, raise the hand; back to "drive"
+    F (finish)   the person is done (holding a prop, it is put down first); the behaviour ends
+
+A skill that cannot be done now (nothing within reach, a heavy prop that will not leave the floor) says
+why in `status` and hands the robot back to the person: it is no failure of the trial. Nothing here
+moves a prop but the fingers. The object counted for the person's outcome is the last prop of their
+action's category that they lifted (`object_name`), wherever it finally lies.
+
+The person's inputs come from `source`: ``command() -> (linear, angular)`` in [-1, 1] and
+``take_skills() -> ["grasp" | "place" | "finish", ...]`` (sitrobot.console.operator.WebOperator).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from sitrobot.sim.behaviours.cleanup_rescue import PickCarry
+from sitrobot.sim.behaviours.context import BehaviourContext, move_joints, track_arm
+from sitrobot.sim.behaviours.grasp import PropIO, lifted
+from sitrobot.sim.behaviours.robot_io import STOW_POSE
+from sitrobot.sim.behaviours.state_machine import StateMachine, StateSpec
+
+SPEED_M_S = 0.5  # [m/s] the person's top speed empty (the wheels allow 0.8)
+TURN_RAD_S = 1.2  # [rad/s] top turn rate empty
+CARRY_SPEED_M_S = 0.4  # [m/s] and [rad/s] holding a prop: slower, so it does not swing
+CARRY_TURN_RAD_S = 0.6
+EMPTY_ACCEL = (1.0, 3.0)  # [m/s^2], [rad/s^2]: NavLeg's limits; holding a prop, the params' carry_accel
+# Where a handle may lie, seen from the base, for G to go for it: distance [m] ahead of the base origin
+# and angle off the heading [rad]. The arm reaches ~0.55 m; the behaviours park it 0.52 m away.
+REACH_MIN_M, REACH_MAX_M, REACH_ANGLE_RAD = 0.30, 0.72, math.radians(40.0)
+STATES = ("drive", "pre_grasp", "grasp", "lift", "transport", "place", "release", "retreat")
+
+
+def teleop_specs(params) -> list[StateSpec]:
+    """The states and timeouts: the person's own states never time out (the trial's limit ends them)."""
+    reasons = {
+        "pre_grasp": "the arm did not reach above the handle", "grasp": "the fingers did not close on it",
+        "lift": "it did not leave the floor", "place": "could not put it down",
+        "release": "gripper did not open", "retreat": "could not raise the hand",
+    }
+    return [StateSpec(s, math.inf, "") if s in ("drive", "transport")
+            else StateSpec(s, getattr(params, f"{s}_s"), reasons[s]) for s in STATES]
+
+
+class Teleop(PickCarry):
+    """The person's behaviour for the teleoperated robot.
+
+    Args:
+        context: the scene's shared `BehaviourContext` (the autonomous robot's behaviour uses it too).
+        robot: the robot's name ("teleoperated").
+        action: the person's chosen action; it decides which lifted prop counts.
+        source: the person's inputs (see the module docstring).
+    """
+
+    _summary_extra = {"driven_by": "person"}
+
+    def __init__(self, context: BehaviourContext, robot: str, action: str, source: Any):
+        super().__init__(context, robot, action)
+        self.machine = StateMachine(teleop_specs(self.params), "drive", name=f"{robot}:teleop")
+        self.source = source
+        self.status = "drive with the arrow keys or WASD"
+        self.counted: PropIO | None = None
+        self.lifted_props: list[str] = []
+        self.skills: list[dict[str, Any]] = []  # each skill asked for: when, what, how it went
+        self.distance_m = 0.0
+        self.start_pose: tuple[float, float, float] | None = None
+        self._last_xy: tuple[float, float] | None = None
+        self._finishing = False
+
+    @property
+    def object_name(self) -> str | None:
+        return None if self.counted is None else self.counted.name
+
+    # --- stepping ------------------------------------------------------------------------------
+    def step(self, physics) -> None:
+        now, first = self._advance_clock(physics)
+        io = self.io
+        if first:
+            self._q = io.arm_target(physics)
+            self.start_pose = io.base_pose(physics)
+        self._odometry(physics)
+        if self.done:
+            io.stop(physics)
+            return
+        for skill in self.source.take_skills():
+            self._request(skill, physics, now)
+        if self.done:
+            io.stop(physics)
+            return
+        if self.holding and self.prop is not None and self.state in ("lift", "transport"):
+            self.slip.update(io.site_matrix(physics), self.prop.handle_matrix(physics, self.handle))
+        if self.machine.timed_out(now):
+            self._on_timeout(physics, now)
+            return
+        getattr(self, f"_{self.state}")(physics, now)
+
+    def _odometry(self, physics) -> None:
+        x, y, _ = self.io.base_pose(physics)
+        if self._last_xy is not None:
+            self.distance_m += math.hypot(x - self._last_xy[0], y - self._last_xy[1])
+        self._last_xy = (x, y)
+
+    def _twist(self, physics, carrying: bool) -> None:
+        """The person's twist, scaled to the top speeds and rate-limited."""
+        linear, angular = self.source.command()
+        if carrying:
+            v, omega, accel = linear * CARRY_SPEED_M_S, angular * CARRY_TURN_RAD_S, self.params.carry_accel
+        else:
+            v, omega, accel = linear * SPEED_M_S, angular * TURN_RAD_S, EMPTY_ACCEL
+        self.io.drive(physics, v, omega, self.dt, accel)
+
+    # --- the person's requests -----------------------------------------------------------------
+    def _request(self, skill: str, physics, now: float) -> None:
+        record = {"t": round(now, 3), "skill": skill, "state": self.state}
+        self.skills.append(record)
+        if skill == "finish":
+            if self.state == "transport":
+                self._finishing = True
+                self._put_down(physics, now, "finishing: putting it down first")
+            elif self.state == "drive":
+                self.io.stop(physics)
+                self.status = "finished"
+                self.finished_s = now
+                self.machine.finish(now, "the person finished")
+            else:
+                self._finishing = True
+                self.status = "finishing once the arm is done"
+        elif skill == "grasp":
+            if self.state != "drive":
+                self.status = f"grasp: not now (the arm is busy: {self.state})"
+            else:
+                self._start_grasp(physics, now)
+        elif skill == "place":
+            if self.state != "transport":
+                self.status = "put down: you are not holding anything"
+            else:
+                self._put_down(physics, now, "put down")
+        record["result"] = self.status
+
+    def _start_grasp(self, physics, now: float) -> None:
+        found = self.handle_in_front(physics)
+        if found is None:
+            self.status = ("grasp: no handle within reach in front of your robot; drive closer, facing the "
+                           "object's end")
+            return
+        prop, handle = found
+        owner = self.context.claims.get(prop.name)
+        if owner not in (None, self.robot):
+            self.status = f"grasp: the {owner} robot is handling {prop.name}"
+            return
+        self.io.stop(physics)
+        self.prop, self.handle, self.attempts = prop, handle, 0
+        self.context.claims[prop.name] = self.robot
+        self.status = f"grasping {prop.name}"
+        self._go("pre_grasp", now, f"the person asked to grasp {prop.name}, handle_{handle}", "reach")
+
+    def _put_down(self, physics, now: float, why: str) -> None:
+        self.io.stop(physics)
+        self.context.carried.pop(self.robot, None)
+        self._z = 0.0
+        self._lower_from = self.io.site_matrix(physics)
+        self.status = f"putting {self.prop.name} down"
+        self._go("place", now, why, "lower")
+
+    def handle_in_front(self, physics) -> tuple[PropIO, int] | None:
+        """(prop, handle) of the handle nearest to where a parked arm reaches, among those within
+        REACH_MIN_M..REACH_MAX_M ahead of the base and REACH_ANGLE_RAD off its heading; None if none."""
+        x, y, yaw = self.io.base_pose(physics)
+        heading = np.array([math.cos(yaw), math.sin(yaw)])
+        best: tuple[float, PropIO, int] | None = None
+        for prop in self.context.props:
+            if any(p is prop for p in self.context.carried.values()):
+                continue
+            for handle in (0, 1):
+                offset = prop.handle_matrix(physics, handle)[:2, 3] - np.array([x, y])
+                distance = float(np.hypot(*offset))
+                if not REACH_MIN_M <= distance <= REACH_MAX_M:
+                    continue
+                angle = math.acos(max(-1.0, min(1.0, float(offset @ heading) / max(distance, 1e-9))))
+                if angle > REACH_ANGLE_RAD:
+                    continue
+                score = abs(distance - self.params.reach_m) + 0.3 * angle
+                if best is None or score < best[0]:
+                    best = (score, prop, handle)
+        return None if best is None else (best[1], best[2])
+
+    # --- states (pre_grasp, grasp, lift, place and release are PickCarry's) -----------------------
+    def _drive(self, physics, now: float) -> None:
+        self._q, _ = move_joints(physics, self.io, STOW_POSE, self._q, self._max_step)
+        self.io.open_gripper(physics)
+        self._twist(physics, carrying=False)
+
+    def _lift(self, physics, now: float) -> None:
+        super()._lift(physics, now)
+        if self.state == "transport":  # the lift check passed: the person holds it now
+            self._held_s = now
+            self.context.carried[self.robot] = self.prop
+            self.lifted_props.append(self.prop.name)
+            if self.prop.category == self.category:
+                self.counted = self.prop
+            self.status = f"holding {self.prop.name}: drive it to its zone, P puts it down"
+            self._set_phase("carry", now)
+            if self._finishing:
+                self._put_down(physics, now, "finishing: putting it down first")
+
+    def _transport(self, physics, now: float) -> None:
+        io = self.io
+        io.close_gripper(physics)
+        left, right = io.pad_contacts(physics, self.prop.handle_geom_ids)
+        if left or right:
+            self._held_s = now
+        if now - self._held_s > 0.3 or self.slip.last_slip_m > 0.05:  # PickCarry's drop test
+            self.holding = False
+            self._fail(physics, now, f"dropped {self.prop.name}")
+            return
+        self._twist(physics, carrying=True)
+
+    def _retreat(self, physics, now: float) -> None:
+        """Raise the open hand clear of the prop, then hand the robot back to the person."""
+        io = self.io
+        io.stop(physics)
+        self._z = min(0.12, self._z + 0.3 * self.dt)
+        self._q, _ = track_arm(physics, io, lifted(self._up_from, self._z), self._q,
+                               self.params.joint_speed_rad_s * self.dt)
+        if self._z >= 0.12:
+            self._back_to_person(physics, now, "hand clear")
+
+    def _back_to_person(self, physics, now: float, why: str) -> None:
+        if self._finishing:
+            self.io.stop(physics)
+            self.status = "finished"
+            self.finished_s = now
+            self.machine.finish(now, f"{why}; the person finished")
+            return
+        if self.status.startswith("putting"):
+            self.status = f"put down {self.prop.name}: drive on"
+        self._go("drive", now, why)
+
+    # --- failures are the person's to handle, not the trial's -----------------------------------
+    def _fail(self, physics, now: float, reason: str) -> None:
+        """A skill that did not work: say why, let go if holding, give the robot back to the person."""
+        self.status = f"{reason}: drive on, or try again"
+        self.context.carried.pop(self.robot, None)
+        if self.prop is not None and self.context.claims.get(self.prop.name) == self.robot \
+                and self.prop.name not in self.lifted_props:
+            self.context.claims.pop(self.prop.name, None)  # never lifted: free for the other robot
+        if self.state in ("pre_grasp", "grasp", "lift", "transport", "place"):
+            self._go("release", now, reason)
+        else:
+            self._back_to_person(physics, now, reason)
+
+    def _on_timeout(self, physics, now: float) -> None:
+        if self.state == "retreat":
+            self._back_to_person(physics, now, "hand raised as far as it went")
+            return
+        super()._on_timeout(physics, now)
+
+    def drive_summary(self) -> dict[str, Any]:
+        """What the person did with the robot: distance driven [m], start and end poses, skills, props."""
+        end = None if self._last_xy is None else [round(v, 4) for v in self._last_xy]
+        return {
+            "distance_m": round(self.distance_m, 4),
+            "start": None if self.start_pose is None else [round(v, 4) for v in self.start_pose],
+            "end": end,
+            "skills": list(self.skills),
+            "lifted": list(self.lifted_props),
+            "counted": self.object_name,
+        }
