@@ -27,6 +27,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "analyze": ("sitrobot.commands.analyze", "situation analysis of one outcome matrix (Figure 5)"),
     "trial": ("sitrobot.commands.trial", "one physical cleanup-and-rescue interaction"),
     "view": ("sitrobot.commands.view", "MuJoCo's interactive viewer on the scene (needs a display)"),
+    "study": ("sitrobot.commands.study", "a participant through a study at the operator's console (web)"),
 }
 
 # `sitrobot experiment NAME`: name -> (module, help)

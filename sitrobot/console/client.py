@@ -34,6 +34,7 @@ class ConsoleClient:
         self.state: dict[str, Any] = {}
         self.role: str | None = None
         self.ignored: list[str] = []
+        self.titles: list[str] = []  # the page's overlay titles, in the order shown
         self.status: int | None = None  # the HTTP status if the handshake was refused
         self.closed = threading.Event()
         self._ready = threading.Event()
@@ -92,6 +93,8 @@ class ConsoleClient:
                 self._answered.add((trial, phase))
                 await ws.send_str(json.dumps({"type": "decide", "action": self.answer["decide"]}))
             overlay = message.get("overlay") or {}
+            if overlay.get("title") and (not self.titles or self.titles[-1] != overlay["title"]):
+                self.titles.append(overlay["title"])
             if phase == "between" and self.answer.get("next") and overlay.get("button") \
                     and (trial, phase) not in self._answered:
                 self._answered.add((trial, phase))

@@ -89,6 +89,7 @@ class Console:
         self._announce = announce
         self.trial_label = ""
         self.message = ""
+        self.last_outcome = ""  # what the last trial came to, in words (shown on the next page)
         self._held: list[Input] = []  # inputs read by a wait that belong to whoever reads next
 
     # -- lifecycle -------------------------------------------------------------------------------
@@ -187,6 +188,7 @@ class Console:
                 f"{result.get('robot_action')}. Delivered: {result.get('delivered', {}).get('victims', 0)} "
                 f"victims, {result.get('delivered', {}).get('hazards', 0)} hazards. Your outcome "
                 f"{outcome.get('operator', 0):g}, the robot's {outcome.get('robot', 0):g}.")
+        self.last_outcome = text
         title = "The study is over: thank you" if final else "Trial over"
         self.server.publish_state({"phase": "done", "trial": self.trial_label, "camera": self.streamer.camera,
                                    "overlay": {"title": title, "text": text, "button": ""},
@@ -196,18 +198,21 @@ class Console:
 class ConsoleTrial:
     """The experiment runner's trial function for console runs: the page between trials, then the trial.
 
-    console: the run's `Console`. total: how many trials the run holds (for the page's "k of n").
-    label: (config, seed) -> the page's name for a trial. intro: also show the page before the first
-    trial (a study's welcome). trial_fn: `run_trial`-like, taking ``operator=``.
+    console: the run's `Console`. total: how many trials the run holds; first: the number of the first
+    one this call runs (a resumed run starts later), both for the page's "trial k of n". label:
+    (config, seed) -> the page's name for a trial ("" for none). intro: also show the page before the
+    first trial (a study's welcome). trial_fn: `run_trial`-like, taking ``operator=``.
     """
 
-    def __init__(self, console: Console, total: int, label: Callable[[Any, Any], str] | None = None,
-                 intro: str = "", trial_fn: Callable[..., dict[str, Any]] | None = None):
+    def __init__(self, console: Console, total: int, first: int = 1,
+                 label: Callable[[Any, Any], str] | None = None, intro: str = "",
+                 trial_fn: Callable[..., dict[str, Any]] | None = None):
         self.console = console
         self.total = total
+        self.first = first
         self.label = label or (lambda config, seed: f"{config.condition}-{config.strategy}")
         self.intro = intro
-        self.count = 0
+        self.count = first - 1
         self._trial_fn = trial_fn
 
     def __call__(self, config: Any, seed: Any, recorder: Any = None) -> dict[str, Any]:
@@ -215,15 +220,16 @@ class ConsoleTrial:
 
         self.count += 1
         name = self.label(config, seed)
-        label = f"trial {self.count} of {self.total}: {name}" if self.total > 1 else name
+        label = f"trial {self.count} of {self.total}" + (f": {name}" if name else "")
         before: list[dict[str, Any]] = []
-        if self.count > 1 or self.intro:
+        opening = self.count == self.first
+        if not opening or self.intro:
             self.console.trial_label = label
-            title = f"Next: trial {self.count} of {self.total}"
-            if self.count == 1 and self.intro:
-                title = self.intro
+            title = self.intro if opening and self.intro else f"Next: trial {self.count} of {self.total}"
             text = ("When you are ready, start the trial. You will see the scene, your outcomes and the "
                     f"question; you have {self.console.timeout_s:g} s for each answer.")
+            if not opening and self.console.last_outcome:
+                text = f"Last trial: {self.console.last_outcome} {text}"
             before = self.console.between(title, text, "Start the trial")
         operator = self.console.operator(config.operator, label)
         operator.inputs.extend(before)

@@ -79,7 +79,8 @@ def run_experiment(
         if jobs != 1 or scheduler is not None:
             raise UsageError("a person runs the trials one at a time: the console needs --jobs 1 and no "
                              "--scheduler")
-        trial_fn = ConsoleTrial(console, total=len(pending(trials_planned, out)))
+        left = len(pending(trials_planned, out))
+        trial_fn = ConsoleTrial(console, total=len(trials_planned), first=len(trials_planned) - left + 1)
     if videos:
         from sitrobot.render.trial_videos import RecordingTrial
 
