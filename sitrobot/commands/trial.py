@@ -111,6 +111,13 @@ def format_result(result: dict[str, Any]) -> str:
         f"delivered: {result['delivered']['victims']} victims, {result['delivered']['hazards']} hazards",
         f"outcome: robot {result['outcome']['robot']:g}, operator {result['outcome']['operator']:g}",
     ]
+    console = result.get("operator_console")
+    if console:
+        decided = console["decided_by"] or "nobody"
+        latency = console["decision_latency_s"]
+        lines.append(f"operator's console ({console['mode']}): decided by {decided}"
+                     + (f" after {latency:.1f} s" if latency is not None else "")
+                     + f"; {len(result['operator_inputs'])} inputs recorded")
     for who, reason in result["failures"].items():
         if reason:
             lines.append(f"failure ({who}): {reason}")

@@ -28,7 +28,7 @@ def save_screenshot(driver, tmp_path: Path, copy_to: str | None = None) -> Path:
 
 def test_the_page_shows_the_live_scene_and_clicking_rescue_is_recorded(chromium, console_process, tmp_path):
     trial = console_process("trial", "--operator", "web", "--port", "0", "--operator-timeout", "60",
-                            "--time-limit", "5", "--json", *SCENE)
+                            "--time-limit", "4", "--json", *SCENE)
     chromium.get(trial.url)
     stats = wait_page(chromium, lambda s: s["role"] == "control" and s["phase"] == "decide"
                       and s["frames"] >= 1)
@@ -84,7 +84,7 @@ def test_driving_with_the_keys_moves_the_teleoperated_robot(chromium, console_pr
     from selenium.webdriver.common.keys import Keys
 
     trial = console_process("trial", "--operator", "web-drive", "--port", "0", "--operator-timeout", "60",
-                            "--time-limit", "9", "--json", *SCENE)
+                            "--time-limit", "8", "--speed", "2", "--json", *SCENE)
     chromium.get(trial.url)
     wait_page(chromium, lambda s: s["role"] == "control" and s["phase"] == "decide")
     body = chromium.find_element("tag name", "body")

@@ -155,7 +155,7 @@ def test_web_drive_the_person_drives_the_teleoperated_robot_and_finishes():
 
         thread = threading.Thread(target=person)
         thread.start()
-        result = run_trial(drive_config(time_limit_s=8.0), np.random.SeedSequence(3), operator=operator)
+        result = run_trial(drive_config(time_limit_s=6.0), np.random.SeedSequence(3), operator=operator)
         thread.join()
         client.close()
     teleop = result["operator_console"]["teleop"]
@@ -174,11 +174,11 @@ def test_web_drive_with_nobody_at_the_keys_stops_after_the_timeout():
     with Console(port=0, timeout_s=3.0, speed=1, announce=io.StringIO()) as console:
         client = ConsoleClient(console.url, answer={"decide": "cleanup"}).start()
         assert client.wait_for(lambda c: c.role == "control")
-        result = run_trial(drive_config(time_limit_s=8.0), np.random.SeedSequence(3),
+        result = run_trial(drive_config(time_limit_s=6.0), np.random.SeedSequence(3),
                            operator=console.operator("web-drive", "test"))
         client.close()
     timeouts = [e for e in result["operator_inputs"] if e["type"] == "timeout"]
     assert [t["phase"] for t in timeouts] == ["drive"] and timeouts[0]["then"] == "finish"
     assert result["operator_console"]["teleop"]["skills"][-1]["skill"] == "finish"
     transitions = result["behaviours"]["operator"]["transitions"]
-    assert transitions[-1]["to"] == "done" and transitions[-1]["t"] < 8.0 and result["status"] == "ok"
+    assert transitions[-1]["to"] == "done" and transitions[-1]["t"] < 6.0 and result["status"] == "ok"
