@@ -5,9 +5,10 @@ One episode is one interaction:
 1. ``initialize_episode`` spawns the victims and hazards at random places in the disaster area (light
    props in the independent condition, heavy ones in the dependent condition) and puts both robots at
    home in the staging area;
-2. the autonomous robot perceives V and H (state or camera, `perception`) and chooses its action from
-   the Figure 1 matrix through the situation module (`choice`);
-3. the teleoperated robot's operator chooses (max_own, or a person at a prompt);
+2. the autonomous robot perceives V and H (state or camera, `perception`) and chooses its
+   action from the Figure 1 matrix through the situation module (`choice`);
+3. the teleoperated robot's operator chooses (max_own, a person at a prompt, or a person at the
+   operator's console, who may also drive the robot: sitrobot.console);
 4. both robots execute the chosen behaviours (`sitrobot.behaviours`) physically, one control step
    per environment step; robots that chose the same heavy object carry it together;
 5. the episode ends when both behaviours are done (robots back at staging) or at the time limit.
@@ -22,6 +23,7 @@ made at the start of the episode. The reward of the last step is the autonomous 
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, TextIO
@@ -74,6 +76,9 @@ class CleanupRescue(composer.Task):
     make_behaviours: (scene, physics, {robot name: action}, joint) -> {robot name: behaviour}; default
         `start_behaviours` (the behaviours of `sitrobot.behaviours`).
     stdin, stdout: where the prompt operator reads and writes (default standard input / error).
+    operator: the console operator (a `sitrobot.console.operator.WebOperator`) for the "web" operators:
+        its ``decide(physics, matrix, situation)`` answers at the decision point and its
+        ``make_behaviours`` (unless `make_behaviours` is given) makes the robots' behaviours.
     learned: a `learned_choice.LearnedSituation` when the robot's matrix is learned (config.situation
         "learned"; `trial.make_environment` builds it from the config and the trial's seed).
     """
@@ -87,6 +92,7 @@ class CleanupRescue(composer.Task):
         stdin: TextIO | None = None,
         stdout: TextIO | None = None,
         control_timestep: float = CONTROL_TIMESTEP_S,
+        operator: Any = None,
         learned: Any = None,
     ):
         if config.situation == "learned" and learned is None:
@@ -98,6 +104,7 @@ class CleanupRescue(composer.Task):
         self.scene: Scene = build_scene({f"victim_{weight}": victims, f"hazard_{weight}": hazards})
         self._make_behaviours = make_behaviours
         self._stdin, self._stdout = stdin, stdout
+        self._operator = operator
         self.episode = EpisodeState()
         self._task_observables = {
             "time": observable.Generic(lambda physics: np.array([physics.data.time])),
@@ -145,11 +152,12 @@ class CleanupRescue(composer.Task):
         state.choice = choose(
             self.config.condition, state.perceived["victim"], state.perceived["hazard"], self.config.strategy,
             self.config.operator, self.config.convention, stdin=self._stdin, stdout=self._stdout,
+            ask=None if self._operator is None else functools.partial(self._operator.decide, physics),
             learned=self.learned,
         )
         actions = {ROBOT: state.choice.robot_action, OPERATOR: state.choice.operator_action}
         joint = self.config.condition == "dependent" and actions[ROBOT] == actions[OPERATOR]
-        make = self._make_behaviours or start_behaviours
+        make = self._make_behaviours or getattr(self._operator, "make_behaviours", None) or start_behaviours
         state.behaviours = make(self.scene, physics, actions, joint)
         self.episode = state
 

@@ -12,7 +12,7 @@ CONDITIONS = ("independent", "dependent")
 ACTIONS = ("cleanup", "rescue")  # index 0, 1 of the Figure 1 matrices
 # an action's name as the operator (or the robot's strategy): scripted, it takes that action whatever the
 # situation (the learning trials of `sitrobot experiment learn` explore every action pair this way)
-OPERATORS = ("max_own", "prompt", *ACTIONS)
+OPERATORS = ("max_own", "prompt", "web", "web-drive", *ACTIONS)
 PERCEPTIONS = ("state", "camera")
 SITUATIONS = ("figure1", "learned")  # the robot's outcome matrix: given (Figure 1) or learned (a posterior)
 DECISION_RULES = ("expected_outcome", "most_probable_area")  # sitrobot.situation.uncertainty's rules
@@ -75,7 +75,9 @@ class TrialConfig:
         transformation applied as a fixed control (e.g. "max_own"), or an action ("cleanup", "rescue"):
         a scripted robot that takes it (its analysis is still made and reported).
     operator: "max_own" (the paper's static human strategy), "prompt" (a person types the
-        teleoperated robot's action on standard input) or an action (a scripted operator).
+        teleoperated robot's action on standard input), "web" (a person chooses it at the operator's
+        console, sitrobot.console), "web-drive" (a person chooses it and drives the robot there) or an
+        action (a scripted operator).
     victims, hazards: inclusive ranges of how many are spawned (the count is drawn from the seed).
     perception: "state" (counts from the simulator's state) or "camera" (counts from a segmentation
         render of the overhead camera).
