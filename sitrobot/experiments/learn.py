@@ -157,6 +157,7 @@ def summarise(curves: dict[str, Any], *, trials: int, eval_trials: int, **settin
                                            ("expected_outcome", "figure1_expected_outcome"))}
             out["priors"][name][condition] = {
                 "final": {"k": final["k"], "area_agreement": final["area_agreement"],
+                          "p_figure1_area": final["p_figure1_area"],
                           "disagreeing_cells": final["disagreeing_cells"], "ci_width": final["ci_width"],
                           "robots": final["robots"]},
                 "given": given,
@@ -187,7 +188,7 @@ def format_summary(summary: dict[str, Any]) -> str:
     """A table for people: per prior and condition, the final agreement and the robots' victims."""
     lines = [f"{summary['trials_per_condition']} learning trials and {summary['eval_trials_per_condition']} "
              "evaluation scenes per condition",
-             f"{'prior':<10}{'condition':<13}{'agree':>7}{'k>=95%':>8}{'width aR':>9}"
+             f"{'prior':<10}{'condition':<13}{'agree':>7}{'P(F1)':>7}{'k>=95%':>8}{'width aR':>9}"
              f"{'victims: learned mpa / eo':>27}{'given proc / eo':>17}"]
     for name, by_condition in summary["priors"].items():
         for condition, row in by_condition.items():
@@ -195,7 +196,7 @@ def format_summary(summary: dict[str, Any]) -> str:
             robots = final["robots"]
             width = final["ci_width"]["alpha_robot"]
             lines.append(
-                f"{name:<10}{condition:<13}{final['area_agreement']:>7.3f}"
+                f"{name:<10}{condition:<13}{final['area_agreement']:>7.3f}{final['p_figure1_area']:>7.3f}"
                 f"{str(row['k_reaching_agreement_target']):>8}{'-' if width is None else f'{width:.3f}':>9}"
                 f"{robots['learned_most_probable_area']['victims_rescued']:>20} / "
                 f"{robots['learned_expected_outcome']['victims_rescued']:<4}"

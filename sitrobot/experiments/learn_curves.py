@@ -4,8 +4,10 @@ For each prior and condition, the posterior after k = 0..K learning trials (the 
 trials 1..k in index order) gives
 
 * `area_agreement`: the share of (V, H) in {1..6}^2 whose most probable area, over `area_samples`
-  posterior samples (one draw of the delivery probabilities shared by the 36 cells, seeded by
-  (seed, condition, k)), equals the area of the Figure 1 matrix;
+  posterior samples (one draw of the delivery probabilities, seeded by (seed, condition, k), makes
+  every cell's matrices), equals the area of the Figure 1 matrix; cells whose P(area) is near an even
+  split flip with the draw, so `p_figure1_area`, the mean over the cells of P(Figure 1's area), says
+  how settled the agreement is;
 * `ci_width`: per dimension, the mean over those cells of the width of the 90 % credible interval;
 * `robots`: victims rescued, hazards cleaned, net outcome (both robots) and the robot's own outcome on
   the evaluation scenes of a robot deciding from that posterior, by each rule: on scene m it takes the
@@ -55,7 +57,7 @@ def figure1_areas(condition: str) -> np.ndarray:
 
 def posterior_location(posterior: DeliveryPosterior, condition: str, samples: int,
                        rng: np.random.SeedSequence) -> tuple[np.ndarray, dict[str, float]]:
-    """(36,) most probable area codes over CELLS, and the mean credible-interval width per dimension."""
+    """(36, areas) P(area) over CELLS, and the mean credible-interval width per dimension."""
     c = CONDITIONS.index(condition)
     draws = posterior.sample(samples, np.random.default_rng(rng))[:, c]
     robot, human = zip(*(outcomes(draws, v, h) for v, h in CELLS), strict=True)
@@ -64,7 +66,7 @@ def posterior_location(posterior: DeliveryPosterior, condition: str, samples: in
     for name in DIMENSIONS:
         width = np.diff(dist.intervals[name], axis=-1)[..., 0]
         widths[name] = float(np.nanmean(width)) if np.isfinite(width).any() else None
-    return np.asarray(dist.most_probable_area), widths
+    return np.asarray(dist.p_area), widths
 
 
 def _seed(record: dict[str, Any]) -> np.random.SeedSequence:
@@ -143,11 +145,13 @@ def condition_curve(records: Sequence[dict[str, Any]], condition: str, prior: tu
             posterior.update(deliveries(by_k[k - 1]))
             used += 1
         rng = np.random.SeedSequence(seed, spawn_key=(_AREA_STREAM, c, k))
-        areas, widths = posterior_location(posterior, condition, area_samples, rng)
+        p_area, widths = posterior_location(posterior, condition, area_samples, rng)
+        areas = np.argmax(p_area, axis=-1)  # ties to the mapping's first area, as most_probable_area
         chosen = [learned_actions(posterior, condition, s, samples, convention) for s in scenes]
         robots = {f"learned_{rule}": _total(s["score"][a[rule]] for s, a in zip(scenes, chosen, strict=True))
                   for rule in UNCERTAIN_RULES}
         curve.append({"k": k, "trials_used": used, "area_agreement": float(np.mean(areas == truth)),
+                      "p_figure1_area": float(np.mean(p_area[np.arange(len(CELLS)), truth])),
                       "disagreeing_cells": [list(CELLS[i]) for i in np.flatnonzero(areas != truth)],
                       "ci_width": widths, "robots": robots})
     given = [given_actions(condition, s, convention) for s in scenes]

@@ -28,6 +28,10 @@ def plot_learning(summary: dict[str, Any], path: Path) -> None:
             ks = [point["k"] for point in row["curve"]]
             agree.plot(ks, [point["area_agreement"] for point in row["curve"]], STYLES[p % len(STYLES)],
                        color=COLOURS[condition], label=f"{condition}, {name} prior")
+            if name == first:
+                agree.plot(ks, [point["p_figure1_area"] for point in row["curve"]], STYLES[p % len(STYLES)],
+                           color=COLOURS[condition], alpha=0.35, linewidth=3,
+                           label=f"{condition}, {name}: mean P(Figure 1 area)")
     agree.axhline(0.95, color="grey", linewidth=0.8)
     agree.set(xlabel="learning trials k", ylabel="share of (V, H) in the Figure 1 area", ylim=(0, 1.02),
               title="most probable area = Figure 1's")

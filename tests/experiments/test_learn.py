@@ -105,6 +105,7 @@ def test_curves_converge_to_figure_1_and_do_not_depend_on_the_records_order():
     dependent = curves["jeffreys"]["dependent"]["curve"]
     assert dependent[0]["area_agreement"] < 0.5  # the prior puts most of the dependent cells in l_l
     assert dependent[-1]["area_agreement"] >= 0.85  # 3 trials per action pair
+    assert 0.0 <= dependent[0]["p_figure1_area"] < dependent[-1]["p_figure1_area"] <= 1.0
     widths = [point["ci_width"]["alpha_robot"] for point in dependent]
     assert widths[-1] < widths[0]
     assert curves["jeffreys"]["dependent"]["learning_trials_used"] == 12
