@@ -10,6 +10,8 @@ JOBS       ?= $(shell nproc 2>/dev/null || echo 1)
 LATEST     ?= .venv-latest
 
 .PHONY: run test install lint typecheck lock test-latest clean browser
+# A bare `make` installs (the README says so); without this the first rule, the uv bootstrap, would run.
+.DEFAULT_GOAL := install
 
 $(UV):
 	$(PYTHON) -m venv $(VENV)
