@@ -21,21 +21,21 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from sitrobot.behaviours.context import ACTIONS, BehaviourContext, BehaviourParams
+from sitrobot.behaviours.context import BehaviourContext, BehaviourParams
 from sitrobot.behaviours.joint_carry import JointCarry
 from sitrobot.behaviours.pick_carry import PickCarry
+from sitrobot.behaviours.protocol import Behaviour
 from sitrobot.skills.state_machine import DONE, STATES
-
-Behaviour = PickCarry | JointCarry
 
 
 def make_behaviours(context: BehaviourContext, physics, actions: Mapping[str, str]) -> list[Behaviour]:
     """The behaviours for the robots' chosen actions ({robot name: "cleanup" | "rescue"}).
 
-    Robots that chose different actions each get a `PickCarry` (nearest prop of the action's category;
-    a heavy one they will fail to lift, physically, and give up on). Two robots that chose the same
-    action form one `JointCarry` when the prop nearest to them of that category is heavy; otherwise each
-    gets a `PickCarry` and they go for different props (each claims its prop on its first step).
+    This is where the joint-carry rule lives: two robots that chose the same action form one
+    `JointCarry` when the prop of that category nearest to them is heavy (one robot cannot lift it);
+    otherwise each gets a `PickCarry` and they go for different props (each claims its prop on its
+    first step, in the order of `actions`). Robots that chose different actions each get a `PickCarry`
+    (nearest prop of the action's category; a heavy one they fail to lift, physically, and give up on).
     """
     for robot, action in actions.items():
         context.robot(robot)
@@ -57,7 +57,6 @@ def make_behaviours(context: BehaviourContext, physics, actions: Mapping[str, st
 
 
 __all__ = [
-    "ACTIONS",
     "DONE",
     "STATES",
     "Behaviour",

@@ -17,12 +17,9 @@ from sitrobot.adapters.robot_io import RobotIO
 from sitrobot.adapters.views import DataViews
 from sitrobot.errors import SitrobotError
 from sitrobot.skills.planner import Disc, GridPlanner
+from sitrobot.tasks.cleanup_rescue.domain import ACTION_CATEGORY, GOAL_ZONE, destination
 from sitrobot.world.arena import FLOOR_HALF_EXTENTS, ZONES, Zone
 from sitrobot.world.robot import ROBOT_RADIUS_M
-
-# action -> (prop category, destination zone): section 4.1's two behaviours
-ACTIONS: dict[str, tuple[str, str]] = {"cleanup": ("hazard", "disposal"), "rescue": ("victim", "triage")}
-
 
 
 @dataclass(frozen=True)
@@ -95,14 +92,14 @@ class BehaviourContext:
     @staticmethod
     def action(action: str) -> tuple[str, Zone]:
         """(prop category, destination zone) of an action; SitrobotError naming the known actions."""
-        if action not in ACTIONS:
-            raise SitrobotError(f"unknown behaviour {action!r}; known: {', '.join(ACTIONS)}")
-        category, zone_name = ACTIONS[action]
+        if action not in ACTION_CATEGORY:
+            raise SitrobotError(f"unknown behaviour {action!r}; known: {', '.join(ACTION_CATEGORY)}")
+        category, zone_name = destination(action)
         return category, ZONES[zone_name]
 
     def candidates(self, physics, category: str, near: np.ndarray, heavy: bool | None = None) -> list[PropIO]:
         """Unclaimed props of `category` not yet in their destination zone, nearest to `near` first."""
-        zone = ZONES[dict(ACTIONS.values())[category]]
+        zone = ZONES[GOAL_ZONE[category]]
         found = [
             p for p in self.props
             if p.category == category and p.name not in self.claims

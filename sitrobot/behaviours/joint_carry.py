@@ -29,6 +29,7 @@ from sitrobot.skills.navigation import (
     wrap_angle,
 )
 from sitrobot.skills.state_machine import BehaviourStatus, StateMachine
+from sitrobot.tasks.cleanup_rescue.domain import CONTROL_TIMESTEP_S
 from sitrobot.world.robot import ROBOT_RADIUS_M
 
 # [m/s^2], [rad/s^2] limits on the pair's twist while carrying; a robot 0.78 m off the pair's centre
@@ -82,7 +83,7 @@ class JointCarry(BehaviourStatus):
         self.started_s: float | None = None
         self.finished_s: float | None = None
         self.holding = False
-        self.dt = 0.05
+        self.dt = CONTROL_TIMESTEP_S
         self._last_s: float | None = None
         self._phase = ""
         self._phase_s = 0.0

@@ -22,6 +22,7 @@ from sitrobot.skills.grasp import SlipMonitor, grasp_target, lifted
 from sitrobot.skills.legs import CarryLeg, NavLeg, ParkManeuver
 from sitrobot.skills.navigation import NavParams, UnicycleController, park_pose, wrap_angle
 from sitrobot.skills.state_machine import STATES, BehaviourStatus, StateMachine, StateSpec
+from sitrobot.tasks.cleanup_rescue.domain import CONTROL_TIMESTEP_S
 from sitrobot.world.robot import ROBOT_RADIUS_M
 
 GRASP_GAP_MIN_M = 0.02  # [m] a gap below this after closing means the fingers missed the 3 cm bar
@@ -80,7 +81,7 @@ class PickCarry(BehaviourStatus):
         self._held_s = 0.0
         self._aloft_s = 0.0
         self._regrasp = False
-        self.dt = 0.05  # [s] the last control period, from the physics clock
+        self.dt = CONTROL_TIMESTEP_S  # [s] the last control period, from the physics clock
         self._last_s: float | None = None
         self._lower_from: np.ndarray | None = None
         self._up_from: np.ndarray | None = None

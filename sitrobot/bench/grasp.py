@@ -18,8 +18,8 @@ import time
 import numpy as np
 
 from sitrobot.errors import SitrobotError
+from sitrobot.tasks.cleanup_rescue.domain import PHYSICS_STEPS_PER_CONTROL_STEP, destination
 
-CONTROL_STEPS = 25  # physics steps (2 ms) per behaviour step: 50 ms control period
 TIME_LIMIT_S = 150.0  # [s] simulated; a behaviour still running then counts as failed
 
 
@@ -28,18 +28,16 @@ def _run(scene, physics, behaviours) -> float:
     while not all(b.done for b in behaviours) and physics.data.time < TIME_LIMIT_S:
         for b in behaviours:
             b.step(physics)
-        for _ in range(CONTROL_STEPS):
+        for _ in range(PHYSICS_STEPS_PER_CONTROL_STEP):
             physics.step()
     return time.perf_counter() - start
 
 
 def _record(scene, physics, behaviour, kind: str) -> dict:
-    from sitrobot.behaviours.context import ACTIONS
-
     zone = None
     if behaviour.prop is not None:
         zone = scene.arena.zone_of(behaviour.prop.position(physics))
-    delivered = bool(behaviour.success) and zone == ACTIONS[behaviour.action][1]
+    delivered = bool(behaviour.success) and zone == destination(behaviour.action)[1]
     summary = behaviour.summary()
     return {
         "trial": kind,
@@ -58,7 +56,6 @@ def _record(scene, physics, behaviour, kind: str) -> dict:
 def run_trial(kind: str, index: int, seed: np.random.SeedSequence) -> list[dict]:
     """One trial of `kind` ("pickup", "joint", "solo_heavy"); a record per behaviour."""
     from sitrobot.behaviours import BehaviourContext, JointCarry, PickCarry
-    from sitrobot.behaviours.context import ACTIONS
     from sitrobot.world.scene import build_scene, warning_count
 
     rng = np.random.default_rng(seed)
@@ -89,8 +86,8 @@ def run_trial(kind: str, index: int, seed: np.random.SeedSequence) -> list[dict]
                       final_sim_time_s=float(physics.data.time))
         if kind == "solo_heavy":
             # for a lone robot on a heavy prop, "success" would mean it lifted it: it must never happen
-            destination = ACTIONS[record["behaviour"]][1]
-            record["success"] = record["reached_transport"] or record["zone"] == destination
+            goal = destination(record["behaviour"])[1]
+            record["success"] = record["reached_transport"] or record["zone"] == goal
     return records
 
 

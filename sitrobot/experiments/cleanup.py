@@ -17,7 +17,8 @@ from typing import Any
 
 from sitrobot.errors import UsageError
 from sitrobot.experiments.runner import KEY, plan, run_trials
-from sitrobot.tasks.cleanup_rescue.trial_config import ACTIONS, TrialConfig
+from sitrobot.tasks.cleanup_rescue.domain import ACTIONS
+from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig
 
 # (situation, strategy) in the order of the paper's Figure 8: independent first, test before control
 FIGURE8_CONDITIONS = (

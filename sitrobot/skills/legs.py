@@ -14,6 +14,7 @@ import numpy as np
 
 from sitrobot.adapters.prop_io import PropIO
 from sitrobot.skills.navigation import NavParams, Obstacle, PathFollower, PointFollower, UnicycleController
+from sitrobot.tasks.cleanup_rescue.domain import CONTROL_TIMESTEP_S
 from sitrobot.world.robot import ROBOT_RADIUS_M
 
 if TYPE_CHECKING:
@@ -81,7 +82,7 @@ class NavLeg:
         v, omega, _ = self.follower.step(pose, others)
         return v, omega
 
-    def step(self, physics, now: float, tolerance_m: float = 0.08, dt: float = 0.05) -> bool:
+    def step(self, physics, now: float, tolerance_m: float = 0.08, dt: float = CONTROL_TIMESTEP_S) -> bool:
         """Drive one control step; True when the point is within `tolerance_m` of the goal (then stopped).
 
         No progress for `STALL_S` means the robot is pushing against something (often the other robot,

@@ -12,16 +12,16 @@ import numpy as np
 from dm_control import mjcf
 
 from sitrobot.errors import SitrobotError
+from sitrobot.tasks.cleanup_rescue.domain import OPERATOR, ROBOT, ROLES, SEARCH_ZONE
 from sitrobot.world.arena import CleanupArena
 from sitrobot.world.props import PROP_KINDS, Prop
 from sitrobot.world.robot import WheeledManipulator
 from sitrobot.world.spawner import DEFAULT_CLEARANCE_M, Placement, spawn
 
-ROBOT_NAMES = ("autonomous", "teleoperated")
-# Start poses (x [m], y [m], yaw [rad]) in the staging area, facing the disaster area (+x).
+# Start poses (x [m], y [m], yaw [rad]) in the staging area, by role, facing the disaster area (+x).
 STAGING_POSES: dict[str, tuple[float, float, float]] = {
-    "autonomous": (-4.85, -2.85, 0.0),
-    "teleoperated": (-4.85, -4.05, 0.0),
+    ROBOT: (-4.85, -2.85, 0.0),
+    OPERATOR: (-4.85, -4.05, 0.0),
 }
 # The issue's benchmark scene: 12 objects, three of each kind.
 DEFAULT_OBJECTS: dict[str, int] = {kind: 3 for kind in PROP_KINDS}
@@ -50,19 +50,19 @@ class Scene:
     def reset(self, physics, random_state, clearance: float = DEFAULT_CLEARANCE_M) -> list[Placement]:
         """Robots at home at their STAGING_POSES; props spawned in the disaster area from random_state."""
         for name, robot in self.robots.items():
-            x, y, yaw = STAGING_POSES.get(name, STAGING_POSES[ROBOT_NAMES[0]])
+            x, y, yaw = STAGING_POSES.get(name, STAGING_POSES[ROBOT])
             quaternion = (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))
             robot.set_pose(physics, position=(x, y, 0.0), quaternion=quaternion)
             robot.set_velocity(physics, velocity=np.zeros(3), angular_velocity=np.zeros(3))
             robot.set_home(physics)
-        placements = spawn(physics, self.props, random_state, "disaster", clearance) if self.props else []
+        placements = spawn(physics, self.props, random_state, SEARCH_ZONE, clearance) if self.props else []
         physics.forward()
         return placements
 
 
 def build_scene(
     objects: Mapping[str, int] | Sequence[str] = DEFAULT_OBJECTS,
-    robots: Sequence[str] = ROBOT_NAMES,
+    robots: Sequence[str] = ROLES,
     sleep: bool = True,
 ) -> Scene:
     """The arena with the given robots and objects attached.
@@ -113,4 +113,4 @@ def warning_count(physics) -> int:
     return int(np.sum(physics.data.warning.number))
 
 
-__all__ = ["Scene", "build_scene", "ROBOT_NAMES", "STAGING_POSES", "DEFAULT_OBJECTS", "warning_count"]
+__all__ = ["Scene", "build_scene", "STAGING_POSES", "DEFAULT_OBJECTS", "warning_count"]

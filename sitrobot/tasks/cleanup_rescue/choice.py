@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from typing import Any, TextIO
 
 from sitrobot.errors import UsageError
-from sitrobot.tasks.cleanup_rescue.trial_config import ACTIONS
+from sitrobot.tasks.cleanup_rescue.domain import ACTIONS
 
 PROMPT_ATTEMPTS = 5  # wrong answers accepted before the prompt gives up
 

@@ -16,12 +16,11 @@ import mujoco
 import numpy as np
 
 from sitrobot.errors import UsageError
+from sitrobot.tasks.cleanup_rescue.domain import CATEGORIES, SEARCH_ZONE
 from sitrobot.world.arena import zone
 
 CAMERA_WIDTH, CAMERA_HEIGHT = 320, 240  # segmentation render size [px]: ~4 cm per pixel on the floor
 MIN_PIXELS = 4  # a prop covering fewer pixels is not seen
-AREA = "disaster"
-CATEGORIES = ("victim", "hazard")
 
 
 def perceive(physics, scene, mode: str) -> dict[str, int]:
@@ -35,7 +34,7 @@ def perceive(physics, scene, mode: str) -> dict[str, int]:
 
 def state_counts(physics, scene) -> dict[str, int]:
     """Props per category whose frame lies in the disaster area."""
-    area = zone(AREA)
+    area = zone(SEARCH_ZONE)
     return {c: sum(area.contains(p.position(physics)) for p in scene.props_of(c)) for c in CATEGORIES}
 
 
@@ -45,7 +44,7 @@ def camera_counts(physics, scene, width: int = CAMERA_WIDTH, height: int = CAMER
     segmentation = physics.render(height=height, width=width, camera_id=camera_id, segmentation=True)
     ids, types = segmentation[..., 0], segmentation[..., 1]
     geom_pixels = types == int(mujoco.mjtObj.mjOBJ_GEOM)
-    area = zone(AREA)
+    area = zone(SEARCH_ZONE)
     counts = dict.fromkeys(CATEGORIES, 0)
     for prop in scene.props:
         geom_ids = np.asarray(physics.bind(prop.mjcf_model.find_all("geom")).element_id).ravel()

@@ -8,8 +8,8 @@ One episode is one interaction:
 2. the autonomous robot perceives V and H (state or camera, `perception`) and chooses its action from
    the Figure 1 matrix through the situation module (`choice`);
 3. the teleoperated robot's operator chooses (max_own, or a person at a prompt);
-4. both robots execute the chosen behaviours (`sitrobot.behaviours`) physically, one control step
-   per environment step; robots that chose the same heavy object carry it together;
+4. both robots execute the chosen behaviours (`sitrobot.behaviours.make_behaviours`) physically, one
+   control step per environment step; robots that chose the same action carry a heavy object together;
 5. the episode ends when both behaviours are done (robots back at staging) or at the time limit.
 
 The outcomes come from where the objects physically ended up: a robot receives the matrix cell of the
@@ -22,9 +22,9 @@ made at the start of the episode. The reward of the last step is the autonomous 
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Any, TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
 import numpy as np
 from dm_control import composer
@@ -33,18 +33,26 @@ from dm_env import specs
 
 from sitrobot.errors import SitrobotError
 from sitrobot.tasks.cleanup_rescue.choice import Choice, choose
+from sitrobot.tasks.cleanup_rescue.domain import (
+    CATEGORIES,
+    CONTROL_TIMESTEP_S,
+    GOAL_ZONE,
+    OPERATOR,
+    PHYSICS_TIMESTEP_S,
+    ROBOT,
+)
 from sitrobot.tasks.cleanup_rescue.perception import perceive
-from sitrobot.tasks.cleanup_rescue.trial_config import ACTIONS, TrialConfig
+from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig
 from sitrobot.world.arena import zone_of
 from sitrobot.world.props import Prop
-from sitrobot.world.scene import ROBOT_NAMES, Scene, build_scene
+from sitrobot.world.scene import Scene, build_scene
 from sitrobot.world.spawner import DEFAULT_CLEARANCE_M
 
-CONTROL_TIMESTEP_S = 0.05  # behaviours run at 20 Hz: 25 physics steps of 2 ms each
-GOAL_ZONE = {"victim": "triage", "hazard": "disposal"}  # where each category must arrive
+if TYPE_CHECKING:
+    from sitrobot.behaviours.protocol import Behaviour
+
 # Free space between spawned props [m], tried in turn (the spawner's default first).
 SPAWN_CLEARANCES_M = (DEFAULT_CLEARANCE_M, 0.2, 0.12)
-ROBOT, OPERATOR = ROBOT_NAMES  # "autonomous" (row chooser), "teleoperated" (column chooser)
 
 
 @dataclass
@@ -54,11 +62,17 @@ class EpisodeState:
     clearance_m: float = 0.0  # free space the spawner kept between props [m]
     perceived: dict[str, int] = field(default_factory=dict)
     choice: Choice | None = None
-    behaviours: dict[str, Any] = field(default_factory=dict)  # robot name -> behaviour (shared if joint)
+    behaviours: dict[str, Behaviour] = field(default_factory=dict)  # robot name -> its behaviour
 
-    def unique_behaviours(self) -> list[Any]:
-        """The behaviour objects, each once (a joint carry drives both robots), autonomous first."""
-        unique: list[Any] = []
+    @property
+    def joint_carry(self) -> bool:
+        """Whether one behaviour drives both robots (they carry one object together)."""
+        robot = self.behaviours.get(ROBOT)
+        return robot is not None and robot is self.behaviours.get(OPERATOR)
+
+    def unique_behaviours(self) -> list[Behaviour]:
+        """The behaviour objects, each once (a joint carry drives both robots), the robot's first."""
+        unique: list[Behaviour] = []
         for behaviour in self.behaviours.values():
             if all(behaviour is not other for other in unique):
                 unique.append(behaviour)
@@ -71,7 +85,7 @@ class CleanupRescue(composer.Task):
     config: condition, strategy, operator, perception (its victims/hazards ranges are not used here:
         the counts are fixed per task because the props are part of the compiled model).
     victims, hazards: how many props of each category the scene holds.
-    make_behaviours: (scene, physics, {robot name: action}, joint) -> {robot name: behaviour}; default
+    make_behaviours: (scene, physics, {robot name: action}) -> {robot name: `Behaviour`}; default
         `start_behaviours` (the behaviours of `sitrobot.behaviours`).
     stdin, stdout: where the prompt operator reads and writes (default standard input / error).
     """
@@ -81,7 +95,7 @@ class CleanupRescue(composer.Task):
         config: TrialConfig,
         victims: int,
         hazards: int,
-        make_behaviours: Callable[..., dict[str, Any]] | None = None,
+        make_behaviours: Callable[[Scene, Any, Mapping[str, str]], dict[str, Behaviour]] | None = None,
         stdin: TextIO | None = None,
         stdout: TextIO | None = None,
         control_timestep: float = CONTROL_TIMESTEP_S,
@@ -96,7 +110,7 @@ class CleanupRescue(composer.Task):
         self._task_observables = {
             "time": observable.Generic(lambda physics: np.array([physics.data.time])),
         }
-        physics_timestep = float(self.scene.mjcf_model.option.timestep or 0.002)
+        physics_timestep = float(self.scene.mjcf_model.option.timestep or PHYSICS_TIMESTEP_S)
         self.set_timesteps(control_timestep=control_timestep, physics_timestep=physics_timestep)
         # A compact set: composer's updater visits every enabled observable at every physics substep, so
         # the props' positions are one (N, 3) observable rather than N. Robots' other observables
@@ -141,9 +155,8 @@ class CleanupRescue(composer.Task):
             self.config.operator, self.config.convention, stdin=self._stdin, stdout=self._stdout,
         )
         actions = {ROBOT: state.choice.robot_action, OPERATOR: state.choice.operator_action}
-        joint = self.config.condition == "dependent" and actions[ROBOT] == actions[OPERATOR]
         make = self._make_behaviours or start_behaviours
-        state.behaviours = make(self.scene, physics, actions, joint)
+        state.behaviours = make(self.scene, physics, actions)
         self.episode = state
 
     def before_step(self, physics, action, random_state):
@@ -183,13 +196,13 @@ class CleanupRescue(composer.Task):
         """Victims lying in the triage area and hazards in the disposal area, now (zone queries)."""
         return {
             f"{c}s": sum(zone_of(p.position(physics)) == GOAL_ZONE[c] for p in self.scene.props_of(c))
-            for c in ("victim", "hazard")
+            for c in CATEGORIES
         }
 
     def target(self, name: str) -> Prop | None:
         """The prop robot `name`'s behaviour went for (None before it located one, or if none was left)."""
         behaviour = self.episode.behaviours.get(name)
-        object_name = getattr(behaviour, "object_name", None)
+        object_name = behaviour.object_name if behaviour is not None else None
         return next((p for p in self.scene.props if prop_name(p) == object_name), None)
 
     def arrived(self, physics, name: str) -> bool:
@@ -214,7 +227,7 @@ class CleanupRescue(composer.Task):
         out = {}
         for key, name in (("robot", ROBOT), ("operator", OPERATOR)):
             behaviour = self.episode.behaviours.get(name)
-            reason = "" if behaviour is None else str(getattr(behaviour, "failure_reason", "") or "")
+            reason = "" if behaviour is None else behaviour.failure_reason
             if behaviour is not None and not reason and not behaviour.done:
                 reason = f"time limit ({self.config.time_limit_s:g} s) reached in state {behaviour.state!r}"
             out[key] = reason
@@ -226,23 +239,20 @@ def prop_name(prop: Prop) -> str:
     return str(prop.mjcf_model.model)
 
 
-def start_behaviours(scene: Scene, physics, actions: dict[str, str], joint: bool) -> dict[str, Any]:
-    """Each robot's behaviour for its action (`sitrobot.behaviours`), sharing one scene context.
+def start_behaviours(scene: Scene, physics, actions: Mapping[str, str]) -> dict[str, Behaviour]:
+    """Each robot's behaviour for its action, sharing one scene context ({robot name: behaviour}, in
+    the order of `actions`; a joint carry is one behaviour under both names).
 
-    A joint carry is one JointCarry object driving both robots. Otherwise each robot gets its own
-    PickCarry; the autonomous robot's comes first, so when both go for the same category it claims
-    the nearest object first and the teleoperated robot takes the next one.
+    `sitrobot.behaviours.make_behaviours` decides who carries what: the robot's action comes first, so
+    when both go for the same category of light objects it claims the nearest one and the operator's
+    robot takes the next; when both chose the same heavy category they carry one object together.
     """
-    from sitrobot.behaviours.context import BehaviourContext
-    from sitrobot.behaviours.pick_carry import PickCarry
+    from sitrobot.behaviours import BehaviourContext, make_behaviours
 
     context = BehaviourContext(scene, physics)
-    if joint:
-        from sitrobot.behaviours.joint_carry import JointCarry
-
-        carry = JointCarry(context, (ROBOT, OPERATOR), actions[ROBOT])
-        return {ROBOT: carry, OPERATOR: carry}
-    return {name: PickCarry(context, name, actions[name]) for name in (ROBOT, OPERATOR)}
+    by_robot = {name: behaviour for behaviour in make_behaviours(context, physics, actions)
+                for name in behaviour.robots}
+    return {name: by_robot[name] for name in actions}
 
 
-__all__ = ["CleanupRescue", "CONTROL_TIMESTEP_S", "GOAL_ZONE", "ACTIONS"]
+__all__ = ["CleanupRescue", "EpisodeState", "prop_name", "start_behaviours"]

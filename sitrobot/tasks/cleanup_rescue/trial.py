@@ -10,11 +10,15 @@ from __future__ import annotations
 
 import math
 import time
-from typing import Any, TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
 import numpy as np
 
+from sitrobot.tasks.cleanup_rescue.domain import OPERATOR, ROBOT
 from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig
+
+if TYPE_CHECKING:
+    from sitrobot.behaviours.protocol import Behaviour
 
 # Children of the trial's SeedSequence, by purpose (never reorder: results depend on them).
 _COUNTS, _SCENE = 0, 1
@@ -93,8 +97,6 @@ def run_trial(
 
 def trial_result(config: TrialConfig, seed: np.random.SeedSequence, task, physics) -> dict[str, Any]:
     """The JSON result of a finished (or stopped) episode."""
-    from sitrobot.tasks.cleanup_rescue.task import OPERATOR, ROBOT
-
     episode = task.episode
     choice = episode.choice
     decision = choice.decision if choice is not None else None
@@ -120,9 +122,7 @@ def trial_result(config: TrialConfig, seed: np.random.SeedSequence, task, physic
         "transformation": decision.transformation if decision is not None else None,
         "robot_action": choice.robot_action if choice else None,
         "operator_action": choice.operator_action if choice else None,
-        "joint_carry": bool(
-            config.condition == "dependent" and choice and choice.robot_action == choice.operator_action
-        ),
+        "joint_carry": episode.joint_carry,
         "targets": {
             "robot": _name(task.target(ROBOT)),
             "operator": _name(task.target(OPERATOR)),
@@ -145,11 +145,9 @@ def _name(prop) -> str | None:
     return None if prop is None else prop_name(prop)
 
 
-def _summary(behaviour) -> dict[str, Any] | None:
+def _summary(behaviour: Behaviour | None) -> dict[str, Any] | None:
     """The behaviour's own JSON summary (object, success, failure, attempts, slip, transitions)."""
-    if behaviour is None or not hasattr(behaviour, "summary"):
-        return None
-    return _strict_json(behaviour.summary())
+    return None if behaviour is None else _strict_json(behaviour.summary())
 
 
 def _strict_json(value: Any) -> Any:
@@ -171,8 +169,6 @@ def _capture(recorder, physics, task) -> None:
 
 def overlay_text(task, physics) -> dict[str, str]:
     """The heads-up lines of a trial video: situation, choices, behaviour states, outcomes so far."""
-    from sitrobot.tasks.cleanup_rescue.task import OPERATOR, ROBOT
-
     episode = task.episode
     lines = {
         "condition": task.config.condition,
@@ -189,7 +185,8 @@ def overlay_text(task, physics) -> dict[str, str]:
         lines["transformation"] = str(choice.decision.transformation)
         roles = (("robot", ROBOT, choice.robot_action), ("operator", OPERATOR, choice.operator_action))
         for key, name, action in roles:
-            state = getattr(episode.behaviours.get(name), "state", "")
+            behaviour = episode.behaviours.get(name)
+            state = behaviour.state if behaviour is not None else ""
             lines[key] = f"{action} ({state})"
         outcomes = task.outcomes(physics)
         lines["outcomes"] = f"robot {outcomes[ROBOT]:g}, operator {outcomes[OPERATOR]:g}"

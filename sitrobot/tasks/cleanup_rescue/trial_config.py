@@ -7,11 +7,10 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 from sitrobot.errors import UsageError
+from sitrobot.tasks.cleanup_rescue.domain import CONDITIONS
 
-CONDITIONS = ("independent", "dependent")
 OPERATORS = ("max_own", "prompt")
 PERCEPTIONS = ("state", "camera")
-ACTIONS = ("cleanup", "rescue")  # index 0, 1 of the Figure 1 matrices
 MAX_PER_KIND = 6  # the paper's range of victims and of hazards: 1..6 each
 
 
