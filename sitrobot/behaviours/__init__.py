@@ -7,7 +7,7 @@ robot), `joint_carry` (two robots, one heavy prop). Behaviours never know which 
 they are given an action ("cleanup" / "rescue") and a robot.
 
     context = BehaviourContext(scene, physics)          # after scene.reset(physics, random_state)
-    behaviours = make_behaviours(context, physics, {"autonomous": "cleanup", "teleoperated": "rescue"})
+    behaviours = make_behaviours(context, physics, {"robot": "cleanup", "operator": "rescue"})
     while not all(b.done for b in behaviours):           # one control step = N physics steps
         for b in behaviours:
             b.step(physics)                              # writes only its own robots' controls

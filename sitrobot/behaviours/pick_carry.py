@@ -50,7 +50,7 @@ class PickCarry(BehaviourStatus):
 
     Args:
         context: the shared scene view (`BehaviourContext(scene, physics)`).
-        robot: the robot's name (its attachment prefix, e.g. "autonomous").
+        robot: the robot's name (its attachment prefix in the scene, a role: `ROBOT` or `OPERATOR`).
         action: "cleanup" (nearest hazard -> disposal) or "rescue" (nearest victim -> triage).
         target: a prop name to handle instead of the nearest one of the action's category.
     """

@@ -11,6 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from sitrobot.tasks.cleanup_rescue.domain import ROBOT
+
 
 @dataclass(frozen=True)
 class DriveResult:
@@ -41,9 +43,9 @@ def drive_trial(v: float, omega: float, duration_s: float = 3.0, window_s: float
     """Command the twist (v [m/s], omega [rad/s]) for duration_s and measure the base's motion."""
     from sitrobot.world.scene import build_scene
 
-    scene = build_scene([], robots=("autonomous",))
+    scene = build_scene([], robots=(ROBOT,))
     physics = scene.physics()
-    robot = scene.robots["autonomous"]
+    robot = scene.robots[ROBOT]
     robot.set_pose(physics, position=(0.0, 0.0, 0.0), quaternion=(1.0, 0.0, 0.0, 0.0))
     robot.set_home(physics)
     physics.forward()

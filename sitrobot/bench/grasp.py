@@ -18,7 +18,7 @@ import time
 import numpy as np
 
 from sitrobot.errors import SitrobotError
-from sitrobot.tasks.cleanup_rescue.domain import PHYSICS_STEPS_PER_CONTROL_STEP, destination
+from sitrobot.tasks.cleanup_rescue.domain import OPERATOR, PHYSICS_STEPS_PER_CONTROL_STEP, ROBOT, destination
 
 TIME_LIMIT_S = 150.0  # [s] simulated; a behaviour still running then counts as failed
 
@@ -71,14 +71,13 @@ def run_trial(kind: str, index: int, seed: np.random.SeedSequence) -> list[dict]
     scene.reset(physics, rng)
     context = BehaviourContext(scene, physics)
     if kind == "pickup":
-        behaviours = [PickCarry(context, "autonomous", "cleanup"),
-                      PickCarry(context, "teleoperated", "rescue")]
+        behaviours = [PickCarry(context, ROBOT, "cleanup"), PickCarry(context, OPERATOR, "rescue")]
     elif kind == "joint":
         action = "cleanup" if index % 2 == 0 else "rescue"
-        behaviours = [JointCarry(context, ("autonomous", "teleoperated"), action)]
+        behaviours = [JointCarry(context, (ROBOT, OPERATOR), action)]
     else:
         action = "cleanup" if index % 2 == 0 else "rescue"
-        behaviours = [PickCarry(context, "autonomous", action)]
+        behaviours = [PickCarry(context, ROBOT, action)]
     wall = _run(scene, physics, behaviours)
     records = [_record(scene, physics, b, kind) for b in behaviours]
     for k, record in enumerate(records):  # warnings are the scene's: counted on its first record

@@ -19,6 +19,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from sitrobot.errors import SitrobotError
+from sitrobot.tasks.cleanup_rescue.domain import ROLES
 from sitrobot.world.assets import model_path
 from sitrobot.world.props import Prop
 from sitrobot.world.robot import ARM_JOINTS, GRIPPER_CLOSED, GRIPPER_OPEN
@@ -83,7 +84,7 @@ def lift_trial(kind: str, n_robots: int = 1, mass_kg: float | None = None, lift_
 
     if n_robots not in (1, 2):
         raise SitrobotError(f"a lift trial uses 1 or 2 robots, got {n_robots}")
-    scene = build_scene([], robots=("autonomous", "teleoperated")[:n_robots], sleep=False)
+    scene = build_scene([], robots=ROLES[:n_robots], sleep=False)
     prop = Prop(kind=kind, name="load", mass_kg=mass_kg)
     scene.arena.add_free_entity(prop)
     scene.props.append(prop)

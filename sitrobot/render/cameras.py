@@ -11,7 +11,7 @@ never changed by recording a video. Camera specifications:
                     it: the first robot of sitrobot's scene), 3 m away, 30 degrees down, turning
                     smoothly with the robot's heading
     "follow:BODY"   the same, following the body named BODY (or "BODY/", a composer attachment, or
-                    ".../BODY"), e.g. follow:teleoperated
+                    ".../BODY"), e.g. follow:operator
     NAME            the model camera NAME (or ".../NAME"); an unknown name lists the model's cameras
 
 Quality presets (facts.md: default shadows + 4x multisampling render ~7x slower on a CPU):

@@ -1,6 +1,6 @@
 """The wheeled mobile manipulator as a dm_control composer Entity (model: models/wheeled_manipulator).
 
-Attach it twice with different names (`WheeledManipulator(name="autonomous")`): PyMJCF prefixes every
+Attach it twice with different names (`WheeledManipulator(name="operator")`): PyMJCF prefixes every
 element with `<name>/`, so the same MJCF names (below) serve both robots. The MJCF's free joint and
 `home` keyframe are removed on load because PyMJCF only allows a free joint at the top level: the arena
 adds one to the attachment frame (`arena.add_free_entity(robot)`), and `set_home` puts the joints at
@@ -16,6 +16,7 @@ from dm_control import composer, mjcf
 from dm_control.composer.observation import observable
 
 from sitrobot.errors import SitrobotError
+from sitrobot.tasks.cleanup_rescue.domain import OPERATOR, ROBOT
 from sitrobot.world.assets import model_path
 
 WHEEL_RADIUS_M = 0.08  # [m] wheel radius (models/wheeled_manipulator README)
@@ -34,8 +35,8 @@ GRIPPER_ACTUATOR = "gripper"
 
 # Robot colours (rgba) by role: the chassis and arm links are painted with it.
 ROBOT_COLOURS: dict[str, tuple[float, float, float, float]] = {
-    "autonomous": (0.15, 0.35, 0.85, 1.0),
-    "teleoperated": (0.85, 0.3, 0.65, 1.0),
+    ROBOT: (0.15, 0.35, 0.85, 1.0),
+    OPERATOR: (0.85, 0.3, 0.65, 1.0),
 }
 
 
@@ -90,8 +91,9 @@ class WheeledManipulator(composer.Entity):
     parallel-jaw gripper. Controls (physics.bind(robot.actuators).ctrl): left, right wheel [rad/s],
     arm_yaw, shoulder, elbow, wrist_pitch, wrist_roll [rad], gripper [m, mean finger opening]."""
 
-    def _build(self, name: str = "robot", rgba: Sequence[float] | None = None) -> None:
-        """name: the attachment prefix ("autonomous", "teleoperated"); rgba: paint colour, default by role."""
+    def _build(self, name: str = ROBOT, rgba: Sequence[float] | None = None) -> None:
+        """name: the attachment prefix, a role of the domain (`ROBOT`, `OPERATOR`) for the scene's
+        colours; rgba: paint colour, default by role."""
         if "/" in name or not name:
             raise SitrobotError(f"robot name must be non-empty without '/': {name!r}")
         self._mjcf_root = mjcf.from_path(str(model_path("wheeled_manipulator", "wheeled_manipulator.xml")))

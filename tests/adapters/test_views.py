@@ -12,7 +12,7 @@ def _pairs(physics) -> set[frozenset[int]]:
 
 
 def test_views_follow_the_physics_and_the_contact_table_is_rebuilt_after_each_step():
-    scene = build_scene(["hazard_light", "victim_heavy"], robots=("autonomous",))
+    scene = build_scene(["hazard_light", "victim_heavy"], robots=("robot",))
     physics = scene.physics()
     scene.reset(physics, np.random.default_rng(5))
     views = DataViews(physics)

@@ -16,7 +16,7 @@ from sitrobot.world.arena import ZONES
 from sitrobot.world.scene import STAGING_POSES, build_scene
 
 
-def scene_of(kinds, seed, robots=("autonomous", "teleoperated")):
+def scene_of(kinds, seed, robots=("robot", "operator")):
     scene = build_scene(kinds, robots=robots)
     physics = scene.physics()
     scene.reset(physics, np.random.default_rng(seed))
@@ -46,9 +46,9 @@ def at_staging(physics, context, robot, tolerance=0.3):
 @pytest.mark.parametrize(("kind", "action", "zone"), [("hazard_light", "cleanup", "disposal"),
                                                       ("victim_light", "rescue", "triage")])
 def test_pickup_carry_drop_return_of_a_light_prop(kind, action, zone):
-    scene, physics = scene_of([kind], seed=11, robots=("autonomous",))
+    scene, physics = scene_of([kind], seed=11, robots=("robot",))
     context = BehaviourContext(scene, physics)
-    behaviour = PickCarry(context, "autonomous", action)
+    behaviour = PickCarry(context, "robot", action)
     run(physics, [behaviour])
     assert behaviour.success, behaviour.summary()
     assert behaviour.object_name == f"{kind}_0"
@@ -57,14 +57,14 @@ def test_pickup_carry_drop_return_of_a_light_prop(kind, action, zone):
     states = [t["to"] for t in behaviour.summary()["transitions"]]
     assert states == ["go_to", "pre_grasp", "grasp", "lift", "transport", "place", "release", "retreat",
                       "return", "done"]
-    assert at_staging(physics, context, "autonomous")
+    assert at_staging(physics, context, "robot")
     assert np.sum(physics.data.warning.number) == 0
 
 
 def test_joint_carry_of_a_heavy_prop():
     scene, physics = scene_of(["hazard_heavy"], seed=5)
     context = BehaviourContext(scene, physics)
-    behaviours = make_behaviours(context, physics, {"autonomous": "cleanup", "teleoperated": "cleanup"})
+    behaviours = make_behaviours(context, physics, {"robot": "cleanup", "operator": "cleanup"})
     assert len(behaviours) == 1 and isinstance(behaviours[0], JointCarry)
     carry = behaviours[0]
     run(physics, behaviours)
@@ -73,14 +73,14 @@ def test_joint_carry_of_a_heavy_prop():
     assert carry.max_slip_m < 0.01
     # lowered and released in step: one release transition for the pair
     assert [t["to"] for t in carry.summary()["transitions"]].count("release") == 1
-    assert at_staging(physics, context, "autonomous") and at_staging(physics, context, "teleoperated")
+    assert at_staging(physics, context, "robot") and at_staging(physics, context, "operator")
 
 
 def test_a_lone_robot_fails_on_a_heavy_prop_gives_up_and_returns():
-    scene, physics = scene_of(["victim_heavy"], seed=2, robots=("autonomous",))
+    scene, physics = scene_of(["victim_heavy"], seed=2, robots=("robot",))
     start = physics.bind(scene.props[0].body).xpos.copy()
     context = BehaviourContext(scene, physics)
-    behaviour = PickCarry(context, "autonomous", "rescue")
+    behaviour = PickCarry(context, "robot", "rescue")
     run(physics, [behaviour])
     assert behaviour.success is False
     assert behaviour.failure_reason.startswith("lift: the object did not leave the floor (victim_heavy_0)")
@@ -88,16 +88,16 @@ def test_a_lone_robot_fails_on_a_heavy_prop_gives_up_and_returns():
     assert "transport" not in [t["to"] for t in transitions]  # it never got it off the floor
     assert behaviour.attempts == BehaviourParams().grasp_attempts  # bounded retries, then gave up
     assert [t["to"] for t in transitions][-3:] == ["retreat", "return", "done"]
-    assert at_staging(physics, context, "autonomous")
+    assert at_staging(physics, context, "robot")
     # tipped at most: still in the disaster area, near where it was
     end = physics.bind(scene.props[0].body).xpos
     assert np.hypot(*(end - start)[:2]) < 0.3 and ZONES["disaster"].contains(end)
 
 
 def test_a_state_timeout_is_a_failure_with_its_reason_then_the_robot_returns():
-    scene, physics = scene_of(["hazard_light"], seed=4, robots=("autonomous",))
+    scene, physics = scene_of(["hazard_light"], seed=4, robots=("robot",))
     context = BehaviourContext(scene, physics, BehaviourParams(go_to_s=2.0))
-    behaviour = PickCarry(context, "autonomous", "cleanup")
+    behaviour = PickCarry(context, "robot", "cleanup")
     run(physics, [behaviour])
     assert behaviour.success is False
     assert behaviour.failure_reason == "go_to: could not reach the object (hazard_light_0)"
@@ -108,9 +108,9 @@ def test_a_state_timeout_is_a_failure_with_its_reason_then_the_robot_returns():
 
 
 def test_nothing_to_pick_up_fails_in_locate():
-    scene, physics = scene_of(["victim_light"], seed=1, robots=("autonomous",))
+    scene, physics = scene_of(["victim_light"], seed=1, robots=("robot",))
     context = BehaviourContext(scene, physics)
-    behaviour = PickCarry(context, "autonomous", "cleanup")
+    behaviour = PickCarry(context, "robot", "cleanup")
     run(physics, [behaviour], limit_s=10.0)
     assert behaviour.failure_reason == "locate: no hazard left to pick up"
     assert behaviour.object_name is None and behaviour.success is False
@@ -119,7 +119,7 @@ def test_nothing_to_pick_up_fails_in_locate():
 def test_same_light_action_gives_two_behaviours_on_different_props():
     scene, physics = scene_of(["hazard_light", "hazard_light"], seed=3)
     context = BehaviourContext(scene, physics)
-    behaviours = make_behaviours(context, physics, {"autonomous": "cleanup", "teleoperated": "cleanup"})
+    behaviours = make_behaviours(context, physics, {"robot": "cleanup", "operator": "cleanup"})
     assert [type(b) for b in behaviours] == [PickCarry, PickCarry]
     for b in behaviours:
         b.step(physics)
@@ -127,9 +127,9 @@ def test_same_light_action_gives_two_behaviours_on_different_props():
 
 
 def test_bad_names_are_refused():
-    scene, physics = scene_of(["hazard_light"], seed=0, robots=("autonomous",))
+    scene, physics = scene_of(["hazard_light"], seed=0, robots=("robot",))
     context = BehaviourContext(scene, physics)
     with pytest.raises(SitrobotError, match="unknown behaviour 'tidy'; known: cleanup, rescue"):
-        PickCarry(context, "autonomous", "tidy")
+        PickCarry(context, "robot", "tidy")
     with pytest.raises(SitrobotError, match="no robot named 'r2'"):
         make_behaviours(context, physics, {"r2": "cleanup"})

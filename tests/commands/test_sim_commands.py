@@ -64,6 +64,6 @@ def test_view_says_plainly_that_it_needs_a_display(capsys, monkeypatch):
 def test_view_json_lists_the_scene(capsys):
     assert main(["view", "--json", "--victims", "1", "--hazards", "1"]) == 0
     scene = json.loads(capsys.readouterr().out)
-    assert scene["robots"] == ["autonomous", "teleoperated"]
+    assert scene["robots"] == ["robot", "operator"]
     expected = ["hazard_heavy_0", "hazard_light_0", "victim_heavy_0", "victim_light_0"]
     assert sorted(scene["objects"]) == expected

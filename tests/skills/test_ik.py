@@ -17,7 +17,7 @@ from sitrobot.world.scene import build_scene
 @pytest.fixture(scope="module")
 def parked():
     """A robot placed (set-up, before any trial) so that a light hazard's handle_1 is 0.52 m ahead."""
-    scene = build_scene(["hazard_light"], robots=("autonomous",))
+    scene = build_scene(["hazard_light"], robots=("robot",))
     physics = scene.physics()
     scene.reset(physics, np.random.default_rng(3))
     prop = PropIO(physics, scene.props[0])
@@ -25,10 +25,10 @@ def parked():
     outward = handle[:2, 0] / np.linalg.norm(handle[:2, 0])
     base_xy = handle[:2, 3] + 0.52 * outward
     yaw = math.atan2(-outward[1], -outward[0])
-    scene.robots["autonomous"].set_pose(physics, position=(*base_xy, 0.0),
+    scene.robots["robot"].set_pose(physics, position=(*base_xy, 0.0),
                                         quaternion=(math.cos(yaw / 2), 0, 0, math.sin(yaw / 2)))
     physics.forward()
-    return scene, physics, RobotIO(physics, scene.robots["autonomous"]), prop
+    return scene, physics, RobotIO(physics, scene.robots["robot"]), prop
 
 
 def test_ik_solution_puts_the_grasp_site_on_the_handle(parked):

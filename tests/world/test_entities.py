@@ -25,16 +25,16 @@ def scene_and_physics():
 def test_two_robots_with_prefixes_and_distinct_colours(scene_and_physics):
     scene, physics = scene_and_physics
     names = [physics.model.actuator(i).name for i in range(physics.model.nu)]
-    for role in ("autonomous", "teleoperated"):
+    for role in ("robot", "operator"):
         assert f"{role}/left_wheel" in names and f"{role}/gripper" in names
         assert physics.model.site(f"{role}/grasp_site").id >= 0
         np.testing.assert_allclose(physics.named.model.mat_rgba[f"{role}/paint"], ROBOT_COLOURS[role])
-    assert not np.allclose(*[ROBOT_COLOURS[r] for r in ("autonomous", "teleoperated")])
+    assert not np.allclose(*[ROBOT_COLOURS[r] for r in ("robot", "operator")])
 
 
 def test_robot_observables(scene_and_physics):
     scene, physics = scene_and_physics
-    robot = scene.robots["teleoperated"]
+    robot = scene.robots["operator"]
     obs = robot.observables
     x, y, yaw = robot.base_pose(physics)
     np.testing.assert_allclose(obs.base_position(physics)[:2], (x, y), atol=1e-9)
@@ -49,7 +49,7 @@ def test_robot_observables(scene_and_physics):
 
 def test_robot_drive_helper_sets_wheel_speeds(scene_and_physics):
     scene, physics = scene_and_physics
-    robot = scene.robots["autonomous"]
+    robot = scene.robots["robot"]
     robot.drive(physics, 0.4, 0.0)
     np.testing.assert_allclose(physics.bind(robot.wheel_actuators).ctrl, [5.0, 5.0])
     robot.drive(physics, 0.0, 1.0)
@@ -59,11 +59,11 @@ def test_robot_drive_helper_sets_wheel_speeds(scene_and_physics):
 
 
 def test_finger_contacts_report_the_squeeze_on_a_handle():
-    scene = build_scene([], robots=("autonomous",), sleep=False)
+    scene = build_scene([], robots=("robot",), sleep=False)
     prop = Prop(kind="hazard_light", name="load")
     scene.arena.add_free_entity(prop)
     physics = scene.physics()
-    robot = scene.robots["autonomous"]
+    robot = scene.robots["robot"]
     grasp = np.array(top_grasp_arm_pose(0.55, 0.20))
     handle = np.array(physics.bind(prop.handle_sites[0]).pos)
     prop.set_pose(physics, position=(0.55 + handle[0], 0.0, 0.0), quaternion=(0.0, 0.0, 0.0, 1.0))

@@ -14,8 +14,8 @@ from __future__ import annotations
 
 from sitrobot.situation.figure1 import ACTIONS, CONDITIONS
 
-ROBOT = "autonomous"  # the autonomous robot: the row chooser
-OPERATOR = "teleoperated"  # the teleoperated robot: its operator is the column chooser
+ROBOT = "robot"  # the autonomous robot: the row chooser
+OPERATOR = "operator"  # the teleoperated robot: its operator is the column chooser
 ROLES: tuple[str, str] = (ROBOT, OPERATOR)
 
 CATEGORIES: tuple[str, str] = ("victim", "hazard")

@@ -40,6 +40,7 @@ from sitrobot.tasks.cleanup_rescue.domain import (
     OPERATOR,
     PHYSICS_TIMESTEP_S,
     ROBOT,
+    ROLES,
 )
 from sitrobot.tasks.cleanup_rescue.perception import perceive
 from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig
@@ -222,15 +223,15 @@ class CleanupRescue(composer.Task):
         }
 
     def failures(self) -> dict[str, str]:
-        """Each robot's behaviour failure reason ("" when none); a behaviour still running when the
+        """Each role's behaviour failure reason ("" when none); a behaviour still running when the
         episode ended was cut off by the time limit."""
         out = {}
-        for key, name in (("robot", ROBOT), ("operator", OPERATOR)):
+        for name in ROLES:
             behaviour = self.episode.behaviours.get(name)
             reason = "" if behaviour is None else behaviour.failure_reason
             if behaviour is not None and not reason and not behaviour.done:
                 reason = f"time limit ({self.config.time_limit_s:g} s) reached in state {behaviour.state!r}"
-            out[key] = reason
+            out[name] = reason
         return out
 
 

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any, TextIO
 
 import numpy as np
 
-from sitrobot.tasks.cleanup_rescue.domain import OPERATOR, ROBOT
+from sitrobot.tasks.cleanup_rescue.domain import OPERATOR, ROBOT, ROLES
 from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig
 
 if TYPE_CHECKING:
@@ -123,18 +123,12 @@ def trial_result(config: TrialConfig, seed: np.random.SeedSequence, task, physic
         "robot_action": choice.robot_action if choice else None,
         "operator_action": choice.operator_action if choice else None,
         "joint_carry": episode.joint_carry,
-        "targets": {
-            "robot": _name(task.target(ROBOT)),
-            "operator": _name(task.target(OPERATOR)),
-        },
+        "targets": {name: _name(task.target(name)) for name in ROLES},
         "delivered": task.delivered(physics),
-        "arrived": {"robot": task.arrived(physics, ROBOT), "operator": task.arrived(physics, OPERATOR)},
-        "outcome": {"robot": outcomes[ROBOT], "operator": outcomes[OPERATOR]},
+        "arrived": {name: task.arrived(physics, name) for name in ROLES},
+        "outcome": {name: outcomes[name] for name in ROLES},
         "failures": task.failures(),
-        "behaviours": {
-            "robot": _summary(behaviours.get(ROBOT)),
-            "operator": _summary(behaviours.get(OPERATOR)),
-        },
+        "behaviours": {name: _summary(behaviours.get(name)) for name in ROLES},
         "sim_time_s": float(physics.data.time),
     }
 
@@ -183,11 +177,10 @@ def overlay_text(task, physics) -> dict[str, str]:
         lines["alpha_R, beta"] = f"{_fmt(alpha)}, {_fmt(beta)}"
         lines["area"] = str(choice.decision.area)
         lines["transformation"] = str(choice.decision.transformation)
-        roles = (("robot", ROBOT, choice.robot_action), ("operator", OPERATOR, choice.operator_action))
-        for key, name, action in roles:
+        for name, action in ((ROBOT, choice.robot_action), (OPERATOR, choice.operator_action)):
             behaviour = episode.behaviours.get(name)
             state = behaviour.state if behaviour is not None else ""
-            lines[key] = f"{action} ({state})"
+            lines[name] = f"{action} ({state})"
         outcomes = task.outcomes(physics)
         lines["outcomes"] = f"robot {outcomes[ROBOT]:g}, operator {outcomes[OPERATOR]:g}"
     return lines

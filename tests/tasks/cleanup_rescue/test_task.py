@@ -44,13 +44,13 @@ def test_outcomes_follow_where_the_target_lies():
     physics = env.physics
     choice = task.episode.choice
     assert (choice.robot_action, choice.operator_action) == ("cleanup", "rescue")  # H=2 vs V/2; V=3 vs H/2
-    assert task.outcomes(physics) == {"autonomous": 0.0, "teleoperated": 0.0}
-    robot_target = task.target("autonomous")
-    assert robot_target.category == "hazard" and task.target("teleoperated").category == "victim"
+    assert task.outcomes(physics) == {"robot": 0.0, "operator": 0.0}
+    robot_target = task.target("robot")
+    assert robot_target.category == "hazard" and task.target("operator").category == "victim"
     robot_target.set_pose(physics, position=(*zone("disposal").center, 0.0))
     physics.forward()
     assert task.delivered(physics) == {"victims": 0, "hazards": 1}
-    assert task.outcomes(physics) == {"autonomous": choice.cell()[0], "teleoperated": 0.0}
+    assert task.outcomes(physics) == {"robot": choice.cell()[0], "operator": 0.0}
 
 
 def test_the_reward_is_the_robots_outcome_at_the_last_step():
@@ -63,6 +63,6 @@ def test_the_reward_is_the_robots_outcome_at_the_last_step():
         timestep = env.step(np.zeros(0))
         rewards.append(timestep.reward)
     assert len(rewards) == 10 and rewards[:-1] == [0.0] * 9
-    assert rewards[-1] == task.outcomes(env.physics)["autonomous"] == 0.0  # nothing delivered in 0.5 s
+    assert rewards[-1] == task.outcomes(env.physics)["robot"] == 0.0  # nothing delivered in 0.5 s
     assert timestep.discount == 1.0  # truncated by the time limit, not terminated
     assert task.failures()["robot"].startswith("time limit (0.5 s) reached in state")
