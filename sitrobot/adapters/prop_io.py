@@ -56,10 +56,6 @@ class PropIO:
         site = self.handle_site_ids[handle]
         return pose_matrix(self.views.site_xpos[site], self.views.site_xmat[site])
 
-    def tilt(self, physics) -> float:
-        """Angle [rad] between the prop's z axis and the vertical."""
-        return math.acos(max(-1.0, min(1.0, float(self.views.xmat[self.body_id][8]))))
-
     def supported(self, physics, holders: np.ndarray) -> bool:
         """Whether any geom of the prop touches a geom not in `holders` (the grippers holding it):
         the floor, a wall, another prop or a robot's body. False means the prop is lifted."""

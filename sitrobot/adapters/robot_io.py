@@ -17,40 +17,36 @@ import numpy as np
 from sitrobot.adapters.views import DataViews
 from sitrobot.skills.ik import ArmIK, pose_matrix
 from sitrobot.skills.navigation import DriveGeometry
-from sitrobot.world.assets import model_path
-from sitrobot.world.robot import (
-    ARM_JOINTS,
-    GRIPPER_CLOSED,
-    GRIPPER_OPEN,
-    MAX_WHEEL_SPEED,
-    TRACK_M,
-    WHEEL_RADIUS_M,
-)
-
-DRIVE = DriveGeometry(WHEEL_RADIUS_M, TRACK_M, MAX_WHEEL_SPEED)
-# The arm folded over the base (the model's `home` keyframe), used while driving empty.
-STOW_POSE = np.array([0.0, -0.6, 2.4, 1.2, 0.0])
+from sitrobot.world.robot import WHEELED_MANIPULATOR, RobotSpec
 
 
 @functools.cache
-def robot_only_model() -> mujoco.MjModel:
-    """The robot's MJCF compiled alone (free base, wheels, arm, fingers), shared by every ArmIK."""
-    return mujoco.MjModel.from_xml_path(str(model_path("wheeled_manipulator", "wheeled_manipulator.xml")))
+def robot_only_model(path: str) -> mujoco.MjModel:
+    """A robot's MJCF compiled alone (free base, wheels, arm, fingers), shared by every ArmIK of it."""
+    return mujoco.MjModel.from_xml_path(path)
 
 
-def make_arm_ik() -> ArmIK:
-    """mink IK on the robot-only model: base, wheels and fingers frozen, posture pulled toward a
-    forward-reaching arm (elbow up) so solutions stay on one branch."""
-    return ArmIK(robot_only_model(), "grasp_site", ARM_JOINTS, "base", posture=(0.0, 0.8, 1.2, 1.2, 0.0))
+def make_arm_ik(spec: RobotSpec = WHEELED_MANIPULATOR) -> ArmIK:
+    """mink IK on the robot-only model: base, wheels and fingers frozen, posture pulled toward the
+    spec's `ik_posture` so solutions stay on one branch."""
+    model = robot_only_model(str(spec.model_path))
+    return ArmIK(model, spec.grasp_site, spec.arm_joints, spec.base_body, posture=spec.ik_posture)
 
 
 class RobotIO:
-    """Indices of one robot (a `WheeledManipulator` entity) in `physics`; reads and writes its state
-    through `views` (the physics' `DataViews`, shared by everything built for that physics)."""
+    """Indices of one robot (a composer entity with a `spec` and the parts `WheeledManipulator` names:
+    base, grasp site, arm, finger and wheel joints and actuators, gripper) in `physics`; reads and writes
+    its state through `views` (the physics' `DataViews`, shared by everything built for that physics).
+    The robot's numbers (drive, gripper commands, stow pose, radius, IK model) come from its spec."""
 
     def __init__(self, physics, robot, views: DataViews | None = None):
         self.robot = robot
         self.name = robot.mjcf_model.model
+        spec: RobotSpec = robot.spec
+        self.spec = spec
+        self.drive_geometry = DriveGeometry(spec.wheel_radius_m, spec.track_m, spec.max_wheel_speed_rad_s)
+        self.radius_m = spec.radius_m  # [m] the disc bounding the base
+        self.stow_pose = np.array(spec.stow_pose, dtype=float)  # [rad] the arm folded, while driving empty
         bind = physics.bind
         self.base_id = int(bind(robot.base).element_id)
         self.site_id = int(bind(robot.grasp_site).element_id)
@@ -62,11 +58,8 @@ class RobotIO:
         self.pad_geoms = np.array(bind(robot.finger_geoms).element_id, dtype=int).ravel()
         # every geom of this robot (for contact filtering), and those of its gripper (palm + pads)
         self.geoms = np.array(bind(robot.mjcf_model.find_all("geom")).element_id, dtype=int).ravel()
-        gripper_body = robot.mjcf_model.find("body", "gripper")
-        self.gripper_geoms = np.array(
-            bind(gripper_body.find_all("geom")).element_id, dtype=int
-        ).ravel()
-        self.ik = make_arm_ik()
+        self.gripper_geoms = np.array(bind(robot.gripper_body.find_all("geom")).element_id, dtype=int).ravel()
+        self.ik = make_arm_ik(spec)
         self.views = views if views is not None else DataViews(physics)  # one shared per scene is cheaper
         self.twist = (0.0, 0.0)  # the last commanded (v [m/s], omega [rad/s])
 
@@ -80,10 +73,6 @@ class RobotIO:
     def base_matrix(self, physics) -> np.ndarray:
         """4x4 world pose of the base body."""
         return pose_matrix(self.views.xpos[self.base_id], self.views.xmat[self.base_id])
-
-    def base_tilt(self, physics) -> float:
-        """Angle [rad] between the base's z axis and the world's (0 when upright)."""
-        return math.acos(max(-1.0, min(1.0, float(self.views.xmat[self.base_id][8]))))
 
     def arm_q(self, physics) -> np.ndarray:
         return self.views.qpos[self.arm_qpos]
@@ -115,7 +104,7 @@ class RobotIO:
             v = self.twist[0] + min(max(v - self.twist[0], -dv), dv)
             omega = self.twist[1] + min(max(omega - self.twist[1], -dw), dw)
         self.twist = (v, omega)
-        left, right = DRIVE.wheel_speeds(v, omega)
+        left, right = self.drive_geometry.wheel_speeds(v, omega)
         ctrl, wheels = self.views.ctrl, self.wheel_ctrl
         ctrl[wheels[0]], ctrl[wheels[1]] = left, right
 
@@ -131,7 +120,7 @@ class RobotIO:
         return self.views.ctrl[self.arm_ctrl]
 
     def open_gripper(self, physics) -> None:
-        self.views.ctrl[self.gripper_ctrl] = GRIPPER_OPEN
+        self.views.ctrl[self.gripper_ctrl] = self.spec.gripper_open_m
 
     def close_gripper(self, physics) -> None:
-        self.views.ctrl[self.gripper_ctrl] = GRIPPER_CLOSED
+        self.views.ctrl[self.gripper_ctrl] = self.spec.gripper_closed_m

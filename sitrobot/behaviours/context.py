@@ -19,7 +19,6 @@ from sitrobot.errors import SitrobotError
 from sitrobot.skills.planner import Disc, GridPlanner
 from sitrobot.tasks.cleanup_rescue.domain import ACTION_CATEGORY, GOAL_ZONE, destination
 from sitrobot.world.arena import FLOOR_HALF_EXTENTS, ZONES, Zone
-from sitrobot.world.robot import ROBOT_RADIUS_M
 
 
 @dataclass(frozen=True)
@@ -114,7 +113,7 @@ class BehaviourContext:
         for name, io in self.robots.items():
             if name not in exclude_robots:
                 x, y, _ = io.base_pose(physics)
-                discs.append(Disc(x, y, ROBOT_RADIUS_M))
+                discs.append(Disc(x, y, io.radius_m))
         return rects, discs
 
     def drop_point(self, physics, zone: Zone, start: np.ndarray, footprint_m: float) -> np.ndarray:

@@ -15,7 +15,6 @@ import math
 import numpy as np
 
 from sitrobot.adapters.prop_io import PropIO
-from sitrobot.adapters.robot_io import STOW_POSE
 from sitrobot.behaviours.context import BehaviourContext
 from sitrobot.behaviours.pick_carry import GRASP_GAP_MIN_M, state_specs
 from sitrobot.skills.arm import move_joints, track_arm
@@ -30,7 +29,6 @@ from sitrobot.skills.navigation import (
 )
 from sitrobot.skills.state_machine import BehaviourStatus, StateMachine
 from sitrobot.tasks.cleanup_rescue.domain import CONTROL_TIMESTEP_S
-from sitrobot.world.robot import ROBOT_RADIUS_M
 
 # [m/s^2], [rad/s^2] limits on the pair's twist while carrying; a robot 0.78 m off the pair's centre
 # then sees at most 0.3 + 0.3 x 0.78 = 0.53 m/s^2
@@ -198,7 +196,7 @@ class JointCarry(BehaviourStatus):
         handles = [self.prop.handle_matrix(physics, k) for k in (0, 1)]
         side = handles[0][:2, 1] / max(float(np.hypot(*handles[0][:2, 1])), 1e-9)  # the prop's y axis
         rects, _ = self.context.obstacles(physics, exclude_props=(self.prop.name,))
-        occupied = self.context.planner.occupancy(rects, [], ROBOT_RADIUS_M)
+        occupied = self.context.planner.occupancy(rects, [], max(a.io.radius_m for a in self.arms))
         options = []
         for sign in (1.0, -1.0):
             n = sign * side  # robots stand on this side, facing -n
@@ -216,7 +214,7 @@ class JointCarry(BehaviourStatus):
 
     def _go_to(self, physics, now: float) -> None:
         for arm in self.arms:
-            arm.q, _ = move_joints(physics, arm.io, STOW_POSE, arm.q, self._max_step)
+            arm.q, _ = move_joints(physics, arm.io, arm.io.stow_pose, arm.q, self._max_step)
             arm.io.open_gripper(physics)
             arm.park.step(physics, now, self.dt)
         if all(a.park.done for a in self.arms):
@@ -315,7 +313,7 @@ class JointCarry(BehaviourStatus):
         centre, heading, offsets, _ = frame if frame is not None else self._pair_frame(physics)
         forward = np.array([math.cos(heading), math.sin(heading)])
         ahead = max(0.0, float(np.dot(self.prop.position(physics)[:2] - centre, forward)))
-        half_width = 0.5 * abs(offsets[0] - offsets[1]) + ROBOT_RADIUS_M
+        half_width = 0.5 * abs(offsets[0] - offsets[1]) + max(a.io.radius_m for a in self.arms)
         offset = 0.5 * ahead
         radius = math.hypot(max(offset, ahead + self.prop.half_y - offset), half_width)
         return centre + offset * forward, radius, offset
@@ -456,11 +454,11 @@ class JointCarry(BehaviourStatus):
     def _return(self, physics, now: float) -> None:
         for arm in self.arms:
             io = arm.io
-            arm.q, _ = move_joints(physics, io, STOW_POSE, arm.q, self._max_step)
+            arm.q, _ = move_joints(physics, io, io.stow_pose, arm.q, self._max_step)
             io.open_gripper(physics)
             x, y, yaw = self.context.staging[io.name]
             if arm.leg is None:
-                arm.leg = NavLeg(self.context, io.name, (x, y), ROBOT_RADIUS_M,
+                arm.leg = NavLeg(self.context, io.name, (x, y), io.radius_m,
                                  speed_m_s=self.params.drive_speed_m_s)
                 arm.home_done = False
             if arm.home_done:

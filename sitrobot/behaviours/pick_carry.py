@@ -15,7 +15,6 @@ import math
 import numpy as np
 
 from sitrobot.adapters.prop_io import PropIO
-from sitrobot.adapters.robot_io import STOW_POSE
 from sitrobot.behaviours.context import BehaviourContext
 from sitrobot.skills.arm import move_joints, track_arm
 from sitrobot.skills.grasp import SlipMonitor, grasp_target, lifted
@@ -23,7 +22,6 @@ from sitrobot.skills.legs import CarryLeg, NavLeg, ParkManeuver
 from sitrobot.skills.navigation import NavParams, UnicycleController, park_pose, wrap_angle
 from sitrobot.skills.state_machine import STATES, BehaviourStatus, StateMachine, StateSpec
 from sitrobot.tasks.cleanup_rescue.domain import CONTROL_TIMESTEP_S
-from sitrobot.world.robot import ROBOT_RADIUS_M
 
 GRASP_GAP_MIN_M = 0.02  # [m] a gap below this after closing means the fingers missed the 3 cm bar
 
@@ -185,7 +183,7 @@ class PickCarry(BehaviourStatus):
         """The handle to grasp and the park pose for it: of the two outward approaches, the one whose
         base footprint is free of other props and walls, nearest to the robot."""
         rects, _ = self.context.obstacles(physics, exclude_props=(self.prop.name,))
-        occupied = self.context.planner.occupancy(rects, [], ROBOT_RADIUS_M)
+        occupied = self.context.planner.occupancy(rects, [], self.io.radius_m)
         options = []
         for handle in (0, 1):
             h = self.prop.handle_matrix(physics, handle)
@@ -200,7 +198,7 @@ class PickCarry(BehaviourStatus):
         return handle, park
 
     def _go_to(self, physics, now: float) -> None:
-        self._q, _ = move_joints(physics, self.io, STOW_POSE, self._q, self._max_step)
+        self._q, _ = move_joints(physics, self.io, self.io.stow_pose, self._q, self._max_step)
         self.io.open_gripper(physics)
         if self._park_move.step(physics, now, self.dt):
             pose = self.io.base_pose(physics)
@@ -294,7 +292,7 @@ class PickCarry(BehaviourStatus):
             start = self.prop.position(physics)
             radius = math.hypot(self.prop.half_x, self.prop.half_y)
             drop = self.context.drop_point(physics, self.zone, start, radius)
-            half_width = max(self.prop.half_y, ROBOT_RADIUS_M) + 0.05
+            half_width = max(self.prop.half_y, io.radius_m) + 0.05
             self._leg = CarryLeg(self.context, self.robot, self.prop, drop, half_width,
                                  self.params.carry_speed_m_s, self.params.carry_turn_rad_s,
                                  self.params.carry_accel)
@@ -416,11 +414,11 @@ class PickCarry(BehaviourStatus):
 
     def _return(self, physics, now: float) -> None:
         io = self.io
-        self._q, _ = move_joints(physics, io, STOW_POSE, self._q, self._max_step)
+        self._q, _ = move_joints(physics, io, io.stow_pose, self._q, self._max_step)
         io.open_gripper(physics)
         x, y, yaw = self.context.staging[self.robot]
         if self._leg is None:
-            self._leg = NavLeg(self.context, self.robot, (x, y), ROBOT_RADIUS_M,
+            self._leg = NavLeg(self.context, self.robot, (x, y), io.radius_m,
                                speed_m_s=self.params.drive_speed_m_s)
         pose = io.base_pose(physics)
         if self._phase == "path":

@@ -22,7 +22,10 @@ from sitrobot.errors import SitrobotError
 from sitrobot.tasks.cleanup_rescue.domain import ROLES
 from sitrobot.world.assets import model_path
 from sitrobot.world.props import Prop
-from sitrobot.world.robot import ARM_JOINTS, GRIPPER_CLOSED, GRIPPER_OPEN
+from sitrobot.world.robot import WHEELED_MANIPULATOR
+
+SPEC = WHEELED_MANIPULATOR  # the robot that lifts
+GRIPPER_OPEN, GRIPPER_CLOSED = SPEC.gripper_open_m, SPEC.gripper_closed_m
 
 # [kg] One robot's lift capacity: the largest load per gripper that stays held when two robots lift a
 # re-weighted hazard_heavy drum 0.3 m (`lift_capacity_sweep` in 0.05 kg steps: every load up to 6.1 kg
@@ -36,13 +39,13 @@ GRASP_HEIGHT_M = 0.20  # [m] handle height of every prop
 
 @functools.cache
 def top_grasp_arm_pose(reach_m: float, height_m: float) -> tuple[float, ...]:
-    """Arm joint values [rad] (ARM_JOINTS order) putting grasp_site at (reach, 0, height) in the base
+    """Arm joint values [rad] (`SPEC.arm_joints` order) putting grasp_site at (reach, 0, height) in the base
     frame, approach straight down, fingers closing along the base's y axis. SitrobotError if unreachable."""
     model = mujoco.MjModel.from_xml_path(str(model_path("wheeled_manipulator", "scene.xml")))
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
     site = model.site("grasp_site").id
-    joint_ids = [model.joint(n).id for n in ARM_JOINTS]
+    joint_ids = [model.joint(n).id for n in SPEC.arm_joints]
     adr = model.jnt_qposadr[joint_ids]
     target = np.array([reach_m, 0.0, height_m])
 

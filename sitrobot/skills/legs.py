@@ -15,7 +15,6 @@ import numpy as np
 from sitrobot.adapters.prop_io import PropIO
 from sitrobot.skills.navigation import NavParams, Obstacle, PathFollower, PointFollower, UnicycleController
 from sitrobot.tasks.cleanup_rescue.domain import CONTROL_TIMESTEP_S
-from sitrobot.world.robot import ROBOT_RADIUS_M
 
 if TYPE_CHECKING:
     from sitrobot.behaviours.context import BehaviourContext
@@ -25,7 +24,6 @@ YIELD_GAP_M = 0.4  # [m] the later robot waits while the earlier one is this clo
 SAFETY_GAP_M = 0.2  # [m] any robot stops rather than drive closer than this to the other one
 YIELD_CARRY_GAP_M = 0.7  # [m] the same when either carries a prop (props swing wide in turns)
 PARK_YAW_TOLERANCE_RAD = 0.07  # [rad] (4 deg) a park pose reached more askew is approached again
-CARRY_RADIUS_M = 0.45  # [m] planning radius while carrying (the prop rides ahead of the base)
 # the quarter turn a carried prop sweeps next, in 7 steps (for the turning check of NavLeg)
 _SWEEP_ARC = tuple((math.cos(a), math.sin(a)) for a in np.linspace(0.0, math.pi / 2, 7).tolist())
 
@@ -77,8 +75,8 @@ class NavLeg:
         self.planned_at = now
 
     def _follow(self, physics, pose, point) -> tuple[float, float]:
-        others = [Obstacle(*self.context.robots[n].base_pose(physics)[:2], ROBOT_RADIUS_M)
-                  for n in self.context.robots if n != self.robot]
+        others = [Obstacle(*io.base_pose(physics)[:2], io.radius_m)
+                  for n, io in self.context.robots.items() if n != self.robot]
         v, omega, _ = self.follower.step(pose, others)
         return v, omega
 
@@ -127,7 +125,8 @@ class NavLeg:
         behind the base: backing off blind would push it across the floor (a prop set down for a
         regrasp, or the one the other robot is about to grasp)."""
         base = np.asarray(pose[:2], dtype=float)
-        rear = base - ROBOT_RADIUS_M * np.array([math.cos(pose[2]), math.sin(pose[2])])
+        own_radius = self.context.robots[self.robot].radius_m
+        rear = base - own_radius * np.array([math.cos(pose[2]), math.sin(pose[2])])
         carried = self.context.carried.get(self.robot)
         for prop in self.context.props:
             if carried is not None and prop.name == carried.name:
@@ -141,13 +140,13 @@ class NavLeg:
         for other, io in self.context.robots.items():
             if other != self.robot:
                 x, y, _ = io.base_pose(physics)
-                if math.hypot(rear[0] - x, rear[1] - y) < ROBOT_RADIUS_M + reach_m:
+                if math.hypot(rear[0] - x, rear[1] - y) < io.radius_m + reach_m:
                     return True
         return False
 
     def _footprint(self, physics, robot: str, pose) -> list[tuple[float, float, float]]:
         """Discs covering a robot and the prop it carries: [(x [m], y [m], radius [m])]."""
-        discs = [(float(pose[0]), float(pose[1]), ROBOT_RADIUS_M)]
+        discs = [(float(pose[0]), float(pose[1]), self.context.robots[robot].radius_m)]
         prop = self.context.carried.get(robot)
         if prop is not None:
             x, y, _ = prop.views.xpos[prop.body_id]
@@ -261,7 +260,8 @@ class ParkManeuver:
         x, y, yaw = park
         back_m = params.approach_back_m
         back = np.array([x - back_m * math.cos(yaw), y - back_m * math.sin(yaw)])
-        self.leg = NavLeg(context, robot, back, ROBOT_RADIUS_M, speed_m_s=params.drive_speed_m_s)
+        radius = context.robots[robot].radius_m
+        self.leg = NavLeg(context, robot, back, radius, speed_m_s=params.drive_speed_m_s)
         self.turner = UnicycleController(NavParams(max_turn_rad_s=1.5))
         self.phase = "path"
         self.phase_s = -math.inf

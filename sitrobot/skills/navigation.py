@@ -52,12 +52,6 @@ class DriveGeometry:
             left, right = left * scale, right * scale
         return left, right
 
-    def twist(self, left: float, right: float) -> tuple[float, float]:
-        """The twist (v [m/s], omega [rad/s]) that wheel speeds (left, right) [rad/s] produce."""
-        v = 0.5 * (left + right) * self.wheel_radius_m
-        omega = (right - left) * self.wheel_radius_m / self.track_m
-        return v, omega
-
 
 @dataclass(frozen=True)
 class Obstacle:

@@ -10,6 +10,8 @@ the keyframe's values.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from dm_control import composer, mjcf
@@ -19,18 +21,75 @@ from sitrobot.errors import SitrobotError
 from sitrobot.tasks.cleanup_rescue.domain import OPERATOR, ROBOT
 from sitrobot.world.assets import model_path
 
-WHEEL_RADIUS_M = 0.08  # [m] wheel radius (models/wheeled_manipulator README)
-TRACK_M = 0.46  # [m] distance between the wheel centres
-MAX_WHEEL_SPEED = 10.0  # [rad/s] the wheel actuators' ctrlrange
-GRIPPER_OPEN = 0.045  # [m] gripper actuator command for fully open (mean finger opening; gap = 2x)
-GRIPPER_CLOSED = 0.0  # [m] command for closed: on a 3 cm handle the fingers then squeeze with 18 N
-ROBOT_RADIUS_M = 0.34  # [m] disc bounding the base (0.5 x 0.5 m with wheels), for planning and spacing
+
+@dataclass(frozen=True)
+class RobotSpec:
+    """What the skills and adapters need to know of a robot model beyond its MJCF: the numbers a
+    differential-drive mobile manipulator's behaviours depend on, and the names of its parts.
+
+    model_folder / model_file: the robot's MJCF, `models/<model_folder>/<model_file>`; it compiles alone
+        (free base) for the IK's robot-only model.
+    wheel_radius_m [m], track_m [m] (between the wheel centres), max_wheel_speed_rad_s [rad/s] (the
+        wheel actuators' ctrlrange): the drive's kinematics.
+    radius_m [m]: the disc bounding the base, for planning and keeping robots apart.
+    gripper_open_m / gripper_closed_m [m]: gripper actuator commands for open and for closed (mean
+        finger opening; the gap is twice it).
+    arm_joints: the arm's joints (and its position actuators, same names), base to wrist.
+    grasp_site / base_body / gripper_body: the site between the fingertips, the base body (whose pose
+        the IK takes), the body whose subtree holds the gripper's geoms.
+    stow_pose [rad]: the arm folded over the base (the model's `home` keyframe), while driving empty.
+    ik_posture [rad]: the arm pose the IK is pulled toward (keeps solutions on one branch).
+    """
+
+    model_folder: str
+    model_file: str
+    wheel_radius_m: float
+    track_m: float
+    max_wheel_speed_rad_s: float
+    radius_m: float
+    gripper_open_m: float
+    gripper_closed_m: float
+    arm_joints: tuple[str, ...]
+    grasp_site: str
+    base_body: str
+    gripper_body: str
+    stow_pose: tuple[float, ...]
+    ik_posture: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        if min(self.wheel_radius_m, self.track_m, self.max_wheel_speed_rad_s, self.radius_m) <= 0:
+            raise SitrobotError(f"robot spec needs positive wheel radius, track, wheel speed, radius: {self}")
+        for what in ("stow_pose", "ik_posture"):
+            if len(getattr(self, what)) != len(self.arm_joints):
+                raise SitrobotError(f"robot spec {what} needs one value per arm joint {self.arm_joints}")
+
+    @property
+    def model_path(self) -> Path:
+        """The robot's MJCF file; SitrobotError if it is missing."""
+        return model_path(self.model_folder, self.model_file)
+
+
+# models/wheeled_manipulator (its README gives the dimensions and limits these come from)
+WHEELED_MANIPULATOR = RobotSpec(
+    model_folder="wheeled_manipulator",
+    model_file="wheeled_manipulator.xml",
+    wheel_radius_m=0.08,
+    track_m=0.46,
+    max_wheel_speed_rad_s=10.0,
+    radius_m=0.34,  # 0.5 x 0.5 m with the wheels
+    gripper_open_m=0.045,
+    gripper_closed_m=0.0,  # on a 3 cm handle the fingers then squeeze with 18 N
+    arm_joints=("arm_yaw", "shoulder", "elbow", "wrist_pitch", "wrist_roll"),
+    grasp_site="grasp_site",
+    base_body="base",
+    gripper_body="gripper",
+    stow_pose=(0.0, -0.6, 2.4, 1.2, 0.0),
+    ik_posture=(0.0, 0.8, 1.2, 1.2, 0.0),  # reaching forward, elbow up
+)
 
 WHEEL_JOINTS = ("left_wheel", "right_wheel")
-ARM_JOINTS = ("arm_yaw", "shoulder", "elbow", "wrist_pitch", "wrist_roll")
 FINGER_JOINTS = ("left_finger", "right_finger")
 WHEEL_ACTUATORS = ("left_wheel", "right_wheel")
-ARM_ACTUATORS = ARM_JOINTS
 GRIPPER_ACTUATOR = "gripper"
 
 # Robot colours (rgba) by role: the chassis and arm links are painted with it.
@@ -65,7 +124,7 @@ class WheeledManipulatorObservables(composer.Observables):
 
     @composer.observable
     def arm_joint_positions(self):
-        """[rad] arm joints in ARM_JOINTS order."""
+        """[rad] arm joints in the order of `spec.arm_joints`."""
         return observable.MJCFFeature("qpos", self._entity.arm_joints)
 
     @composer.observable
@@ -89,21 +148,24 @@ class WheeledManipulatorObservables(composer.Observables):
 class WheeledManipulator(composer.Entity):
     """A differential-drive base (two velocity-servoed wheels, two ball casters) with a 5-DoF arm and a
     parallel-jaw gripper. Controls (physics.bind(robot.actuators).ctrl): left, right wheel [rad/s],
-    arm_yaw, shoulder, elbow, wrist_pitch, wrist_roll [rad], gripper [m, mean finger opening]."""
+    arm_yaw, shoulder, elbow, wrist_pitch, wrist_roll [rad], gripper [m, mean finger opening].
+    `spec` (`WHEELED_MANIPULATOR`) gives the numbers the skills and adapters use."""
+
+    spec: RobotSpec = WHEELED_MANIPULATOR
 
     def _build(self, name: str = ROBOT, rgba: Sequence[float] | None = None) -> None:
         """name: the attachment prefix, a role of the domain (`ROBOT`, `OPERATOR`) for the scene's
         colours; rgba: paint colour, default by role."""
         if "/" in name or not name:
             raise SitrobotError(f"robot name must be non-empty without '/': {name!r}")
-        self._mjcf_root = mjcf.from_path(str(model_path("wheeled_manipulator", "wheeled_manipulator.xml")))
+        self._mjcf_root = mjcf.from_path(str(self.spec.model_path))
         self._mjcf_root.model = name
         key = self._mjcf_root.find("key", "home")
         # The keyframe covers the free joint (7 values) then the hinge/slide joints in tree order.
         self._home_qpos = np.asarray(key.qpos[7:], dtype=float)
         self._home_ctrl = np.asarray(key.ctrl, dtype=float)
         key.remove()
-        self._mjcf_root.find("body", "base").freejoint.remove()
+        self._mjcf_root.find("body", self.spec.base_body).freejoint.remove()
         colour = rgba if rgba is not None else ROBOT_COLOURS.get(name, (0.5, 0.5, 0.5, 1.0))
         if len(colour) != 4:
             raise SitrobotError(f"robot colour must be rgba (4 numbers): {colour!r}")
@@ -121,7 +183,7 @@ class WheeledManipulator(composer.Entity):
     @property
     def base(self):
         """The base body (the free joint sits on its attachment frame)."""
-        return self._mjcf_root.find("body", "base")
+        return self._mjcf_root.find("body", self.spec.base_body)
 
     @property
     def joints(self) -> tuple:
@@ -134,7 +196,7 @@ class WheeledManipulator(composer.Entity):
 
     @property
     def arm_joints(self) -> list:
-        return [self._mjcf_root.find("joint", n) for n in ARM_JOINTS]
+        return [self._mjcf_root.find("joint", n) for n in self.spec.arm_joints]
 
     @property
     def finger_joints(self) -> list:
@@ -151,7 +213,7 @@ class WheeledManipulator(composer.Entity):
 
     @property
     def arm_actuators(self) -> list:
-        return [self._mjcf_root.find("actuator", n) for n in ARM_ACTUATORS]
+        return [self._mjcf_root.find("actuator", n) for n in self.spec.arm_joints]
 
     @property
     def gripper_actuator(self):
@@ -160,7 +222,12 @@ class WheeledManipulator(composer.Entity):
     @property
     def grasp_site(self):
         """Between the fingertips; frame: z = approach direction out of the palm, y = finger closing axis."""
-        return self._mjcf_root.find("site", "grasp_site")
+        return self._mjcf_root.find("site", self.spec.grasp_site)
+
+    @property
+    def gripper_body(self):
+        """The body whose subtree is the gripper (palm and finger pads)."""
+        return self._mjcf_root.find("body", self.spec.gripper_body)
 
     @property
     def finger_geoms(self) -> list:
@@ -192,8 +259,9 @@ class WheeledManipulator(composer.Entity):
 
     def drive(self, physics, v: float, omega: float) -> None:
         """Command the base twist v [m/s] forward, omega [rad/s] counter-clockwise (no speed scaling)."""
-        left = (v - 0.5 * omega * TRACK_M) / WHEEL_RADIUS_M
-        right = (v + 0.5 * omega * TRACK_M) / WHEEL_RADIUS_M
+        spec = self.spec
+        left = (v - 0.5 * omega * spec.track_m) / spec.wheel_radius_m
+        right = (v + 0.5 * omega * spec.track_m) / spec.wheel_radius_m
         self.set_wheel_speeds(physics, left, right)
 
     def base_pose(self, physics) -> tuple[float, float, float]:

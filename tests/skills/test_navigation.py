@@ -19,11 +19,17 @@ from sitrobot.skills.navigation import (
 GEOM = DriveGeometry(wheel_radius_m=0.08, track_m=0.4, max_wheel_speed_rad_s=10.0)
 
 
+def twist(left: float, right: float) -> tuple[float, float]:
+    """The base twist (v [m/s], omega [rad/s]) that wheel speeds [rad/s] produce (forward kinematics)."""
+    v = 0.5 * (left + right) * GEOM.wheel_radius_m
+    return v, (right - left) * GEOM.wheel_radius_m / GEOM.track_m
+
+
 @given(st.floats(-0.7, 0.7), st.floats(-3.0, 3.0))
 def test_wheel_speeds_invert_twist_or_keep_curvature(v, omega):
     left, right = GEOM.wheel_speeds(v, omega)
     assert max(abs(left), abs(right)) <= GEOM.max_wheel_speed_rad_s + 1e-9
-    v2, w2 = GEOM.twist(left, right)
+    v2, w2 = twist(left, right)
     scale = v2 / v if abs(v) > 1e-6 else (w2 / omega if abs(omega) > 1e-6 else 1.0)
     assert 0 < scale <= 1 + 1e-9
     assert v2 == pytest.approx(scale * v, abs=1e-9) and w2 == pytest.approx(scale * omega, abs=1e-9)
@@ -43,7 +49,7 @@ def simulate(controller, pose, goal, obstacles=(), steps=800, dt=0.02):
     path = [(x, y)]
     for _ in range(steps):
         v, omega, distance = controller.drive_to((x, y, yaw), goal, obstacles)
-        v, omega = GEOM.twist(*GEOM.wheel_speeds(v, omega))
+        v, omega = twist(*GEOM.wheel_speeds(v, omega))
         x += v * math.cos(yaw) * dt
         y += v * math.sin(yaw) * dt
         yaw += omega * dt

@@ -10,7 +10,7 @@ import pytest
 from sitrobot.bench.lift import top_grasp_arm_pose
 from sitrobot.errors import SitrobotError
 from sitrobot.world.props import PROP_KINDS, Prop, prop_geometry
-from sitrobot.world.robot import ARM_JOINTS, GRIPPER_CLOSED, GRIPPER_OPEN, ROBOT_COLOURS, WheeledManipulator
+from sitrobot.world.robot import ROBOT_COLOURS, WHEELED_MANIPULATOR, WheeledManipulator
 from sitrobot.world.scene import build_scene
 
 
@@ -39,10 +39,10 @@ def test_robot_observables(scene_and_physics):
     x, y, yaw = robot.base_pose(physics)
     np.testing.assert_allclose(obs.base_position(physics)[:2], (x, y), atol=1e-9)
     assert obs.base_quaternion(physics).shape == (4,)
-    assert obs.gripper_opening(physics)[0] == pytest.approx(2 * GRIPPER_OPEN)
+    assert obs.gripper_opening(physics)[0] == pytest.approx(2 * WHEELED_MANIPULATOR.gripper_open_m)
     np.testing.assert_allclose(obs.arm_joint_positions(physics), robot.home_qpos[2:7])
     np.testing.assert_array_equal(obs.finger_contacts(physics), [0.0, 0.0])
-    assert [j.name for j in robot.arm_joints] == list(ARM_JOINTS)
+    assert [j.name for j in robot.arm_joints] == list(WHEELED_MANIPULATOR.arm_joints)
     image = obs.camera(physics)
     assert image.shape == (48, 64, 3) and image.std() > 0
 
@@ -70,7 +70,7 @@ def test_finger_contacts_report_the_squeeze_on_a_handle():
     robot.set_home(physics)
     physics.bind(robot.arm_joints).qpos = grasp
     physics.bind(robot.arm_actuators).ctrl = grasp
-    physics.bind(robot.gripper_actuator).ctrl = GRIPPER_CLOSED
+    physics.bind(robot.gripper_actuator).ctrl = WHEELED_MANIPULATOR.gripper_closed_m
     physics.forward()
     for _ in range(300):
         physics.step()
