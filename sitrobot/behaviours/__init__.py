@@ -1,17 +1,19 @@
 """The robots' behaviours of section 4.1: locate, pick up, transport, drop off, return (and joint carry).
 
-Modules: `state_machine` (states, timeouts, transition log), `navigation` (differential-drive control),
-`planner` (grid A*), `ik` (mink IK on a robot-only model), `grasp` (friction grasps, lift check, slip),
-`robot_io` / `context` (a scene's robots and props as indices; shared claims), `cleanup_rescue` (one
-robot), `joint_carry` (two robots, one heavy prop). Behaviours never know which strategy chose them:
-they are given an action ("cleanup" / "rescue") and a robot.
+Modules: `protocol` (`Behaviour`, what a task needs of one), `params` (`BehaviourParams`: every speed,
+distance, time and limit), `context` (`BehaviourContext`: a scene's robots and props, the planner,
+shared claims), `carry` (`CarryBehaviour`: the skeleton shared by one carrier and two), `pick_carry`
+(one robot) and `joint_carry` (two robots, one heavy prop). They are built from `sitrobot.skills`
+(planning, navigation legs, IK and arm motion, grasps, state machines) over `sitrobot.adapters`.
+Behaviours never know which strategy chose them: they are given an action ("cleanup" / "rescue") and
+robots.
 
     context = BehaviourContext(scene, physics)          # after scene.reset(physics, random_state)
     behaviours = make_behaviours(context, physics, {"robot": "cleanup", "operator": "rescue"})
     while not all(b.done for b in behaviours):           # one control step = N physics steps
         for b in behaviours:
             b.step(physics)                              # writes only its own robots' controls
-        for _ in range(25):
+        for _ in range(PHYSICS_STEPS_PER_CONTROL_STEP):  # sitrobot.tasks.cleanup_rescue.domain
             physics.step()
 """
 
@@ -21,8 +23,10 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from sitrobot.behaviours.context import BehaviourContext, BehaviourParams
+from sitrobot.behaviours.carry import CarryBehaviour
+from sitrobot.behaviours.context import BehaviourContext
 from sitrobot.behaviours.joint_carry import JointCarry
+from sitrobot.behaviours.params import BehaviourParams
 from sitrobot.behaviours.pick_carry import PickCarry
 from sitrobot.behaviours.protocol import Behaviour
 from sitrobot.skills.state_machine import DONE, STATES
@@ -62,6 +66,7 @@ __all__ = [
     "Behaviour",
     "BehaviourContext",
     "BehaviourParams",
+    "CarryBehaviour",
     "JointCarry",
     "PickCarry",
     "make_behaviours",

@@ -8,52 +8,17 @@ see each other's claims, so two robots never go for the same light prop.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
 from sitrobot.adapters.prop_io import PropIO
 from sitrobot.adapters.robot_io import RobotIO
 from sitrobot.adapters.views import DataViews
+from sitrobot.behaviours.params import BehaviourParams
 from sitrobot.errors import SitrobotError
 from sitrobot.skills.planner import Disc, GridPlanner
 from sitrobot.tasks.cleanup_rescue.domain import ACTION_CATEGORY, GOAL_ZONE, destination
 from sitrobot.world.arena import FLOOR_HALF_EXTENTS, ZONES, Zone
-
-
-@dataclass(frozen=True)
-class BehaviourParams:
-    """Speeds [m/s], distances [m], times [s] and limits of the behaviours (defaults tuned for the
-    wheeled_manipulator model: wheel speed limit 0.8 m/s, arm reach ~0.55 m)."""
-
-    drive_speed_m_s: float = 0.8  # the wheels' limit (10 rad/s x 0.08 m)
-    carry_speed_m_s: float = 0.6
-    approach_speed_m_s: float = 0.22
-    reach_m: float = 0.52  # handle this far ahead of the base origin when parked
-    joint_reach_m: float = 0.60  # the same beside a heavy prop (its body then clears the chassis front)
-    approach_back_m: float = 0.35  # the final straight approach starts this far behind the park pose
-    pre_grasp_height_m: float = 0.12
-    descend_speed_m_s: float = 0.25
-    lift_m: float = 0.15
-    lift_speed_m_s: float = 0.2
-    carry_turn_rad_s: float = 0.6
-    carry_accel: tuple[float, float] = (0.4, 0.8)  # [m/s^2], [rad/s^2] limits while carrying
-    joint_speed_rad_s: float = 2.0  # rate limit on arm commands
-    grasp_attempts: int = 3  # a failed grasp or lift is retried up to this many attempts in all
-    replan_s: float = 2.0
-    zone_margin_m: float = 0.35  # a dropped prop's footprint stays this far inside the zone
-    drop_spacing_m: float = 0.5  # free space kept between a drop point and props already there
-    # state timeouts [s]
-    locate_s: float = 1.0
-    go_to_s: float = 60.0
-    pre_grasp_s: float = 5.0
-    grasp_s: float = 5.0
-    lift_s: float = 4.0
-    transport_s: float = 80.0
-    place_s: float = 5.0
-    release_s: float = 2.0
-    retreat_s: float = 5.0
-    return_s: float = 80.0
 
 
 class BehaviourContext:
@@ -65,11 +30,11 @@ class BehaviourContext:
         params: behaviour parameters shared by every behaviour made from this context.
     """
 
-    def __init__(self, scene, physics, params: BehaviourParams = BehaviourParams()):
+    def __init__(self, scene, physics, params: BehaviourParams | None = None):
         from sitrobot.world.scene import STAGING_POSES
 
         self.scene = scene
-        self.params = params
+        self.params = params if params is not None else BehaviourParams()
         self.views = DataViews(physics)  # one contact table per control step for every check
         self.robots = {name: RobotIO(physics, robot, self.views) for name, robot in scene.robots.items()}
         self.props = [PropIO(physics, prop, self.views) for prop in scene.props]

@@ -1,11 +1,12 @@
-"""The `cleanup` and `rescue` behaviours of section 4.1 for one robot.
+"""`PickCarry`: the `cleanup` and `rescue` behaviours of section 4.1 for one robot.
 
-"locate the closest attractor, pickup the attractor, transport the attractor to a disposal area where
-it is dropped off and finally return to a staging area": cleanup takes the nearest hazard to the
-disposal area, rescue the nearest victim to the triage area. A state machine over STATES; every state
-has a timeout, every failure a reason; a failed grasp or lift is retried a bounded number of times,
-after which the robot lets go and returns to staging. The behaviour does not know which strategy chose
-it; it writes only its own robot's controls.
+Cleanup takes the nearest hazard to the disposal area, rescue the nearest victim to the triage area:
+the robot parks beside the handle that is free and nearest, grasps it from above, lifts it, backs out
+until the prop can swing round the base, carries it to a free drop point in the zone (the path planned
+for the prop, which rides ahead of the base), puts it down, lets go and returns to staging. A prop
+that drags on the floor on the way is put down and grasped again (bounded). The skeleton (timeouts,
+failures, retries, putting down, letting go, backing away) is `CarryBehaviour`'s. The behaviour does
+not know which strategy chose it; it writes only its own robot's controls.
 """
 
 from __future__ import annotations
@@ -14,36 +15,16 @@ import math
 
 import numpy as np
 
-from sitrobot.adapters.prop_io import PropIO
+from sitrobot.adapters.robot_io import RobotIO
+from sitrobot.behaviours.carry import Carrier, CarryBehaviour
 from sitrobot.behaviours.context import BehaviourContext
 from sitrobot.skills.arm import move_joints, track_arm
-from sitrobot.skills.grasp import SlipMonitor, grasp_target, lifted
+from sitrobot.skills.grasp import grasp_target, lifted
 from sitrobot.skills.legs import CarryLeg, NavLeg, ParkManeuver
-from sitrobot.skills.navigation import NavParams, UnicycleController, park_pose, wrap_angle
-from sitrobot.skills.state_machine import STATES, BehaviourStatus, StateMachine, StateSpec
-from sitrobot.tasks.cleanup_rescue.domain import CONTROL_TIMESTEP_S
-
-GRASP_GAP_MIN_M = 0.02  # [m] a gap below this after closing means the fingers missed the 3 cm bar
+from sitrobot.skills.navigation import park_pose, wrap_angle
 
 
-def state_specs(params) -> list[StateSpec]:
-    """The states with their timeouts (from `params`) and the reasons they give when they time out."""
-    reasons = {
-        "locate": "found nothing to pick up",
-        "go_to": "could not reach the object",
-        "pre_grasp": "arm did not reach the pre-grasp pose",
-        "grasp": "fingers did not close on the handle",
-        "lift": "the object did not leave the floor",
-        "transport": "did not bring the object to the zone in time",
-        "place": "could not put the object down",
-        "release": "gripper did not open",
-        "retreat": "could not back away",
-        "return": "did not get back to staging",
-    }
-    return [StateSpec(s, getattr(params, f"{s}_s"), reasons[s]) for s in STATES]
-
-
-class PickCarry(BehaviourStatus):
+class PickCarry(CarryBehaviour):
     """One robot's cleanup or rescue behaviour.
 
     Args:
@@ -54,114 +35,20 @@ class PickCarry(BehaviourStatus):
     """
 
     def __init__(self, context: BehaviourContext, robot: str, action: str, target: str | None = None):
-        self.context = context
-        self.params = context.params
+        params = context.params
+        super().__init__(context, (robot,), action, target, params.turn_rate_rad_s, params.place_speed_m_s)
         self.robot = robot
-        self.io = context.robot(robot)
-        self.action = action
-        self.category, self.zone = context.action(action)
-        self._requested = target
-        self.machine = StateMachine(state_specs(self.params), "locate", name=f"{robot}:{action}")
-        self.prop: PropIO | None = None
-        self.handle = 0
-        self.slip = SlipMonitor()
-        self.attempts = 0
-        self.started_s: float | None = None
-        self.finished_s: float | None = None
-        self.holding = False
-        self._phase = ""
-        self._phase_s = 0.0
-        self._leg: NavLeg | None = None
-        self._q: np.ndarray | None = None  # arm command
-        self._park_move: ParkManeuver | None = None
-        self._grip_target: np.ndarray | None = None
-        self._z = 0.0
-        self._held_s = 0.0
-        self._aloft_s = 0.0
-        self._regrasp = False
-        self.dt = CONTROL_TIMESTEP_S  # [s] the last control period, from the physics clock
-        self._last_s: float | None = None
-        self._lower_from: np.ndarray | None = None
-        self._up_from: np.ndarray | None = None
-        self._line: tuple[float, float, float] = (0.0, 0.0, 0.0)
-        self.turner = UnicycleController(NavParams(max_turn_rad_s=1.5))
-
-    # --- what the task reads (state, done, success, failure_reason, object_name: BehaviourStatus) -
-    @property
-    def max_slip_m(self) -> float:
-        return self.slip.max_slip_m
+        self._held_s = 0.0  # [s] when a pad last touched the handle in transport
+        self._aloft_s = 0.0  # [s] when the carried prop last touched nothing but grippers
+        self._back_out_m = 0.0  # [m] how far to back out before turning with the prop
 
     @property
-    def robots(self) -> tuple[str, ...]:
-        return (self.robot,)
-
-    # --- stepping ------------------------------------------------------------------------------
-    def step(self, physics) -> None:
-        """Advance one control step at simulated time physics.data.time: read, decide, write controls."""
-        now, first = self._advance_clock(physics)
-        if first:
-            self._q = self.io.arm_target(physics)
-        if self.done:
-            self.io.stop(physics)
-            return
-        if self.holding and self.prop is not None and self.state in ("lift", "transport"):
-            # carry slip: from the confirmed grasp until the prop is lowered (placing it shifts it on purpose)
-            self.slip.update(self.io.site_matrix(physics), self.prop.handle_matrix(physics, self.handle))
-        if self.machine.timed_out(now):
-            self._on_timeout(physics, now)
-            return
-        getattr(self, f"_{self.state}")(physics, now)
-
-    def _go(self, state: str, now: float, reason: str = "", phase: str = "") -> None:
-        self.machine.transition(state, now, reason)
-        self._phase, self._phase_s = phase, now
-
-    def _set_phase(self, phase: str, now: float) -> None:
-        self._phase, self._phase_s = phase, now
+    def arm(self) -> Carrier:
+        return self.carriers[0]
 
     @property
-    def _max_step(self) -> float:
-        """[rad] arm command rate limit per control step."""
-        return self.params.joint_speed_rad_s * self.dt
-
-    def _fail(self, physics, now: float, reason: str) -> None:
-        """Record the failure and let go / go home: release if holding, else retreat or return."""
-        self.machine.fail(reason)
-        self._regrasp = False
-        self.context.carried.pop(self.robot, None)
-        if self.prop is not None:
-            self.context.claims.pop(self.prop.name, None)
-        if self.state in ("pre_grasp", "grasp", "lift", "transport", "place"):
-            self._go("release", now, reason)
-        elif self.state != "return":
-            self._leg = None
-            self._go("return", now, reason, "path")
-        else:
-            self.io.stop(physics)
-            self.finished_s = now
-            self.machine.finish(now)
-
-    def _on_timeout(self, physics, now: float) -> None:
-        spec = self.machine.specs[self.state]
-        if self.state == "pre_grasp":
-            self.attempts += 1  # an arm that cannot reach the handle uses up an attempt too
-        if self.state in ("grasp", "lift", "pre_grasp") and self.attempts < self.params.grasp_attempts:
-            self._retry(physics, now, spec.timeout_reason)
-            return
-        if self.state == "retreat" and not self._regrasp:
-            # the prop is down and let go: not backing the full distance is no failure, go home
-            self._leg = None
-            self._go("return", now, f"retreat: {spec.timeout_reason}; going home anyway", "path")
-            return
-        self._fail(physics, now, f"{self.state}: {spec.timeout_reason}"
-                   + (f" ({self.object_name})" if self.object_name else ""))
-
-    def _retry(self, physics, now: float, why: str) -> None:
-        """A failed grasp or lift: open, raise the hand, try again from pre-grasp (bounded by the caller)."""
-        self.holding = False
-        self.slip.stop()
-        self.io.open_gripper(physics)
-        self._go("pre_grasp", now, f"retry after: {why}", phase="open")
+    def io(self) -> RobotIO:
+        return self.carriers[0].io
 
     # --- states --------------------------------------------------------------------------------
     def _locate(self, physics, now: float) -> None:
@@ -175,13 +62,14 @@ class PickCarry(BehaviourStatus):
             return
         self.prop = found[0]
         self.context.claims[self.prop.name] = self.robot
-        self.handle, park = self._choose_handle(physics, pose)
-        self._park_move = ParkManeuver(self.context, self.robot, park)
-        self._go("go_to", now, f"nearest {self.category}: {self.prop.name}, handle_{self.handle}")
+        self.arm.handle, park = self._choose_handle(physics, pose)
+        self.arm.park = ParkManeuver(self.context, self.robot, park)
+        self._go("go_to", now, f"nearest {self.category}: {self.prop.name}, handle_{self.arm.handle}")
 
     def _choose_handle(self, physics, pose) -> tuple[int, tuple[float, float, float]]:
         """The handle to grasp and the park pose for it: of the two outward approaches, the one whose
         base footprint is free of other props and walls, nearest to the robot."""
+        assert self.prop is not None
         rects, _ = self.context.obstacles(physics, exclude_props=(self.prop.name,))
         occupied = self.context.planner.occupancy(rects, [], self.io.radius_m)
         options = []
@@ -197,86 +85,77 @@ class PickCarry(BehaviourStatus):
         blocked, _, handle, park = min(options)
         return handle, park
 
-    def _go_to(self, physics, now: float) -> None:
-        self._q, _ = move_joints(physics, self.io, self.io.stow_pose, self._q, self._max_step)
-        self.io.open_gripper(physics)
-        if self._park_move.step(physics, now, self.dt):
-            pose = self.io.base_pose(physics)
-            self._go("pre_grasp", now, f"parked at ({pose[0]:.2f}, {pose[1]:.2f})", "reach")
-
     def _pre_grasp(self, physics, now: float) -> None:
-        io = self.io
+        assert self.prop is not None
+        io, arm, params = self.io, self.arm, self.params
         io.stop(physics)
         if self._phase == "open":  # after a failed attempt: open and lift the hand clear first
             io.open_gripper(physics)
             target = lifted(io.site_matrix(physics), 0.0)
-            target[2, 3] = max(target[2, 3], self._handle_height(physics) + self.params.pre_grasp_height_m)
-            self._q, _ = track_arm(physics, io, target, self._q, self._max_step)
-            if now - self._phase_s > 0.6:
+            target[2, 3] = max(target[2, 3], self._handle_height(physics) + params.pre_grasp_height_m)
+            arm.q, _ = track_arm(physics, io, target, arm.q, self._max_step)
+            if now - self._phase_s > params.reopen_s:
                 self._set_phase("reach", now)
             return
         io.open_gripper(physics)
-        handle = self.prop.handle_matrix(physics, self.handle)
-        self._grip_target = grasp_target(handle, io.site_matrix(physics))
-        target = lifted(self._grip_target, self.params.pre_grasp_height_m)
-        self._q, result = track_arm(physics, io, target, self._q, self._max_step)
+        handle = self.prop.handle_matrix(physics, arm.handle)
+        arm.grip = grasp_target(handle, io.site_matrix(physics))
+        target = lifted(arm.grip, params.pre_grasp_height_m)
+        arm.q, result = track_arm(physics, io, target, arm.q, self._max_step)
         site = io.site_matrix(physics)
-        if np.linalg.norm(site[:3, 3] - target[:3, 3]) < 0.015 and result.position_error_m < 0.01:
+        reached = np.linalg.norm(site[:3, 3] - target[:3, 3]) < params.pre_grasp_tolerance_m
+        if reached and result.position_error_m < params.ik_tolerance_m:
             self.attempts += 1
-            self._z = self.params.pre_grasp_height_m
+            self._z = params.pre_grasp_height_m
             self._go("grasp", now, f"attempt {self.attempts}", "descend")
 
     def _handle_height(self, physics) -> float:
-        return float(self.prop.handle_matrix(physics, self.handle)[2, 3])
+        assert self.prop is not None
+        return float(self.prop.handle_matrix(physics, self.arm.handle)[2, 3])
 
     def _grasp(self, physics, now: float) -> None:
-        io = self.io
-        dt = self.dt
-        handle = self.prop.handle_matrix(physics, self.handle)
-        self._grip_target = grasp_target(handle, io.site_matrix(physics))
+        assert self.prop is not None
+        io, arm, params = self.io, self.arm, self.params
+        handle = self.prop.handle_matrix(physics, arm.handle)
+        arm.grip = grasp_target(handle, io.site_matrix(physics))
         if self._phase == "descend":
-            self._z = max(0.0, self._z - self.params.descend_speed_m_s * dt)
-            target = lifted(self._grip_target, self._z)
-            self._q, _ = track_arm(physics, io, target, self._q, self.params.joint_speed_rad_s * dt)
-            error = np.linalg.norm(io.site_matrix(physics)[:3, 3] - self._grip_target[:3, 3])
-            if self._z == 0.0 and error < 0.012:
+            self._z = max(0.0, self._z - params.descend_speed_m_s * self.dt)
+            target = lifted(arm.grip, self._z)
+            arm.q, _ = track_arm(physics, io, target, arm.q, self._max_step)
+            error = np.linalg.norm(io.site_matrix(physics)[:3, 3] - arm.grip[:3, 3])
+            if self._z == 0.0 and error < params.grasp_tolerance_m:
                 io.close_gripper(physics)
                 self._set_phase("close", now)
         elif self._phase == "close":
             io.close_gripper(physics)
             left, right = io.pad_contacts(physics, self.prop.handle_geom_ids)
             gap = io.gripper_gap(physics)
-            if gap < GRASP_GAP_MIN_M:
+            if gap < params.grasp_gap_min_m:
                 self._attempt_failed(physics, now, "fingers closed on nothing")
-            elif left and right and now - self._phase_s > 0.4:
+            elif left and right and now - self._phase_s > params.grasp_settle_s:
                 self.holding = True
-                self.slip.start(io.site_matrix(physics), handle)
+                arm.slip.start(io.site_matrix(physics), handle)
                 self._z = 0.0
-                self._go("lift", now, f"both pads on {self.prop.name}/handle_{self.handle}, gap {gap:.3f} m",
+                self._go("lift", now, f"both pads on {self.prop.name}/handle_{arm.handle}, gap {gap:.3f} m",
                          "raise")
 
-    def _attempt_failed(self, physics, now: float, why: str) -> None:
-        if self.attempts < self.params.grasp_attempts:
-            self._retry(physics, now, why)
-        else:
-            self._fail(physics, now, f"{self.state}: {why} after {self.attempts} attempts ({self.prop.name})")
-
     def _lift(self, physics, now: float) -> None:
-        io = self.io
-        dt = self.dt
+        assert self.prop is not None
+        io, arm, params = self.io, self.arm, self.params
         io.close_gripper(physics)
         if self._phase == "raise":
-            self._z = min(self.params.lift_m, self._z + self.params.lift_speed_m_s * dt)
-            target = lifted(self._grip_target, self._z)
-            self._q, _ = track_arm(physics, io, target, self._q, self.params.joint_speed_rad_s * dt)
-            if self._z >= self.params.lift_m:
+            assert arm.grip is not None
+            self._z = min(params.lift_m, self._z + params.lift_speed_m_s * self.dt)
+            target = lifted(arm.grip, self._z)
+            arm.q, _ = track_arm(physics, io, target, arm.q, self._max_step)
+            if self._z >= params.lift_m:
                 self._set_phase("check", now)
         elif self._phase == "check":
             # the lift check: the prop must touch nothing but grippers for a while
             if self.prop.supported(physics, self.context.gripper_geoms):
                 self._phase_s = now  # still touching: the lift timeout retries or gives up
-            elif now - self._phase_s > 0.3:
-                slip_mm = self.slip.last_slip_m * 1000
+            elif now - self._phase_s > params.lift_check_s:
+                slip_mm = arm.slip.last_slip_m * 1000
                 self._go("transport", now, f"lifted {self.prop.name} (slip {slip_mm:.1f} mm)", "plan")
                 return
             left, right = io.pad_contacts(physics, self.prop.handle_geom_ids)
@@ -284,150 +163,112 @@ class PickCarry(BehaviourStatus):
                 self._attempt_failed(physics, now, "lost the handle while lifting")
 
     def _transport(self, physics, now: float) -> None:
-        io = self.io
+        assert self.prop is not None
+        io, arm, params, prop = self.io, self.arm, self.params, self.prop
         io.close_gripper(physics)
         if self._phase == "plan":
             self._held_s = self._aloft_s = now
-            self.context.carried[self.robot] = self.prop
-            start = self.prop.position(physics)
-            radius = math.hypot(self.prop.half_x, self.prop.half_y)
+            self.context.carried[self.robot] = prop
+            start = prop.position(physics)
+            radius = math.hypot(prop.half_x, prop.half_y)
             drop = self.context.drop_point(physics, self.zone, start, radius)
-            half_width = max(self.prop.half_y, io.radius_m) + 0.05
-            self._leg = CarryLeg(self.context, self.robot, self.prop, drop, half_width,
-                                 self.params.carry_speed_m_s, self.params.carry_turn_rad_s,
-                                 self.params.carry_accel)
-            self._line = io.base_pose(physics)
+            half_width = max(prop.half_y, io.radius_m) + params.carry_corridor_margin_m
+            arm.leg = CarryLeg(self.context, self.robot, prop, drop, half_width, params.carry_speed_m_s,
+                               params.carry_turn_rad_s, params.carry_accel)
+            arm.line = io.base_pose(physics)
             self._back_out_m = self._turning_room(physics)
             self._set_phase("back_out" if self._back_out_m > 0 else "carry", now)
         if self._phase == "back_out":
             # reverse along the line the robot came in on (free: it just drove it) until the prop can
             # swing round the base without hitting a neighbour
             pose = io.base_pose(physics)
-            x0, y0, yaw0 = self._line
+            x0, y0, yaw0 = arm.line
             backed = -((pose[0] - x0) * math.cos(yaw0) + (pose[1] - y0) * math.sin(yaw0))
-            v, omega = self.turner.straight(pose, (x0, y0), yaw0, -0.2)
-            io.drive(physics, v, omega, self.dt, self.params.carry_accel)
-            if backed >= self._back_out_m or now - self._phase_s > 8.0:
+            v, omega = self.turner.straight(pose, (x0, y0), yaw0, -params.back_out_speed_m_s)
+            io.drive(physics, v, omega, self.dt, params.carry_accel)
+            if backed >= self._back_out_m or now - self._phase_s > params.back_out_s:
                 self._set_phase("carry", now)
             return
-        margin = math.hypot(self.prop.half_x, self.prop.half_y) * 0.5 + 0.1
-        if self.zone.contains(self.prop.position(physics), margin):
+        margin = math.hypot(prop.half_x, prop.half_y) * 0.5 + params.arrive_margin_m
+        if self.zone.contains(prop.position(physics), margin):
             io.stop(physics)
             self._z = 0.0
-            self._lower_from = io.site_matrix(physics)
+            arm.lower_from = io.site_matrix(physics)
             self.context.carried.pop(self.robot, None)
-            self._go("place", now, f"{self.prop.name} inside {self.zone.name}", "lower")
+            self._go("place", now, f"{prop.name} inside {self.zone.name}", "lower")
             return
-        if not self.prop.supported(physics, self.context.gripper_geoms):
+        if not prop.supported(physics, self.context.gripper_geoms):
             self._aloft_s = now
-        if now - self._aloft_s > 1.0:
+        if now - self._aloft_s > params.drag_s:
             # knocked or sagging: it drags on the floor. Put it down and grasp it again (bounded).
             self.context.carried.pop(self.robot, None)
-            if self.attempts < self.params.grasp_attempts:
+            if self.attempts < params.grasp_attempts:
                 self._regrasp = True
-                self._lower_from = io.site_matrix(physics)
+                arm.lower_from = io.site_matrix(physics)
                 self._z = 0.0
-                self._go("place", now, f"{self.prop.name} drags on the floor: setting it down to grasp "
+                self._go("place", now, f"{prop.name} drags on the floor: setting it down to grasp "
                          "it again", "lower")
             else:
                 self.holding = False
-                self._fail(physics, now, f"transport: {self.prop.name} dragged on the floor after "
+                self._fail(physics, now, f"transport: {prop.name} dragged on the floor after "
                            f"{self.attempts} grasps")
             return
-        left, right = io.pad_contacts(physics, self.prop.handle_geom_ids)
+        left, right = io.pad_contacts(physics, prop.handle_geom_ids)
         if left or right:
             self._held_s = now
         # a drop: both pads off the handle for a while (contacts flicker in bumps), or the handle slid out
-        if now - self._held_s > 0.3 or self.slip.last_slip_m > 0.05:
+        if now - self._held_s > params.drop_contact_s or arm.slip.last_slip_m > params.drop_slip_m:
             self.holding = False
-            self._fail(physics, now, f"transport: dropped {self.prop.name} "
-                       f"(pad contact lost {now - self._held_s:.1f} s, slip {self.slip.last_slip_m:.3f} m)")
+            self._fail(physics, now, f"transport: dropped {prop.name} "
+                       f"(pad contact lost {now - self._held_s:.1f} s, slip {arm.slip.last_slip_m:.3f} m)")
             return
-        self._leg.step(physics, now, 0.05, self.dt)
+        assert arm.leg is not None
+        arm.leg.step(physics, now, params.drop_tolerance_m, self.dt)
 
     def _turning_room(self, physics) -> float:
         """How far [m] to back up before turning with the prop: 0 if the disc the prop sweeps round the
-        base (its far edge's distance) is free here, else the first free spot within 1.5 m behind."""
+        base (its far edge's distance) is free here, else the first free spot within `back_out_max_m`
+        behind."""
+        assert self.prop is not None
+        params = self.params
         pose = self.io.base_pose(physics)
         point = self.prop.position(physics)[:2]
         sweep = float(np.hypot(*(point - pose[:2]))) + 0.5 * math.hypot(self.prop.half_x, self.prop.half_y)
         rects, discs = self.context.obstacles(physics, (self.prop.name,), (self.robot,), grow=0.0)
         occupied = self.context.planner.occupancy(rects, discs, sweep)
         back = -np.array([math.cos(pose[2]), math.sin(pose[2])])
-        for distance in np.arange(0.0, 1.51, 0.1):
+        limit = params.back_out_max_m + 0.1 * params.back_out_step_m  # arange's end, past the last spot
+        for distance in np.arange(0.0, limit, params.back_out_step_m):
             if not occupied[self.context.planner.cell(np.array(pose[:2]) + distance * back)]:
                 return float(distance)
         return 0.0
 
-    def _place(self, physics, now: float) -> None:
-        io = self.io
-        io.stop(physics)
-        io.close_gripper(physics)
-        dt = self.dt
-        if self._phase == "lower":
-            self._z = min(self.params.lift_m + 0.02, self._z + self.params.descend_speed_m_s * 0.6 * dt)
-            target = lifted(self._lower_from, -self._z)
-            self._q, _ = track_arm(physics, io, target, self._q, self.params.joint_speed_rad_s * dt)
-            down = self._z >= self.params.lift_m + 0.02
-            if down or self.prop.supported(physics, self.context.gripper_geoms):
-                self._go("release", now, f"{self.prop.name} on the floor", "open")
-
-    def _release(self, physics, now: float) -> None:
-        io = self.io
-        io.stop(physics)
-        io.open_gripper(physics)
-        if io.gripper_gap(physics) > 0.07 or now - self.machine.entered_s > 1.0:
-            self.holding = False
-            self.slip.stop()
-            self._up_from = io.site_matrix(physics)
-            self._z = 0.0
-            pose = io.base_pose(physics)
-            self._line = pose
-            self._go("retreat", now, "gripper open", "raise")
-
-    def _retreat(self, physics, now: float) -> None:
-        io = self.io
-        dt = self.dt
-        if self._phase == "raise":
-            io.stop(physics)
-            self._z = min(0.12, self._z + 0.3 * dt)
-            self._q, _ = track_arm(physics, io, lifted(self._up_from, self._z), self._q,
-                                   self.params.joint_speed_rad_s * dt)
-            if self._z >= 0.12:
-                self._set_phase("back", now)
-        elif self._phase == "back":
-            pose = io.base_pose(physics)
-            x0, y0, yaw0 = self._line
-            backed = -((pose[0] - x0) * math.cos(yaw0) + (pose[1] - y0) * math.sin(yaw0))
-            v, omega = self.turner.straight(pose, (x0, y0), yaw0, -0.25)
-            io.drive(physics, v, omega)
-            if backed > 0.35:
-                io.stop(physics)
-                self._leg = None
-                if self._regrasp:
-                    self._regrasp = False
-                    self.handle, park = self._choose_handle(physics, io.base_pose(physics))
-                    self._park_move = ParkManeuver(self.context, self.robot, park)
-                    self._go("go_to", now, f"back to {self.prop.name}, handle_{self.handle}")
-                else:
-                    self._go("return", now, "clear of the object", "path")
+    def _after_retreat(self, physics, now: float) -> None:
+        """Clear of the put-down prop: go home, or, after setting a dragging prop down, grasp it again."""
+        if not self._regrasp:
+            super()._after_retreat(physics, now)
+            return
+        assert self.prop is not None
+        self._regrasp = False
+        self.arm.handle, park = self._choose_handle(physics, self.io.base_pose(physics))
+        self.arm.park = ParkManeuver(self.context, self.robot, park)
+        self._go("go_to", now, f"back to {self.prop.name}, handle_{self.arm.handle}")
 
     def _return(self, physics, now: float) -> None:
-        io = self.io
-        self._q, _ = move_joints(physics, io, io.stow_pose, self._q, self._max_step)
+        io, arm, params = self.io, self.arm, self.params
+        arm.q, _ = move_joints(physics, io, io.stow_pose, arm.q, self._max_step)
         io.open_gripper(physics)
         x, y, yaw = self.context.staging[self.robot]
-        if self._leg is None:
-            self._leg = NavLeg(self.context, self.robot, (x, y), io.radius_m,
-                               speed_m_s=self.params.drive_speed_m_s)
+        if arm.leg is None:
+            arm.leg = NavLeg(self.context, self.robot, (x, y), io.radius_m, speed_m_s=params.drive_speed_m_s)
         pose = io.base_pose(physics)
         if self._phase == "path":
-            if self._leg.step(physics, now, 0.15, self.dt):
+            if arm.leg.step(physics, now, params.home_tolerance_m, self.dt):
                 self._set_phase("align", now)
         else:
             v, omega, error = self.turner.turn_to(pose, yaw)
             io.drive(physics, 0.0, omega)
-            if abs(wrap_angle(error)) < 0.1:
+            if abs(wrap_angle(error)) < params.home_yaw_tolerance_rad:
                 io.stop(physics)
                 self.finished_s = now
                 self.machine.finish(now, "back at staging" if not self.failure_reason else "")

@@ -19,11 +19,6 @@ from sitrobot.tasks.cleanup_rescue.domain import CONTROL_TIMESTEP_S
 if TYPE_CHECKING:
     from sitrobot.behaviours.context import BehaviourContext
 
-STALL_S = 3.0  # [s] without 5 cm of progress toward a goal counts as stuck
-YIELD_GAP_M = 0.4  # [m] the later robot waits while the earlier one is this close ahead
-SAFETY_GAP_M = 0.2  # [m] any robot stops rather than drive closer than this to the other one
-YIELD_CARRY_GAP_M = 0.7  # [m] the same when either carries a prop (props swing wide in turns)
-PARK_YAW_TOLERANCE_RAD = 0.07  # [rad] (4 deg) a park pose reached more askew is approached again
 # the quarter turn a carried prop sweeps next, in 7 steps (for the turning check of NavLeg)
 _SWEEP_ARC = tuple((math.cos(a), math.sin(a)) for a in np.linspace(0.0, math.pi / 2, 7).tolist())
 
@@ -71,7 +66,7 @@ class NavLeg:
         if path is None:
             self.failed_plans += 1
             path = [tuple(self.goal)]  # no free path: head straight for it and let physics decide
-        self.follower = PathFollower(self.controller, path, lookahead_m=0.45)
+        self.follower = PathFollower(self.controller, path, lookahead_m=self.context.params.leg_lookahead_m)
         self.planned_at = now
 
     def _follow(self, physics, pose, point) -> tuple[float, float]:
@@ -83,9 +78,10 @@ class NavLeg:
     def step(self, physics, now: float, tolerance_m: float = 0.08, dt: float = CONTROL_TIMESTEP_S) -> bool:
         """Drive one control step; True when the point is within `tolerance_m` of the goal (then stopped).
 
-        No progress for `STALL_S` means the robot is pushing against something (often the other robot,
+        No progress for `params.stall_s` means the robot is pushing against something (often the other robot,
         itself stuck): it backs off for a while (longer for the second robot, which breaks the symmetry
         of two robots stuck against each other) and then plans afresh."""
+        params = self.context.params
         io = self.context.robots[self.robot]
         pose = io.base_pose(physics)
         point = self._point(physics, pose)
@@ -93,26 +89,26 @@ class NavLeg:
         if distance < tolerance_m:
             io.stop(physics)
             return True
-        if distance < self.progress[0] - 0.05:
+        if distance < self.progress[0] - params.progress_m:
             self.progress = (distance, now)
         if now < self.backing_until:
             if not self._rear_blocked(physics, pose):
-                io.drive(physics, -0.15, 0.0, dt, self.accel)
+                io.drive(physics, -params.back_off_speed_m_s, 0.0, dt, self.accel)
                 return False
             self.backing_until = now  # something behind: stop backing (it would be pushed) and replan
             self.progress = (distance, now)
-        if now - self.progress[1] > STALL_S:
+        if now - self.progress[1] > params.stall_s:
             rank = list(self.context.robots).index(self.robot)
-            self.backing_until = now + 1.5 + 1.5 * rank
+            self.backing_until = now + params.back_off_s + params.back_off_s * rank
             self.progress = (distance, self.backing_until)
             self.follower = None
             self.back_offs += 1
             if not self._rear_blocked(physics, pose):
-                io.drive(physics, -0.15, 0.0, dt, self.accel)
+                io.drive(physics, -params.back_off_speed_m_s, 0.0, dt, self.accel)
                 return False
             self.backing_until = now
             self.progress = (distance, now)
-        if self.follower is None or now - self.planned_at > self.context.params.replan_s:
+        if self.follower is None or now - self.planned_at > params.replan_s:
             self._plan(physics, now, pose)
         v, omega = self._follow(physics, pose, point)
         if (v > 0 and self._must_yield(physics, pose)) or self._sweep_blocked(physics, pose, v, omega):
@@ -120,10 +116,11 @@ class NavLeg:
         io.drive(physics, v, omega, dt, self.accel)
         return False
 
-    def _rear_blocked(self, physics, pose, reach_m: float = 0.15) -> bool:
-        """Whether a prop (other than the one carried) or the other robot lies within `reach_m` [m]
-        behind the base: backing off blind would push it across the floor (a prop set down for a
+    def _rear_blocked(self, physics, pose) -> bool:
+        """Whether a prop (other than the one carried) or the other robot lies within `rear_reach_m`
+        [m] behind the base: backing off blind would push it across the floor (a prop set down for a
         regrasp, or the one the other robot is about to grasp)."""
+        reach_m = self.context.params.rear_reach_m
         base = np.asarray(pose[:2], dtype=float)
         own_radius = self.context.robots[self.robot].radius_m
         rear = base - own_radius * np.array([math.cos(pose[2]), math.sin(pose[2])])
@@ -176,7 +173,7 @@ class NavLeg:
                 continue
             other_pose = self.context.robots[other].base_pose(physics)
             for x, y, radius in self._footprint(physics, other, other_pose):
-                reach = radius + prop_radius + 0.1
+                reach = radius + prop_radius + self.context.params.sweep_clearance_m
                 if any(math.hypot(sx - x, sy - y) < reach for sx, sy in swung):
                     return True
         return False
@@ -185,6 +182,7 @@ class NavLeg:
         """A traffic rule between the two robots: the later-listed robot waits while a robot listed
         before it (with what it carries) is close ahead of it (closer still when either carries a prop,
         which swings wide in turns); the earlier one plans around it."""
+        params = self.context.params
         names = list(self.context.robots)
         mine = self._footprint(physics, self.robot, pose)
         cos, sin = math.cos(pose[2]), math.sin(pose[2])
@@ -195,15 +193,15 @@ class NavLeg:
             for x, y, radius in mine:
                 for other_x, other_y, other_radius in theirs:
                     dx, dy = other_x - x, other_y - y
-                    close = math.hypot(dx, dy) - radius - other_radius < SAFETY_GAP_M
+                    close = math.hypot(dx, dy) - radius - other_radius < params.safety_gap_m
                     if close and dx * cos + dy * sin > 0.0:
                         return True
         for other in names[: names.index(self.robot)]:
-            if abs(self.context.robots[other].twist[0]) < 0.05:
+            if abs(self.context.robots[other].twist[0]) < params.standing_speed_m_s:
                 continue  # a robot standing still is an obstacle to plan around, not one to wait for
             theirs = self._footprint(physics, other, self.context.robots[other].base_pose(physics))
             carrying = self.robot in self.context.carried or other in self.context.carried
-            limit = YIELD_CARRY_GAP_M if carrying else YIELD_GAP_M
+            limit = params.yield_carry_gap_m if carrying else params.yield_gap_m
             for x, y, radius in mine:
                 for other_x, other_y, other_radius in theirs:
                     dx, dy = other_x - x, other_y - y
@@ -234,12 +232,13 @@ class CarryLeg(NavLeg):
         if path is None:
             self.failed_plans += 1
             path = [tuple(self.goal)]
-        self.follower = PointFollower(path, self.speed_m_s, lookahead_m=0.5,
+        self.follower = PointFollower(path, self.speed_m_s, lookahead_m=self.context.params.carry_lookahead_m,
                                       max_turn_rad_s=self.controller.params.max_turn_rad_s)
         self.planned_at = now
 
     def _follow(self, physics, pose, point) -> tuple[float, float]:
-        offset = max(0.3, (point[0] - pose[0]) * math.cos(pose[2]) + (point[1] - pose[1]) * math.sin(pose[2]))
+        ahead = (point[0] - pose[0]) * math.cos(pose[2]) + (point[1] - pose[1]) * math.sin(pose[2])
+        offset = max(self.context.params.carry_min_offset_m, ahead)
         v, omega, _ = self.follower.step(pose, point, offset)
         return v, omega
 
@@ -262,7 +261,7 @@ class ParkManeuver:
         back = np.array([x - back_m * math.cos(yaw), y - back_m * math.sin(yaw)])
         radius = context.robots[robot].radius_m
         self.leg = NavLeg(context, robot, back, radius, speed_m_s=params.drive_speed_m_s)
-        self.turner = UnicycleController(NavParams(max_turn_rad_s=1.5))
+        self.turner = UnicycleController(NavParams(max_turn_rad_s=params.park_turn_rate_rad_s))
         self.phase = "path"
         self.phase_s = -math.inf
         self.redos = 0  # approaches done again because the base ended askew
@@ -273,6 +272,7 @@ class ParkManeuver:
 
     def step(self, physics, now: float, dt: float) -> bool:
         """One control step; True once parked (then the wheels are stopped)."""
+        params = self.context.params
         io = self.context.robots[self.robot]
         pose = io.base_pose(physics)
         x, y, yaw = self.park
@@ -282,42 +282,44 @@ class ParkManeuver:
             near = math.hypot(self.leg.goal[0] - pose[0], self.leg.goal[1] - pose[1])
             # a goal wedged between props may be unreachable to the planner's disc: close enough, late
             # enough, start the straight approach anyway (the IK absorbs a few centimetres)
-            if self.leg.step(physics, now, 0.08, dt) or (near < 0.3 and now - self.phase_s > 20.0):
+            late = near < params.park_near_m and now - self.phase_s > params.park_give_up_s
+            if self.leg.step(physics, now, params.park_tolerance_m, dt) or late:
                 io.stop(physics)
                 self.phase = "align"
         elif self.phase == "align":
             _, omega, error = self.turner.turn_to(pose, yaw)
             io.drive(physics, 0.0, omega)
-            if abs(error) < 0.04:
+            if abs(error) < params.park_align_rad:
                 io.stop(physics)
                 self.phase = "approach"
         elif self.phase == "approach":
             # straight in along the park line, slowly; the remaining distance is measured along it
             along = (x - pose[0]) * math.cos(yaw) + (y - pose[1]) * math.sin(yaw)
-            speed = float(np.clip(1.5 * along, 0.03, self.context.params.approach_speed_m_s))
+            speed = float(np.clip(params.approach_gain * along, params.approach_min_speed_m_s,
+                                  params.approach_speed_m_s))
             v, omega = self.turner.straight(pose, (x, y), yaw, speed)
             io.drive(physics, v, omega)
-            if along < 0.01:
+            if along < params.parked_m:
                 io.stop(physics)
                 # parked askew (the approach began off the line and the line law turned the base to
                 # reach it): back out along the line and come in again, since a handle reached at an
                 # angle is held askew (in a joint carry the pair's common heading then wrenches it)
-                askew = abs(math.remainder(yaw - pose[2], 2 * math.pi)) > PARK_YAW_TOLERANCE_RAD
-                if askew and self.redos < 2:
+                askew = abs(math.remainder(yaw - pose[2], 2 * math.pi)) > params.park_yaw_tolerance_rad
+                if askew and self.redos < params.park_redos:
                     self.redos += 1
                     self.phase, self.phase_s = "back_up", now
                 else:
                     self.phase, self.phase_s = "settle", now
         elif self.phase == "back_up":
             along = (x - pose[0]) * math.cos(yaw) + (y - pose[1]) * math.sin(yaw)
-            v, omega = self.turner.straight(pose, (x, y), yaw, -0.15)
+            v, omega = self.turner.straight(pose, (x, y), yaw, -params.park_back_up_speed_m_s)
             io.drive(physics, v, omega)
-            if along >= self.context.params.approach_back_m or now - self.phase_s > 4.0:
+            if along >= params.approach_back_m or now - self.phase_s > params.park_back_up_s:
                 io.stop(physics)
                 self.phase = "align"
         elif self.phase == "settle":
             io.stop(physics)
-            if now - self.phase_s > 0.3:
+            if now - self.phase_s > params.park_settle_s:
                 self.phase = "parked"
         else:
             io.stop(physics)

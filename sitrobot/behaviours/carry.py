@@ -1,0 +1,334 @@
+"""`CarryBehaviour`: the pick-carry-drop-return skeleton shared by one carrier and by two.
+
+"locate the closest attractor, pickup the attractor, transport the attractor to a disposal area where
+it is dropped off and finally return to a staging area": a state machine over `STATES`, every state
+with a timeout and a failure reason. What does not depend on how many robots carry lives here, once:
+the clock, the per-robot `Carrier` state, timeouts, failures (let go, then go home), bounded retries of
+a grasp or lift, driving to the park poses, putting the prop down, letting go, backing away, and the
+summary the task reads. `PickCarry` (one carrier) and `JointCarry` (two) add how they locate, grasp,
+lift, transport and return.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from sitrobot.adapters.prop_io import PropIO
+from sitrobot.adapters.robot_io import RobotIO
+from sitrobot.behaviours.context import BehaviourContext
+from sitrobot.behaviours.params import BehaviourParams
+from sitrobot.skills.arm import move_joints, track_arm
+from sitrobot.skills.grasp import SlipMonitor, lifted
+from sitrobot.skills.legs import NavLeg, ParkManeuver
+from sitrobot.skills.navigation import NavParams, UnicycleController
+from sitrobot.skills.state_machine import STATES, StateMachine, StateSpec
+from sitrobot.tasks.cleanup_rescue.domain import CONTROL_TIMESTEP_S
+
+# The states in which the carriers may have a hand on the prop: a failure there lets go first.
+HANDLING_STATES = ("pre_grasp", "grasp", "lift", "transport", "place")
+TIMEOUT_REASONS = {
+    "locate": "found nothing to pick up",
+    "go_to": "could not reach the object",
+    "pre_grasp": "arm did not reach the pre-grasp pose",
+    "grasp": "fingers did not close on the handle",
+    "lift": "the object did not leave the floor",
+    "transport": "did not bring the object to the zone in time",
+    "place": "could not put the object down",
+    "release": "gripper did not open",
+    "retreat": "could not back away",
+    "return": "did not get back to staging",
+}
+
+
+def state_specs(params: BehaviourParams) -> list[StateSpec]:
+    """The states with their timeouts (`params.<state>_s`) and the reasons they give when they time out."""
+    return [StateSpec(s, getattr(params, f"{s}_s"), TIMEOUT_REASONS[s]) for s in STATES]
+
+
+class Carrier:
+    """One robot's part in a carry: its adapter, arm command, handle, slip monitor, legs and the poses
+    its moves start from."""
+
+    def __init__(self, io: RobotIO):
+        self.io = io
+        self.name: str = io.name
+        self.q = np.zeros(0)  # [rad] the arm command, from the scene at the first step
+        self.handle = 0  # the prop handle this robot grasps (0 or 1)
+        self.slip = SlipMonitor()
+        self.park: ParkManeuver | None = None
+        self.leg: NavLeg | None = None
+        self.home_done = False
+        self.grip: np.ndarray | None = None  # the grasp site's 4x4 target on the handle
+        self.lower_from: np.ndarray | None = None  # the grasp-site pose a vertical move starts from
+        self.line: tuple[float, float, float] = (0.0, 0.0, 0.0)  # (x, y, yaw) a straight back-off follows
+
+
+class CarryBehaviour:
+    """The shared skeleton of a carry by the robots `robots` (see the module docstring).
+
+    A subclass implements the states `_locate`, `_pre_grasp`, `_grasp`, `_lift`, `_transport` and
+    `_return` (`_go_to`, `_place`, `_release` and `_retreat` are common), and sets `turn_rate_rad_s`
+    (its turns in place) and `place_speed_m_s` (how fast it lowers the prop) from its parameters.
+
+    Args:
+        context: the shared scene view (`BehaviourContext(scene, physics)`).
+        robots: the carriers' names (their attachment prefixes in the scene, roles of the domain).
+        action: "cleanup" (a hazard to the disposal area) or "rescue" (a victim to triage).
+        target: a prop name to handle instead of the nearest one of the action's category.
+    """
+
+    _summary_extra: dict[str, Any] = {}  # keys a subclass adds to its summary (e.g. joint_carry)
+
+    def __init__(self, context: BehaviourContext, robots: Sequence[str], action: str,
+                 target: str | None, turn_rate_rad_s: float, place_speed_m_s: float):
+        self.context = context
+        self.params = context.params
+        self.carriers = [Carrier(context.robot(name)) for name in robots]
+        self.action = action
+        self.category, self.zone = context.action(action)
+        self._requested = target
+        self.machine = StateMachine(state_specs(self.params), "locate", name=f"{'+'.join(robots)}:{action}")
+        self.prop: PropIO | None = None
+        self.attempts = 0
+        self.started_s: float | None = None
+        self.finished_s: float | None = None
+        self.holding = False
+        self.dt = CONTROL_TIMESTEP_S  # [s] the last control period, from the physics clock
+        self._last_s: float | None = None
+        self._phase = ""
+        self._phase_s = 0.0
+        self._z = 0.0  # [m] the vertical offset of the move in progress (descend, lift, lower, raise)
+        self._regrasp = False  # a prop set down to be grasped again (a lone carrier's drag recovery)
+        self.place_speed_m_s = place_speed_m_s
+        self.turner = UnicycleController(NavParams(max_turn_rad_s=turn_rate_rad_s))
+
+    # --- what the task reads (the `Behaviour` protocol) ------------------------------------------
+    @property
+    def robots(self) -> tuple[str, ...]:
+        return tuple(c.name for c in self.carriers)
+
+    @property
+    def state(self) -> str:
+        return self.machine.state
+
+    @property
+    def done(self) -> bool:
+        return self.machine.done
+
+    @property
+    def success(self) -> bool | None:
+        return self.machine.success
+
+    @property
+    def failure_reason(self) -> str:
+        return self.machine.failure_reason
+
+    @property
+    def object_name(self) -> str | None:
+        return self.prop.name if self.prop is not None else None
+
+    @property
+    def max_slip_m(self) -> float:
+        """[m] the largest slip of a handle in its grasp so far (over the carriers)."""
+        return max(c.slip.max_slip_m for c in self.carriers)
+
+    def summary(self) -> dict[str, Any]:
+        """JSON-ready result: action, robot(s), object, success, failure reason, slip, time, the log."""
+        elapsed = None  # [s] simulated, from the first step to done (None while running)
+        if self.started_s is not None and self.finished_s is not None:
+            elapsed = self.finished_s - self.started_s
+        return {
+            "behaviour": self.action,
+            "robots": list(self.robots),
+            **self._summary_extra,
+            "object": self.object_name,
+            "success": self.success,
+            "failure_reason": self.failure_reason,
+            "grasp_attempts": self.attempts,
+            "max_slip_m": round(self.max_slip_m, 5),
+            "sim_time_s": None if elapsed is None else round(elapsed, 3),
+            "transitions": self.machine.log(),
+        }
+
+    # --- stepping ------------------------------------------------------------------------------
+    def step(self, physics) -> None:
+        """Advance one control step at simulated time physics.data.time: read, decide, write the
+        carriers' controls."""
+        now, first = self._advance_clock(physics)
+        if first:
+            for c in self.carriers:
+                c.q = c.io.arm_target(physics)
+        if self.done:
+            for c in self.carriers:
+                c.io.stop(physics)
+            return
+        if self.holding and self.prop is not None and self.state in ("lift", "transport"):
+            # carry slip: from the confirmed grasp until the prop is lowered (placing it shifts it on purpose)
+            for c in self.carriers:
+                c.slip.update(c.io.site_matrix(physics), self.prop.handle_matrix(physics, c.handle))
+        if self.machine.timed_out(now):
+            self._on_timeout(physics, now)
+            return
+        getattr(self, f"_{self.state}")(physics, now)
+
+    def _advance_clock(self, physics) -> tuple[float, bool]:
+        """Read simulated time [s]; update `dt` (the last control period) and, on the first step, the
+        start times. Returns (now, first step?)."""
+        now = float(physics.data.time)
+        if self._last_s is not None and 0 < now - self._last_s < self.params.max_control_period_s:
+            self.dt = now - self._last_s
+        self._last_s = now
+        if self.started_s is not None:
+            return now, False
+        self.started_s = now
+        self.machine.entered_s = now
+        return now, True
+
+    def _go(self, state: str, now: float, reason: str = "", phase: str = "") -> None:
+        self.machine.transition(state, now, reason)
+        self._phase, self._phase_s = phase, now
+
+    def _set_phase(self, phase: str, now: float) -> None:
+        self._phase, self._phase_s = phase, now
+
+    @property
+    def _max_step(self) -> float:
+        """[rad] arm command rate limit per control step."""
+        return self.params.joint_speed_rad_s * self.dt
+
+    # --- failing, retrying, timing out ---------------------------------------------------------
+    def _fail(self, physics, now: float, reason: str) -> None:
+        """Record the failure and let go / go home: release if handling the prop, else return."""
+        self.machine.fail(reason)
+        self._regrasp = False
+        for name in self.robots:
+            self.context.carried.pop(name, None)
+        if self.prop is not None:
+            self.context.claims.pop(self.prop.name, None)
+        if self.state in HANDLING_STATES:
+            self._go("release", now, reason)
+        elif self.state != "return":
+            for c in self.carriers:
+                c.leg = None
+            self._go("return", now, reason, "path")
+        else:
+            for c in self.carriers:
+                c.io.stop(physics)
+            self.finished_s = now
+            self.machine.finish(now)
+
+    def _on_timeout(self, physics, now: float) -> None:
+        spec = self.machine.specs[self.state]
+        if self.state == "pre_grasp":
+            self.attempts += 1  # an arm that cannot reach the handle uses up an attempt too
+        if self.state in ("grasp", "lift", "pre_grasp") and self.attempts < self.params.grasp_attempts:
+            self._retry(physics, now, spec.timeout_reason)
+            return
+        if self.state == "retreat" and not self._regrasp:
+            # the prop is down and let go: not backing the full distance is no failure, go home
+            self._home_anyway(physics, now, f"retreat: {spec.timeout_reason}; going home anyway")
+            return
+        self._fail(physics, now, f"{self.state}: {spec.timeout_reason}"
+                   + (f" ({self.object_name})" if self.object_name else ""))
+
+    def _home_anyway(self, physics, now: float, reason: str) -> None:
+        """Leave a retreat that timed out for the return home."""
+        for c in self.carriers:
+            c.leg = None
+        self._go("return", now, reason, "path")
+
+    def _retry(self, physics, now: float, why: str) -> None:
+        """A failed grasp or lift: open, raise the hand, try again from pre-grasp (bounded by the caller)."""
+        self.holding = False
+        for c in self.carriers:
+            c.slip.stop()
+            c.io.open_gripper(physics)
+        self._go("pre_grasp", now, f"retry after: {why}", phase="open")
+
+    def _attempt_failed(self, physics, now: float, why: str) -> None:
+        """Retry, or fail once `grasp_attempts` attempts are used up."""
+        if self.attempts < self.params.grasp_attempts:
+            self._retry(physics, now, why)
+        else:
+            assert self.prop is not None
+            self._fail(physics, now, f"{self.state}: {why} after {self.attempts} attempts ({self.prop.name})")
+
+    # --- the states every carry shares ---------------------------------------------------------
+    def _go_to(self, physics, now: float) -> None:
+        """Drive each carrier to its park pose, arm stowed and gripper open."""
+        for c in self.carriers:
+            assert c.park is not None
+            c.q, _ = move_joints(physics, c.io, c.io.stow_pose, c.q, self._max_step)
+            c.io.open_gripper(physics)
+            c.park.step(physics, now, self.dt)
+        if all(c.park is not None and c.park.done for c in self.carriers):
+            if len(self.carriers) == 1:
+                pose = self.carriers[0].io.base_pose(physics)
+                reason = f"parked at ({pose[0]:.2f}, {pose[1]:.2f})"
+            else:
+                reason = "both parked"
+            self._go("pre_grasp", now, reason, "reach")
+
+    def _place(self, physics, now: float) -> None:
+        """Lower the prop from where each hand stopped until it rests on the floor."""
+        assert self.prop is not None
+        params = self.params
+        depth = params.lift_m + params.place_extra_m
+        self._z = min(depth, self._z + self.place_speed_m_s * self.dt)
+        for c in self.carriers:
+            c.io.stop(physics)
+            c.io.close_gripper(physics)
+            assert c.lower_from is not None
+            c.q, _ = track_arm(physics, c.io, lifted(c.lower_from, -self._z), c.q, self._max_step)
+        if self._z >= depth or self.prop.supported(physics, self.context.gripper_geoms):
+            self._go("release", now, f"{self.prop.name} on the floor", "open")
+
+    def _release(self, physics, now: float) -> None:
+        """Open the grippers; then raise the hands from where they let go."""
+        gaps = []
+        for c in self.carriers:
+            c.io.stop(physics)
+            c.io.open_gripper(physics)
+            gaps.append(c.io.gripper_gap(physics))
+        if min(gaps) > self.params.release_gap_m or now - self.machine.entered_s > self.params.release_wait_s:
+            self.holding = False
+            for c in self.carriers:
+                c.slip.stop()
+                c.lower_from = c.io.site_matrix(physics)
+                c.line = c.io.base_pose(physics)
+            self._z = 0.0
+            self._go("retreat", now, "gripper open" if len(self.carriers) == 1 else "both grippers open",
+                     "raise")
+
+    def _retreat(self, physics, now: float) -> None:
+        """Raise the hands clear of the prop, then back the bases straight away from it."""
+        params = self.params
+        if self._phase == "raise":
+            self._z = min(params.retreat_raise_m, self._z + params.retreat_raise_speed_m_s * self.dt)
+            for c in self.carriers:
+                c.io.stop(physics)
+                assert c.lower_from is not None
+                c.q, _ = track_arm(physics, c.io, lifted(c.lower_from, self._z), c.q, self._max_step)
+            if self._z >= params.retreat_raise_m:
+                self._set_phase("back", now)
+            return
+        backed = []
+        for c in self.carriers:
+            pose = c.io.base_pose(physics)
+            x0, y0, yaw0 = c.line
+            backed.append(-((pose[0] - x0) * math.cos(yaw0) + (pose[1] - y0) * math.sin(yaw0)))
+            v, omega = self.turner.straight(pose, (x0, y0), yaw0, -params.retreat_speed_m_s)
+            c.io.drive(physics, v, omega)
+        if min(backed) > params.retreat_m:
+            for c in self.carriers:
+                c.io.stop(physics)
+                c.leg = None
+            self._after_retreat(physics, now)
+
+    def _after_retreat(self, physics, now: float) -> None:
+        """Backed clear of the put-down prop: go home."""
+        self._go("return", now, "clear of the object", "path")
