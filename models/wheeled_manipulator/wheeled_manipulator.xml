@@ -29,7 +29,7 @@
           <geom type="sphere" size="0.08" condim="3" friction="1.0 0.005 0.0001" priority="1"/>
         </default>
         <default class="finger_pad">
-          <!-- facts.md: friction 1.5 with an elliptic cone and impratio 10 holds friction grasps.
+          <!-- Friction 1.5 with an elliptic cone and impratio 10 (the arena's options) holds friction grasps.
                solimp near 1 makes the pad contacts hard: with the default 0.9/0.95 a held 1.5 kg prop
                crept round the bar at ~1 deg/s (tilting 30-50 deg over a carry); with 0.99/0.999, < 5 deg. -->
           <geom type="box" condim="4" friction="1.5 0.02 0.001" solref="0.004 1" solimp="0.99 0.999 0.001"

@@ -1,7 +1,7 @@
 """Lift trials: one or two robots grasp a prop's handles and raise their arms, under physics alone.
 
 This is how the lift capacity C of one robot is measured (models/victim/README.md): the robot stands
-with its gripper around `handle_0` (poses from a small least-squares IK on the robot's own model), closes
+with its gripper around `handle_0` (arm poses from the behaviours' mink IK on the robot's own model), closes
 the gripper, raises the grasp point by `lift_m` and holds; the prop counts as lifted when none of its
 geoms touches the floor at the end. With two robots the second stands facing the first at `handle_1`.
 The arm and gripper are driven only through their (torque-limited) actuators: what lifts or fails to
@@ -14,13 +14,12 @@ import functools
 import math
 from dataclasses import dataclass
 
-import mujoco
 import numpy as np
-from scipy.optimize import least_squares
 
+from sitrobot.adapters.robot_io import robot_only_model
 from sitrobot.errors import SitrobotError
+from sitrobot.skills.ik import ArmIK
 from sitrobot.tasks.cleanup_rescue.domain import ROLES
-from sitrobot.world.assets import model_path
 from sitrobot.world.props import Prop
 from sitrobot.world.robot import WHEELED_MANIPULATOR
 
@@ -29,7 +28,9 @@ GRIPPER_OPEN, GRIPPER_CLOSED = SPEC.gripper_open_m, SPEC.gripper_closed_m
 
 # [kg] One robot's lift capacity: the largest load per gripper that stays held when two robots lift a
 # re-weighted hazard_heavy drum 0.3 m (`lift_capacity_sweep` in 0.05 kg steps: every load up to 6.1 kg
-# held, every load from 6.3 kg slipped out, 6.15-6.25 kg either way).
+# held, every load from 6.3 kg slipped out, 6.15-6.25 kg either way). Near C the outcome is not monotonic
+# in the load and turns on micro-radian differences of the arm pose, so bisections over 3-10 kg land
+# anywhere from 6.0 to 6.3 kg.
 # The friction bound 2 x mu x squeeze / g = 2 x 1.5 x 26 N / g = 8.0 kg is not reached: the pads also
 # hold the bar's tilt. Light props (1.0 kg) lie below C, heavy ones (9.0 kg) satisfy M/2 < C < M.
 LIFT_CAPACITY_KG = 6.2
@@ -37,31 +38,29 @@ GRASP_REACH_M = 0.55  # [m] grasp point ahead of the base origin (0.43 m ahead o
 GRASP_HEIGHT_M = 0.20  # [m] handle height of every prop
 
 
+# The grasp site's orientation for a top grasp ahead of the base, in the base frame: approach straight
+# down (z = -z_base), fingers closing along the base's y axis (y = y_base), so x = -x_base.
+TOP_GRASP_IN_BASE = np.diag([-1.0, 1.0, -1.0])
+
+
 @functools.cache
 def top_grasp_arm_pose(reach_m: float, height_m: float) -> tuple[float, ...]:
     """Arm joint values [rad] (`SPEC.arm_joints` order) putting grasp_site at (reach, 0, height) in the base
-    frame, approach straight down, fingers closing along the base's y axis. SitrobotError if unreachable."""
-    model = mujoco.MjModel.from_xml_path(str(model_path("wheeled_manipulator", "scene.xml")))
-    data = mujoco.MjData(model)
-    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
-    site = model.site("grasp_site").id
-    joint_ids = [model.joint(n).id for n in SPEC.arm_joints]
-    adr = model.jnt_qposadr[joint_ids]
-    target = np.array([reach_m, 0.0, height_m])
+    frame, approach straight down, fingers closing along the base's y axis. SitrobotError if unreachable.
 
-    def residual(q: np.ndarray) -> np.ndarray:
-        data.qpos[adr] = q
-        mujoco.mj_kinematics(model, data)
-        rot = data.site_xmat[site].reshape(3, 3)
-        return np.concatenate([data.site_xpos[site] - target, 0.3 * (rot[:, 2] - (0, 0, -1)),
-                               0.3 * (rot[:, 1] - (0, 1, 0))])
-
-    start = np.array([0.0, 0.8, 1.2, 1.2, 0.0])
-    bounds = (model.jnt_range[joint_ids, 0], model.jnt_range[joint_ids, 1])
-    fit = least_squares(residual, start, bounds=bounds)
-    if np.abs(fit.fun).max() > 1e-4:
+    The behaviours' mink IK (`ArmIK` on the robot-only model), solved to convergence from the IK posture:
+    a 5-DoF arm reaches this pose exactly, so the posture pull is made negligible (it only picks the
+    elbow-up branch) and the tolerances tight."""
+    ik = ArmIK(robot_only_model(str(SPEC.model_path)), SPEC.grasp_site, SPEC.arm_joints, SPEC.base_body,
+               posture=SPEC.ik_posture, posture_cost=1e-8, max_iterations=200, tol_m=1e-6, tol_rad=1e-5,
+               warm_start=False)
+    target = np.eye(4)
+    target[:3, :3] = TOP_GRASP_IN_BASE
+    target[:3, 3] = (reach_m, 0.0, height_m)
+    result = ik.solve(np.array(SPEC.ik_posture), target, np.eye(4))
+    if not (result.position_error_m < 1e-4 and result.rotation_error_rad < 1e-3):
         raise SitrobotError(f"grasp point ({reach_m}, 0, {height_m}) m is out of the arm's reach")
-    return tuple(float(v) for v in fit.x)
+    return tuple(float(v) for v in result.q)
 
 
 @dataclass(frozen=True)

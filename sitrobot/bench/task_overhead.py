@@ -5,7 +5,7 @@ the step is copied aside; the task's step is timed (composer's environment step,
 their planning, navigation and mink IK, the observables), then raw ``mujoco.mj_step`` is timed from the
 copied state for the same number of physics steps with the controls the behaviours just wrote, so both
 do the same physics (the same contacts, the same sleeping bodies). ``task_over_raw`` is the ratio of
-the summed times (the issue's target: <= 1.3). Timing the two back to back, step by step, in this
+the summed times (the target: <= 1.3). Timing the two back to back, step by step, in this
 process's CPU time (`time.process_time`) keeps other load on a shared machine from tilting the ratio;
 the best of `repeats` runs is kept.
 """

@@ -2,7 +2,7 @@
 
 Full physical trials (sitrobot.bench.grasp): `--trials` pickup trials (two light props carried
 at once by the two robots, so two pickups per trial), `--trials` joint carries of a heavy prop and
-`--trials` lone robots trying a heavy prop. Targets (issue 5): pickup >= 98 %, joint carry >= 95 %,
+`--trials` lone robots trying a heavy prop. Targets: pickup >= 98 %, joint carry >= 95 %,
 lone heavy lift 0 %, carry slip < 1 cm.
 """
 

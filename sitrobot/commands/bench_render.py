@@ -5,8 +5,8 @@ zone, the robots driving curves out of the staging area) is rendered through
 the same path a trial's video uses: `fps_render` times CameraView.render + the heads-up overlay,
 `fps_with_encoding` times VideoRecorder.capture (render + overlay + streaming to ffmpeg) including the
 final flush of the encoder. Both skip 5 warm-up frames (context creation, encoder start); physics steps
-between frames are not timed. Target (issue 7): >= 40 fps with
-encoding at 640x480 in the fast preset on a 2-core CPU without a GPU.
+between frames are not timed. Target: >= 40 fps with encoding at 640x480 in the fast preset on a
+2-core CPU without a GPU.
 """
 
 from __future__ import annotations

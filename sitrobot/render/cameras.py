@@ -14,7 +14,8 @@ never changed by recording a video. Camera specifications:
                     ".../BODY"), e.g. follow:operator
     NAME            the model camera NAME (or ".../NAME"); an unknown name lists the model's cameras
 
-Quality presets (facts.md: default shadows + 4x multisampling render ~7x slower on a CPU):
+Quality presets (MuJoCo's default shadows and 4x multisampling render ~7x slower on a CPU, through
+Mesa's software EGL):
 
     fast    shadows and reflections off, no multisampling (offsamples 0), coarse curved primitives
             (12 slices x 6 stacks, 1 quad per box face): a trial scene is bound by its props' triangle

@@ -23,7 +23,7 @@ STAGING_POSES: dict[str, tuple[float, float, float]] = {
     ROBOT: (-4.85, -2.85, 0.0),
     OPERATOR: (-4.85, -4.05, 0.0),
 }
-# The benchmark scene: 12 objects, three of each kind.
+# The scene `sitrobot bench physics` measures: 12 objects, three of each kind.
 DEFAULT_OBJECTS: dict[str, int] = {kind: 3 for kind in PROP_KINDS}
 
 

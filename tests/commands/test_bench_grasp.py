@@ -1,4 +1,4 @@
-"""`sitrobot bench grasp`: refused input, and (slow) one trial of each kind with the issue's keys."""
+"""`sitrobot bench grasp`: refused input, and (slow) one trial of each kind with the documented keys."""
 
 import json
 
@@ -15,7 +15,7 @@ def test_bad_counts_are_one_line_errors(capsys):
 
 
 @pytest.mark.slow
-def test_one_trial_of_each_kind_reports_the_issue_keys(capsys):
+def test_one_trial_of_each_kind_reports_the_documented_keys(capsys):
     assert main(["bench", "grasp", "--trials", "1", "--json"]) == 0
     result = json.loads(capsys.readouterr().out)
     assert result["grasp_mode"] == "friction"

@@ -9,7 +9,7 @@ import pytest
 from sitrobot.cli import main
 
 
-def test_bench_physics_prints_the_issue_figures(capsys):
+def test_bench_physics_prints_its_figures(capsys):
     assert main(["bench", "physics", "--seconds", "0.5", "--json"]) == 0
     figures = json.loads(capsys.readouterr().out)
     for key in ("n_robots", "steps_per_s", "compile_s", "warnings", "rest_drift_m", "drive_speed_rel_error"):

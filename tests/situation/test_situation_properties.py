@@ -1,4 +1,4 @@
-"""Hypothesis properties of the analysis (issue 2, section 5)."""
+"""Hypothesis properties of the analysis (the paper's section 5)."""
 
 import numpy as np
 from hypothesis import given, settings

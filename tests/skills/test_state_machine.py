@@ -12,7 +12,7 @@ def machine() -> StateMachine:
     return StateMachine(specs, "locate", start_time_s=0.5, name="test")
 
 
-def test_states_are_those_of_the_issue():
+def test_states_are_those_of_section_4_1():
     assert STATES == ("locate", "go_to", "pre_grasp", "grasp", "lift", "transport", "place", "release",
                       "retreat", "return")
 
