@@ -29,8 +29,10 @@ run: install
 test: lint
 	$(PY) -m pytest -q -n 2
 
+# ruff, then mypy on sitrobot/ (its settings: pyproject.toml [tool.mypy])
 lint: install
 	$(VENV)/bin/ruff check .
+	$(VENV)/bin/mypy
 
 # Regenerate the lock from pyproject.toml's lower bounds: the newest versions they allow today, for
 # every platform and Python >= 3.11, with hashes. Run `make test-latest` first (see README).

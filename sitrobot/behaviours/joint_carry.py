@@ -90,13 +90,14 @@ class JointCarry(CarryBehaviour):
         side = handles[0][:2, 1] / max(float(np.hypot(*handles[0][:2, 1])), 1e-9)  # the prop's y axis
         rects, _ = self.context.obstacles(physics, exclude_props=(self.prop.name,))
         occupied = self.context.planner.occupancy(rects, [], max(c.io.radius_m for c in self.carriers))
-        options = []
+        options: list[tuple[int, float, list[tuple[float, float, float]]]] = []
         for sign in (1.0, -1.0):
             n = sign * side  # robots stand on this side, facing -n
             parks = [park_pose(h[:2, 3], n, self.params.joint_reach_m) for h in handles]
             # the park poses and the points the final straight approaches start from must be free
             backs = [np.array(p[:2]) + self.params.approach_back_m * n for p in parks]
-            cells = [self.context.planner.cell(q[:2]) for q in [*parks, *backs]]
+            cell = self.context.planner.cell
+            cells = [cell(p[:2]) for p in parks] + [cell(b[:2]) for b in backs]
             blocked = sum(bool(occupied[c]) for c in cells)
             options.append((blocked, float(np.dot(n, to_zone)), parks))
         options.sort(key=lambda o: (o[0], o[1]))

@@ -55,7 +55,7 @@ def _record(scene, physics, behaviour, kind: str) -> dict:
 
 def run_trial(kind: str, index: int, seed: np.random.SeedSequence) -> list[dict]:
     """One trial of `kind` ("pickup", "joint", "solo_heavy"); a record per behaviour."""
-    from sitrobot.behaviours import BehaviourContext, JointCarry, PickCarry
+    from sitrobot.behaviours import BehaviourContext, CarryBehaviour, JointCarry, PickCarry
     from sitrobot.world.scene import build_scene, warning_count
 
     rng = np.random.default_rng(seed)
@@ -70,6 +70,7 @@ def run_trial(kind: str, index: int, seed: np.random.SeedSequence) -> list[dict]
     physics = scene.physics()
     scene.reset(physics, rng)
     context = BehaviourContext(scene, physics)
+    behaviours: list[CarryBehaviour]
     if kind == "pickup":
         behaviours = [PickCarry(context, ROBOT, "cleanup"), PickCarry(context, OPERATOR, "rescue")]
     elif kind == "joint":

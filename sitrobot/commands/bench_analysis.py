@@ -14,6 +14,7 @@ import json
 import os
 import sys
 import time
+from typing import Any
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -53,7 +54,7 @@ def run(args: argparse.Namespace) -> int:
     human = rng.integers(0, 24, size=(n, 2, 2)).astype(np.float64)
     backend = "numba" if numba_available() else "numpy"
     analyze_batch(robot[:1000], human[:1000], backend=backend)  # compile (or load the cache) first
-    figures: dict[str, object] = {"backend": backend, "matrices": n, "repeat": args.repeat,
+    figures: dict[str, Any] = {"backend": backend, "matrices": n, "repeat": args.repeat,
                                   "cpus_visible": os.cpu_count()}
     figures["batch_2x2_per_s"] = n / _best(lambda: analyze_batch(robot, human, backend=backend), args.repeat)
     small = min(n, 1_000_000)

@@ -19,6 +19,7 @@ import json
 import statistics
 import sys
 import time
+from typing import Any
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -35,7 +36,7 @@ def _env(seed: int):
     return soccer.load(team_size=2, time_limit=1e9, random_state=seed, terminate_on_goal=False)
 
 
-def _run_env(steps: int, period: float, seed: int, actions: list) -> tuple[float, object]:
+def _run_env(steps: int, period: float, seed: int, actions: list) -> tuple[float, Any]:
     env = _env(seed)
     env.reset()
     start = time.perf_counter()
@@ -44,14 +45,14 @@ def _run_env(steps: int, period: float, seed: int, actions: list) -> tuple[float
     return time.perf_counter() - start, env.physics.data.qpos.copy()
 
 
-def _run_manual(steps: int, period: float, seed: int) -> tuple[float, object, list]:
+def _run_manual(steps: int, period: float, seed: int) -> tuple[float, Any, list]:
     from sitrobot.plugin.soccer import BEHAVIOURS, SoccerSituation
     from sitrobot.situation import decide
 
     env = _env(seed)
     timestep = env.reset()
     situations = [SoccerSituation() for _ in range(4)]
-    chosen = [None] * 4
+    chosen: list[str | None] = [None] * 4
     due = [0.0] * 4
     log = []
     start = time.perf_counter()
@@ -59,16 +60,17 @@ def _run_manual(steps: int, period: float, seed: int) -> tuple[float, object, li
         now = env.physics.time()
         actions = []
         for k in range(4):
-            if chosen[k] is None or now >= due[k] - 1e-9:
-                chosen[k] = decide(situations[k](timestep.observation[k])).action_label
+            label = chosen[k]
+            if label is None or now >= due[k] - 1e-9:
+                label = chosen[k] = decide(situations[k](timestep.observation[k])).action_label
                 due[k] = now + period
-            actions.append(BEHAVIOURS[chosen[k]](timestep.observation[k]))
+            actions.append(BEHAVIOURS[label](timestep.observation[k]))
         log.append(actions)
         timestep = env.step(actions)
     return time.perf_counter() - start, env.physics.data.qpos.copy(), log
 
 
-def _run_plugin(steps: int, period: float, seed: int) -> tuple[float, object]:
+def _run_plugin(steps: int, period: float, seed: int) -> tuple[float, Any]:
     from sitrobot.plugin import SituationController, SituationWrapper
     from sitrobot.plugin.soccer import BEHAVIOURS, SoccerSituation
 

@@ -40,7 +40,7 @@ def config_from_args(args: argparse.Namespace):
     )
 
     check_seed(args.seed, "--seed")
-    extra = {}
+    extra: dict[str, Any] = {}
     if args.time_limit is not None:
         extra["time_limit_s"] = check_time_limit(args.time_limit, "--time-limit")
     return TrialConfig(

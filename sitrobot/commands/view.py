@@ -47,9 +47,9 @@ def run(args: argparse.Namespace) -> int:
     physics = scene.physics()
     scene.reset(physics, np.random.RandomState(np.random.SeedSequence(args.seed).generate_state(1)[0]))
     if args.json:
-        objects = [p.mjcf_model.model for p in scene.props]
+        names = [p.mjcf_model.model for p in scene.props]
         sizes = {"nq": int(physics.model.nq), "nbody": int(physics.model.nbody)}
-        print(json.dumps({**sizes, "robots": list(scene.robots), "objects": objects}))
+        print(json.dumps({**sizes, "robots": list(scene.robots), "objects": names}))
         return 0
     if not _has_display():
         raise SitrobotError("the viewer needs a display (an X11 or Wayland session): DISPLAY is not set here")

@@ -11,7 +11,7 @@ the conditions, sums the results per condition (summary.json) and draws figure8.
 from __future__ import annotations
 
 import json
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
 
@@ -66,7 +66,7 @@ def run_experiment(
     """
     from sitrobot.tasks.cleanup_rescue.trial import run_trial
 
-    trial_fn = run_trial
+    trial_fn: Callable[..., dict[str, Any]] = run_trial
     if videos:
         from sitrobot.render.trial_videos import RecordingTrial
 
@@ -82,7 +82,8 @@ def run_experiment(
         trial_fn, plan(conditions, trials, seed), out, manifest=manifest, jobs=jobs,
         scheduler=scheduler, progress=progress, description="cleanup trials",
     )
-    summary = {"seed": seed, "trials_per_condition": trials, "conditions": summarise(records, conditions)}
+    summary: dict[str, Any] = {"seed": seed, "trials_per_condition": trials,
+                               "conditions": summarise(records, conditions)}
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     plot_figure8(summary["conditions"], out / "figure8.png")
     summary["files"] = {name: str(out / name) for name in ("results.jsonl", "summary.json", "figure8.png")}

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -61,7 +61,8 @@ def finer_f(train: int, trials: int, matrices: int, depths: list[int], min_leaf:
     deepest = fit_tree(x, y, max(depths), min_leaf)  # greedy: shallower trees are its truncations
     for depth in depths:
         tree = deepest.truncated(depth)
-        actions = decide_batch(r_test, h_test, convention, mapping=tree).actions
+        # a TreeMapping answers the calls decide_batch makes of a Mapping (area_code, transformations)
+        actions = decide_batch(r_test, h_test, convention, mapping=cast(Any, tree)).actions
         net = per_trial(r_test[k, actions, partner])
         sizes.append({"depth": depth, "leaves": len(tree.leaves), **_ci(net),
                       # None when the paper's f already reaches max_possible (no gap to close)

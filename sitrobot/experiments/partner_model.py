@@ -11,6 +11,8 @@ for the others (epsilon keeps a partner who sometimes deviates from being ruled 
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from sitrobot.experiments.numerical import best_response, outcome
@@ -30,7 +32,8 @@ def interact(robots: list[np.ndarray], humans: list[np.ndarray], partner_types: 
     types = len(TRANSFORMATION_NAMES)
     log_post = np.full((b, types), -np.log(types))
     rows = np.arange(b)
-    out = {name: [] for name in ("aware", "situation", "max_possible", "posterior_true")}
+    names = ("aware", "situation", "max_possible", "posterior_true")
+    out: dict[str, list[Any]] = {name: [] for name in names}
     for robot, human in zip(robots, humans, strict=True):
         m = robot.shape[2]
         predicted = np.stack([partner_actions(robot, human, t, convention=convention)

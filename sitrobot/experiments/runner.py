@@ -23,7 +23,7 @@ import os
 import sys
 import time
 import traceback
-from collections.abc import Callable, Iterable, Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -69,7 +69,9 @@ def plan(conditions: Mapping[str, Any], n_trials: int, seed: int) -> list[Trial]
 
 def seed_record(seed: np.random.SeedSequence) -> dict[str, Any]:
     """The seed as JSON: entropy and spawn key reproduce it with SeedSequence(entropy, spawn_key=...)."""
-    return {"entropy": int(seed.entropy), "spawn_key": [int(k) for k in seed.spawn_key]}
+    entropy = seed.entropy
+    assert isinstance(entropy, int)  # a trial's seed descends from one integer
+    return {"entropy": entropy, "spawn_key": [int(k) for k in seed.spawn_key]}
 
 
 def execute(trial_fn: TrialFunction, trial: Trial) -> dict[str, Any]:
@@ -256,7 +258,7 @@ def _backend(
     return _joblib(trial_fn, todo, jobs)
 
 
-def _joblib(trial_fn: TrialFunction, todo: list[Trial], jobs: int) -> Iterable[dict[str, Any]]:
+def _joblib(trial_fn: TrialFunction, todo: list[Trial], jobs: int) -> Iterator[dict[str, Any]]:
     from joblib import Parallel, delayed
 
     # batch_size=1: a trial is seconds of work, so finish-order streaming matters more than dispatch cost.

@@ -72,9 +72,10 @@ def robot_outcomes(robot: np.ndarray, human: np.ndarray, convention: str) -> dic
 
 def derive_mapping(areas: dict[str, dict[str, dict[str, float]]]) -> dict[str, str]:
     """f as the paper derives it: in each area the transformation of greatest mean (first on ties)."""
-    return {area: max(TRANSFORMATION_NAMES, key=lambda t, a=area: (areas[a][t]["mean"],
-                                                                  -TRANSFORMATION_NAMES.index(t)))
-            for area in areas}
+    def best(scores: dict[str, dict[str, float]]) -> str:
+        return max(TRANSFORMATION_NAMES, key=lambda t: (scores[t]["mean"], -TRANSFORMATION_NAMES.index(t)))
+
+    return {area: best(areas[area]) for area in areas}
 
 
 def table3(per_area: int = 1000, seed: int = 2008, convention: str = "kelley") -> dict[str, Any]:
@@ -101,7 +102,10 @@ def markdown(results: dict[str, Any]) -> str:
              "Best per area in bold.",
              "", "| transformation | " + " | ".join(f"{a} ({AREA_TITLES[a]})" for a in AREA_NAMES) + " |",
              "|---|" + "---|" * len(AREA_NAMES)]
-    best_published = {a: max(PUBLISHED[a], key=lambda t, a=a: PUBLISHED[a][t][0]) for a in AREA_NAMES}
+    def published_best(published: dict[str, Any]) -> str:
+        return max(published, key=lambda t: published[t][0])
+
+    best_published = {a: published_best(PUBLISHED[a]) for a in AREA_NAMES}
     for name in TRANSFORMATION_NAMES:
         cells = []
         for area in AREA_NAMES:

@@ -277,7 +277,8 @@ class SituationController:
             raise UsageError(f"{who()} returned a non-finite action: {array.tolist()}")
         if bounds is None:
             return array
-        if bounds.low is not None and ((array < bounds.low).any() or (array > bounds.high).any()):
+        if bounds.low is not None and bounds.high is not None and (
+                (array < bounds.low).any() or (array > bounds.high).any()):
             outside = (array < bounds.low) | (array > bounds.high)
             k = int(np.flatnonzero(outside)[0])
             low, high = bounds.low.flat[k], bounds.high.flat[k]
@@ -298,6 +299,8 @@ class _Bounds:
     @classmethod
     def of(cls, spec: Any) -> _Bounds:
         shape = tuple(spec.shape)
+        low: np.ndarray | None
+        high: np.ndarray | None
         if hasattr(spec, "minimum"):
             low = np.broadcast_to(np.asarray(spec.minimum, dtype=np.float64), shape)
             high = np.broadcast_to(np.asarray(spec.maximum, dtype=np.float64), shape)

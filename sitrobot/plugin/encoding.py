@@ -42,7 +42,7 @@ def _index(name: str, names: tuple[str, ...]) -> int:
 
 
 def decision_arrays(record: DecisionRecord | None, mapping: Any = None,
-                    prefix: str = "situation") -> dict[str, np.ndarray]:
+                    prefix: str = "situation") -> dict[str, np.ndarray | np.int64]:
     """The observation entries for `record` (None: no decision yet)."""
     if record is None:
         location = np.full(len(LOCATION_FIELDS), np.nan)

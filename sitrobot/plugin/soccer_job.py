@@ -195,7 +195,9 @@ def run_job(params: dict[str, Any], out: Path, options: RunOptions) -> dict[str,
     seeds = np.random.SeedSequence(int(p["seed"])).spawn(p["episodes"])
     games = [(k, seed, swapped) for k, seed in enumerate(seeds) for swapped in ((False, True) if p["mirror"]
                                                                                   else (False,))]
-    episodes, goals, territory = [], Counter(), []
+    episodes: list[dict[str, Any]] = []
+    goals: Counter[str] = Counter()
+    territory: list[float] = []
     by_strategy: dict[str, Counter[str]] = defaultdict(Counter)
     started = time.perf_counter()
     with open(out / "episodes.jsonl", "w") as lines:

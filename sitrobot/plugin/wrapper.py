@@ -126,6 +126,7 @@ class SituationWrapper(dm_env.Environment):
         else:
             observation = list(observation)
             for agent in self._controllers:
+                assert agent is not None  # several agents: the controllers are keyed by agent index
                 entry = OrderedDict(observation[agent])
                 entry.update(self._entries(agent, time_s, timestep))
                 observation[agent] = entry
@@ -151,6 +152,7 @@ class SituationWrapper(dm_env.Environment):
             return OrderedDict(**spec, **extra)
         spec = [OrderedDict(s) for s in spec]
         for agent in self._controllers:
+            assert agent is not None
             spec[agent].update(extra)
         return spec
 

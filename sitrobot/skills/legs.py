@@ -48,7 +48,7 @@ class NavLeg:
         self.controller = UnicycleController(
             NavParams(max_speed_m_s=speed_m_s, max_turn_rad_s=turn_rad_s), robot_radius_m=radius_m
         )
-        self.follower: PathFollower | None = None
+        self.follower: PathFollower | PointFollower | None = None  # a CarryLeg's is a PointFollower
         self.planned_at = -math.inf
         self.progress = (math.inf, math.inf)  # (best distance so far, time it was reached)
         self.failed_plans = 0
@@ -72,6 +72,7 @@ class NavLeg:
     def _follow(self, physics, pose, point) -> tuple[float, float]:
         others = [Obstacle(*io.base_pose(physics)[:2], io.radius_m)
                   for n, io in self.context.robots.items() if n != self.robot]
+        assert isinstance(self.follower, PathFollower)  # planned before the first follow
         v, omega, _ = self.follower.step(pose, others)
         return v, omega
 
@@ -219,7 +220,6 @@ class CarryLeg(NavLeg):
                  speed_m_s: float, turn_rad_s: float, accel: tuple[float, float]):
         super().__init__(context, robot, goal, radius_m, (prop.name,), speed_m_s, turn_rad_s, accel)
         self.prop = prop
-        self.follower: PointFollower | None = None
 
     def _point(self, physics, pose) -> np.ndarray:
         return self.prop.position(physics)[:2]
@@ -239,6 +239,7 @@ class CarryLeg(NavLeg):
     def _follow(self, physics, pose, point) -> tuple[float, float]:
         ahead = (point[0] - pose[0]) * math.cos(pose[2]) + (point[1] - pose[1]) * math.sin(pose[2])
         offset = max(self.context.params.carry_min_offset_m, ahead)
+        assert isinstance(self.follower, PointFollower)  # planned before the first follow
         v, omega, _ = self.follower.step(pose, point, offset)
         return v, omega
 

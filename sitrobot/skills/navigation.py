@@ -184,7 +184,7 @@ class UnicycleController:
 
 
 def park_pose(
-    handle_xy: Sequence[float], outward_xy: Sequence[float], reach_m: float
+    handle_xy: Sequence[float] | np.ndarray, outward_xy: Sequence[float] | np.ndarray, reach_m: float
 ) -> tuple[float, float, float]:
     """The base pose (x, y, yaw) from which a handle at `handle_xy` lies `reach_m` straight ahead.
 

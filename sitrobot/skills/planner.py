@@ -55,7 +55,7 @@ class GridPlanner:
         self._cx, self._cy = np.meshgrid(xs, ys, indexing="ij")  # cell centres, shape (nx, ny)
         self._wall_cache: dict[float, np.ndarray] = {}
 
-    def cell(self, point: Sequence[float]) -> tuple[int, int]:
+    def cell(self, point: Sequence[float] | np.ndarray) -> tuple[int, int]:
         """The grid cell (i, j) holding `point`, clipped into the grid."""
         i = int((point[0] - self.bounds[0]) / self.resolution)
         j = int((point[1] - self.bounds[2]) / self.resolution)
@@ -117,7 +117,7 @@ class GridPlanner:
         return slice(i0, i1), slice(j0, j1)
 
     def plan(
-        self, start: Sequence[float], goal: Sequence[float], occupied: np.ndarray,
+        self, start: Sequence[float] | np.ndarray, goal: Sequence[float] | np.ndarray, occupied: np.ndarray,
         start_clearance_m: float = 0.1,
     ) -> list[tuple[float, float]] | None:
         """Waypoints from `start` to `goal` (both [m]) avoiding `occupied` cells, or None if none exists.
@@ -229,7 +229,8 @@ class GridPlanner:
         out = [cells[0]]
         k = 0
         while k < len(cells) - 1:
-            seen = self._visible_from(cells[k], cells[k + 2:], occupied) if k + 2 < len(cells) else []
+            seen: np.ndarray | list[bool] = (
+                self._visible_from(cells[k], cells[k + 2:], occupied) if k + 2 < len(cells) else [])
             farther = np.flatnonzero(seen)
             far = k + 2 + int(farther[-1]) if len(farther) else k + 1
             out.append(cells[far])

@@ -71,6 +71,8 @@ class Environment(composer.Environment):
                 return False
         return True
 
+    _reset_next_step: bool  # composer.Environment's own flag (set by its reset and step)
+
     def reset(self):
         timestep = super().reset()
         self._batched = self.batched  # hooks and observables are fixed once the episode is compiled

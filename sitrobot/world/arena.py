@@ -28,7 +28,7 @@ class Zone:
     y_min: float
     y_max: float
 
-    def contains(self, point: Sequence[float], margin: float = 0.0) -> bool:
+    def contains(self, point: Sequence[float] | np.ndarray, margin: float = 0.0) -> bool:
         """Whether (x, y[, z]) lies inside, at least `margin` [m] from the edges (negative: outside ok)."""
         x, y = float(point[0]), float(point[1])
         inside_x = self.x_min + margin <= x <= self.x_max - margin
@@ -68,7 +68,7 @@ def zone(name: str) -> Zone:
         raise SitrobotError(f"unknown zone {name!r}; known: {', '.join(ZONE_NAMES)}") from None
 
 
-def zone_of(point: Sequence[float]) -> str | None:
+def zone_of(point: Sequence[float] | np.ndarray) -> str | None:
     """The name of the zone containing the point (x, y[, z]) [m], or None (zones do not overlap)."""
     for z in ZONES.values():
         if z.contains(point):
@@ -86,7 +86,7 @@ class CleanupArena(composer.Arena):
     def zones(self) -> dict[str, Zone]:
         return ZONES
 
-    def zone_of(self, point: Sequence[float]) -> str | None:
+    def zone_of(self, point: Sequence[float] | np.ndarray) -> str | None:
         """The zone containing the world point (x, y[, z]) [m], or None."""
         return zone_of(point)
 

@@ -107,8 +107,7 @@ def trial_result(config: TrialConfig, seed: np.random.SeedSequence, task, physic
         "strategy": config.strategy,
         "operator_strategy": config.operator,
         "perception": config.perception,
-        "seed": int(seed.entropy) if not seed.spawn_key else {"entropy": int(seed.entropy),
-                                                                 "spawn_key": list(seed.spawn_key)},
+        "seed": _seed_json(seed),
         "victims": task.counts["victim"],
         "hazards": task.counts["hazard"],
         "spawn_clearance_m": episode.clearance_m,
@@ -131,6 +130,13 @@ def trial_result(config: TrialConfig, seed: np.random.SeedSequence, task, physic
         "behaviours": {name: _summary(behaviours.get(name)) for name in ROLES},
         "sim_time_s": float(physics.data.time),
     }
+
+
+def _seed_json(seed: np.random.SeedSequence) -> int | dict[str, Any]:
+    """The seed as the result records it: its entropy, with the spawn key when it has one."""
+    entropy = seed.entropy
+    assert isinstance(entropy, int)  # a trial's seed descends from one integer
+    return entropy if not seed.spawn_key else {"entropy": entropy, "spawn_key": list(seed.spawn_key)}
 
 
 def _name(prop) -> str | None:

@@ -53,7 +53,7 @@ def parse_count_range(text: str, what: str) -> tuple[int, int]:
         raise UsageError(f"{what} must be a count like 3 or a range like 1..6, got {text!r}") from None
     if len(numbers) not in (1, 2):
         raise UsageError(f"{what} must be a count like 3 or a range like 1..6, got {text!r}")
-    return count_range(tuple(numbers) if len(numbers) == 2 else numbers[0], what)
+    return count_range((numbers[0], numbers[1]) if len(numbers) == 2 else numbers[0], what)
 
 
 @dataclass(frozen=True)
