@@ -17,7 +17,8 @@ from sitrobot.skills.planner import Rect
 
 class PropIO:
     """One prop (a `Prop` entity) in `physics`: its body, handles, geoms and footprint. Its methods read
-    views of the MjData arrays taken when it is built (`DataViews`): pass the physics it was built for."""
+    views of the MjData arrays taken when it is built (`DataViews`), so they take no `physics`: they read
+    the one it was built for."""
 
     def __init__(self, physics, prop, views: DataViews | None = None):
         self.prop = prop
@@ -39,24 +40,24 @@ class PropIO:
         self.mass_kg = geometry.mass_kg
         self.views = views if views is not None else DataViews(physics)
 
-    def position(self, physics) -> np.ndarray:
+    def position(self) -> np.ndarray:
         return self.views.xpos[self.body_id].copy()
 
-    def yaw(self, physics) -> float:
+    def yaw(self) -> float:
         xmat = self.views.xmat[self.body_id]
         return math.atan2(xmat[3], xmat[0])
 
-    def rect(self, physics, grow: float = 0.0) -> Rect:
+    def rect(self, grow: float = 0.0) -> Rect:
         """The footprint (handles included) as a planner rectangle, grown by `grow` [m]."""
         x, y, _ = self.views.xpos[self.body_id]
-        return Rect(float(x), float(y), self.yaw(physics), self.half_x + grow, self.half_y + grow)
+        return Rect(float(x), float(y), self.yaw(), self.half_x + grow, self.half_y + grow)
 
-    def handle_matrix(self, physics, handle: int) -> np.ndarray:
+    def handle_matrix(self, handle: int) -> np.ndarray:
         """4x4 world pose of handle site `handle` (0 or 1)."""
         site = self.handle_site_ids[handle]
         return pose_matrix(self.views.site_xpos[site], self.views.site_xmat[site])
 
-    def supported(self, physics, holders: np.ndarray) -> bool:
+    def supported(self, holders: np.ndarray) -> bool:
         """Whether any geom of the prop touches a geom not in `holders` (the grippers holding it):
         the floor, a wall, another prop or a robot's body. False means the prop is lifted."""
         touching = self.views.touching()

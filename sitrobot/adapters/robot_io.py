@@ -3,7 +3,7 @@
 A behaviour reads the base pose, arm joints, grasp site and finger contacts and writes wheel, arm and
 gripper commands every control step; `physics.bind` costs tens of microseconds per call, so the indices
 are resolved once here, and the hot path reads and writes views of the MjData arrays (`DataViews`) taken
-when the RobotIO is built: the `physics` its methods take must be the one it was built for.
+when the RobotIO is built, so its methods take no `physics`: they act on the one it was built for.
 """
 
 from __future__ import annotations
@@ -64,28 +64,28 @@ class RobotIO:
         self.twist = (0.0, 0.0)  # the last commanded (v [m/s], omega [rad/s])
 
     # --- reading -------------------------------------------------------------------------------
-    def base_pose(self, physics) -> tuple[float, float, float]:
+    def base_pose(self) -> tuple[float, float, float]:
         """(x [m], y [m], yaw [rad]) of the base on the floor."""
         xmat = self.views.xmat[self.base_id]
         xpos = self.views.xpos[self.base_id]
         return float(xpos[0]), float(xpos[1]), math.atan2(xmat[3], xmat[0])
 
-    def base_matrix(self, physics) -> np.ndarray:
+    def base_matrix(self) -> np.ndarray:
         """4x4 world pose of the base body."""
         return pose_matrix(self.views.xpos[self.base_id], self.views.xmat[self.base_id])
 
-    def arm_q(self, physics) -> np.ndarray:
+    def arm_q(self) -> np.ndarray:
         return self.views.qpos[self.arm_qpos]
 
-    def site_matrix(self, physics) -> np.ndarray:
+    def site_matrix(self) -> np.ndarray:
         """4x4 world pose of the grasp site."""
         return pose_matrix(self.views.site_xpos[self.site_id], self.views.site_xmat[self.site_id])
 
-    def gripper_gap(self, physics) -> float:
+    def gripper_gap(self) -> float:
         """[m] gap between the finger pads."""
         return float(np.sum(self.views.qpos[self.finger_qpos]))
 
-    def pad_contacts(self, physics, geoms: np.ndarray) -> tuple[bool, bool]:
+    def pad_contacts(self, geoms: np.ndarray) -> tuple[bool, bool]:
         """Whether the left and right pads each touch one of `geoms` (ids) now."""
         touching = self.views.touching()
         wanted = self.views.geom_set(geoms)
@@ -93,7 +93,7 @@ class RobotIO:
         return left, right
 
     # --- writing -------------------------------------------------------------------------------
-    def drive(self, physics, v: float, omega: float, dt: float | None = None,
+    def drive(self, v: float, omega: float, dt: float | None = None,
               accel: tuple[float, float] | None = None) -> None:
         """Command the base twist (v [m/s], omega [rad/s]); wheel limits keep the curvature.
 
@@ -108,19 +108,19 @@ class RobotIO:
         ctrl, wheels = self.views.ctrl, self.wheel_ctrl
         ctrl[wheels[0]], ctrl[wheels[1]] = left, right
 
-    def stop(self, physics) -> None:
+    def stop(self) -> None:
         self.twist = (0.0, 0.0)
         self.views.ctrl[self.wheel_ctrl] = 0.0
 
-    def command_arm(self, physics, q: np.ndarray) -> None:
+    def command_arm(self, q: np.ndarray) -> None:
         """Arm joint targets [rad] for the position actuators."""
         self.views.ctrl[self.arm_ctrl] = q
 
-    def arm_target(self, physics) -> np.ndarray:
+    def arm_target(self) -> np.ndarray:
         return self.views.ctrl[self.arm_ctrl]
 
-    def open_gripper(self, physics) -> None:
+    def open_gripper(self) -> None:
         self.views.ctrl[self.gripper_ctrl] = self.spec.gripper_open_m
 
-    def close_gripper(self, physics) -> None:
+    def close_gripper(self) -> None:
         self.views.ctrl[self.gripper_ctrl] = self.spec.gripper_closed_m

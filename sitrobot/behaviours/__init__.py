@@ -9,7 +9,7 @@ Behaviours never know which strategy chose them: they are given an action ("clea
 robots.
 
     context = BehaviourContext(scene, physics)          # after scene.reset(physics, random_state)
-    behaviours = make_behaviours(context, physics, {"robot": "cleanup", "operator": "rescue"})
+    behaviours = make_behaviours(context, {"robot": "cleanup", "operator": "rescue"})
     while not all(b.done for b in behaviours):           # one control step = N physics steps
         for b in behaviours:
             b.step(physics)                              # writes only its own robots' controls
@@ -32,7 +32,7 @@ from sitrobot.behaviours.protocol import Behaviour
 from sitrobot.skills.state_machine import DONE, STATES
 
 
-def make_behaviours(context: BehaviourContext, physics, actions: Mapping[str, str]) -> list[Behaviour]:
+def make_behaviours(context: BehaviourContext, actions: Mapping[str, str]) -> list[Behaviour]:
     """The behaviours for the robots' chosen actions ({robot name: "cleanup" | "rescue"}).
 
     This is where the joint-carry rule lives: two robots that chose the same action form one
@@ -51,8 +51,8 @@ def make_behaviours(context: BehaviourContext, physics, actions: Mapping[str, st
     for action, robots in by_action.items():
         if len(robots) == 2:
             category, _ = context.action(action)
-            middle = np.mean([context.robots[r].base_pose(physics)[:2] for r in robots], axis=0)
-            nearest = context.candidates(physics, category, middle)
+            middle = np.mean([context.robots[r].base_pose()[:2] for r in robots], axis=0)
+            nearest = context.candidates(category, middle)
             if nearest and nearest[0].heavy:
                 behaviours.append(JointCarry(context, (robots[0], robots[1]), action, target=nearest[0].name))
                 continue

@@ -161,19 +161,19 @@ class CarryBehaviour:
         now, first = self._advance_clock(physics)
         if first:
             for c in self.carriers:
-                c.q = c.io.arm_target(physics)
+                c.q = c.io.arm_target()
         if self.done:
             for c in self.carriers:
-                c.io.stop(physics)
+                c.io.stop()
             return
         if self.holding and self.prop is not None and self.state in ("lift", "transport"):
             # carry slip: from the confirmed grasp until the prop is lowered (placing it shifts it on purpose)
             for c in self.carriers:
-                c.slip.update(c.io.site_matrix(physics), self.prop.handle_matrix(physics, c.handle))
+                c.slip.update(c.io.site_matrix(), self.prop.handle_matrix(c.handle))
         if self.machine.timed_out(now):
-            self._on_timeout(physics, now)
+            self._on_timeout(now)
             return
-        getattr(self, f"_{self.state}")(physics, now)
+        getattr(self, f"_{self.state}")(now)
 
     def _advance_clock(self, physics) -> tuple[float, bool]:
         """Read simulated time [s]; update `dt` (the last control period) and, on the first step, the
@@ -201,7 +201,7 @@ class CarryBehaviour:
         return self.params.joint_speed_rad_s * self.dt
 
     # --- failing, retrying, timing out ---------------------------------------------------------
-    def _fail(self, physics, now: float, reason: str) -> None:
+    def _fail(self, now: float, reason: str) -> None:
         """Record the failure and let go / go home: release if handling the prop, else return."""
         self.machine.fail(reason)
         self._regrasp = False
@@ -217,118 +217,118 @@ class CarryBehaviour:
             self._go("return", now, reason, "path")
         else:
             for c in self.carriers:
-                c.io.stop(physics)
+                c.io.stop()
             self.finished_s = now
             self.machine.finish(now)
 
-    def _on_timeout(self, physics, now: float) -> None:
+    def _on_timeout(self, now: float) -> None:
         spec = self.machine.specs[self.state]
         if self.state == "pre_grasp":
             self.attempts += 1  # an arm that cannot reach the handle uses up an attempt too
         if self.state in ("grasp", "lift", "pre_grasp") and self.attempts < self.params.grasp_attempts:
-            self._retry(physics, now, spec.timeout_reason)
+            self._retry(now, spec.timeout_reason)
             return
         if self.state == "retreat" and not self._regrasp:
             # the prop is down and let go: not backing the full distance is no failure, go home
-            self._home_anyway(physics, now, f"retreat: {spec.timeout_reason}; going home anyway")
+            self._home_anyway(now, f"retreat: {spec.timeout_reason}; going home anyway")
             return
-        self._fail(physics, now, f"{self.state}: {spec.timeout_reason}"
+        self._fail(now, f"{self.state}: {spec.timeout_reason}"
                    + (f" ({self.object_name})" if self.object_name else ""))
 
-    def _home_anyway(self, physics, now: float, reason: str) -> None:
+    def _home_anyway(self, now: float, reason: str) -> None:
         """Leave a retreat that timed out for the return home."""
         for c in self.carriers:
             c.leg = None
         self._go("return", now, reason, "path")
 
-    def _retry(self, physics, now: float, why: str) -> None:
+    def _retry(self, now: float, why: str) -> None:
         """A failed grasp or lift: open, raise the hand, try again from pre-grasp (bounded by the caller)."""
         self.holding = False
         for c in self.carriers:
             c.slip.stop()
-            c.io.open_gripper(physics)
+            c.io.open_gripper()
         self._go("pre_grasp", now, f"retry after: {why}", phase="open")
 
-    def _attempt_failed(self, physics, now: float, why: str) -> None:
+    def _attempt_failed(self, now: float, why: str) -> None:
         """Retry, or fail once `grasp_attempts` attempts are used up."""
         if self.attempts < self.params.grasp_attempts:
-            self._retry(physics, now, why)
+            self._retry(now, why)
         else:
             assert self.prop is not None
-            self._fail(physics, now, f"{self.state}: {why} after {self.attempts} attempts ({self.prop.name})")
+            self._fail(now, f"{self.state}: {why} after {self.attempts} attempts ({self.prop.name})")
 
     # --- the states every carry shares ---------------------------------------------------------
-    def _go_to(self, physics, now: float) -> None:
+    def _go_to(self, now: float) -> None:
         """Drive each carrier to its park pose, arm stowed and gripper open."""
         for c in self.carriers:
             assert c.park is not None
-            c.q, _ = move_joints(physics, c.io, c.io.stow_pose, c.q, self._max_step)
-            c.io.open_gripper(physics)
-            c.park.step(physics, now, self.dt)
+            c.q, _ = move_joints(c.io, c.io.stow_pose, c.q, self._max_step)
+            c.io.open_gripper()
+            c.park.step(now, self.dt)
         if all(c.park is not None and c.park.done for c in self.carriers):
             if len(self.carriers) == 1:
-                pose = self.carriers[0].io.base_pose(physics)
+                pose = self.carriers[0].io.base_pose()
                 reason = f"parked at ({pose[0]:.2f}, {pose[1]:.2f})"
             else:
                 reason = "both parked"
             self._go("pre_grasp", now, reason, "reach")
 
-    def _place(self, physics, now: float) -> None:
+    def _place(self, now: float) -> None:
         """Lower the prop from where each hand stopped until it rests on the floor."""
         assert self.prop is not None
         params = self.params
         depth = params.lift_m + params.place_extra_m
         self._z = min(depth, self._z + self.place_speed_m_s * self.dt)
         for c in self.carriers:
-            c.io.stop(physics)
-            c.io.close_gripper(physics)
+            c.io.stop()
+            c.io.close_gripper()
             assert c.lower_from is not None
-            c.q, _ = track_arm(physics, c.io, lifted(c.lower_from, -self._z), c.q, self._max_step)
-        if self._z >= depth or self.prop.supported(physics, self.context.gripper_geoms):
+            c.q, _ = track_arm(c.io, lifted(c.lower_from, -self._z), c.q, self._max_step)
+        if self._z >= depth or self.prop.supported(self.context.gripper_geoms):
             self._go("release", now, f"{self.prop.name} on the floor", "open")
 
-    def _release(self, physics, now: float) -> None:
+    def _release(self, now: float) -> None:
         """Open the grippers; then raise the hands from where they let go."""
         gaps = []
         for c in self.carriers:
-            c.io.stop(physics)
-            c.io.open_gripper(physics)
-            gaps.append(c.io.gripper_gap(physics))
+            c.io.stop()
+            c.io.open_gripper()
+            gaps.append(c.io.gripper_gap())
         if min(gaps) > self.params.release_gap_m or now - self.machine.entered_s > self.params.release_wait_s:
             self.holding = False
             for c in self.carriers:
                 c.slip.stop()
-                c.lower_from = c.io.site_matrix(physics)
-                c.line = c.io.base_pose(physics)
+                c.lower_from = c.io.site_matrix()
+                c.line = c.io.base_pose()
             self._z = 0.0
             self._go("retreat", now, "gripper open" if len(self.carriers) == 1 else "both grippers open",
                      "raise")
 
-    def _retreat(self, physics, now: float) -> None:
+    def _retreat(self, now: float) -> None:
         """Raise the hands clear of the prop, then back the bases straight away from it."""
         params = self.params
         if self._phase == "raise":
             self._z = min(params.retreat_raise_m, self._z + params.retreat_raise_speed_m_s * self.dt)
             for c in self.carriers:
-                c.io.stop(physics)
+                c.io.stop()
                 assert c.lower_from is not None
-                c.q, _ = track_arm(physics, c.io, lifted(c.lower_from, self._z), c.q, self._max_step)
+                c.q, _ = track_arm(c.io, lifted(c.lower_from, self._z), c.q, self._max_step)
             if self._z >= params.retreat_raise_m:
                 self._set_phase("back", now)
             return
         backed = []
         for c in self.carriers:
-            pose = c.io.base_pose(physics)
+            pose = c.io.base_pose()
             x0, y0, yaw0 = c.line
             backed.append(-((pose[0] - x0) * math.cos(yaw0) + (pose[1] - y0) * math.sin(yaw0)))
             v, omega = self.turner.straight(pose, (x0, y0), yaw0, -params.retreat_speed_m_s)
-            c.io.drive(physics, v, omega)
+            c.io.drive(v, omega)
         if min(backed) > params.retreat_m:
             for c in self.carriers:
-                c.io.stop(physics)
+                c.io.stop()
                 c.leg = None
-            self._after_retreat(physics, now)
+            self._after_retreat(now)
 
-    def _after_retreat(self, physics, now: float) -> None:
+    def _after_retreat(self, now: float) -> None:
         """Backed clear of the put-down prop: go home."""
         self._go("return", now, "clear of the object", "path")

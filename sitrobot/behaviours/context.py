@@ -61,27 +61,27 @@ class BehaviourContext:
         category, zone_name = destination(action)
         return category, ZONES[zone_name]
 
-    def candidates(self, physics, category: str, near: np.ndarray, heavy: bool | None = None) -> list[PropIO]:
+    def candidates(self, category: str, near: np.ndarray, heavy: bool | None = None) -> list[PropIO]:
         """Unclaimed props of `category` not yet in their destination zone, nearest to `near` first."""
         zone = ZONES[GOAL_ZONE[category]]
         found = [
             p for p in self.props
             if p.category == category and p.name not in self.claims
-            and (heavy is None or p.heavy == heavy) and not zone.contains(p.position(physics))
+            and (heavy is None or p.heavy == heavy) and not zone.contains(p.position())
         ]
-        return sorted(found, key=lambda p: float(np.hypot(*(p.position(physics)[:2] - near[:2]))))
+        return sorted(found, key=lambda p: float(np.hypot(*(p.position()[:2] - near[:2]))))
 
-    def obstacles(self, physics, exclude_props=(), exclude_robots=(), grow: float = 0.05):
+    def obstacles(self, exclude_props=(), exclude_robots=(), grow: float = 0.05):
         """(rectangles of props, discs of robots) for planning, leaving out the named ones."""
-        rects = [p.rect(physics, grow) for p in self.props if p.name not in exclude_props]
+        rects = [p.rect(grow) for p in self.props if p.name not in exclude_props]
         discs = []
         for name, io in self.robots.items():
             if name not in exclude_robots:
-                x, y, _ = io.base_pose(physics)
+                x, y, _ = io.base_pose()
                 discs.append(Disc(x, y, io.radius_m))
         return rects, discs
 
-    def drop_point(self, physics, zone: Zone, start: np.ndarray, footprint_m: float) -> np.ndarray:
+    def drop_point(self, zone: Zone, start: np.ndarray, footprint_m: float) -> np.ndarray:
         """A point in `zone` where a prop of radius `footprint_m` fits, clear of props already lying in
         the zone, nearest to `start` [m]."""
         margin = footprint_m + self.params.zone_margin_m
@@ -93,7 +93,7 @@ class BehaviourContext:
         points = np.stack([gx.ravel(), gy.ravel()], axis=1)
         ok = np.ones(len(points), dtype=bool)
         for prop in self.props:
-            position = prop.position(physics)[:2]
+            position = prop.position()[:2]
             if zone.contains(position, -1.0):
                 radius = math.hypot(prop.half_x, prop.half_y)
                 gap = np.hypot(*(points - position).T) - radius - footprint_m

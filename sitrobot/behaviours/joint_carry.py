@@ -49,26 +49,26 @@ class JointCarry(CarryBehaviour):
         self._progress = (math.inf, 0.0, 0.0)  # (best distance, time it was reached, pair heading then)
         self._twist = (0.0, 0.0)  # the pair's last commanded (v, omega), rate limited as one body
 
-    def _home_anyway(self, physics, now: float, reason: str) -> None:
+    def _home_anyway(self, now: float, reason: str) -> None:
         for c in self.carriers:
-            c.io.stop(physics)
-        super()._home_anyway(physics, now, reason)
+            c.io.stop()
+        super()._home_anyway(now, reason)
 
     # --- states --------------------------------------------------------------------------------
-    def _locate(self, physics, now: float) -> None:
-        poses = [c.io.base_pose(physics) for c in self.carriers]
+    def _locate(self, now: float) -> None:
+        poses = [c.io.base_pose() for c in self.carriers]
         middle = np.mean([p[:2] for p in poses], axis=0)
         if self._requested is not None:
             found = [p for p in self.context.props if p.name == self._requested]
         else:
-            found = self.context.candidates(physics, self.category, middle, heavy=True)
-            found = found or self.context.candidates(physics, self.category, middle)
+            found = self.context.candidates(self.category, middle, heavy=True)
+            found = found or self.context.candidates(self.category, middle)
         if not found:
-            self._fail(physics, now, f"locate: no {self.category} left to pick up")
+            self._fail(now, f"locate: no {self.category} left to pick up")
             return
         self.prop = found[0]
         self.context.claims[self.prop.name] = "+".join(self.robots)
-        parks = self._choose_side(physics)
+        parks = self._choose_side()
         # each robot takes the handle whose park pose is nearer to it (the assignment of least travel)
         straight = sum(np.hypot(*(np.array(parks[k][:2]) - poses[k][:2])) for k in (0, 1))
         crossed = sum(np.hypot(*(np.array(parks[1 - k][:2]) - poses[k][:2])) for k in (0, 1))
@@ -79,16 +79,16 @@ class JointCarry(CarryBehaviour):
         self._go("go_to", now, f"joint carry of {self.prop.name}: "
                  + ", ".join(f"{c.name} at handle_{c.handle}" for c in self.carriers))
 
-    def _choose_side(self, physics) -> list[tuple[float, float, float]]:
+    def _choose_side(self) -> list[tuple[float, float, float]]:
         """Park poses for handle_0 and handle_1, side by side on the side of the prop that faces away
         from the destination (the pair then drives forward, prop first, into the zone)."""
         assert self.prop is not None
-        centre = self.prop.position(physics)[:2]
-        drop = self.context.drop_point(physics, self.zone, centre, self._footprint())
+        centre = self.prop.position()[:2]
+        drop = self.context.drop_point(self.zone, centre, self._footprint())
         to_zone = (drop - centre) / max(float(np.hypot(*(drop - centre))), 1e-9)
-        handles = [self.prop.handle_matrix(physics, k) for k in (0, 1)]
+        handles = [self.prop.handle_matrix(k) for k in (0, 1)]
         side = handles[0][:2, 1] / max(float(np.hypot(*handles[0][:2, 1])), 1e-9)  # the prop's y axis
-        rects, _ = self.context.obstacles(physics, exclude_props=(self.prop.name,))
+        rects, _ = self.context.obstacles(exclude_props=(self.prop.name,))
         occupied = self.context.planner.occupancy(rects, [], max(c.io.radius_m for c in self.carriers))
         options: list[tuple[int, float, list[tuple[float, float, float]]]] = []
         for sign in (1.0, -1.0):
@@ -107,25 +107,25 @@ class JointCarry(CarryBehaviour):
         assert self.prop is not None
         return math.hypot(self.prop.half_x, self.prop.half_y)
 
-    def _pre_grasp(self, physics, now: float) -> None:
+    def _pre_grasp(self, now: float) -> None:
         assert self.prop is not None
         params = self.params
         ready = True
         for c in self.carriers:
             io = c.io
-            io.stop(physics)
-            io.open_gripper(physics)
-            handle = self.prop.handle_matrix(physics, c.handle)
-            c.grip = grasp_target(handle, io.site_matrix(physics))
+            io.stop()
+            io.open_gripper()
+            handle = self.prop.handle_matrix(c.handle)
+            c.grip = grasp_target(handle, io.site_matrix())
             if self._phase == "open":
-                target = io.site_matrix(physics)
+                target = io.site_matrix()
                 target[2, 3] = max(target[2, 3], handle[2, 3] + params.pre_grasp_height_m)
-                c.q, _ = track_arm(physics, io, target, c.q, self._max_step)
+                c.q, _ = track_arm(io, target, c.q, self._max_step)
                 ready = False
                 continue
             target = lifted(c.grip, params.pre_grasp_height_m)
-            c.q, result = track_arm(physics, io, target, c.q, self._max_step)
-            error = np.linalg.norm(io.site_matrix(physics)[:3, 3] - target[:3, 3])
+            c.q, result = track_arm(io, target, c.q, self._max_step)
+            error = np.linalg.norm(io.site_matrix()[:3, 3] - target[:3, 3])
             reached = error < params.pre_grasp_tolerance_m
             ready &= bool(reached and result.position_error_m < params.ik_tolerance_m)
         if self._phase == "open" and now - self._phase_s > params.reopen_s:
@@ -135,7 +135,7 @@ class JointCarry(CarryBehaviour):
             self._z = params.pre_grasp_height_m
             self._go("grasp", now, f"attempt {self.attempts}", "descend")
 
-    def _grasp(self, physics, now: float) -> None:
+    def _grasp(self, now: float) -> None:
         assert self.prop is not None
         params = self.params
         if self._phase == "descend":
@@ -144,41 +144,41 @@ class JointCarry(CarryBehaviour):
         errors, holds = [], []
         for c in self.carriers:
             io = c.io
-            handle = self.prop.handle_matrix(physics, c.handle)
-            c.grip = grasp_target(handle, io.site_matrix(physics))
+            handle = self.prop.handle_matrix(c.handle)
+            c.grip = grasp_target(handle, io.site_matrix())
             if not close:
-                c.q, _ = track_arm(physics, io, lifted(c.grip, self._z), c.q, self._max_step)
-                errors.append(float(np.linalg.norm(io.site_matrix(physics)[:3, 3] - c.grip[:3, 3])))
+                c.q, _ = track_arm(io, lifted(c.grip, self._z), c.q, self._max_step)
+                errors.append(float(np.linalg.norm(io.site_matrix()[:3, 3] - c.grip[:3, 3])))
             else:
-                io.close_gripper(physics)
-                left, right = io.pad_contacts(physics, self.prop.handle_geom_ids)
-                holds.append((left and right, io.gripper_gap(physics)))
+                io.close_gripper()
+                left, right = io.pad_contacts(self.prop.handle_geom_ids)
+                holds.append((left and right, io.gripper_gap()))
         if not close and self._z == 0.0 and max(errors) < params.grasp_tolerance_m:
             self._phase, self._phase_s = "close", now
         elif close:
             if any(gap < params.grasp_gap_min_m for _, gap in holds):
-                self._attempt_failed(physics, now, "a gripper closed on nothing")
+                self._attempt_failed(now, "a gripper closed on nothing")
             elif all(h for h, _ in holds) and now - self._phase_s > params.grasp_settle_s:
                 self.holding = True
                 for c in self.carriers:
-                    c.slip.start(c.io.site_matrix(physics), self.prop.handle_matrix(physics, c.handle))
+                    c.slip.start(c.io.site_matrix(), self.prop.handle_matrix(c.handle))
                 self._z = 0.0
                 self._go("lift", now, "both robots hold a handle", "raise")
 
-    def _lift(self, physics, now: float) -> None:
+    def _lift(self, now: float) -> None:
         assert self.prop is not None
         params = self.params
         if self._phase == "raise":
             self._z = min(params.lift_m, self._z + params.joint_lift_speed_m_s * self.dt)
         for c in self.carriers:
-            c.io.close_gripper(physics)
-            c.io.stop(physics)
+            c.io.close_gripper()
+            c.io.stop()
             assert c.grip is not None
-            c.q, _ = track_arm(physics, c.io, lifted(c.grip, self._z), c.q, self._max_step)
+            c.q, _ = track_arm(c.io, lifted(c.grip, self._z), c.q, self._max_step)
         if self._phase == "raise" and self._z >= params.lift_m:
             self._phase, self._phase_s = "check", now
         elif self._phase == "check":
-            if self.prop.supported(physics, self.context.gripper_geoms):
+            if self.prop.supported(self.context.gripper_geoms):
                 self._phase_s = now  # still touching: the lift timeout retries or gives up
             elif now - self._phase_s > params.lift_check_s:
                 slip = max(c.slip.last_slip_m for c in self.carriers) * 1000
@@ -188,56 +188,56 @@ class JointCarry(CarryBehaviour):
                 self._go("transport", now, f"lifted {self.prop.name} together (slip {slip:.1f} mm)", "plan")
 
     # the pair as one vehicle -------------------------------------------------------------------
-    def _pair_frame(self, physics):
+    def _pair_frame(self):
         """(centre (2,), heading [rad], lateral offsets y_i [m]) of the pair: heading is the robots'
         common facing, the centre the midpoint of their bases."""
-        poses = [c.io.base_pose(physics) for c in self.carriers]
+        poses = [c.io.base_pose() for c in self.carriers]
         centre = np.mean([p[:2] for p in poses], axis=0)
         heading = math.atan2(sum(math.sin(p[2]) for p in poses), sum(math.cos(p[2]) for p in poses))
         left = np.array([-math.sin(heading), math.cos(heading)])
         offsets = [float(np.dot(np.array(p[:2]) - centre, left)) for p in poses]
         return centre, heading, offsets, poses
 
-    def _ensemble(self, physics, frame=None):
+    def _ensemble(self, frame=None):
         """The disc that bounds the pair and its prop: (centre (2,), radius [m], offset of the centre
         ahead of the pair's midpoint [m]); the pair is steered by this point. `frame`: the pair's
         `_pair_frame` now, when the caller has it already."""
         assert self.prop is not None
-        centre, heading, offsets, _ = frame if frame is not None else self._pair_frame(physics)
+        centre, heading, offsets, _ = frame if frame is not None else self._pair_frame()
         forward = np.array([math.cos(heading), math.sin(heading)])
-        ahead = max(0.0, float(np.dot(self.prop.position(physics)[:2] - centre, forward)))
+        ahead = max(0.0, float(np.dot(self.prop.position()[:2] - centre, forward)))
         half_width = 0.5 * abs(offsets[0] - offsets[1]) + max(c.io.radius_m for c in self.carriers)
         offset = 0.5 * ahead
         radius = math.hypot(max(offset, ahead + self.prop.half_y - offset), half_width)
         return centre + offset * forward, radius, offset
 
-    def _transport(self, physics, now: float) -> None:
+    def _transport(self, now: float) -> None:
         assert self.prop is not None
         params = self.params
-        point = self.prop.position(physics)[:2]
+        point = self.prop.position()[:2]
         if self._phase == "plan":
-            self._drop = self.context.drop_point(physics, self.zone, point, self._footprint())
-            self._progress = (math.inf, now, self._pair_frame(physics)[1])
+            self._drop = self.context.drop_point(self.zone, point, self._footprint())
+            self._progress = (math.inf, now, self._pair_frame()[1])
         if self.zone.contains(point, 0.5 * self._footprint() + params.arrive_margin_m):
             for c in self.carriers:
-                c.io.stop(physics)
-                c.lower_from = c.io.site_matrix(physics)
+                c.io.stop()
+                c.lower_from = c.io.site_matrix()
             self._z = 0.0
             for robot in self.robots:
                 self.context.carried.pop(robot, None)
             self._go("place", now, f"{self.prop.name} inside {self.zone.name}", "lower")
             return
-        holding = [any(c.io.pad_contacts(physics, self.prop.handle_geom_ids)) for c in self.carriers]
+        holding = [any(c.io.pad_contacts(self.prop.handle_geom_ids)) for c in self.carriers]
         if all(holding):
             self._held_s = now
         slip = max(c.slip.last_slip_m for c in self.carriers)
         if now - self._held_s > params.drop_contact_s or slip > params.drop_slip_m:
             self.holding = False
-            self._fail(physics, now,
+            self._fail(now,
                        f"transport: {self.prop.name} slipped out of a gripper (slip {slip:.3f} m)")
             return
-        frame = self._pair_frame(physics)
-        control, radius, offset = self._ensemble(physics, frame)
+        frame = self._pair_frame()
+        control, radius, offset = self._ensemble(frame)
         centre, heading, offsets, poses = frame
         distance = float(np.hypot(*(self._drop - point)))
         # progress: `progress_m` nearer the drop point, or a turn of the pair toward the path (turning on
@@ -255,7 +255,7 @@ class JointCarry(CarryBehaviour):
                 self._phase = "plan"
         else:
             if self._phase == "plan" or now - self._planned_s > params.replan_s:
-                self._plan_pair(physics, control, radius, now)
+                self._plan_pair(control, radius, now)
                 self._phase = "carry"
             pair_pose = (float(control[0] - offset * math.cos(heading)),
                          float(control[1] - offset * math.sin(heading)), heading)
@@ -279,14 +279,14 @@ class JointCarry(CarryBehaviour):
             along = float(np.dot(np.array(pose[:2]) - centre, forward))
             v_i = v - omega * y_i - params.formation_along_gain * along
             omega_i = omega + params.formation_heading_gain * wrap_angle(heading - pose[2])
-            c.io.drive(physics, v_i, omega_i)
+            c.io.drive(v_i, omega_i)
 
-    def _plan_pair(self, physics, control, radius: float, now: float) -> None:
+    def _plan_pair(self, control, radius: float, now: float) -> None:
         """Plan the ensemble's centre to the point that puts the prop on the drop point."""
         assert self.prop is not None
         params = self.params
-        rects, discs = self.context.obstacles(physics, (self.prop.name,), self.robots)
-        point = self.prop.position(physics)[:2]
+        rects, discs = self.context.obstacles((self.prop.name,), self.robots)
+        point = self.prop.position()[:2]
         goal = self._drop + (control - point)  # the prop rides this far from the control point
         path = None
         for scale in params.pair_corridor_scales:  # narrow the corridor if the area is too cluttered
@@ -305,23 +305,23 @@ class JointCarry(CarryBehaviour):
                                        max_turn_rad_s=params.pair_turn_rad_s)
         self._planned_s = now
 
-    def _return(self, physics, now: float) -> None:
+    def _return(self, now: float) -> None:
         params = self.params
         for c in self.carriers:
             io = c.io
-            c.q, _ = move_joints(physics, io, io.stow_pose, c.q, self._max_step)
-            io.open_gripper(physics)
+            c.q, _ = move_joints(io, io.stow_pose, c.q, self._max_step)
+            io.open_gripper()
             x, y, yaw = self.context.staging[io.name]
             if c.leg is None:
                 c.leg = NavLeg(self.context, io.name, (x, y), io.radius_m, speed_m_s=params.drive_speed_m_s)
                 c.home_done = False
             if c.home_done:
-                io.stop(physics)
-            elif c.leg.step(physics, now, params.home_tolerance_m, self.dt):
-                _, omega, error = self.turner.turn_to(io.base_pose(physics), yaw)
-                io.drive(physics, 0.0, omega)
+                io.stop()
+            elif c.leg.step(now, params.home_tolerance_m, self.dt):
+                _, omega, error = self.turner.turn_to(io.base_pose(), yaw)
+                io.drive(0.0, omega)
                 if abs(error) < params.home_yaw_tolerance_rad:
-                    io.stop(physics)
+                    io.stop()
                     c.home_done = True
         if all(c.home_done for c in self.carriers):
             self.finished_s = now

@@ -51,30 +51,30 @@ class PickCarry(CarryBehaviour):
         return self.carriers[0].io
 
     # --- states --------------------------------------------------------------------------------
-    def _locate(self, physics, now: float) -> None:
-        pose = self.io.base_pose(physics)
+    def _locate(self, now: float) -> None:
+        pose = self.io.base_pose()
         if self._requested is not None:
             found = [p for p in self.context.props if p.name == self._requested]
         else:
-            found = self.context.candidates(physics, self.category, np.array(pose[:2]))
+            found = self.context.candidates(self.category, np.array(pose[:2]))
         if not found:
-            self._fail(physics, now, f"locate: no {self.category} left to pick up")
+            self._fail(now, f"locate: no {self.category} left to pick up")
             return
         self.prop = found[0]
         self.context.claims[self.prop.name] = self.robot
-        self.arm.handle, park = self._choose_handle(physics, pose)
+        self.arm.handle, park = self._choose_handle(pose)
         self.arm.park = ParkManeuver(self.context, self.robot, park)
         self._go("go_to", now, f"nearest {self.category}: {self.prop.name}, handle_{self.arm.handle}")
 
-    def _choose_handle(self, physics, pose) -> tuple[int, tuple[float, float, float]]:
+    def _choose_handle(self, pose) -> tuple[int, tuple[float, float, float]]:
         """The handle to grasp and the park pose for it: of the two outward approaches, the one whose
         base footprint is free of other props and walls, nearest to the robot."""
         assert self.prop is not None
-        rects, _ = self.context.obstacles(physics, exclude_props=(self.prop.name,))
+        rects, _ = self.context.obstacles(exclude_props=(self.prop.name,))
         occupied = self.context.planner.occupancy(rects, [], self.io.radius_m)
         options = []
         for handle in (0, 1):
-            h = self.prop.handle_matrix(physics, handle)
+            h = self.prop.handle_matrix(handle)
             outward = h[:2, 0] / max(float(np.hypot(*h[:2, 0])), 1e-9)
             park = park_pose(h[:2, 3], outward, self.params.reach_m)
             back = np.array(park[:2]) + self.params.approach_back_m * outward
@@ -85,156 +85,156 @@ class PickCarry(CarryBehaviour):
         blocked, _, handle, park = min(options)
         return handle, park
 
-    def _pre_grasp(self, physics, now: float) -> None:
+    def _pre_grasp(self, now: float) -> None:
         assert self.prop is not None
         io, arm, params = self.io, self.arm, self.params
-        io.stop(physics)
+        io.stop()
         if self._phase == "open":  # after a failed attempt: open and lift the hand clear first
-            io.open_gripper(physics)
-            target = lifted(io.site_matrix(physics), 0.0)
-            target[2, 3] = max(target[2, 3], self._handle_height(physics) + params.pre_grasp_height_m)
-            arm.q, _ = track_arm(physics, io, target, arm.q, self._max_step)
+            io.open_gripper()
+            target = lifted(io.site_matrix(), 0.0)
+            target[2, 3] = max(target[2, 3], self._handle_height() + params.pre_grasp_height_m)
+            arm.q, _ = track_arm(io, target, arm.q, self._max_step)
             if now - self._phase_s > params.reopen_s:
                 self._set_phase("reach", now)
             return
-        io.open_gripper(physics)
-        handle = self.prop.handle_matrix(physics, arm.handle)
-        arm.grip = grasp_target(handle, io.site_matrix(physics))
+        io.open_gripper()
+        handle = self.prop.handle_matrix(arm.handle)
+        arm.grip = grasp_target(handle, io.site_matrix())
         target = lifted(arm.grip, params.pre_grasp_height_m)
-        arm.q, result = track_arm(physics, io, target, arm.q, self._max_step)
-        site = io.site_matrix(physics)
+        arm.q, result = track_arm(io, target, arm.q, self._max_step)
+        site = io.site_matrix()
         reached = np.linalg.norm(site[:3, 3] - target[:3, 3]) < params.pre_grasp_tolerance_m
         if reached and result.position_error_m < params.ik_tolerance_m:
             self.attempts += 1
             self._z = params.pre_grasp_height_m
             self._go("grasp", now, f"attempt {self.attempts}", "descend")
 
-    def _handle_height(self, physics) -> float:
+    def _handle_height(self) -> float:
         assert self.prop is not None
-        return float(self.prop.handle_matrix(physics, self.arm.handle)[2, 3])
+        return float(self.prop.handle_matrix(self.arm.handle)[2, 3])
 
-    def _grasp(self, physics, now: float) -> None:
+    def _grasp(self, now: float) -> None:
         assert self.prop is not None
         io, arm, params = self.io, self.arm, self.params
-        handle = self.prop.handle_matrix(physics, arm.handle)
-        arm.grip = grasp_target(handle, io.site_matrix(physics))
+        handle = self.prop.handle_matrix(arm.handle)
+        arm.grip = grasp_target(handle, io.site_matrix())
         if self._phase == "descend":
             self._z = max(0.0, self._z - params.descend_speed_m_s * self.dt)
             target = lifted(arm.grip, self._z)
-            arm.q, _ = track_arm(physics, io, target, arm.q, self._max_step)
-            error = np.linalg.norm(io.site_matrix(physics)[:3, 3] - arm.grip[:3, 3])
+            arm.q, _ = track_arm(io, target, arm.q, self._max_step)
+            error = np.linalg.norm(io.site_matrix()[:3, 3] - arm.grip[:3, 3])
             if self._z == 0.0 and error < params.grasp_tolerance_m:
-                io.close_gripper(physics)
+                io.close_gripper()
                 self._set_phase("close", now)
         elif self._phase == "close":
-            io.close_gripper(physics)
-            left, right = io.pad_contacts(physics, self.prop.handle_geom_ids)
-            gap = io.gripper_gap(physics)
+            io.close_gripper()
+            left, right = io.pad_contacts(self.prop.handle_geom_ids)
+            gap = io.gripper_gap()
             if gap < params.grasp_gap_min_m:
-                self._attempt_failed(physics, now, "fingers closed on nothing")
+                self._attempt_failed(now, "fingers closed on nothing")
             elif left and right and now - self._phase_s > params.grasp_settle_s:
                 self.holding = True
-                arm.slip.start(io.site_matrix(physics), handle)
+                arm.slip.start(io.site_matrix(), handle)
                 self._z = 0.0
                 self._go("lift", now, f"both pads on {self.prop.name}/handle_{arm.handle}, gap {gap:.3f} m",
                          "raise")
 
-    def _lift(self, physics, now: float) -> None:
+    def _lift(self, now: float) -> None:
         assert self.prop is not None
         io, arm, params = self.io, self.arm, self.params
-        io.close_gripper(physics)
+        io.close_gripper()
         if self._phase == "raise":
             assert arm.grip is not None
             self._z = min(params.lift_m, self._z + params.lift_speed_m_s * self.dt)
             target = lifted(arm.grip, self._z)
-            arm.q, _ = track_arm(physics, io, target, arm.q, self._max_step)
+            arm.q, _ = track_arm(io, target, arm.q, self._max_step)
             if self._z >= params.lift_m:
                 self._set_phase("check", now)
         elif self._phase == "check":
             # the lift check: the prop must touch nothing but grippers for a while
-            if self.prop.supported(physics, self.context.gripper_geoms):
+            if self.prop.supported(self.context.gripper_geoms):
                 self._phase_s = now  # still touching: the lift timeout retries or gives up
             elif now - self._phase_s > params.lift_check_s:
                 slip_mm = arm.slip.last_slip_m * 1000
                 self._go("transport", now, f"lifted {self.prop.name} (slip {slip_mm:.1f} mm)", "plan")
                 return
-            left, right = io.pad_contacts(physics, self.prop.handle_geom_ids)
+            left, right = io.pad_contacts(self.prop.handle_geom_ids)
             if not (left and right):
-                self._attempt_failed(physics, now, "lost the handle while lifting")
+                self._attempt_failed(now, "lost the handle while lifting")
 
-    def _transport(self, physics, now: float) -> None:
+    def _transport(self, now: float) -> None:
         assert self.prop is not None
         io, arm, params, prop = self.io, self.arm, self.params, self.prop
-        io.close_gripper(physics)
+        io.close_gripper()
         if self._phase == "plan":
             self._held_s = self._aloft_s = now
             self.context.carried[self.robot] = prop
-            start = prop.position(physics)
+            start = prop.position()
             radius = math.hypot(prop.half_x, prop.half_y)
-            drop = self.context.drop_point(physics, self.zone, start, radius)
+            drop = self.context.drop_point(self.zone, start, radius)
             half_width = max(prop.half_y, io.radius_m) + params.carry_corridor_margin_m
             arm.leg = CarryLeg(self.context, self.robot, prop, drop, half_width, params.carry_speed_m_s,
                                params.carry_turn_rad_s, params.carry_accel)
-            arm.line = io.base_pose(physics)
-            self._back_out_m = self._turning_room(physics)
+            arm.line = io.base_pose()
+            self._back_out_m = self._turning_room()
             self._set_phase("back_out" if self._back_out_m > 0 else "carry", now)
         if self._phase == "back_out":
             # reverse along the line the robot came in on (free: it just drove it) until the prop can
             # swing round the base without hitting a neighbour
-            pose = io.base_pose(physics)
+            pose = io.base_pose()
             x0, y0, yaw0 = arm.line
             backed = -((pose[0] - x0) * math.cos(yaw0) + (pose[1] - y0) * math.sin(yaw0))
             v, omega = self.turner.straight(pose, (x0, y0), yaw0, -params.back_out_speed_m_s)
-            io.drive(physics, v, omega, self.dt, params.carry_accel)
+            io.drive(v, omega, self.dt, params.carry_accel)
             if backed >= self._back_out_m or now - self._phase_s > params.back_out_s:
                 self._set_phase("carry", now)
             return
         margin = math.hypot(prop.half_x, prop.half_y) * 0.5 + params.arrive_margin_m
-        if self.zone.contains(prop.position(physics), margin):
-            io.stop(physics)
+        if self.zone.contains(prop.position(), margin):
+            io.stop()
             self._z = 0.0
-            arm.lower_from = io.site_matrix(physics)
+            arm.lower_from = io.site_matrix()
             self.context.carried.pop(self.robot, None)
             self._go("place", now, f"{prop.name} inside {self.zone.name}", "lower")
             return
-        if not prop.supported(physics, self.context.gripper_geoms):
+        if not prop.supported(self.context.gripper_geoms):
             self._aloft_s = now
         if now - self._aloft_s > params.drag_s:
             # knocked or sagging: it drags on the floor. Put it down and grasp it again (bounded).
             self.context.carried.pop(self.robot, None)
             if self.attempts < params.grasp_attempts:
                 self._regrasp = True
-                arm.lower_from = io.site_matrix(physics)
+                arm.lower_from = io.site_matrix()
                 self._z = 0.0
                 self._go("place", now, f"{prop.name} drags on the floor: setting it down to grasp "
                          "it again", "lower")
             else:
                 self.holding = False
-                self._fail(physics, now, f"transport: {prop.name} dragged on the floor after "
+                self._fail(now, f"transport: {prop.name} dragged on the floor after "
                            f"{self.attempts} grasps")
             return
-        left, right = io.pad_contacts(physics, prop.handle_geom_ids)
+        left, right = io.pad_contacts(prop.handle_geom_ids)
         if left or right:
             self._held_s = now
         # a drop: both pads off the handle for a while (contacts flicker in bumps), or the handle slid out
         if now - self._held_s > params.drop_contact_s or arm.slip.last_slip_m > params.drop_slip_m:
             self.holding = False
-            self._fail(physics, now, f"transport: dropped {prop.name} "
+            self._fail(now, f"transport: dropped {prop.name} "
                        f"(pad contact lost {now - self._held_s:.1f} s, slip {arm.slip.last_slip_m:.3f} m)")
             return
         assert arm.leg is not None
-        arm.leg.step(physics, now, params.drop_tolerance_m, self.dt)
+        arm.leg.step(now, params.drop_tolerance_m, self.dt)
 
-    def _turning_room(self, physics) -> float:
+    def _turning_room(self) -> float:
         """How far [m] to back up before turning with the prop: 0 if the disc the prop sweeps round the
         base (its far edge's distance) is free here, else the first free spot within `back_out_max_m`
         behind."""
         assert self.prop is not None
         params = self.params
-        pose = self.io.base_pose(physics)
-        point = self.prop.position(physics)[:2]
+        pose = self.io.base_pose()
+        point = self.prop.position()[:2]
         sweep = float(np.hypot(*(point - pose[:2]))) + 0.5 * math.hypot(self.prop.half_x, self.prop.half_y)
-        rects, discs = self.context.obstacles(physics, (self.prop.name,), (self.robot,), grow=0.0)
+        rects, discs = self.context.obstacles((self.prop.name,), (self.robot,), grow=0.0)
         occupied = self.context.planner.occupancy(rects, discs, sweep)
         back = -np.array([math.cos(pose[2]), math.sin(pose[2])])
         limit = params.back_out_max_m + 0.1 * params.back_out_step_m  # arange's end, past the last spot
@@ -243,32 +243,32 @@ class PickCarry(CarryBehaviour):
                 return float(distance)
         return 0.0
 
-    def _after_retreat(self, physics, now: float) -> None:
+    def _after_retreat(self, now: float) -> None:
         """Clear of the put-down prop: go home, or, after setting a dragging prop down, grasp it again."""
         if not self._regrasp:
-            super()._after_retreat(physics, now)
+            super()._after_retreat(now)
             return
         assert self.prop is not None
         self._regrasp = False
-        self.arm.handle, park = self._choose_handle(physics, self.io.base_pose(physics))
+        self.arm.handle, park = self._choose_handle(self.io.base_pose())
         self.arm.park = ParkManeuver(self.context, self.robot, park)
         self._go("go_to", now, f"back to {self.prop.name}, handle_{self.arm.handle}")
 
-    def _return(self, physics, now: float) -> None:
+    def _return(self, now: float) -> None:
         io, arm, params = self.io, self.arm, self.params
-        arm.q, _ = move_joints(physics, io, io.stow_pose, arm.q, self._max_step)
-        io.open_gripper(physics)
+        arm.q, _ = move_joints(io, io.stow_pose, arm.q, self._max_step)
+        io.open_gripper()
         x, y, yaw = self.context.staging[self.robot]
         if arm.leg is None:
             arm.leg = NavLeg(self.context, self.robot, (x, y), io.radius_m, speed_m_s=params.drive_speed_m_s)
-        pose = io.base_pose(physics)
+        pose = io.base_pose()
         if self._phase == "path":
-            if arm.leg.step(physics, now, params.home_tolerance_m, self.dt):
+            if arm.leg.step(now, params.home_tolerance_m, self.dt):
                 self._set_phase("align", now)
         else:
             v, omega, error = self.turner.turn_to(pose, yaw)
-            io.drive(physics, 0.0, omega)
+            io.drive(0.0, omega)
             if abs(wrap_angle(error)) < params.home_yaw_tolerance_rad:
-                io.stop(physics)
+                io.stop()
                 self.finished_s = now
                 self.machine.finish(now, "back at staging" if not self.failure_reason else "")

@@ -36,7 +36,7 @@ def _run(scene, physics, behaviours) -> float:
 def _record(scene, physics, behaviour, kind: str) -> dict:
     zone = None
     if behaviour.prop is not None:
-        zone = scene.arena.zone_of(behaviour.prop.position(physics))
+        zone = scene.arena.zone_of(behaviour.prop.position())
     delivered = bool(behaviour.success) and zone == destination(behaviour.action)[1]
     summary = behaviour.summary()
     return {

@@ -55,12 +55,12 @@ class NavLeg:
         self.back_offs = 0
         self.backing_until = -math.inf
 
-    def _point(self, physics, pose) -> np.ndarray:
+    def _point(self, pose) -> np.ndarray:
         """The point brought to the goal: the base (a CarryLeg: the carried prop)."""
         return np.asarray(pose[:2], dtype=float)
 
-    def _plan(self, physics, now: float, pose) -> None:
-        rects, discs = self.context.obstacles(physics, self.exclude_props, (self.robot,))
+    def _plan(self, now: float, pose) -> None:
+        rects, discs = self.context.obstacles(self.exclude_props, (self.robot,))
         occupied = self.context.planner.occupancy(rects, discs, self.radius_m)
         path = self.context.planner.plan(pose[:2], self.goal, occupied, start_clearance_m=self.radius_m)
         if path is None:
@@ -69,14 +69,14 @@ class NavLeg:
         self.follower = PathFollower(self.controller, path, lookahead_m=self.context.params.leg_lookahead_m)
         self.planned_at = now
 
-    def _follow(self, physics, pose, point) -> tuple[float, float]:
-        others = [Obstacle(*io.base_pose(physics)[:2], io.radius_m)
+    def _follow(self, pose, point) -> tuple[float, float]:
+        others = [Obstacle(*io.base_pose()[:2], io.radius_m)
                   for n, io in self.context.robots.items() if n != self.robot]
         assert isinstance(self.follower, PathFollower)  # planned before the first follow
         v, omega, _ = self.follower.step(pose, others)
         return v, omega
 
-    def step(self, physics, now: float, tolerance_m: float = 0.08, dt: float = CONTROL_TIMESTEP_S) -> bool:
+    def step(self, now: float, tolerance_m: float = 0.08, dt: float = CONTROL_TIMESTEP_S) -> bool:
         """Drive one control step; True when the point is within `tolerance_m` of the goal (then stopped).
 
         No progress for `params.stall_s` means the robot is pushing against something (often the other robot,
@@ -84,17 +84,17 @@ class NavLeg:
         of two robots stuck against each other) and then plans afresh."""
         params = self.context.params
         io = self.context.robots[self.robot]
-        pose = io.base_pose(physics)
-        point = self._point(physics, pose)
+        pose = io.base_pose()
+        point = self._point(pose)
         distance = math.hypot(self.goal[0] - point[0], self.goal[1] - point[1])
         if distance < tolerance_m:
-            io.stop(physics)
+            io.stop()
             return True
         if distance < self.progress[0] - params.progress_m:
             self.progress = (distance, now)
         if now < self.backing_until:
-            if not self._rear_blocked(physics, pose):
-                io.drive(physics, -params.back_off_speed_m_s, 0.0, dt, self.accel)
+            if not self._rear_blocked(pose):
+                io.drive(-params.back_off_speed_m_s, 0.0, dt, self.accel)
                 return False
             self.backing_until = now  # something behind: stop backing (it would be pushed) and replan
             self.progress = (distance, now)
@@ -104,20 +104,20 @@ class NavLeg:
             self.progress = (distance, self.backing_until)
             self.follower = None
             self.back_offs += 1
-            if not self._rear_blocked(physics, pose):
-                io.drive(physics, -params.back_off_speed_m_s, 0.0, dt, self.accel)
+            if not self._rear_blocked(pose):
+                io.drive(-params.back_off_speed_m_s, 0.0, dt, self.accel)
                 return False
             self.backing_until = now
             self.progress = (distance, now)
         if self.follower is None or now - self.planned_at > params.replan_s:
-            self._plan(physics, now, pose)
-        v, omega = self._follow(physics, pose, point)
-        if (v > 0 and self._must_yield(physics, pose)) or self._sweep_blocked(physics, pose, v, omega):
+            self._plan(now, pose)
+        v, omega = self._follow(pose, point)
+        if (v > 0 and self._must_yield(pose)) or self._sweep_blocked(pose, v, omega):
             v, omega = 0.0, 0.0
-        io.drive(physics, v, omega, dt, self.accel)
+        io.drive(v, omega, dt, self.accel)
         return False
 
-    def _rear_blocked(self, physics, pose) -> bool:
+    def _rear_blocked(self, pose) -> bool:
         """Whether a prop (other than the one carried) or the other robot lies within `rear_reach_m`
         [m] behind the base: backing off blind would push it across the floor (a prop set down for a
         regrasp, or the one the other robot is about to grasp)."""
@@ -129,7 +129,7 @@ class NavLeg:
         for prop in self.context.props:
             if carried is not None and prop.name == carried.name:
                 continue
-            r = prop.rect(physics, 0.0)
+            r = prop.rect(0.0)
             dx, dy = rear[0] - r.x, rear[1] - r.y
             c, s = math.cos(r.yaw), math.sin(r.yaw)
             lx, ly = abs(c * dx + s * dy) - r.half_x, abs(-s * dx + c * dy) - r.half_y
@@ -137,12 +137,12 @@ class NavLeg:
                 return True
         for other, io in self.context.robots.items():
             if other != self.robot:
-                x, y, _ = io.base_pose(physics)
+                x, y, _ = io.base_pose()
                 if math.hypot(rear[0] - x, rear[1] - y) < io.radius_m + reach_m:
                     return True
         return False
 
-    def _footprint(self, physics, robot: str, pose) -> list[tuple[float, float, float]]:
+    def _footprint(self, robot: str, pose) -> list[tuple[float, float, float]]:
         """Discs covering a robot and the prop it carries: [(x [m], y [m], radius [m])]."""
         discs = [(float(pose[0]), float(pose[1]), self.context.robots[robot].radius_m)]
         prop = self.context.carried.get(robot)
@@ -151,7 +151,7 @@ class NavLeg:
             discs.append((float(x), float(y), math.hypot(prop.half_x, prop.half_y)))
         return discs
 
-    def _sweep_blocked(self, physics, pose, v: float, omega: float) -> bool:
+    def _sweep_blocked(self, pose, v: float, omega: float) -> bool:
         """While carrying and turning more than driving, whether the other robot or its prop lies in
         the disc the carried prop sweeps round the base (then wait: a swinging prop would hit it)."""
         prop = self.context.carried.get(self.robot)
@@ -172,25 +172,25 @@ class NavLeg:
         for other in self.context.robots:
             if other == self.robot:
                 continue
-            other_pose = self.context.robots[other].base_pose(physics)
-            for x, y, radius in self._footprint(physics, other, other_pose):
+            other_pose = self.context.robots[other].base_pose()
+            for x, y, radius in self._footprint(other, other_pose):
                 reach = radius + prop_radius + self.context.params.sweep_clearance_m
                 if any(math.hypot(sx - x, sy - y) < reach for sx, sy in swung):
                     return True
         return False
 
-    def _must_yield(self, physics, pose) -> bool:
+    def _must_yield(self, pose) -> bool:
         """A traffic rule between the two robots: the later-listed robot waits while a robot listed
         before it (with what it carries) is close ahead of it (closer still when either carries a prop,
         which swings wide in turns); the earlier one plans around it."""
         params = self.context.params
         names = list(self.context.robots)
-        mine = self._footprint(physics, self.robot, pose)
+        mine = self._footprint(self.robot, pose)
         cos, sin = math.cos(pose[2]), math.sin(pose[2])
         for other in names:  # whoever has the right of way: never drive into the other robot
             if other == self.robot:
                 continue
-            theirs = self._footprint(physics, other, self.context.robots[other].base_pose(physics))
+            theirs = self._footprint(other, self.context.robots[other].base_pose())
             for x, y, radius in mine:
                 for other_x, other_y, other_radius in theirs:
                     dx, dy = other_x - x, other_y - y
@@ -200,7 +200,7 @@ class NavLeg:
         for other in names[: names.index(self.robot)]:
             if abs(self.context.robots[other].twist[0]) < params.standing_speed_m_s:
                 continue  # a robot standing still is an obstacle to plan around, not one to wait for
-            theirs = self._footprint(physics, other, self.context.robots[other].base_pose(physics))
+            theirs = self._footprint(other, self.context.robots[other].base_pose())
             carrying = self.robot in self.context.carried or other in self.context.carried
             limit = params.yield_carry_gap_m if carrying else params.yield_gap_m
             for x, y, radius in mine:
@@ -221,13 +221,13 @@ class CarryLeg(NavLeg):
         super().__init__(context, robot, goal, radius_m, (prop.name,), speed_m_s, turn_rad_s, accel)
         self.prop = prop
 
-    def _point(self, physics, pose) -> np.ndarray:
-        return self.prop.position(physics)[:2]
+    def _point(self, pose) -> np.ndarray:
+        return self.prop.position()[:2]
 
-    def _plan(self, physics, now: float, pose) -> None:
-        rects, discs = self.context.obstacles(physics, self.exclude_props, (self.robot,))
+    def _plan(self, now: float, pose) -> None:
+        rects, discs = self.context.obstacles(self.exclude_props, (self.robot,))
         occupied = self.context.planner.occupancy(rects, discs, self.radius_m)
-        point = self._point(physics, pose)
+        point = self._point(pose)
         path = self.context.planner.plan(point, self.goal, occupied, start_clearance_m=self.radius_m)
         if path is None:
             self.failed_plans += 1
@@ -236,7 +236,7 @@ class CarryLeg(NavLeg):
                                       max_turn_rad_s=self.controller.params.max_turn_rad_s)
         self.planned_at = now
 
-    def _follow(self, physics, pose, point) -> tuple[float, float]:
+    def _follow(self, pose, point) -> tuple[float, float]:
         ahead = (point[0] - pose[0]) * math.cos(pose[2]) + (point[1] - pose[1]) * math.sin(pose[2])
         offset = max(self.context.params.carry_min_offset_m, ahead)
         assert isinstance(self.follower, PointFollower)  # planned before the first follow
@@ -271,11 +271,11 @@ class ParkManeuver:
     def done(self) -> bool:
         return self.phase == "parked"
 
-    def step(self, physics, now: float, dt: float) -> bool:
+    def step(self, now: float, dt: float) -> bool:
         """One control step; True once parked (then the wheels are stopped)."""
         params = self.context.params
         io = self.context.robots[self.robot]
-        pose = io.base_pose(physics)
+        pose = io.base_pose()
         x, y, yaw = self.park
         if self.phase == "path":
             if self.phase_s == -math.inf:
@@ -284,14 +284,14 @@ class ParkManeuver:
             # a goal wedged between props may be unreachable to the planner's disc: close enough, late
             # enough, start the straight approach anyway (the IK absorbs a few centimetres)
             late = near < params.park_near_m and now - self.phase_s > params.park_give_up_s
-            if self.leg.step(physics, now, params.park_tolerance_m, dt) or late:
-                io.stop(physics)
+            if self.leg.step(now, params.park_tolerance_m, dt) or late:
+                io.stop()
                 self.phase = "align"
         elif self.phase == "align":
             _, omega, error = self.turner.turn_to(pose, yaw)
-            io.drive(physics, 0.0, omega)
+            io.drive(0.0, omega)
             if abs(error) < params.park_align_rad:
-                io.stop(physics)
+                io.stop()
                 self.phase = "approach"
         elif self.phase == "approach":
             # straight in along the park line, slowly; the remaining distance is measured along it
@@ -299,9 +299,9 @@ class ParkManeuver:
             speed = float(np.clip(params.approach_gain * along, params.approach_min_speed_m_s,
                                   params.approach_speed_m_s))
             v, omega = self.turner.straight(pose, (x, y), yaw, speed)
-            io.drive(physics, v, omega)
+            io.drive(v, omega)
             if along < params.parked_m:
-                io.stop(physics)
+                io.stop()
                 # parked askew (the approach began off the line and the line law turned the base to
                 # reach it): back out along the line and come in again, since a handle reached at an
                 # angle is held askew (in a joint carry the pair's common heading then wrenches it)
@@ -314,14 +314,14 @@ class ParkManeuver:
         elif self.phase == "back_up":
             along = (x - pose[0]) * math.cos(yaw) + (y - pose[1]) * math.sin(yaw)
             v, omega = self.turner.straight(pose, (x, y), yaw, -params.park_back_up_speed_m_s)
-            io.drive(physics, v, omega)
+            io.drive(v, omega)
             if along >= params.approach_back_m or now - self.phase_s > params.park_back_up_s:
-                io.stop(physics)
+                io.stop()
                 self.phase = "align"
         elif self.phase == "settle":
-            io.stop(physics)
+            io.stop()
             if now - self.phase_s > params.park_settle_s:
                 self.phase = "parked"
         else:
-            io.stop(physics)
+            io.stop()
         return self.done

@@ -38,7 +38,7 @@ def prop_positions(physics, scene):
 
 
 def at_staging(physics, context, robot, tolerance=0.3):
-    x, y, _ = context.robots[robot].base_pose(physics)
+    x, y, _ = context.robots[robot].base_pose()
     sx, sy, _ = STAGING_POSES[robot]
     return np.hypot(x - sx, y - sy) < tolerance
 
@@ -64,7 +64,7 @@ def test_pickup_carry_drop_return_of_a_light_prop(kind, action, zone):
 def test_joint_carry_of_a_heavy_prop():
     scene, physics = scene_of(["hazard_heavy"], seed=5)
     context = BehaviourContext(scene, physics)
-    behaviours = make_behaviours(context, physics, {"robot": "cleanup", "operator": "cleanup"})
+    behaviours = make_behaviours(context, {"robot": "cleanup", "operator": "cleanup"})
     assert len(behaviours) == 1 and isinstance(behaviours[0], JointCarry)
     carry = behaviours[0]
     run(physics, behaviours)
@@ -119,7 +119,7 @@ def test_nothing_to_pick_up_fails_in_locate():
 def test_same_light_action_gives_two_behaviours_on_different_props():
     scene, physics = scene_of(["hazard_light", "hazard_light"], seed=3)
     context = BehaviourContext(scene, physics)
-    behaviours = make_behaviours(context, physics, {"robot": "cleanup", "operator": "cleanup"})
+    behaviours = make_behaviours(context, {"robot": "cleanup", "operator": "cleanup"})
     assert [type(b) for b in behaviours] == [PickCarry, PickCarry]
     for b in behaviours:
         b.step(physics)
@@ -132,4 +132,4 @@ def test_bad_names_are_refused():
     with pytest.raises(SitrobotError, match="unknown behaviour 'tidy'; known: cleanup, rescue"):
         PickCarry(context, "robot", "tidy")
     with pytest.raises(SitrobotError, match="no robot named 'r2'"):
-        make_behaviours(context, physics, {"r2": "cleanup"})
+        make_behaviours(context, {"r2": "cleanup"})

@@ -21,7 +21,7 @@ def parked():
     physics = scene.physics()
     scene.reset(physics, np.random.default_rng(3))
     prop = PropIO(physics, scene.props[0])
-    handle = prop.handle_matrix(physics, 1)
+    handle = prop.handle_matrix(1)
     outward = handle[:2, 0] / np.linalg.norm(handle[:2, 0])
     base_xy = handle[:2, 3] + 0.52 * outward
     yaw = math.atan2(-outward[1], -outward[0])
@@ -33,25 +33,25 @@ def parked():
 
 def test_ik_solution_puts_the_grasp_site_on_the_handle(parked):
     _, physics, io, prop = parked
-    target = grasp_target(prop.handle_matrix(physics, 1), io.site_matrix(physics))
-    result = io.ik.solve(io.arm_q(physics), target, io.base_matrix(physics))
+    target = grasp_target(prop.handle_matrix(1), io.site_matrix())
+    result = io.ik.solve(io.arm_q(), target, io.base_matrix())
     assert result.position_error_m < 0.01 and result.rotation_error_rad < 0.05
-    reached = io.ik.site_pose(result.q, io.base_matrix(physics))  # forward kinematics, world frame
+    reached = io.ik.site_pose(result.q, io.base_matrix())  # forward kinematics, world frame
     assert np.linalg.norm(reached[:3, 3] - target[:3, 3]) < 0.01
     assert rotation_error(reached[:3, :3], target[:3, :3]) < 0.05
 
 
 def test_position_actuators_take_the_arm_there_within_1_cm(parked):
     _, physics, io, prop = parked
-    handle = prop.handle_matrix(physics, 1)
+    handle = prop.handle_matrix(1)
     for dz in (0.12, 0.0):  # pre-grasp above the handle, then down onto it, IK at a 50 ms control rate
-        target = lifted(grasp_target(handle, io.site_matrix(physics)), dz)
+        target = lifted(grasp_target(handle, io.site_matrix()), dz)
         for _ in range(30):
-            result = io.ik.solve(io.arm_q(physics), target, io.base_matrix(physics))
-            io.command_arm(physics, result.q)
+            result = io.ik.solve(io.arm_q(), target, io.base_matrix())
+            io.command_arm(result.q)
             for _ in range(25):
                 physics.step()
-    assert np.linalg.norm(io.site_matrix(physics)[:3, 3] - handle[:3, 3]) < 0.01
+    assert np.linalg.norm(io.site_matrix()[:3, 3] - handle[:3, 3]) < 0.01
     assert np.sum(physics.data.warning.number) == 0
 
 

@@ -251,7 +251,7 @@ def start_behaviours(scene: Scene, physics, actions: Mapping[str, str]) -> dict[
     from sitrobot.behaviours import BehaviourContext, make_behaviours
 
     context = BehaviourContext(scene, physics)
-    by_robot = {name: behaviour for behaviour in make_behaviours(context, physics, actions)
+    by_robot = {name: behaviour for behaviour in make_behaviours(context, actions)
                 for name in behaviour.robots}
     return {name: by_robot[name] for name in actions}
 
