@@ -9,7 +9,7 @@ import pytest
 from sitrobot.cli import main
 
 
-def test_bench_physics_prints_the_issue_figures(capsys):
+def test_bench_physics_prints_its_figures(capsys):
     assert main(["bench", "physics", "--seconds", "0.5", "--json"]) == 0
     figures = json.loads(capsys.readouterr().out)
     for key in ("n_robots", "steps_per_s", "compile_s", "warnings", "rest_drift_m", "drive_speed_rel_error"):
@@ -64,6 +64,6 @@ def test_view_says_plainly_that_it_needs_a_display(capsys, monkeypatch):
 def test_view_json_lists_the_scene(capsys):
     assert main(["view", "--json", "--victims", "1", "--hazards", "1"]) == 0
     scene = json.loads(capsys.readouterr().out)
-    assert scene["robots"] == ["autonomous", "teleoperated"]
+    assert scene["robots"] == ["robot", "operator"]
     expected = ["hazard_heavy_0", "hazard_light_0", "victim_heavy_0", "victim_light_0"]
     assert sorted(scene["objects"]) == expected

@@ -10,11 +10,15 @@ from __future__ import annotations
 
 import math
 import time
-from typing import Any, TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
 import numpy as np
 
+from sitrobot.tasks.cleanup_rescue.domain import OPERATOR, ROBOT, ROLES
 from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig
+
+if TYPE_CHECKING:
+    from sitrobot.behaviours.protocol import Behaviour
 
 # Children of the trial's SeedSequence, by purpose (never reorder: results depend on them).
 _COUNTS, _SCENE = 0, 1
@@ -101,8 +105,6 @@ def run_trial(
 
 def trial_result(config: TrialConfig, seed: np.random.SeedSequence, task, physics) -> dict[str, Any]:
     """The JSON result of a finished (or stopped) episode."""
-    from sitrobot.tasks.cleanup_rescue.task import OPERATOR, ROBOT
-
     episode = task.episode
     choice = episode.choice
     decision = choice.decision if choice is not None else None
@@ -113,8 +115,7 @@ def trial_result(config: TrialConfig, seed: np.random.SeedSequence, task, physic
         "strategy": config.strategy,
         "operator_strategy": config.operator,
         "perception": config.perception,
-        "seed": int(seed.entropy) if not seed.spawn_key else {"entropy": int(seed.entropy),
-                                                                 "spawn_key": list(seed.spawn_key)},
+        "seed": _seed_json(seed),
         "victims": task.counts["victim"],
         "hazards": task.counts["hazard"],
         "spawn_clearance_m": episode.clearance_m,
@@ -128,23 +129,22 @@ def trial_result(config: TrialConfig, seed: np.random.SeedSequence, task, physic
         "transformation": decision.transformation if decision is not None else None,
         "robot_action": choice.robot_action if choice else None,
         "operator_action": choice.operator_action if choice else None,
-        "joint_carry": bool(
-            config.condition == "dependent" and choice and choice.robot_action == choice.operator_action
-        ),
-        "targets": {
-            "robot": _name(task.target(ROBOT)),
-            "operator": _name(task.target(OPERATOR)),
-        },
+        "joint_carry": episode.joint_carry,
+        "targets": {name: _name(task.target(name)) for name in ROLES},
         "delivered": task.delivered(physics),
-        "arrived": {"robot": task.arrived(physics, ROBOT), "operator": task.arrived(physics, OPERATOR)},
-        "outcome": {"robot": outcomes[ROBOT], "operator": outcomes[OPERATOR]},
+        "arrived": {name: task.arrived(physics, name) for name in ROLES},
+        "outcome": {name: outcomes[name] for name in ROLES},
         "failures": task.failures(),
-        "behaviours": {
-            "robot": _summary(behaviours.get(ROBOT)),
-            "operator": _summary(behaviours.get(OPERATOR)),
-        },
+        "behaviours": {name: _summary(behaviours.get(name)) for name in ROLES},
         "sim_time_s": float(physics.data.time),
     }
+
+
+def _seed_json(seed: np.random.SeedSequence) -> int | dict[str, Any]:
+    """The seed as the result records it: its entropy, with the spawn key when it has one."""
+    entropy = seed.entropy
+    assert isinstance(entropy, int)  # a trial's seed descends from one integer
+    return entropy if not seed.spawn_key else {"entropy": entropy, "spawn_key": list(seed.spawn_key)}
 
 
 def _name(prop) -> str | None:
@@ -153,11 +153,9 @@ def _name(prop) -> str | None:
     return None if prop is None else prop_name(prop)
 
 
-def _summary(behaviour) -> dict[str, Any] | None:
+def _summary(behaviour: Behaviour | None) -> dict[str, Any] | None:
     """The behaviour's own JSON summary (object, success, failure, attempts, slip, transitions)."""
-    if behaviour is None or not hasattr(behaviour, "summary"):
-        return None
-    return _strict_json(behaviour.summary())
+    return None if behaviour is None else _strict_json(behaviour.summary())
 
 
 def _strict_json(value: Any) -> Any:
@@ -180,8 +178,6 @@ def _capture(recorder, physics, task, operator=None) -> None:
 
 def overlay_text(task, physics) -> dict[str, str]:
     """The heads-up lines of a trial video: situation, choices, behaviour states, outcomes so far."""
-    from sitrobot.tasks.cleanup_rescue.task import OPERATOR, ROBOT
-
     episode = task.episode
     lines = {
         "condition": task.config.condition,
@@ -196,10 +192,10 @@ def overlay_text(task, physics) -> dict[str, str]:
         lines["alpha_R, beta"] = f"{_fmt(alpha)}, {_fmt(beta)}"
         lines["area"] = str(choice.decision.area)
         lines["transformation"] = str(choice.decision.transformation)
-        roles = (("robot", ROBOT, choice.robot_action), ("operator", OPERATOR, choice.operator_action))
-        for key, name, action in roles:
-            state = getattr(episode.behaviours.get(name), "state", "")
-            lines[key] = f"{action} ({state})"
+        for name, action in ((ROBOT, choice.robot_action), (OPERATOR, choice.operator_action)):
+            behaviour = episode.behaviours.get(name)
+            state = behaviour.state if behaviour is not None else ""
+            lines[name] = f"{action} ({state})"
         outcomes = task.outcomes(physics)
         lines["outcomes"] = f"robot {outcomes[ROBOT]:g}, operator {outcomes[OPERATOR]:g}"
     return lines

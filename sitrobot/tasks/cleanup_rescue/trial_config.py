@@ -7,11 +7,10 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 from sitrobot.errors import UsageError
+from sitrobot.tasks.cleanup_rescue.domain import CONDITIONS
 
-CONDITIONS = ("independent", "dependent")
 OPERATORS = ("max_own", "prompt", "web", "web-drive")
 PERCEPTIONS = ("state", "camera")
-ACTIONS = ("cleanup", "rescue")  # index 0, 1 of the Figure 1 matrices
 MAX_PER_KIND = 6  # the paper's range of victims and of hazards: 1..6 each
 
 
@@ -54,7 +53,7 @@ def parse_count_range(text: str, what: str) -> tuple[int, int]:
         raise UsageError(f"{what} must be a count like 3 or a range like 1..6, got {text!r}") from None
     if len(numbers) not in (1, 2):
         raise UsageError(f"{what} must be a count like 3 or a range like 1..6, got {text!r}")
-    return count_range(tuple(numbers) if len(numbers) == 2 else numbers[0], what)
+    return count_range((numbers[0], numbers[1]) if len(numbers) == 2 else numbers[0], what)
 
 
 @dataclass(frozen=True)
