@@ -185,8 +185,7 @@ class DeliveryPosterior:
             except ValueError as error:
                 raise ValueError(f"delivery posterior: cell {n}: {error}") from None
             a, b, trials = cell.get("a"), cell.get("b"), cell.get("trials")
-            numbers = all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in (a, b))
-            if not numbers or not (math.isfinite(a) and math.isfinite(b) and a > 0 and b > 0):
+            if not (_positive_number(a) and _positive_number(b)):
                 raise ValueError(f"delivery posterior: cell {n}: a and b must be finite numbers > 0, "
                                  f"got {a!r} and {b!r}")
             if isinstance(trials, bool) or not isinstance(trials, int) or trials < 0:
@@ -235,3 +234,9 @@ class DeliveryPosterior:
             return cls.from_json(text)
         except ValueError as error:
             raise ValueError(f"{path}: {error}") from None
+
+
+def _positive_number(value: object) -> bool:
+    """A finite int or float (not a bool) above 0."""
+    return (isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+            and value > 0)
