@@ -25,6 +25,7 @@ A timeout is an entry of type "timeout".
 from __future__ import annotations
 
 import time
+from collections.abc import Mapping
 from typing import Any
 
 from sitrobot.errors import UsageError
@@ -125,8 +126,7 @@ class WebOperator:
         return entry
 
     # -- behaviours ------------------------------------------------------------------------------
-    def make_behaviours(self, scene: Any, physics: Any, actions: dict[str, str],
-                        joint: bool) -> dict[str, Any]:
+    def make_behaviours(self, scene: Any, physics: Any, actions: Mapping[str, str]) -> dict[str, Any]:
         """The robots' behaviours; in web-drive mode the teleoperated robot's is `Teleop` (the person).
 
         When the person did not answer (timeout), the scripted behaviour acts for them."""
@@ -134,7 +134,8 @@ class WebOperator:
 
         self._robot_action = actions[ROBOT]
         self._action = actions[OPERATOR]
-        behaviours = start_behaviours(scene, physics, actions, joint)
+        behaviours = start_behaviours(scene, physics, actions)
+        joint = behaviours[ROBOT] is behaviours[OPERATOR]  # one JointCarry under both names
         if self.mode == "web-drive" and joint:
             self.console.message = ("you both chose the same heavy object's action: the robots carry it "
                                     "together, under the pair's controller")

@@ -11,13 +11,14 @@ conditions, sums the results per condition (summary.json) and draws figure8.png.
 from __future__ import annotations
 
 import json
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
 
 from sitrobot.errors import UsageError
 from sitrobot.experiments.runner import KEY, plan, run_trials
-from sitrobot.tasks.cleanup_rescue.trial_config import ACTIONS, TrialConfig
+from sitrobot.tasks.cleanup_rescue.domain import ACTIONS
+from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig
 
 # (situation, strategy) in the order of the paper's Figure 8: independent first, test before control
 FIGURE8_CONDITIONS = (
@@ -71,7 +72,7 @@ def run_experiment(
 
     conditions = figure8_conditions(**config)
     trials_planned = plan(conditions, trials, seed)
-    trial_fn: Any = run_trial
+    trial_fn: Callable[..., dict[str, Any]] = run_trial
     if console is not None:
         from sitrobot.console.session import ConsoleTrial
         from sitrobot.experiments.runner import pending
@@ -102,7 +103,8 @@ def run_experiment(
         trial_fn, trials_planned, out, manifest=manifest, jobs=jobs,
         scheduler=scheduler, progress=progress, description="cleanup trials",
     )
-    summary = {"seed": seed, "trials_per_condition": trials, "conditions": summarise(records, conditions)}
+    summary: dict[str, Any] = {"seed": seed, "trials_per_condition": trials,
+                               "conditions": summarise(records, conditions)}
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     plot_figure8(summary["conditions"], out / "figure8.png")
     summary["files"] = {name: str(out / name) for name in ("results.jsonl", "summary.json", "figure8.png")}

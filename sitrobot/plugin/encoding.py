@@ -68,7 +68,7 @@ def transformation_name(code: Any) -> str | None:
 
 
 def decision_arrays(record: DecisionRecord | None, mapping: Any = None,
-                    prefix: str = "situation") -> dict[str, np.ndarray]:
+                    prefix: str = "situation") -> dict[str, np.ndarray | np.int64]:
     """The observation entries for `record` (None: no decision yet)."""
     if record is None:
         location = np.full(len(LOCATION_KEYS), np.nan)

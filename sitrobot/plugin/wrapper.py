@@ -176,6 +176,7 @@ class SituationWrapper(dm_env.Environment):
         else:
             observation = list(observation)
             for agent in self._controllers:
+                assert agent is not None  # several agents: the controllers are keyed by agent index
                 entry = OrderedDict(observation[agent])
                 entry.update(self._entries(agent, time_s, timestep))
                 observation[agent] = entry
@@ -203,6 +204,7 @@ class SituationWrapper(dm_env.Environment):
             return spec
         spec = [OrderedDict(s) for s in spec]
         for agent in self._controllers:
+            assert agent is not None
             spec[agent].update(decision_specs(self._prefixes[agent]))
         return spec
 

@@ -7,9 +7,8 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 from sitrobot.errors import UsageError
+from sitrobot.tasks.cleanup_rescue.domain import ACTIONS, CONDITIONS
 
-CONDITIONS = ("independent", "dependent")
-ACTIONS = ("cleanup", "rescue")  # index 0, 1 of the Figure 1 matrices
 # an action's name as the operator (or the robot's strategy): scripted, it takes that action whatever the
 # situation (the learning trials of `sitrobot experiment learn` explore every action pair this way)
 OPERATORS = ("max_own", "prompt", "web", "web-drive", *ACTIONS)
@@ -62,7 +61,7 @@ def parse_count_range(text: str, what: str) -> tuple[int, int]:
         raise UsageError(f"{what} must be a count like 3 or a range like 1..6, got {text!r}") from None
     if len(numbers) not in (1, 2):
         raise UsageError(f"{what} must be a count like 3 or a range like 1..6, got {text!r}")
-    return count_range(tuple(numbers) if len(numbers) == 2 else numbers[0], what)
+    return count_range((numbers[0], numbers[1]) if len(numbers) == 2 else numbers[0], what)
 
 
 @dataclass(frozen=True)
