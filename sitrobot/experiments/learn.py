@@ -217,13 +217,13 @@ def run_job(params: dict[str, Any], out: Path, options: Any) -> dict[str, Any]:
     from sitrobot.tasks.cleanup_rescue.trial_config import check_seed
 
     check_params("learn", params, JOB_PARAMS)
-    counts = {}
+    counts: dict[str, Any] = {}
     for key, default in (("trials", DEFAULT_TRIALS), ("eval_trials", DEFAULT_EVAL_TRIALS)):
         value = params.pop(key, default)
         if isinstance(value, bool) or not isinstance(value, int):
             raise UsageError(f"job 'learn': {key} must be a whole number, got {value!r}")
         counts[key] = min(value, 4 if key == "trials" else 1) if options.quick else value
-    seeds = {key: check_seed(params.pop(key, default), f"job 'learn': {key}")
+    seeds: dict[str, Any] = {key: check_seed(params.pop(key, default), f"job 'learn': {key}")
              for key, default in (("seed", DEFAULT_SEED), ("eval_seed", DEFAULT_EVAL_SEED))}
     priors = params.pop("priors", ["uniform", "jeffreys"])
     if not isinstance(priors, list) or not all(isinstance(p, str) for p in priors):

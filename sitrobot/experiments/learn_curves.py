@@ -56,13 +56,13 @@ def figure1_areas(condition: str) -> np.ndarray:
 
 
 def posterior_location(posterior: DeliveryPosterior, condition: str, samples: int,
-                       rng: np.random.SeedSequence) -> tuple[np.ndarray, dict[str, float]]:
+                       rng: np.random.SeedSequence) -> tuple[np.ndarray, dict[str, float | None]]:
     """(36, areas) P(area) over CELLS, and the mean credible-interval width per dimension."""
     c = CONDITIONS.index(condition)
     draws = posterior.sample(samples, np.random.default_rng(rng))[:, c]
     robot, human = zip(*(outcomes(draws, v, h) for v, h in CELLS), strict=True)
     dist = location_distribution(np.stack(robot), np.stack(human))
-    widths = {}
+    widths: dict[str, float | None] = {}
     for name in DIMENSIONS:
         width = np.diff(dist.intervals[name], axis=-1)[..., 0]
         widths[name] = float(np.nanmean(width)) if np.isfinite(width).any() else None
