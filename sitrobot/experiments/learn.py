@@ -35,7 +35,8 @@ import numpy as np
 
 from sitrobot.errors import UsageError
 from sitrobot.experiments.runner import plan, run_trials
-from sitrobot.tasks.cleanup_rescue.trial_config import ACTIONS, CONDITIONS, TrialConfig
+from sitrobot.tasks.cleanup_rescue.domain import ACTIONS, CONDITIONS
+from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig
 
 DEFAULT_TRIALS = 40  # learning trials per condition
 DEFAULT_EVAL_TRIALS = 30  # evaluation scenes per condition (Figure 8's 30)

@@ -40,10 +40,11 @@ from sitrobot.situation import (
 )
 from sitrobot.situation.figure1 import outcomes
 from sitrobot.tasks.cleanup_rescue.choice import robot_decision
+from sitrobot.tasks.cleanup_rescue.domain import ACTIONS
 from sitrobot.tasks.cleanup_rescue.experience import deliveries
 from sitrobot.tasks.cleanup_rescue.learned_choice import PARTNER_MODEL, LearnedSituation
 from sitrobot.tasks.cleanup_rescue.trial import decision_seed
-from sitrobot.tasks.cleanup_rescue.trial_config import ACTIONS, MAX_PER_KIND
+from sitrobot.tasks.cleanup_rescue.trial_config import MAX_PER_KIND
 
 CELLS = [(v, h) for v in range(1, MAX_PER_KIND + 1) for h in range(1, MAX_PER_KIND + 1)]
 PRIORS: dict[str, tuple[float, float]] = {"uniform": (1.0, 1.0), "jeffreys": (0.5, 0.5)}

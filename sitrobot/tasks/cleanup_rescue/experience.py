@@ -17,19 +17,19 @@ from __future__ import annotations
 from collections.abc import Iterable
 from typing import Any
 
-ROLES = ("robot", "operator")  # the result's keys of the two robots: the row and the column chooser
+from sitrobot.tasks.cleanup_rescue.domain import ROLES
 
 
 def sent_for(task: Any, physics: Any) -> dict[str, dict[str, Any] | None]:
     """Per robot: {"object": its prop's name, "class": "victim" | "hazard", "delivered": arrived in its
     goal zone now}, or None when its behaviour went for no object."""
-    from sitrobot.tasks.cleanup_rescue.task import OPERATOR, ROBOT, prop_name
+    from sitrobot.tasks.cleanup_rescue.task import prop_name
 
     out: dict[str, dict[str, Any] | None] = {}
-    for key, name in zip(ROLES, (ROBOT, OPERATOR), strict=True):
-        prop = task.target(name)
-        out[key] = None if prop is None else {
-            "object": prop_name(prop), "class": prop.category, "delivered": bool(task.arrived(physics, name)),
+    for role in ROLES:
+        prop = task.target(role)
+        out[role] = None if prop is None else {
+            "object": prop_name(prop), "class": prop.category, "delivered": bool(task.arrived(physics, role)),
         }
     return out
 
@@ -38,7 +38,7 @@ def deliveries(result: dict[str, Any]) -> Any:
     """The `Deliveries` of one trial's result (its condition, both actions and `sent_for`)."""
     from sitrobot.situation import Deliveries
 
-    objects = {key: result["sent_for"][key] for key in ROLES if result["sent_for"].get(key)}
+    objects = {role: result["sent_for"][role] for role in ROLES if result["sent_for"].get(role)}
     return Deliveries.from_trial(
         result["condition"], result["robot_action"], result["operator_action"],
         sent_for={key: [(o["object"], o["class"])] for key, o in objects.items()},

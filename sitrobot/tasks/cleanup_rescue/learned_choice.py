@@ -28,7 +28,8 @@ from typing import Any
 import numpy as np
 
 from sitrobot.errors import UsageError
-from sitrobot.tasks.cleanup_rescue.trial_config import ACTIONS, CONDITIONS, TrialConfig
+from sitrobot.tasks.cleanup_rescue.domain import ACTIONS, CONDITIONS
+from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig
 
 PARTNER_MODEL = "max_own"  # how the robot expects the operator to act on each sample (the paper's human)
 
