@@ -25,13 +25,13 @@ The person's inputs come from `source`: ``command() -> (linear, angular)`` in [-
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
 from sitrobot.adapters.prop_io import PropIO
-from sitrobot.adapters.robot_io import STOW_POSE
 from sitrobot.behaviours.context import BehaviourContext
+from sitrobot.behaviours.params import BehaviourParams
 from sitrobot.behaviours.pick_carry import PickCarry
 from sitrobot.skills.arm import move_joints, track_arm
 from sitrobot.skills.grasp import lifted
@@ -39,16 +39,28 @@ from sitrobot.skills.state_machine import StateMachine, StateSpec
 
 SPEED_M_S = 0.5  # [m/s] the person's top speed empty (the wheels allow 0.8)
 TURN_RAD_S = 1.2  # [rad/s] top turn rate empty
-CARRY_SPEED_M_S = 0.4  # [m/s] and [rad/s] holding a prop: slower, so it does not swing
-CARRY_TURN_RAD_S = 0.6
+CARRY_SPEED_M_S = 0.4  # [m/s] holding a prop: slower than the scripted carry, so it does not swing ...
+# ... and the turn rate [rad/s] holding one is the params' carry_turn_rad_s
 EMPTY_ACCEL = (1.0, 3.0)  # [m/s^2], [rad/s^2]: NavLeg's limits; holding a prop, the params' carry_accel
 # Where a handle may lie, seen from the base, for G to go for it: distance [m] ahead of the base origin
-# and angle off the heading [rad]. The arm reaches ~0.55 m; the behaviours park it 0.52 m away.
+# and angle off the heading [rad]. The arm reaches ~0.55 m; the behaviours park it `reach_m` away.
 REACH_MIN_M, REACH_MAX_M, REACH_ANGLE_RAD = 0.30, 0.72, math.radians(40.0)
 STATES = ("drive", "pre_grasp", "grasp", "lift", "transport", "place", "release", "retreat")
 
 
-def teleop_specs(params) -> list[StateSpec]:
+class PersonSource(Protocol):
+    """The person's inputs, as the console passes them on (sitrobot.console.operator.WebOperator)."""
+
+    def command(self) -> tuple[float, float]:
+        """(linear, angular) held now, fractions of the top speeds in [-1, 1]."""
+        ...
+
+    def take_skills(self) -> list[str]:
+        """The skills ("grasp", "place", "finish") asked for since the last call, oldest first."""
+        ...
+
+
+def teleop_specs(params: BehaviourParams) -> list[StateSpec]:
     """The states and timeouts: the person's own states never time out (the trial's limit ends them)."""
     reasons = {
         "pre_grasp": "the arm did not reach above the handle", "grasp": "the fingers did not close on it",
@@ -64,14 +76,14 @@ class Teleop(PickCarry):
 
     Args:
         context: the scene's shared `BehaviourContext` (the autonomous robot's behaviour uses it too).
-        robot: the robot's name ("teleoperated").
+        robot: the robot's name (its role, `OPERATOR`).
         action: the person's chosen action; it decides which lifted prop counts.
         source: the person's inputs (see the module docstring).
     """
 
     _summary_extra = {"driven_by": "person"}
 
-    def __init__(self, context: BehaviourContext, robot: str, action: str, source: Any):
+    def __init__(self, context: BehaviourContext, robot: str, action: str, source: PersonSource):
         super().__init__(context, robot, action)
         self.machine = StateMachine(teleop_specs(self.params), "drive", name=f"{robot}:teleop")
         self.source = source
@@ -91,51 +103,53 @@ class Teleop(PickCarry):
     # --- stepping ------------------------------------------------------------------------------
     def step(self, physics) -> None:
         now, first = self._advance_clock(physics)
-        io = self.io
+        io, arm = self.io, self.arm
         if first:
-            self._q = io.arm_target(physics)
-            self.start_pose = io.base_pose(physics)
-        self._odometry(physics)
+            arm.q = io.arm_target()
+            self.start_pose = io.base_pose()
+        self._odometry()
         if self.done:
-            io.stop(physics)
+            io.stop()
             return
         for skill in self.source.take_skills():
-            self._request(skill, physics, now)
+            self._request(skill, now)
         if self.done:
-            io.stop(physics)
+            io.stop()
             return
         if self.holding and self.prop is not None and self.state in ("lift", "transport"):
-            self.slip.update(io.site_matrix(physics), self.prop.handle_matrix(physics, self.handle))
+            arm.slip.update(io.site_matrix(), self.prop.handle_matrix(arm.handle))
         if self.machine.timed_out(now):
-            self._on_timeout(physics, now)
+            self._on_timeout(now)
             return
-        getattr(self, f"_{self.state}")(physics, now)
+        getattr(self, f"_{self.state}")(now)
 
-    def _odometry(self, physics) -> None:
-        x, y, _ = self.io.base_pose(physics)
+    def _odometry(self) -> None:
+        x, y, _ = self.io.base_pose()
         if self._last_xy is not None:
             self.distance_m += math.hypot(x - self._last_xy[0], y - self._last_xy[1])
         self._last_xy = (x, y)
 
-    def _twist(self, physics, carrying: bool) -> None:
+    def _twist(self, carrying: bool) -> None:
         """The person's twist, scaled to the top speeds and rate-limited."""
         linear, angular = self.source.command()
+        accel: tuple[float, float]
         if carrying:
-            v, omega, accel = linear * CARRY_SPEED_M_S, angular * CARRY_TURN_RAD_S, self.params.carry_accel
+            v, omega, accel = (linear * CARRY_SPEED_M_S, angular * self.params.carry_turn_rad_s,
+                               self.params.carry_accel)
         else:
             v, omega, accel = linear * SPEED_M_S, angular * TURN_RAD_S, EMPTY_ACCEL
-        self.io.drive(physics, v, omega, self.dt, accel)
+        self.io.drive(v, omega, self.dt, accel)
 
     # --- the person's requests -----------------------------------------------------------------
-    def _request(self, skill: str, physics, now: float) -> None:
-        record = {"t": round(now, 3), "skill": skill, "state": self.state}
+    def _request(self, skill: str, now: float) -> None:
+        record: dict[str, Any] = {"t": round(now, 3), "skill": skill, "state": self.state}
         self.skills.append(record)
         if skill == "finish":
             if self.state == "transport":
                 self._finishing = True
-                self._put_down(physics, now, "finishing: putting it down first")
+                self._put_down(now, "finishing: putting it down first")
             elif self.state == "drive":
-                self.io.stop(physics)
+                self.io.stop()
                 self.status = "finished"
                 self.finished_s = now
                 self.machine.finish(now, "the person finished")
@@ -146,16 +160,16 @@ class Teleop(PickCarry):
             if self.state != "drive":
                 self.status = f"grasp: not now (the arm is busy: {self.state})"
             else:
-                self._start_grasp(physics, now)
+                self._start_grasp(now)
         elif skill == "place":
             if self.state != "transport":
                 self.status = "put down: you are not holding anything"
             else:
-                self._put_down(physics, now, "put down")
+                self._put_down(now, "put down")
         record["result"] = self.status
 
-    def _start_grasp(self, physics, now: float) -> None:
-        found = self.handle_in_front(physics)
+    def _start_grasp(self, now: float) -> None:
+        found = self.handle_in_front()
         if found is None:
             self.status = ("grasp: no handle within reach in front of your robot; drive closer, facing the "
                            "object's end")
@@ -165,31 +179,32 @@ class Teleop(PickCarry):
         if owner not in (None, self.robot):
             self.status = f"grasp: the {owner} robot is handling {prop.name}"
             return
-        self.io.stop(physics)
-        self.prop, self.handle, self.attempts = prop, handle, 0
+        self.io.stop()
+        self.prop, self.arm.handle, self.attempts = prop, handle, 0
         self.context.claims[prop.name] = self.robot
         self.status = f"grasping {prop.name}"
         self._go("pre_grasp", now, f"the person asked to grasp {prop.name}, handle_{handle}", "reach")
 
-    def _put_down(self, physics, now: float, why: str) -> None:
-        self.io.stop(physics)
+    def _put_down(self, now: float, why: str) -> None:
+        assert self.prop is not None
+        self.io.stop()
         self.context.carried.pop(self.robot, None)
         self._z = 0.0
-        self._lower_from = self.io.site_matrix(physics)
+        self.arm.lower_from = self.io.site_matrix()
         self.status = f"putting {self.prop.name} down"
         self._go("place", now, why, "lower")
 
-    def handle_in_front(self, physics) -> tuple[PropIO, int] | None:
+    def handle_in_front(self) -> tuple[PropIO, int] | None:
         """(prop, handle) of the handle nearest to where a parked arm reaches, among those within
         REACH_MIN_M..REACH_MAX_M ahead of the base and REACH_ANGLE_RAD off its heading; None if none."""
-        x, y, yaw = self.io.base_pose(physics)
+        x, y, yaw = self.io.base_pose()
         heading = np.array([math.cos(yaw), math.sin(yaw)])
         best: tuple[float, PropIO, int] | None = None
         for prop in self.context.props:
             if any(p is prop for p in self.context.carried.values()):
                 continue
             for handle in (0, 1):
-                offset = prop.handle_matrix(physics, handle)[:2, 3] - np.array([x, y])
+                offset = prop.handle_matrix(handle)[:2, 3] - np.array([x, y])
                 distance = float(np.hypot(*offset))
                 if not REACH_MIN_M <= distance <= REACH_MAX_M:
                     continue
@@ -202,14 +217,16 @@ class Teleop(PickCarry):
         return None if best is None else (best[1], best[2])
 
     # --- states (pre_grasp, grasp, lift, place and release are PickCarry's) -----------------------
-    def _drive(self, physics, now: float) -> None:
-        self._q, _ = move_joints(physics, self.io, STOW_POSE, self._q, self._max_step)
-        self.io.open_gripper(physics)
-        self._twist(physics, carrying=False)
+    def _drive(self, now: float) -> None:
+        io, arm = self.io, self.arm
+        arm.q, _ = move_joints(io, io.stow_pose, arm.q, self._max_step)
+        io.open_gripper()
+        self._twist(carrying=False)
 
-    def _lift(self, physics, now: float) -> None:
-        super()._lift(physics, now)
+    def _lift(self, now: float) -> None:
+        super()._lift(now)
         if self.state == "transport":  # the lift check passed: the person holds it now
+            assert self.prop is not None
             self._held_s = now
             self.context.carried[self.robot] = self.prop
             self.lifted_props.append(self.prop.name)
@@ -218,43 +235,44 @@ class Teleop(PickCarry):
             self.status = f"holding {self.prop.name}: drive it to its zone, P puts it down"
             self._set_phase("carry", now)
             if self._finishing:
-                self._put_down(physics, now, "finishing: putting it down first")
+                self._put_down(now, "finishing: putting it down first")
 
-    def _transport(self, physics, now: float) -> None:
-        io = self.io
-        io.close_gripper(physics)
-        left, right = io.pad_contacts(physics, self.prop.handle_geom_ids)
+    def _transport(self, now: float) -> None:
+        assert self.prop is not None
+        io, arm, params = self.io, self.arm, self.params
+        io.close_gripper()
+        left, right = io.pad_contacts(self.prop.handle_geom_ids)
         if left or right:
             self._held_s = now
-        if now - self._held_s > 0.3 or self.slip.last_slip_m > 0.05:  # PickCarry's drop test
-            self.holding = False
-            self._fail(physics, now, f"dropped {self.prop.name}")
+        if now - self._held_s > params.drop_contact_s or arm.slip.last_slip_m > params.drop_slip_m:
+            self.holding = False  # PickCarry's drop test
+            self._fail(now, f"dropped {self.prop.name}")
             return
-        self._twist(physics, carrying=True)
+        self._twist(carrying=True)
 
-    def _retreat(self, physics, now: float) -> None:
+    def _retreat(self, now: float) -> None:
         """Raise the open hand clear of the prop, then hand the robot back to the person."""
-        io = self.io
-        io.stop(physics)
-        self._z = min(0.12, self._z + 0.3 * self.dt)
-        self._q, _ = track_arm(physics, io, lifted(self._up_from, self._z), self._q,
-                               self.params.joint_speed_rad_s * self.dt)
-        if self._z >= 0.12:
-            self._back_to_person(physics, now, "hand clear")
+        io, arm, params = self.io, self.arm, self.params
+        io.stop()
+        assert arm.lower_from is not None  # where the hand let go (the release sets it)
+        self._z = min(params.retreat_raise_m, self._z + params.retreat_raise_speed_m_s * self.dt)
+        arm.q, _ = track_arm(io, lifted(arm.lower_from, self._z), arm.q, self._max_step)
+        if self._z >= params.retreat_raise_m:
+            self._back_to_person(now, "hand clear")
 
-    def _back_to_person(self, physics, now: float, why: str) -> None:
+    def _back_to_person(self, now: float, why: str) -> None:
         if self._finishing:
-            self.io.stop(physics)
+            self.io.stop()
             self.status = "finished"
             self.finished_s = now
             self.machine.finish(now, f"{why}; the person finished")
             return
-        if self.status.startswith("putting"):
+        if self.status.startswith("putting") and self.prop is not None:
             self.status = f"put down {self.prop.name}: drive on"
         self._go("drive", now, why)
 
     # --- failures are the person's to handle, not the trial's -----------------------------------
-    def _fail(self, physics, now: float, reason: str) -> None:
+    def _fail(self, now: float, reason: str) -> None:
         """A skill that did not work: say why, let go if holding, give the robot back to the person."""
         self.status = f"{reason}: drive on, or try again"
         self.context.carried.pop(self.robot, None)
@@ -264,13 +282,13 @@ class Teleop(PickCarry):
         if self.state in ("pre_grasp", "grasp", "lift", "transport", "place"):
             self._go("release", now, reason)
         else:
-            self._back_to_person(physics, now, reason)
+            self._back_to_person(now, reason)
 
-    def _on_timeout(self, physics, now: float) -> None:
+    def _on_timeout(self, now: float) -> None:
         if self.state == "retreat":
-            self._back_to_person(physics, now, "hand raised as far as it went")
+            self._back_to_person(now, "hand raised as far as it went")
             return
-        super()._on_timeout(physics, now)
+        super()._on_timeout(now)
 
     def drive_summary(self) -> dict[str, Any]:
         """What the person did with the robot: distance driven [m], start and end poses, skills, props."""

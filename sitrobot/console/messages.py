@@ -19,7 +19,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from sitrobot.tasks.cleanup_rescue.trial_config import ACTIONS
+from sitrobot.tasks.cleanup_rescue.domain import ACTIONS
 
 MAX_MESSAGE_BYTES = 1024  # the largest valid message is ~60 bytes
 CAMERAS = ("overhead", "follow")

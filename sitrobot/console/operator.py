@@ -29,6 +29,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from sitrobot.errors import UsageError
+from sitrobot.tasks.cleanup_rescue.domain import OPERATOR, ROBOT
 
 MODES = ("web", "web-drive")
 STATE_PERIOD_S = 0.2  # [s] wall time between state messages while running (frames go at their own rate)
@@ -43,7 +44,6 @@ def input_entry(item: Any, phase: str, asked_s: float, t_sim: float) -> dict[str
 
 def _robot_colours() -> dict[str, str]:
     """The robots' paint (CSS colours), so the page can say which robot is the person's."""
-    from sitrobot.tasks.cleanup_rescue.task import OPERATOR, ROBOT
     from sitrobot.world.robot import ROBOT_COLOURS
 
     def css(rgba) -> str:
@@ -130,7 +130,7 @@ class WebOperator:
         """The robots' behaviours; in web-drive mode the teleoperated robot's is `Teleop` (the person).
 
         When the person did not answer (timeout), the scripted behaviour acts for them."""
-        from sitrobot.tasks.cleanup_rescue.task import OPERATOR, ROBOT, start_behaviours
+        from sitrobot.tasks.cleanup_rescue.task import start_behaviours
 
         self._robot_action = actions[ROBOT]
         self._action = actions[OPERATOR]
@@ -142,9 +142,16 @@ class WebOperator:
         elif self.mode == "web-drive" and self.decided_by != "person":
             self.console.message += "; the scripted behaviour drives your robot"
         if self.mode == "web-drive" and not joint and self.decided_by == "person":
+            from sitrobot.behaviours.carry import CarryBehaviour
             from sitrobot.behaviours.teleop import Teleop
 
-            self._teleop = Teleop(behaviours[ROBOT].context, OPERATOR, actions[OPERATOR], source=self)
+            scripted = behaviours[ROBOT]
+            # the person's robot joins the scene's shared context (claims, what is carried), which the
+            # task's carrying behaviours hold
+            if not isinstance(scripted, CarryBehaviour):
+                raise TypeError(f"web-drive needs the robot's behaviour to share its context; got "
+                                f"{type(scripted).__name__}")
+            self._teleop = Teleop(scripted.context, OPERATOR, actions[OPERATOR], source=self)
             behaviours[OPERATOR] = self._teleop
         return behaviours
 

@@ -3,7 +3,7 @@
 Frames come from `sitrobot.render.cameras.CameraView`, the dm_control rendering contexts every video of
 sitrobot uses (one rendering path per process), rendered in the calling (simulation) thread, which is
 the thread that owns the EGL context. Two cameras, switchable at any time: "overhead" (the arena's
-camera) and "follow" (a chase camera behind the teleoperated robot). A view is made on first use and
+camera) and "follow" (a chase camera behind the operator's robot). A view is made on first use and
 kept while the physics stays the same. JPEG by Pillow (libjpeg-turbo): ~2 ms for 640x480.
 
 The rate is set in WALL-clock time (`fps` frames per second at most), so what the person sees does not
@@ -21,6 +21,7 @@ from typing import Any
 from sitrobot.console.messages import CAMERAS
 from sitrobot.errors import UsageError
 from sitrobot.render.cameras import check_size, quality_preset
+from sitrobot.tasks.cleanup_rescue.domain import OPERATOR
 
 DEFAULT_FPS = 15.0  # frames per wall second: smooth enough to drive by, half a core on llvmpipe
 JPEG_QUALITY = 75  # ~25 kB per 640x480 frame of the arena
@@ -35,7 +36,7 @@ class FrameStreamer:
     """
 
     def __init__(self, server: Any, width: int = 640, height: int = 480, fps: float = DEFAULT_FPS,
-                 jpeg_quality: int = JPEG_QUALITY, follow: str = "teleoperated", quality: str = "fast"):
+                 jpeg_quality: int = JPEG_QUALITY, follow: str = OPERATOR, quality: str = "fast"):
         check_size(width, height)
         if isinstance(fps, bool) or not isinstance(fps, int | float) or not (0 <= fps <= 120):
             raise UsageError(f"console fps must be a number in [0, 120] (0: every step), got {fps!r}")

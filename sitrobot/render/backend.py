@@ -84,7 +84,7 @@ class _RenderImportHook(importlib.abc.MetaPathFinder):
         spec = importlib.machinery.PathFinder.find_spec(fullname, path)
         if spec is None or spec.loader is None or not lazy_egl():
             return spec
-        spec.loader.exec_module = _without_backend(spec.loader.exec_module)  # type: ignore[method-assign]
+        spec.loader.exec_module = _without_backend(spec.loader.exec_module)  # type: ignore[method-assign,assignment]
         return spec
 
 

@@ -185,8 +185,10 @@ class DeliveryPosterior:
             except ValueError as error:
                 raise ValueError(f"delivery posterior: cell {n}: {error}") from None
             a, b, trials = cell.get("a"), cell.get("b"), cell.get("trials")
-            numbers = all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in (a, b))
-            if not numbers or not (math.isfinite(a) and math.isfinite(b) and a > 0 and b > 0):
+            # the isinstance tests inline, so that the type checker narrows a and b for the comparisons
+            if not (isinstance(a, (int, float)) and not isinstance(a, bool) and math.isfinite(a) and a > 0
+                    and isinstance(b, (int, float)) and not isinstance(b, bool) and math.isfinite(b)
+                    and b > 0):
                 raise ValueError(f"delivery posterior: cell {n}: a and b must be finite numbers > 0, "
                                  f"got {a!r} and {b!r}")
             if isinstance(trials, bool) or not isinstance(trials, int) or trials < 0:

@@ -8,10 +8,11 @@ import numpy as np
 
 from sitrobot.behaviours import BehaviourContext
 from sitrobot.behaviours.teleop import Teleop
+from sitrobot.tasks.cleanup_rescue.domain import OPERATOR
 from sitrobot.world.arena import ZONES
 from sitrobot.world.scene import build_scene
 
-ROBOT = "teleoperated"
+ROBOT = OPERATOR  # the teleoperated robot, the person's
 
 
 class Person:
@@ -58,8 +59,8 @@ def step_until(physics, teleop, done, limit_s=20.0):
 
 
 def handle_distance(physics, teleop, prop) -> float:
-    x, y, _ = teleop.io.base_pose(physics)
-    handle = prop.handle_matrix(physics, 1)[:2, 3]  # handle_1 is the -x end, facing the robot
+    x, y, _ = teleop.io.base_pose()
+    handle = prop.handle_matrix(1)[:2, 3]  # handle_1 is the -x end, facing the robot
     return float(math.hypot(handle[0] - x, handle[1] - y))
 
 
@@ -82,8 +83,8 @@ def test_a_person_drives_grasps_carries_into_the_zone_and_puts_down():
     assert teleop.holding and teleop.lifted_props == [prop.name] and teleop.object_name == prop.name
     heights = []
     person.linear = 1.0
-    assert step_until(physics, teleop, lambda: heights.append(prop.position(physics)[2]) or
-                      prop.position(physics)[0] > -1.6)
+    assert step_until(physics, teleop, lambda: heights.append(prop.position()[2]) or
+                      prop.position()[0] > -1.6)
     assert min(heights) > 0.04  # carried aloft all the way, not dragged
     person.linear = 0.0
     step_until(physics, teleop, lambda: False, 1.0)
@@ -93,8 +94,8 @@ def test_a_person_drives_grasps_carries_into_the_zone_and_puts_down():
     person.asked.append("finish")
     step_until(physics, teleop, lambda: teleop.done, 1.0)
     assert teleop.done and teleop.failure_reason == ""
-    assert ZONES["disposal"].contains(prop.position(physics))
-    assert prop.position(physics)[2] < 0.05  # on the floor
+    assert ZONES["disposal"].contains(prop.position())
+    assert prop.position()[2] < 0.05  # on the floor
     summary = teleop.drive_summary()
     assert summary["counted"] == prop.name and summary["distance_m"] > 2.0
     assert [s["skill"] for s in summary["skills"]] == ["grasp", "grasp", "place", "finish"]
@@ -125,7 +126,7 @@ def test_a_heavy_prop_will_not_leave_the_floor_for_one_robot_and_the_person_driv
     person = Person()
     teleop = Teleop(context, ROBOT, "rescue", person)
     teleop.step(physics)
-    assert teleop.handle_in_front(physics) is not None
+    assert teleop.handle_in_front() is not None
     person.asked.append("grasp")
     assert step_until(physics, teleop, lambda: teleop.state not in ("drive",), 1.0)
     assert step_until(physics, teleop, lambda: teleop.state == "drive", 60.0), teleop.status
