@@ -1,19 +1,20 @@
 """Run the trials of an experiment: per-trial seeds, parallel or distributed workers, streamed results.
 
-An experiment is a set of named conditions, each a picklable configuration, times a number of trials.
-Trial k of every condition gets the seed ``SeedSequence(seed).spawn(n)[k]`` (a child's seed depends only
-on k, never on n or on the worker that runs it), so any ``jobs`` and any backend give the same results and
-all conditions see the same random scenes (a paired design, as in the paper, where one matrix was tested
-with both situation analysis and the control strategy).
+An experiment is a set of named conditions, each a picklable configuration, times a number of trials
+(`sitrobot.experiments.trials`: seeds and records). Results stream into ``out/results.jsonl``: one JSON
+line per finished trial, written whole and fsynced by the process that holds the file (this one) as
+each trial finishes (`sitrobot.experiments.results_file`), so a killed run loses no finished trial and
+running again with the same ``out`` resumes where it stopped. A trial whose function raises, or whose
+worker process dies twice, is recorded with ``status = "error"`` and its reason, and the run goes on.
 
-Results stream into ``out/results.jsonl``: one JSON line per finished trial, written and flushed by the
-process that holds the file (this one) as each trial finishes, so a killed run loses no finished trial and
-running again with the same ``out`` resumes where it stopped. A trial whose function raises is recorded with
-``status = "error"`` and its reason, and the run goes on.
+Backends: in-process (jobs = 1), local worker processes (jobs > 1, `sitrobot.experiments.pool`; each
+worker builds its own environment, composer environments cannot be pickled) and Dask distributed
+(``scheduler`` = a scheduler address, `sitrobot.experiments.dask_backend`; needs the ``dask`` extra).
+Every backend gives the same records.
 
-Backends: in-process (jobs = 1), joblib processes (jobs > 1; each worker builds its own environment,
-composer environments cannot be pickled) and Dask distributed (``scheduler`` = a scheduler address;
-needs the ``dask`` extra).
+Faults: a file that cannot be written (full disk, read-only folder) ends the run with an OutputError
+naming it, the cause and how many trials are kept; a scheduler that cannot be reached, or has no
+workers, is refused before any file is written.
 """
 
 from __future__ import annotations
@@ -21,164 +22,67 @@ from __future__ import annotations
 import json
 import os
 import sys
-import time
-import traceback
-from collections.abc import Callable, Iterable, Iterator, Mapping
-from dataclasses import dataclass
+from collections.abc import Generator, Iterable
+from contextlib import closing
 from pathlib import Path
 from typing import Any
 
-import numpy as np
+from sitrobot.errors import BackendError, UsageError
+from sitrobot.experiments.results_file import RESULTS_FILE, ResultsFile, read_results, repair
+from sitrobot.experiments.trials import (  # noqa: F401  (the runner's public names)
+    KEY,
+    MAX_TRIALS,
+    Trial,
+    TrialFunction,
+    execute,
+    plan,
+    seed_record,
+)
+from sitrobot.files import cannot_write, cause, write_text
 
-from sitrobot.errors import UsageError
+__all__ = ["KEY", "MANIFEST_FILE", "RESULTS_FILE", "Trial", "execute", "plan", "read_results", "run_trials",
+           "seed_record", "worker_count"]
 
-TrialFunction = Callable[[Any, np.random.SeedSequence], dict[str, Any]]
-
-RESULTS_FILE = "results.jsonl"
 MANIFEST_FILE = "manifest.json"
-KEY = "condition_name"  # the record key naming the experiment's condition (trial results may use "condition")
-MAX_TRIALS = 100_000  # per condition: more only exhausts memory spawning seeds (1e10 hung the command)
-SCHEDULER_TIMEOUT_S = 10.0  # how long to wait for a Dask scheduler to answer, in [s]
+SCHEDULER_TIMEOUT_S = 60.0  # default wait for a Dask scheduler to answer and a worker to join, in [s]
 
 
-@dataclass(frozen=True)
-class Trial:
-    """One trial to run: which condition, its index k within the condition, its config and seed."""
-
-    condition: str
-    index: int
-    config: Any
-    seed: np.random.SeedSequence
+def _manifest_text(manifest: dict[str, Any]) -> str:
+    return json.dumps(manifest, indent=2, sort_keys=True, default=str) + "\n"
 
 
-def plan(conditions: Mapping[str, Any], n_trials: int, seed: int) -> list[Trial]:
-    """All trials, interleaved by index (k=0 of every condition first) so a partial run stays balanced."""
-    if not 1 <= n_trials <= MAX_TRIALS:
-        raise UsageError(f"the number of trials must lie within 1..{MAX_TRIALS}, got {n_trials}")
-    if not conditions:
-        raise UsageError("an experiment needs at least one condition")
-    children = np.random.SeedSequence(seed).spawn(n_trials)
-    # a fresh SeedSequence object per trial: spawning from a shared one would advance its counter and make
-    # one condition's draws depend on whether another condition ran first in the same process
-    return [
-        Trial(name, k, config, np.random.SeedSequence(children[k].entropy, spawn_key=children[k].spawn_key))
-        for k in range(n_trials)
-        for name, config in conditions.items()
-    ]
-
-
-def seed_record(seed: np.random.SeedSequence) -> dict[str, Any]:
-    """The seed as JSON: entropy and spawn key reproduce it with SeedSequence(entropy, spawn_key=...)."""
-    return {"entropy": int(seed.entropy), "spawn_key": [int(k) for k in seed.spawn_key]}
-
-
-def execute(trial_fn: TrialFunction, trial: Trial) -> dict[str, Any]:
-    """Run one trial in whatever process holds it; its JSON record (never raises Exception).
-
-    The record is the trial's result plus ``condition_name``, ``trial``, ``status`` ("ok" unless the trial
-    says otherwise, "error" when it raised), ``wall_time_s`` and ``seed_sequence``.
-    """
-    record: dict[str, Any] = {}
-    start = time.perf_counter()
+def compare_manifest(out: Path, manifest: dict[str, Any]) -> bool:
+    """Whether `out` already holds this experiment's manifest; UsageError if it holds another's."""
+    path = out / MANIFEST_FILE
+    if not path.exists():
+        return False
     try:
-        result = trial_fn(trial.config, trial.seed)
-    except Exception as error:  # a failed trial is data: record why and let the run go on
-        frame = traceback.extract_tb(error.__traceback__)[-1]
-        record.update(
-            status="error",
-            reason=f"{type(error).__name__}: {error} (at {Path(frame.filename).name}:{frame.lineno})",
-            wall_time_s=time.perf_counter() - start,
+        old = json.loads(path.read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError):
+        old = None
+    if not isinstance(old, dict):
+        raise UsageError(f"{path} is not a run's manifest (not a JSON object); remove the folder")
+    new = json.loads(_manifest_text(manifest))
+    differing = sorted(key for key in set(old) | set(new) if old.get(key) != new.get(key))
+    if differing:
+        raise UsageError(
+            f"{out} holds a run with different {', '.join(differing)}; "
+            "choose another --out folder or remove it"
         )
-    else:
-        record.update(result)
-        record.setdefault("status", "ok")
-        record.setdefault("wall_time_s", time.perf_counter() - start)
-    # the runner's keys (which condition of the experiment, which trial) win over the trial's own
-    record.update({KEY: trial.condition, "trial": trial.index, "seed_sequence": seed_record(trial.seed)})
-    return record
-
-
-class ResultsFile:
-    """``results.jsonl`` opened for appending: each record is one line, flushed to disk when written."""
-
-    def __init__(self, path: Path):
-        self.path = path
-        _drop_partial_line(path)
-        self._file = path.open("a", encoding="utf-8")
-
-    def write(self, record: dict[str, Any]) -> None:
-        self._file.write(json.dumps(record, sort_keys=True) + "\n")
-        self._file.flush()
-        os.fsync(self._file.fileno())  # a finished trial survives even a crash of the machine
-
-    def close(self) -> None:
-        self._file.close()
-
-    def __enter__(self) -> ResultsFile:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
-
-def _drop_partial_line(path: Path) -> None:
-    """Cut a last line left half-written by a killed run, so that appending starts on a fresh line."""
-    if not path.exists():
-        return
-    data = path.read_bytes()
-    if data and not data.endswith(b"\n"):
-        with path.open("r+b") as handle:
-            handle.truncate(data.rfind(b"\n") + 1)
-
-
-def read_results(path: Path) -> list[dict[str, Any]]:
-    """The complete records of a results file (a half-written last line is ignored)."""
-    if not path.exists():
-        return []
-    records = []
-    lines = path.read_text(encoding="utf-8").splitlines()
-    for number, line in enumerate(lines, start=1):
-        if not line.strip():
-            continue
-        try:
-            record = json.loads(line)
-        except json.JSONDecodeError:
-            if number == len(lines):
-                break  # the last line of a killed run
-            raise UsageError(f"{path}: line {number} is not valid JSON") from None
-        if not isinstance(record, dict):
-            raise UsageError(f"{path}: line {number} is not a trial's record (a JSON object)")
-        records.append(record)
-    return records
+    return True
 
 
 def check_manifest(out: Path, manifest: dict[str, Any]) -> None:
     """Write the run's manifest, or refuse to resume a folder that holds a different experiment."""
-    path = out / MANIFEST_FILE
-    text = json.dumps(manifest, indent=2, sort_keys=True, default=str)
-    if path.exists():
-        try:
-            old = json.loads(path.read_text())
-        except (json.JSONDecodeError, UnicodeDecodeError):
-            old = None
-        if not isinstance(old, dict):
-            raise UsageError(f"{path} is not a run's manifest (not a JSON object); remove the folder")
-        new = json.loads(text)
-        differing = sorted(key for key in set(old) | set(new) if old.get(key) != new.get(key))
-        if differing:
-            raise UsageError(
-                f"{out} holds a run with different {', '.join(differing)}; "
-                "choose another --out folder or remove it"
-            )
-        return
-    path.write_text(text + "\n")
+    if not compare_manifest(out, manifest):
+        write_text(out / MANIFEST_FILE, _manifest_text(manifest), "no trial has run")
 
 
 def worker_count(jobs: int) -> int:
     """The worker processes to start for `--jobs`: at least 1 (else UsageError), at most the CPUs this
     process may use (each worker holds its own MuJoCo scene; more than the CPUs only adds memory and
     switching), which is said in one line on stderr when it caps the request."""
-    if jobs < 1:
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise UsageError(f"--jobs must be at least 1, got {jobs}")
     available = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
     if jobs > available:
@@ -186,6 +90,22 @@ def worker_count(jobs: int) -> int:
               file=sys.stderr)
         return available
     return jobs
+
+
+def check_scheduler_timeout(value: Any, what: str = "--scheduler-timeout-s") -> float:
+    """A positive finite number of seconds, else UsageError naming `what`."""
+    if isinstance(value, bool) or not isinstance(value, int | float) or not 0 < value < float("inf"):
+        raise UsageError(f"{what} must be a positive number of seconds, got {value!r}")
+    return float(value)
+
+
+def _make_folder(out: Path) -> None:
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except FileExistsError:
+        raise UsageError(f"cannot make the results folder {out}: it exists and is not a folder") from None
+    except OSError as error:
+        raise UsageError(f"cannot make the results folder {out}: {cause(error)}") from None
 
 
 def run_trials(
@@ -196,105 +116,109 @@ def run_trials(
     manifest: dict[str, Any] | None = None,
     jobs: int = 1,
     scheduler: str | None = None,
-    progress: bool = True,
+    scheduler_timeout_s: float = SCHEDULER_TIMEOUT_S,
+    progress: bool | None = None,
     description: str = "trials",
 ) -> list[dict[str, Any]]:
     """Run every trial not yet in ``out/results.jsonl``; return all records sorted by (condition, trial).
 
-    jobs: parallel worker processes (joblib) when no scheduler is given.
+    jobs: parallel worker processes when no scheduler is given.
     scheduler: the address of a Dask distributed scheduler ("tcp://host:8786"); workers there run the
         trials, this process streams their results to the file.
+    scheduler_timeout_s: how long to wait for the scheduler to answer and for a worker to be there [s].
+    progress: show a progress bar on stderr; None: only when stderr is a terminal.
+    Raises UsageError (bad arguments, a folder of another experiment), OutputError (a file that cannot be
+    written: the trials finished so far are kept) and BackendError (the workers went away).
     """
+    out = Path(out)
     if scheduler is None:
         jobs = worker_count(jobs)
-    elif jobs < 1:
+    elif isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise UsageError(f"--jobs must be at least 1, got {jobs}")
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as error:  # e.g. --out names an existing file
-        raise UsageError(f"cannot make the results folder {out}: {error.strerror or error}") from None
-    if manifest is not None:
-        check_manifest(out, manifest)
+    scheduler_timeout_s = check_scheduler_timeout(scheduler_timeout_s)
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"cannot make the results folder {out}: it exists and is not a folder")
+    # What is done, read without writing anything, so that a refused run changes nothing in `out`.
+    if manifest is not None and out.is_dir():
+        compare_manifest(out, manifest)
     path = out / RESULTS_FILE
-    _drop_partial_line(path)
-    known = {(trial.condition, trial.index) for trial in trials}
-    previous = [r for r in read_results(path) if (r.get(KEY), r.get("trial")) in known]
-    done = {(r[KEY], r["trial"]) for r in previous}
-    todo = [trial for trial in trials if (trial.condition, trial.index) not in done]
-    records = list(previous)
-    failures = sum(1 for r in previous if r.get("status") != "ok")
+    wanted = {trial.key for trial in trials}
+    done = {(r.get(KEY), r.get("trial")) for r in read_results(path)} & wanted
+    todo = [trial for trial in trials if trial.key not in done]
 
-    from tqdm import tqdm
+    dask = None
+    if todo and scheduler is not None:
+        from sitrobot.experiments.dask_backend import DaskTrials
 
-    bar = tqdm(
-        total=len(trials), initial=len(trials) - len(todo), desc=description, unit="trial",
-        disable=not progress, dynamic_ncols=True,
-    )
-    bar.set_postfix(failures=failures)
+        dask = DaskTrials(scheduler, scheduler_timeout_s)  # connected, with a worker: or nothing written
     try:
-        with ResultsFile(path) as results:
-            for record in _backend(trial_fn, todo, jobs, scheduler):
-                results.write(record)
-                records.append(record)
-                failures += record.get("status") != "ok"
-                bar.set_postfix(failures=failures)
-                bar.update(1)
+        _make_folder(out)
+        if manifest is not None:
+            check_manifest(out, manifest)
+        records = _unique(r for r in repair(path) if (r.get(KEY), r.get("trial")) in wanted)
+        todo = [trial for trial in trials if trial.key not in {(r[KEY], r["trial"]) for r in records}]
+        _stream(_backend(trial_fn, todo, jobs, dask), path, records, len(trials), progress, description)
     finally:
-        bar.close()
+        if dask is not None:
+            dask.close()
     return sorted(records, key=lambda r: (str(r[KEY]), int(r["trial"])))
 
 
-def _backend(
-    trial_fn: TrialFunction, todo: list[Trial], jobs: int, scheduler: str | None
-) -> Iterator[dict[str, Any]]:
-    if not todo:
-        return iter(())
-    if scheduler is not None:
-        return _dask(trial_fn, todo, scheduler)
-    if jobs == 1 or len(todo) == 1:
-        return (execute(trial_fn, trial) for trial in todo)
-    return _joblib(trial_fn, todo, jobs)
+def _unique(records: Iterable[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The first record of each trial (a file concatenated by hand may hold one twice)."""
+    seen: dict[tuple[Any, Any], dict[str, Any]] = {}
+    for record in records:
+        seen.setdefault((record[KEY], record["trial"]), record)
+    return list(seen.values())
 
 
-def _joblib(trial_fn: TrialFunction, todo: list[Trial], jobs: int) -> Iterable[dict[str, Any]]:
-    from joblib import Parallel, delayed
+def _stream(source: Generator[dict[str, Any], None, None], path: Path, records: list[dict[str, Any]],
+            total: int, progress: bool | None, description: str) -> None:
+    """Write each record of `source` to `path` as it comes, appending it to `records`."""
+    from tqdm import tqdm
 
-    # batch_size=1: a trial is seconds of work, so finish-order streaming matters more than dispatch cost.
-    parallel = Parallel(
-        n_jobs=min(jobs, len(todo)), backend="loky", return_as="generator_unordered", batch_size=1
-    )
-    yield from parallel(delayed(execute)(trial_fn, trial) for trial in todo)
+    def kept() -> str:
+        return f"{len(records)} of {total} trials kept; run again to resume"
 
-
-def _dask(trial_fn: TrialFunction, todo: list[Trial], scheduler: str) -> Iterator[dict[str, Any]]:
+    if progress is None:
+        progress = sys.stderr.isatty()
+    failures = sum(1 for r in records if r.get("status") != "ok")
+    bar = tqdm(total=total, initial=len(records), desc=description, unit="trial", disable=not progress,
+               dynamic_ncols=True)
+    bar.set_postfix(failures=failures)
     try:
-        from distributed import Client, as_completed
-    except ImportError:
-        raise UsageError(
-            "--scheduler needs Dask distributed: pip install 'sitrobot[dask]'"
-        ) from None
-    _check_address(scheduler)
-    try:
-        client = Client(scheduler, timeout=SCHEDULER_TIMEOUT_S, set_as_default=False)
-    except (OSError, TimeoutError, ValueError) as error:
-        raise UsageError(f"cannot reach the Dask scheduler at {scheduler}: {error}") from None
-    try:
-        futures = [client.submit(execute, trial_fn, trial, pure=False) for trial in todo]
-        for future in as_completed(futures, loop=client.loop):
-            yield future.result()
+        with closing(source):
+            try:
+                results = ResultsFile(path)
+            except OSError as error:
+                raise cannot_write(path, error, kept()) from None
+            with results:
+                for record in source:
+                    try:
+                        results.write(record)
+                    except OSError as error:
+                        raise cannot_write(path, error, kept()) from None
+                    records.append(record)
+                    failures += record.get("status") != "ok"
+                    bar.set_postfix(failures=failures)
+                    bar.update(1)
+    except BackendError as error:
+        raise BackendError(f"{error} ({kept()})") from None
     finally:
-        client.close()
+        bar.close()
 
 
-def _check_address(scheduler: str) -> None:
-    """Refuse a malformed --scheduler before a Client is made (a half-made Client prints a traceback)."""
-    from distributed.comm.addressing import parse_address, parse_host_port
+def _backend(
+    trial_fn: TrialFunction, todo: list[Trial], jobs: int, dask: Any
+) -> Generator[dict[str, Any], None, None]:
+    """The records of `todo` as they finish (a generator: closing it stops the workers)."""
+    if not todo:
+        return
+    if dask is not None:
+        yield from dask.run(trial_fn, todo)
+    elif jobs == 1 or len(todo) == 1:
+        yield from (execute(trial_fn, trial) for trial in todo)
+    else:
+        from sitrobot.experiments.pool import run_in_processes
 
-    try:
-        scheme, location = parse_address(scheduler)
-        if scheme in ("tcp", "tls", "ws", "wss"):
-            parse_host_port(location)
-    except (ValueError, TypeError) as error:
-        raise UsageError(
-            f"--scheduler {scheduler!r} is not a scheduler address like tcp://host:8786: {error}"
-        ) from None
+        yield from run_in_processes(trial_fn, todo, min(jobs, len(todo)))
