@@ -7,8 +7,11 @@ provides
     def add_arguments(parser: argparse.ArgumentParser) -> None: ...
     def run(args: argparse.Namespace) -> int: ...          # the exit status
 
-and keeps heavy imports (mujoco, dm_control, matplotlib) inside `run`. Bad input raises
-`sitrobot.errors.SitrobotError` (or ValueError); `main` prints it as one line on stderr and exits 2.
+and keeps heavy imports (mujoco, dm_control, matplotlib) inside `run`. Bad input (and a file that cannot
+be written, workers that went away) raises a `sitrobot.errors.SitrobotError`; `main` prints it as one
+line on stderr and exits 2. Any other exception is a bug of sitrobot's: `main` prints its traceback and
+a line asking to report it, and exits 1. SIGTERM ends a command as Ctrl-C does (its workers stopped,
+its files closed), exit 143.
 """
 
 from __future__ import annotations
@@ -16,8 +19,12 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import signal
 import sys
-from collections.abc import Sequence
+import threading
+import traceback
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 
 from sitrobot.errors import SitrobotError
 
@@ -83,33 +90,81 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+class Terminated(BaseException):
+    """SIGTERM arrived: unwinds the command like KeyboardInterrupt, so its `finally` blocks run."""
+
+
+@contextmanager
+def _sigterm_unwinds() -> Iterator[None]:
+    """While the block runs, SIGTERM raises Terminated (once; a second SIGTERM kills as usual).
+
+    Python's default for SIGTERM ends the process at once: no worker is stopped, no file closed, and
+    multiprocessing's resource tracker then reports the run's resources as leaked.
+    """
+    if threading.current_thread() is not threading.main_thread() or (
+        signal.getsignal(signal.SIGTERM) is not signal.SIG_DFL
+    ):
+        yield  # a host program's own handler (or a thread, which cannot set one) is left alone
+        return
+
+    def handler(signum: int, frame: object) -> None:
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+        raise Terminated
+
+    signal.signal(signal.SIGTERM, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
+def _report_line() -> str:
+    """Where to report a bug: the package's issue tracker URL if its metadata names one."""
+    from importlib import metadata
+
+    try:
+        urls = metadata.metadata("sitrobot").get_all("Project-URL") or []
+        version = metadata.version("sitrobot")
+    except metadata.PackageNotFoundError:
+        urls, version = [], "(not installed)"
+    tracker = next((url.split(",", 1)[1].strip() for url in urls
+                    if url.split(",", 1)[0].strip().lower() in ("issues", "bug tracker", "tracker")), None)
+    where = f"please report it at {tracker}" if tracker else "please report it"
+    return f"this is a bug in sitrobot {version}, not in your input; {where} with the traceback above"
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        status = int(_load(args._module).run(args) or 0)
-        sys.stdout.flush()
+        with _sigterm_unwinds():
+            status = int(_load(args._module).run(args) or 0)
+            sys.stdout.flush()
         return status
     except BrokenPipeError:
         # The reader of our output went away (e.g. `| head`): not an error of ours, and no traceback
         # when Python flushes stdout at exit.
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 141
-    except (SitrobotError, ValueError, FileNotFoundError, KeyError) as error:
-        message = error.args[0] if isinstance(error, KeyError) and error.args else error
-        print(f"sitrobot {args.verb}: error: {message}", file=sys.stderr)
-        return 2
-    except (ImportError, AttributeError, RuntimeError, OSError) as error:
-        # Without EGL, dm_control fails when first imported; say so in one line (sitrobot.render.gl).
-        from sitrobot.render.gl import rendering_failure
-
-        if (message := rendering_failure(error)) is None:
-            raise
-        print(f"sitrobot {args.verb}: error: {message}", file=sys.stderr)
+    except SitrobotError as error:
+        print(f"sitrobot {args.verb}: error: {error}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"sitrobot {args.verb}: interrupted", file=sys.stderr)
         return 130
+    except Terminated:
+        print(f"sitrobot {args.verb}: terminated", file=sys.stderr)
+        return 143
+    except Exception as error:
+        # Without EGL, dm_control fails when first imported; say so in one line (sitrobot.render.gl).
+        from sitrobot.render.gl import rendering_failure
+
+        if (message := rendering_failure(error)) is not None:
+            print(f"sitrobot {args.verb}: error: {message}", file=sys.stderr)
+            return 2
+        traceback.print_exc()
+        print(f"sitrobot {args.verb}: internal error: {_report_line()}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

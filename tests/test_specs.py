@@ -66,4 +66,4 @@ def test_a_bad_parameter_value_names_the_job_and_its_spec(tmp_path, capsys):
     assert main(["run", str(spec)]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1
-    assert f"job 'cleanup' ({spec}): the number of trials must lie within 1..100000, got 0" in err
+    assert f"{spec}: job 1 (cleanup): trials must lie within 1..100000, got 0" in err

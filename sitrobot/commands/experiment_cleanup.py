@@ -7,12 +7,22 @@ import json
 import sys
 from pathlib import Path
 
+from sitrobot.commands.formatting import add_progress_argument
+
+SCHEDULER_TIMEOUT_S = 60.0  # sitrobot.experiments.runner's default (not imported: it loads numpy)
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--trials", type=int, default=30, help="trials per condition (default 30)")
     parser.add_argument("--jobs", type=int, default=1, metavar="N", help="parallel worker processes")
     parser.add_argument(
         "--scheduler", metavar="ADDRESS", help="run the trials on a Dask distributed scheduler (tcp://host:8786)"
+    )
+    parser.add_argument(
+        "--scheduler-timeout-s", "--scheduler-timeout", dest="scheduler_timeout_s", type=float,
+        default=SCHEDULER_TIMEOUT_S, metavar="S",
+        help=f"seconds to wait for the scheduler to answer and for a worker to be there "
+             f"(default {SCHEDULER_TIMEOUT_S:g})",
     )
     parser.add_argument("--seed", type=int, default=2008, help="the experiment's seed (default 2008)")
     parser.add_argument(
@@ -24,9 +34,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         )
     parser.add_argument("--perception", default="state", help="state | camera (default state)")
     parser.add_argument(
-        "--time-limit", type=float, default=None, metavar="S", help="simulated seconds per trial"
+        "--time-limit-s", "--time-limit", dest="time_limit_s", type=float, default=None, metavar="S",
+        help="simulated seconds per trial (default 180)",
     )
-    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_progress_argument(parser)
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
     from sitrobot.render.cli_options import add_video_arguments
 
@@ -35,20 +46,22 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from sitrobot.experiments.cleanup import format_summary, run_experiment
+    from sitrobot.experiments.runner import check_scheduler_timeout
     from sitrobot.render.cli_options import video_settings
     from sitrobot.sim.trial_config import check_seed, check_time_limit, parse_count_range
 
     check_seed(args.seed, "--seed")
     extra = {}
-    if args.time_limit is not None:
-        extra["time_limit_s"] = check_time_limit(args.time_limit, "--time-limit")
+    if args.time_limit_s is not None:
+        extra["time_limit_s"] = check_time_limit(args.time_limit_s, "--time-limit-s")
     summary = run_experiment(
         Path(args.out),
         trials=args.trials,
         seed=args.seed,
         jobs=args.jobs,
         scheduler=args.scheduler,
-        progress=not args.no_progress,
+        scheduler_timeout_s=check_scheduler_timeout(args.scheduler_timeout_s),
+        progress=args.progress,
         victims=parse_count_range(args.victims, "--victims"),
         hazards=parse_count_range(args.hazards, "--hazards"),
         perception=args.perception,

@@ -32,15 +32,17 @@ def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     from sitrobot.errors import UsageError
-    from sitrobot.experiments.mapping import mapping_experiment, text_report, write
+    from sitrobot.experiments.mapping import check_arguments, mapping_experiment, text_report, write
+    from sitrobot.specs import option_name
 
     try:
         depths = [int(d) for d in args.depths.split(",")]
     except ValueError:
         raise UsageError(f"--depths must be integers separated by commas, got {args.depths!r}") from None
-    results, shown = mapping_experiment(args.train, args.trials, args.matrices, depths, args.min_leaf,
-                                        args.partner_trials, args.interactions, args.show_depth, args.seed,
-                                        args.convention)
+    arguments = (args.train, args.trials, args.matrices, depths, args.min_leaf, args.partner_trials,
+                 args.interactions, args.show_depth, args.seed, args.convention)
+    check_arguments(*arguments, name=option_name)  # named as typed
+    results, shown = mapping_experiment(*arguments)
     write(results, shown, Path(args.out))
     if args.json:
         json.dump(results, sys.stdout)

@@ -21,8 +21,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from sitrobot.experiments.space import space, text_table, write
+    from sitrobot.experiments.space import check_arguments, space, text_table, write
+    from sitrobot.specs import option_name
 
+    check_arguments(args.trials, args.matrices, args.seed, args.convention, option_name)  # named as typed
     results = space(args.trials, args.matrices, args.seed, args.convention)
     write(results, Path(args.out))
     if args.json:

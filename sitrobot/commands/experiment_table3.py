@@ -20,8 +20,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from sitrobot.experiments.table3 import table3, text_table, write
+    from sitrobot.experiments.table3 import check_arguments, table3, text_table, write
+    from sitrobot.specs import option_name
 
+    check_arguments(args.per_area, args.seed, args.convention, option_name)  # named as typed
     results = table3(args.per_area, args.seed, args.convention)
     write(results, Path(args.out))
     if args.json:

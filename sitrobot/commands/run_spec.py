@@ -6,13 +6,18 @@ import argparse
 import json
 import sys
 
+from sitrobot.commands.formatting import add_progress_argument
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("spec", metavar="FILE", help="a spec file, e.g. tasks/paper.toml")
     parser.add_argument("--quick", action="store_true", help="small, fast versions of the jobs")
     parser.add_argument("--video", metavar="PATH", help="write an MP4 for jobs that can render one")
     parser.add_argument("--jobs", type=int, default=1, metavar="N", help="parallel worker processes")
+    add_progress_argument(parser)
     parser.add_argument("--json", action="store_true", help="print the job summaries as JSON")
+    parser.epilog = ("The whole spec is checked before any job runs. A relative `out` is relative to the "
+                     "working directory; an include is relative to the including spec.")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -22,7 +27,7 @@ def run(args: argparse.Namespace) -> int:
     if args.jobs < 1:
         raise UsageError(f"--jobs must be at least 1, got {args.jobs}")
     jobs = load_spec(args.spec)
-    options = RunOptions(quick=args.quick, video=args.video, jobs=args.jobs)
+    options = RunOptions(quick=args.quick, video=args.video, jobs=args.jobs, progress=args.progress)
     summaries = []
     for job in jobs:
         if not args.json:

@@ -7,6 +7,8 @@ import json
 import sys
 from typing import Any
 
+from sitrobot.commands.formatting import location_text, plural
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--condition", required=True, help="independent | dependent")
@@ -23,7 +25,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--operator", default="max_own", help="max_own | prompt (a person types the action on stdin)"
     )
     parser.add_argument(
-        "--time-limit", type=float, default=None, metavar="S", help="simulated seconds before the trial ends"
+        "--time-limit-s", "--time-limit", dest="time_limit_s", type=float, default=None, metavar="S",
+        help="simulated seconds before the trial ends (the spec's time_limit_s; default 180)",
     )
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
     from sitrobot.render.cli_options import add_video_arguments
@@ -36,8 +39,8 @@ def config_from_args(args: argparse.Namespace):
 
     check_seed(args.seed, "--seed")
     extra = {}
-    if args.time_limit is not None:
-        extra["time_limit_s"] = check_time_limit(args.time_limit, "--time-limit")
+    if args.time_limit_s is not None:
+        extra["time_limit_s"] = check_time_limit(args.time_limit_s, "--time-limit-s")
     return TrialConfig(
         condition=args.condition,
         strategy=args.strategy,
@@ -79,22 +82,20 @@ def format_result(result: dict[str, Any]) -> str:
     m = result["matrices"]["figure1"]
     lines = [
         f"{result['condition']} condition, strategy {result['strategy']}, seed {result['seed']}: "
-        f"{result['victims']} victims, {result['hazards']} hazards (perceived by {result['perception']})",
+        f"{plural(result['victims'], 'victim')}, {plural(result['hazards'], 'hazard')} "
+        f"(perceived by {result['perception']})",
         "Figure 1 matrix (robot, operator) - rows robot, columns operator:",
     ]
     for i, label in enumerate(m["robot_actions"]):
         columns = range(len(m["human_actions"]))
         cells = "  ".join(f"({m['robot'][i][j]:g}, {m['human'][i][j]:g})" for j in columns)
         lines.append(f"  {label:>8}: {cells}")
-    location = result["location"]
-    tuple_text = ", ".join(
-        f"{k}={'undefined' if v is None else format(v, '.3f')}" for k, v in result["location_tuple"].items()
-    )
+    delivered = result["delivered"]
     lines += [
-        f"location {location}: {tuple_text}",
+        f"location {result['location']}: {location_text(result['location_tuple'])}",
         f"transformation {result['transformation']}: robot {result['robot_action']}, "
         f"operator {result['operator_action']}",
-        f"delivered: {result['delivered']['victims']} victims, {result['delivered']['hazards']} hazards",
+        f"delivered: {plural(delivered['victims'], 'victim')}, {plural(delivered['hazards'], 'hazard')}",
         f"outcome: robot {result['outcome']['robot']:g}, operator {result['outcome']['operator']:g}",
     ]
     for who, reason in result["failures"].items():

@@ -15,7 +15,8 @@ from pathlib import Path
 from typing import Any
 
 from sitrobot.errors import UsageError
-from sitrobot.experiments.runner import KEY, plan, run_trials
+from sitrobot.experiments.runner import KEY, SCHEDULER_TIMEOUT_S, plan, run_trials
+from sitrobot.files import saved, write_text
 from sitrobot.sim.trial_config import ACTIONS, TrialConfig
 
 # (situation, strategy) in the order of the paper's Figure 8: independent first, test before control
@@ -51,13 +52,15 @@ def run_experiment(
     seed: int = DEFAULT_SEED,
     jobs: int = 1,
     scheduler: str | None = None,
-    progress: bool = True,
+    scheduler_timeout_s: float = SCHEDULER_TIMEOUT_S,
+    progress: bool | None = None,
     videos: int = 0,
     video_settings: dict[str, Any] | None = None,
     **config: Any,
 ) -> dict[str, Any]:
     """Run (or resume) the experiment into ``out``; write summary.json and figure8.png; return the summary.
 
+    scheduler, scheduler_timeout_s, progress: see `sitrobot.experiments.runner.run_trials`.
     videos: record the first ``videos`` trials of each condition as
     ``out/{condition}-{strategy}-trial-{k}.mp4`` (sitrobot.render.trial_videos), with VideoRecorder
     keywords ``video_settings``.
@@ -78,11 +81,15 @@ def run_experiment(
     }
     records = run_trials(
         trial_fn, plan(conditions, trials, seed), out, manifest=manifest, jobs=jobs,
-        scheduler=scheduler, progress=progress, description="cleanup trials",
+        scheduler=scheduler, scheduler_timeout_s=scheduler_timeout_s, progress=progress,
+        description="cleanup trials",
     )
     summary = {"seed": seed, "trials_per_condition": trials, "conditions": summarise(records, conditions)}
-    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-    plot_figure8(summary["conditions"], out / "figure8.png")
+    note = (f"all {len(records)} trials are kept in {out / 'results.jsonl'}; "
+            "run again to write the summary and figure")
+    write_text(out / "summary.json", json.dumps(summary, indent=2) + "\n", note)
+    with saved(out / "figure8.png", note) as path:
+        plot_figure8(summary["conditions"], path)
     summary["files"] = {name: str(out / name) for name in ("results.jsonl", "summary.json", "figure8.png")}
     return summary
 
@@ -163,30 +170,46 @@ def format_summary(summary: dict[str, Any]) -> str:
             f"{row['net_outcome_robot']:>10.0f}{row['net_outcome_operator']:>10.0f}{row['net_outcome']:>8.0f}"
             f"{row['failed_trials']:>8}{row['robot_behaviour_failures']:>11}"
         )
+    failed = sum(row["failed_trials"] for row in summary["conditions"].values())
+    if failed:  # said once more in words: a table's column is easily overlooked
+        reasons = sorted({r for row in summary["conditions"].values() for r in row["failure_reasons"]})
+        lines.append(f"{failed} trial{'s' if failed != 1 else ''} could not be completed (status error in "
+                     f"results.jsonl): {'; '.join(reasons)}")
     for name in summary.get("files", {}).values():
         lines.append(f"wrote {name}")
     return "\n".join(lines)
 
 
-JOB_PARAMS = {"trials", "seed", "victims", "hazards", "perception", "time_limit_s", "scheduler"}
+JOB_PARAMS = {"trials", "seed", "victims", "hazards", "perception", "time_limit_s", "scheduler",
+              "scheduler_timeout_s"}
 
 
-def run_job(params: dict[str, Any], out: Path, options: Any) -> dict[str, Any]:
-    """The spec job kind "cleanup" (tasks/cleanup_rescue.toml)."""
+def check_job(params: dict[str, Any]) -> dict[str, Any]:
+    """The spec job's parameters, checked (UsageError naming a bad one): the run_experiment keywords."""
+    from sitrobot.experiments.runner import check_scheduler_timeout
+    from sitrobot.experiments.trials import check_trial_count
     from sitrobot.sim.trial_config import check_seed
     from sitrobot.specs import check_params
 
     check_params("cleanup", params, JOB_PARAMS)
-    trials = params.pop("trials", DEFAULT_TRIALS)
-    if isinstance(trials, bool) or not isinstance(trials, int):
-        raise UsageError(f"job 'cleanup': trials must be a whole number, got {trials!r}")
+    config = dict(params)
+    checked = {
+        "trials": check_trial_count(config.pop("trials", DEFAULT_TRIALS), "trials"),
+        "seed": check_seed(config.pop("seed", DEFAULT_SEED), "seed"),
+        "scheduler": config.pop("scheduler", None),
+        "scheduler_timeout_s": check_scheduler_timeout(
+            config.pop("scheduler_timeout_s", SCHEDULER_TIMEOUT_S), "scheduler_timeout_s"),
+    }
+    if checked["scheduler"] is not None and not isinstance(checked["scheduler"], str):
+        raise UsageError(f"scheduler must be an address string, got {checked['scheduler']!r}")
+    figure8_conditions(**config)  # victims, hazards, perception, time_limit_s: as TrialConfig checks them
+    return {**checked, **config}
+
+
+def run_job(params: dict[str, Any], out: Path, options: Any) -> dict[str, Any]:
+    """The spec job kind "cleanup" (tasks/cleanup_rescue.toml)."""
+    keywords = check_job(params)
     if options.quick:
-        trials = min(trials, 2)
-    seed = check_seed(params.pop("seed", DEFAULT_SEED), "job 'cleanup': seed")
-    scheduler = params.pop("scheduler", None)
-    if scheduler is not None and not isinstance(scheduler, str):
-        raise UsageError(f"job 'cleanup': scheduler must be an address string, got {scheduler!r}")
-    summary = run_experiment(
-        out, trials=trials, seed=seed, jobs=options.jobs, scheduler=scheduler, progress=True, **params,
-    )
+        keywords["trials"] = min(keywords["trials"], 2)
+    summary = run_experiment(out, jobs=options.jobs, progress=options.progress, **keywords)
     return {**summary, "text": format_summary(summary)}

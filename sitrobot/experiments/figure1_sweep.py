@@ -13,6 +13,8 @@ from pathlib import Path
 from typing import Any
 
 from sitrobot.errors import UsageError
+from sitrobot.experiments.numerical import convention_name, output_folder
+from sitrobot.files import write_text
 from sitrobot.specs import RunOptions, check_params
 
 DEFAULTS: dict[str, Any] = {"victims": [1, 6], "hazards": [1, 6], "convention": "kelley"}
@@ -66,17 +68,24 @@ def _table(records: list[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
-def run_job(params: dict[str, Any], out: Path, options: RunOptions) -> dict[str, Any]:
+def check_job(params: dict[str, Any]) -> dict[str, Any]:
+    """The job's parameters with their defaults, checked (UsageError naming a bad one)."""
     check_params("figure1_sweep", params, DEFAULTS)
     merged = {**DEFAULTS, **params}
+    _range(merged, "victims"), _range(merged, "hazards")
+    convention_name(merged["convention"])
+    return merged
+
+
+def run_job(params: dict[str, Any], out: Path, options: RunOptions) -> dict[str, Any]:
+    merged = check_job(params)
     victims, hazards = _range(merged, "victims"), _range(merged, "hazards")
     if options.quick:
         victims, hazards = victims[:3], hazards[:3]
     records = sweep(victims, hazards, merged["convention"])
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "figure1.json").write_text(json.dumps({"convention": merged["convention"], "cases": records},
-                                                 indent=1) + "\n")
+    out = output_folder(out)
+    write_text(out / "figure1.json", json.dumps({"convention": merged["convention"], "cases": records},
+                                                indent=1) + "\n")
     by_condition = {}
     for condition in ("independent", "dependent"):
         rows = [r for r in records if r["condition"] == condition]

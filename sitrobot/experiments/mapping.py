@@ -14,19 +14,29 @@ Training, test and partner runs draw from separate children of SeedSequence(seed
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from sitrobot.errors import UsageError
-from sitrobot.experiments.numerical import at_most, output_folder, positive_int, random_matrices, seed_value
+from sitrobot.experiments.numerical import (
+    at_most,
+    convention_name,
+    output_folder,
+    positive_int,
+    random_matrices,
+    same_name,
+    seed_value,
+)
 from sitrobot.experiments.partner_model import interact
 from sitrobot.experiments.space import strategy_outcomes, trial_matrices
 from sitrobot.experiments.stats import mean_ci95, paired_p
 from sitrobot.experiments.table3 import robot_outcomes
 from sitrobot.experiments.tree_mapping import feature_matrix, fit_tree
-from sitrobot.situation import TRANSFORMATION_NAMES, analyze_batch, decide_batch, get_convention
+from sitrobot.files import saved, write_text
+from sitrobot.situation import TRANSFORMATION_NAMES, analyze_batch, decide_batch
 from sitrobot.situation.batch import partner_actions
 
 DEFAULTS: dict[str, Any] = {"train": 200_000, "trials": 100, "matrices": 1000, "depths": [1, 2, 3, 4, 6, 8],
@@ -103,33 +113,46 @@ def partner_aware(partner_trials: int, interactions: int, seed: np.random.SeedSe
     return {"types": report, "partner_trials_per_type": partner_trials, "interactions": interactions}
 
 
+def check_arguments(train: Any = 200_000, trials: Any = 100, matrices: Any = 1000, depths: Any = None,
+                    min_leaf: Any = 200, partner_trials: Any = 200, interactions: Any = 50,
+                    show_depth: Any = None, seed: Any = 2008, convention: Any = "kelley",
+                    name: Callable[[str], str] = same_name) -> dict[str, Any]:
+    """The arguments of `mapping_experiment`, checked and completed (show_depth); UsageError naming the
+    bad one as `name` calls it (the spec's key by default; the command line passes its option names)."""
+    depths = DEFAULTS["depths"] if depths is None else depths
+    if (not isinstance(depths, list | tuple) or not depths
+            or not all(isinstance(d, int) and not isinstance(d, bool) and 0 <= d <= 12 for d in depths)):
+        raise UsageError(f"{name('depths')} must be a non-empty list of integers 0..12, got {depths!r}")
+    depths = list(depths)
+    if show_depth is None:  # the depth printed in readable form: 3, or the deepest evaluated if less
+        show_depth = min(3, max(depths))
+    if isinstance(show_depth, bool) or not isinstance(show_depth, int) or not 0 <= show_depth <= max(depths):
+        raise UsageError(f"{name('show_depth')} must be an integer 0..{max(depths)} (the deepest of "
+                         f"{name('depths')}), got {show_depth!r}")
+    checked = {"train": positive_int(train, name("train"), 100),
+               "trials": positive_int(trials, name("trials"), 2),
+               "matrices": positive_int(matrices, name("matrices")),
+               "min_leaf": positive_int(min_leaf, name("min_leaf")),
+               "partner_trials": positive_int(partner_trials, name("partner_trials"), 2),
+               "interactions": positive_int(interactions, name("interactions"))}
+    at_most(checked["train"], name("train"))
+    at_most(checked["trials"] * checked["matrices"], f"{name('trials')} x {name('matrices')}")
+    at_most(len(TRANSFORMATION_NAMES) * checked["partner_trials"] * checked["interactions"],
+            f"9 partner types x {name('partner_trials')} x {name('interactions')}")
+    return {**checked, "depths": depths, "show_depth": show_depth, "seed": seed_value(seed, name("seed")),
+            "convention": convention_name(convention, name("convention"))}
+
+
 def mapping_experiment(train: int = 200_000, trials: int = 100, matrices: int = 1000,
                        depths: list[int] | None = None, min_leaf: int = 200, partner_trials: int = 200,
                        interactions: int = 50, show_depth: int | None = None, seed: int = 2008,
                        convention: str = "kelley") -> tuple[dict[str, Any], str]:
     """(results.json object, readable learned f)."""
-    depths = DEFAULTS["depths"] if depths is None else depths
-    if (not isinstance(depths, list | tuple) or not depths
-            or not all(isinstance(d, int) and not isinstance(d, bool) and 0 <= d <= 12 for d in depths)):
-        raise UsageError(f"depths must be a non-empty list of integers 0..12, got {depths!r}")
-    depths = list(depths)
-    if show_depth is None:  # the depth printed in readable form: 3, or the deepest evaluated if less
-        show_depth = min(3, max(depths))
-    if isinstance(show_depth, bool) or not isinstance(show_depth, int) or not 0 <= show_depth <= max(depths):
-        raise UsageError(f"show_depth must be an integer 0..{max(depths)} (the deepest of depths), "
-                         f"got {show_depth!r}")
-    train = positive_int(train, "train", 100)
-    trials = positive_int(trials, "trials", 2)
-    matrices = positive_int(matrices, "matrices")
-    min_leaf = positive_int(min_leaf, "min_leaf")
-    partner_trials = positive_int(partner_trials, "partner_trials", 2)
-    interactions = positive_int(interactions, "interactions")
-    at_most(train, "train")
-    at_most(trials * matrices, "trials x matrices")
-    at_most(len(TRANSFORMATION_NAMES) * partner_trials * interactions,
-            "9 partner types x partner_trials x interactions")
-    seed = seed_value(seed)
-    convention = get_convention(convention).name
+    a = check_arguments(train, trials, matrices, depths, min_leaf, partner_trials, interactions, show_depth,
+                        seed, convention)
+    train, trials, matrices, depths = a["train"], a["trials"], a["matrices"], a["depths"]
+    min_leaf, partner_trials, interactions = a["min_leaf"], a["partner_trials"], a["interactions"]
+    show_depth, seed, convention = a["show_depth"], a["seed"], a["convention"]
     seeds = np.random.SeedSequence(seed).spawn(3)
     finer, shown = finer_f(train, trials, matrices, depths, min_leaf, show_depth, seeds[:2], convention)
     results = {"finer_f": finer, "partner_aware": partner_aware(partner_trials, interactions, seeds[2],
@@ -193,20 +216,26 @@ def plot(results: dict[str, Any], path: Path) -> None:
 
 def write(results: dict[str, Any], shown: str, out: Path) -> list[str]:
     out = output_folder(out)
-    (out / "results.json").write_text(json.dumps(results, indent=1) + "\n")
-    (out / "mapping.txt").write_text(text_report(results, shown) + "\n")
-    plot(results, out / "mapping.png")
+    write_text(out / "results.json", json.dumps(results, indent=1) + "\n")
+    write_text(out / "mapping.txt", text_report(results, shown) + "\n")
+    with saved(out / "mapping.png") as path:
+        plot(results, path)
     return ["results.json", "mapping.txt", "mapping.png"]
 
 
-def run_job(params: dict[str, Any], out: Path, options) -> dict[str, Any]:
-    """Job kind `mapping` (tasks/mapping.toml)."""
+def check_job(params: dict[str, Any]) -> dict[str, Any]:
+    """The job's parameters with their defaults, checked (UsageError naming a bad one)."""
     from sitrobot.specs import check_params
 
     check_params("mapping", params, DEFAULTS)
     merged = {**DEFAULTS, **params}
-    for key, minimum in (("train", 100), ("trials", 2), ("partner_trials", 2)):  # before --quick caps them
-        positive_int(merged[key], key, minimum)
+    check_arguments(**merged)
+    return merged
+
+
+def run_job(params: dict[str, Any], out: Path, options) -> dict[str, Any]:
+    """Job kind `mapping` (tasks/mapping.toml)."""
+    merged = check_job(params)  # the spec's own values, before --quick caps them
     if options.quick:
         merged.update(train=min(merged["train"], 20_000), trials=min(merged["trials"], 20),
                       partner_trials=min(merged["partner_trials"], 30))

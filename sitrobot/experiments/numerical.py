@@ -51,10 +51,26 @@ def positive_int(value: object, name: str, minimum: int = 1) -> int:
     return value
 
 
-def seed_value(value: object) -> int:
+def seed_value(value: object, name: str = "seed") -> int:
     if isinstance(value, bool) or not isinstance(value, int) or value < 0:
-        raise UsageError(f"seed must be a non-negative integer, got {value!r}")
+        raise UsageError(f"{name} must be a non-negative integer, got {value!r}")
     return value
+
+
+def convention_name(value: object, name: str = "convention") -> str:
+    """The name of a known convention (or of a Convention); UsageError naming `name` otherwise."""
+    from sitrobot.situation.conventions import CONVENTIONS, Convention
+
+    if isinstance(value, Convention):
+        return value.name
+    if not isinstance(value, str) or value not in CONVENTIONS:
+        raise UsageError(f"unknown {name} {value!r}; known: {', '.join(CONVENTIONS)}")
+    return value
+
+
+def same_name(name: str) -> str:
+    """How a checked argument is named in messages by default: its own (spec) name."""
+    return name
 
 
 def output_folder(out: str | Path) -> Path:

@@ -10,6 +10,7 @@ Trial k draws from SeedSequence(seed).spawn(trials)[k].
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -18,14 +19,17 @@ import numpy as np
 from sitrobot.experiments.numerical import (
     at_most,
     best_response,
+    convention_name,
     outcome,
     output_folder,
     positive_int,
     random_matrices,
+    same_name,
     seed_value,
 )
 from sitrobot.experiments.stats import mean_ci95, paired_p
-from sitrobot.situation import DEFAULT_MAPPING, Mapping, decide_batch, get_convention
+from sitrobot.files import saved, write_text
+from sitrobot.situation import DEFAULT_MAPPING, Mapping, decide_batch
 from sitrobot.situation.batch import partner_actions
 
 CONTROLS: tuple[str, ...] = ("max_own", "min_diff", "max_joint", "min_risk")
@@ -63,14 +67,20 @@ def summarise(per_trial: dict[str, np.ndarray], reference: str = "situation") ->
     return summary
 
 
+def check_arguments(trials: Any, matrices: Any, seed: Any, convention: Any,
+                    name: Callable[[str], str] = same_name) -> tuple[int, int, int, str]:
+    """The arguments of `space`, checked; UsageError naming the bad one as `name` calls it (the spec's
+    key by default; the command line passes its option names)."""
+    trials = positive_int(trials, name("trials"), 2)
+    matrices = positive_int(matrices, name("matrices"))
+    at_most(trials * matrices, f"{name('trials')} x {name('matrices')}")
+    return trials, matrices, seed_value(seed, name("seed")), convention_name(convention, name("convention"))
+
+
 def space(trials: int = 100, matrices: int = 1000, seed: int = 2008, convention: str = "kelley"
           ) -> dict[str, Any]:
     """The results.json object of the experiment."""
-    trials = positive_int(trials, "trials", 2)
-    matrices = positive_int(matrices, "matrices")
-    at_most(trials * matrices, "trials x matrices")
-    seed = seed_value(seed)
-    convention = get_convention(convention).name
+    trials, matrices, seed, convention = check_arguments(trials, matrices, seed, convention)
     robot, human = trial_matrices(seed, trials, matrices)
     outcomes = strategy_outcomes(robot, human, convention)
     per_trial = {name: values.reshape(trials, matrices).sum(axis=1) for name, values in outcomes.items()}
@@ -119,22 +129,28 @@ def plot(results: dict[str, Any], path: Path) -> None:
 
 def write(results: dict[str, Any], out: Path) -> list[str]:
     out = output_folder(out)
-    (out / "results.json").write_text(json.dumps(results, indent=1) + "\n")
-    plot(results, out / "figure9.png")
+    write_text(out / "results.json", json.dumps(results, indent=1) + "\n")
+    with saved(out / "figure9.png") as path:
+        plot(results, path)
     return ["results.json", "figure9.png"]
 
 
 DEFAULTS: dict[str, Any] = {"trials": 100, "matrices": 1000, "seed": 2008, "convention": "kelley"}
 
 
-def run_job(params: dict[str, Any], out: Path, options) -> dict[str, Any]:
-    """Job kind `interdependence_space` (tasks/interdependence_space.toml)."""
+def check_job(params: dict[str, Any]) -> dict[str, Any]:
+    """The job's parameters with their defaults, checked (UsageError naming a bad one)."""
     from sitrobot.specs import check_params
 
     check_params("interdependence_space", params, DEFAULTS)
     merged = {**DEFAULTS, **params}
-    positive_int(merged["trials"], "trials", 2)  # before --quick caps them
-    positive_int(merged["matrices"], "matrices")
+    check_arguments(merged["trials"], merged["matrices"], merged["seed"], merged["convention"])
+    return merged
+
+
+def run_job(params: dict[str, Any], out: Path, options) -> dict[str, Any]:
+    """Job kind `interdependence_space` (tasks/interdependence_space.toml)."""
+    merged = check_job(params)  # the spec's own values, before --quick caps them
     if options.quick:
         merged["trials"], merged["matrices"] = min(merged["trials"], 20), min(merged["matrices"], 200)
     results = space(merged["trials"], merged["matrices"], merged["seed"], merged["convention"])

@@ -10,6 +10,7 @@ greatest mean in each area (ties to the first in the paper's order).
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -17,14 +18,17 @@ import numpy as np
 
 from sitrobot.experiments.numerical import (
     at_most,
+    convention_name,
     outcome,
     output_folder,
     positive_int,
     random_matrices,
+    same_name,
     seed_value,
 )
 from sitrobot.experiments.stats import stat_dict
-from sitrobot.situation import AREA_NAMES, TRANSFORMATION_NAMES, analyze_batch, decide_batch, get_convention
+from sitrobot.files import saved, write_text
+from sitrobot.situation import AREA_NAMES, TRANSFORMATION_NAMES, analyze_batch, decide_batch
 from sitrobot.situation.batch import partner_actions
 
 # The published Table 3: mean outcome and 95% half-width per area and transformation.
@@ -77,12 +81,18 @@ def derive_mapping(areas: dict[str, dict[str, dict[str, float]]]) -> dict[str, s
             for area in areas}
 
 
+def check_arguments(per_area: Any, seed: Any, convention: Any,
+                    name: Callable[[str], str] = same_name) -> tuple[int, int, str]:
+    """The arguments of `table3`, checked; UsageError naming the bad one as `name` calls it (the spec's
+    key by default; the command line passes its option names)."""
+    per_area = positive_int(per_area, name("per_area"), 2)
+    at_most(4 * per_area, f"4 x {name('per_area')} (the matrices drawn per round)")
+    return per_area, seed_value(seed, name("seed")), convention_name(convention, name("convention"))
+
+
 def table3(per_area: int = 1000, seed: int = 2008, convention: str = "kelley") -> dict[str, Any]:
     """The results.json object of the experiment."""
-    per_area = positive_int(per_area, "per_area", 2)
-    at_most(4 * per_area, "4 x per_area (the matrices drawn per round)")
-    seed = seed_value(seed)
-    convention = get_convention(convention).name
+    per_area, seed, convention = check_arguments(per_area, seed, convention)
     rng = np.random.default_rng(np.random.SeedSequence(seed))
     areas = {}
     for area, (robot, human) in draw_per_area(rng, per_area, convention).items():
@@ -170,22 +180,29 @@ def plot(results: dict[str, Any], path: Path) -> None:
 
 def write(results: dict[str, Any], out: Path) -> list[str]:
     out = output_folder(out)
-    (out / "results.json").write_text(json.dumps(results, indent=2, sort_keys=False) + "\n")
-    (out / "table3.md").write_text(markdown(results))
-    plot(results, out / "table3.png")
+    write_text(out / "results.json", json.dumps(results, indent=2, sort_keys=False) + "\n")
+    write_text(out / "table3.md", markdown(results))
+    with saved(out / "table3.png") as path:
+        plot(results, path)
     return ["results.json", "table3.md", "table3.png"]
 
 
 DEFAULTS: dict[str, Any] = {"per_area": 1000, "seed": 2008, "convention": "kelley"}
 
 
-def run_job(params: dict[str, Any], out: Path, options) -> dict[str, Any]:
-    """Job kind `table3` (tasks/table3.toml)."""
+def check_job(params: dict[str, Any]) -> dict[str, Any]:
+    """The job's parameters with their defaults, checked (UsageError naming a bad one)."""
     from sitrobot.specs import check_params
 
     check_params("table3", params, DEFAULTS)
     merged = {**DEFAULTS, **params}
-    positive_int(merged["per_area"], "per_area", 2)  # before --quick caps it
+    check_arguments(merged["per_area"], merged["seed"], merged["convention"])
+    return merged
+
+
+def run_job(params: dict[str, Any], out: Path, options) -> dict[str, Any]:
+    """Job kind `table3` (tasks/table3.toml)."""
+    merged = check_job(params)  # the spec's own values, before --quick caps them
     if options.quick:
         merged["per_area"] = min(merged["per_area"], 200)
     results = table3(merged["per_area"], merged["seed"], merged["convention"])

@@ -42,8 +42,10 @@ class Trial:
 
 def check_trial_count(n_trials: Any, what: str = "the number of trials") -> int:
     """`n_trials` if it is a whole number within 1..MAX_TRIALS, else UsageError naming `what`."""
-    if isinstance(n_trials, bool) or not isinstance(n_trials, int) or not 1 <= n_trials <= MAX_TRIALS:
-        raise UsageError(f"{what} must lie within 1..{MAX_TRIALS}, got {n_trials!r}")
+    if isinstance(n_trials, bool) or not isinstance(n_trials, int):
+        raise UsageError(f"{what} must be a whole number, got {n_trials!r}")
+    if not 1 <= n_trials <= MAX_TRIALS:
+        raise UsageError(f"{what} must lie within 1..{MAX_TRIALS}, got {n_trials}")
     return n_trials
 
 

@@ -32,9 +32,9 @@ def test_bench_physics_prints_the_issue_figures(capsys):
         (["view", "--victims", "1000"], "--victims 1000 --hazards 3: 2006 objects need"),  # was minutes
         (["trial", "--condition", "independent", "--strategy", "max_own", "--seed", "-1"], "--seed must"),
         (["trial", "--condition", "independent", "--strategy", "max_own", "--time-limit", "0"],
-         "--time-limit must be a positive number of seconds"),
+         "--time-limit-s must be a positive number of seconds"),
         (["experiment", "cleanup", "--seed", "-1"], "--seed must be a non-negative integer"),
-        (["experiment", "cleanup", "--time-limit", "nan"], "--time-limit must be a positive number"),
+        (["experiment", "cleanup", "--time-limit", "nan"], "--time-limit-s must be a positive number"),
         (["experiment", "cleanup", "--trials", "10000000000"], "the number of trials must lie within"),
         (["experiment", "cleanup", "--scheduler", "bogus"], "--scheduler 'bogus' is not a scheduler address"),
     ],

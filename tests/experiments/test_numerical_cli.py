@@ -25,16 +25,16 @@ def test_experiment_verbs_write_their_files_and_print_json(capsys, tmp_path):
 
 def test_bad_arguments_exit_2_with_one_line(capsys, tmp_path):
     for argv, message in (
-        (["experiment", "table3", "--per-area", "0"], "per_area must be an integer >= 2"),
-        (["experiment", "space", "--trials", "1"], "trials must be an integer >= 2"),
+        (["experiment", "table3", "--per-area", "0"], "error: --per-area must be an integer >= 2"),
+        (["experiment", "space", "--trials", "1"], "error: --trials must be an integer >= 2"),
         (["experiment", "mapping", "--depths", "1,x"], "--depths must be integers"),
-        (["experiment", "table3", "--seed", "-1", "--out", str(tmp_path)], "seed must be a non-negative"),
+        (["experiment", "table3", "--seed", "-1", "--out", str(tmp_path)], "--seed must be a non-negative"),
         # sizes that would exhaust memory are bad input too, refused before anything is drawn
-        (["experiment", "table3", "--per-area", "10000000"], "4 x per_area (the matrices drawn per round) = "
-                                                              "40,000,000 matrices, more than the 5,000,000"),
-        (["experiment", "space", "--trials", "10000"], "trials x matrices = 10,000,000 matrices"),
+        (["experiment", "table3", "--per-area", "10000000"],
+         "4 x --per-area (the matrices drawn per round) = 40,000,000 matrices, more than the 5,000,000"),
+        (["experiment", "space", "--trials", "10000"], "--trials x --matrices = 10,000,000 matrices"),
         (["experiment", "mapping", "--partner-trials", "20000"],
-         "9 partner types x partner_trials x interactions = 9,000,000 matrices"),
+         "9 partner types x --partner-trials x --interactions = 9,000,000 matrices"),
     ):
         assert main(argv) == 2
         err = capsys.readouterr().err
@@ -50,7 +50,7 @@ def test_bad_output_folders_and_quick_job_params_exit_2_with_one_line(capsys, tm
         (["experiment", "space", "--trials", "2", "--matrices", "5", "--out", str(a_file)],
          "is not a folder"),
         (["experiment", "mapping", "--depths", "1", "--show-depth", "2"],
-         "show_depth must be an integer 0..1"),
+         "--show-depth must be an integer 0..1 (the deepest of --depths)"),
     ]
     for argv, message in cases:
         assert main(argv) == 2

@@ -31,7 +31,7 @@ def test_analyze_file_and_text(capsys, tmp_path):
     path.write_text(json.dumps({"robot": [[2, 2], [2, 2]], "human": [[1, 0], [0, 1]]}))
     code, out, _ = run_cli(capsys, "analyze", "--file", str(path), "--convention", "paper")
     assert code == 0
-    assert "alpha_R=undefined" in out and "area: l_l" in out and "robot action: 0" in out
+    assert "alpha_robot=undefined" in out and "area: l_l" in out and "robot action: 0" in out
     code, out, _ = run_cli(capsys, "analyze", "--file", str(path), "--json")
     assert json.loads(out)["alpha_robot"] is None
 

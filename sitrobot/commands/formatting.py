@@ -1,0 +1,29 @@
+"""What the commands share in how they talk to people: location values, counts, the progress option."""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Mapping
+
+
+def number(value: float | None) -> str:
+    """A location value: signed, 4 decimals; "undefined" for 0/0 (None)."""
+    return "undefined" if value is None else f"{value:+.4f}"
+
+
+def location_text(values: Mapping[str, float | None] | None) -> str:
+    """``alpha_robot=+0.9630 alpha_human=+0.8538 ...``: the names of the JSON output, in its order."""
+    if values is None:
+        return "undefined (no decision was made)"
+    return " ".join(f"{name}={number(value)}" for name, value in values.items())
+
+
+def plural(count: int, noun: str, plural_noun: str | None = None) -> str:
+    """``1 victim``, ``2 victims``, ``0 victims``."""
+    return f"{count} {noun if count == 1 else (plural_noun or noun + 's')}"
+
+
+def add_progress_argument(parser: argparse.ArgumentParser) -> None:
+    """``--progress`` / ``--no-progress``; by default a progress bar only when stderr is a terminal."""
+    parser.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                        help="a progress bar on stderr (default: only when stderr is a terminal)")
