@@ -23,8 +23,11 @@ from __future__ import annotations
 import logging
 
 import dm_env
+import numpy as np
 from dm_control import composer
 from dm_control.rl import control
+
+from sitrobot.errors import UsageError
 
 _INTERNALS = ("_hooks", "_observation_updater", "_physics", "_physics_proxy", "_n_sub_steps",
               "_reset_next_step", "_time_limit", "_raise_exception_on_physics_error")
@@ -36,6 +39,8 @@ class Environment(composer.Environment):
     It also skips the second compilation composer does at the first reset when no task or entity
     overrides ``initialize_episode_mjcf`` (the model cannot have changed since the constructor compiled
     it) and ``recompile_mjcf_every_episode`` is False: building a trial then compiles its scene once.
+    `step` refuses (UsageError, a ValueError) an action whose shape, dtype, finiteness or bounds do not
+    match the action spec, where composer would pass it on unchecked.
     """
 
     def __init__(self, task, *args, **kwargs):
@@ -74,9 +79,12 @@ class Environment(composer.Environment):
     def reset(self):
         timestep = super().reset()
         self._batched = self.batched  # hooks and observables are fixed once the episode is compiled
+        self._checked_spec = self.action_spec()  # so is the action spec (building it costs ~40 us)
         return timestep
 
     def step(self, action):
+        spec = getattr(self, "_checked_spec", None) if not self._reset_next_step else None
+        _check_action(spec if spec is not None else self.action_spec(), action)
         if self._reset_next_step or not getattr(self, "_batched", False):
             return super().step(action)
         physics, proxy, updater = self._physics, self._physics_proxy, self._observation_updater
@@ -106,3 +114,22 @@ class Environment(composer.Environment):
             return dm_env.TimeStep(dm_env.StepType.MID, reward, discount, observation)
         self._reset_next_step = True
         return dm_env.TimeStep(dm_env.StepType.LAST, reward, discount, observation)
+
+
+def _check_action(spec, action) -> None:
+    """Refuse an action that does not match `spec` (composer passes any value on unchecked)."""
+    value = np.asarray(action)
+    problem = None
+    if value.shape != spec.shape or value.dtype != spec.dtype:
+        problem = f"shape {value.shape} and dtype {value.dtype}, the spec wants {spec.shape} and {spec.dtype}"
+    elif value.size:
+        if value.dtype.kind in "fc" and not np.isfinite(value).all():
+            problem = "it is not finite"
+        else:
+            try:
+                spec.validate(value)  # bounds
+            except ValueError as error:
+                problem = str(error)
+    if problem is not None:
+        raise UsageError(f"step(): the action {action!r} does not match the action spec {spec.name!r}: "
+                         f"{problem}")

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from dm_control import composer
 
+from sitrobot.errors import UsageError
 from sitrobot.sim.environment import Environment
 from sitrobot.sim.task import CleanupRescue
 from sitrobot.sim.trial_config import TrialConfig
@@ -63,3 +65,26 @@ def test_a_static_model_is_compiled_once_and_episodes_still_reset():
     env.reset()  # a second episode: new placements from the same random_state stream
     assert env.physics.data.time == 0.0
     assert not np.array_equal(env.physics.data.qpos, first)
+
+
+def test_step_refuses_an_action_that_does_not_match_the_spec():
+    task = CleanupRescue(CONFIG, 1, 1)
+    env = Environment(task, time_limit=CONFIG.time_limit_s, random_state=np.random.RandomState(3),
+                      strip_singleton_obs_buffer_dim=True)
+    env.reset()
+    for bad in (np.zeros(3), None, [np.nan], np.zeros(0, dtype=np.float32), "cleanup"):
+        with pytest.raises(UsageError, match="^step\\(\\): the action .* does not match the action spec"):
+            env.step(bad)
+    assert env.step(np.zeros(0)).mid() and env.step([]).mid()  # what the spec describes still steps
+
+
+def test_step_refuses_a_non_finite_or_out_of_bounds_action_of_a_real_spec():
+    from dm_env import specs
+
+    from sitrobot.sim.environment import _check_action
+
+    spec = specs.BoundedArray(shape=(2,), dtype=np.float64, minimum=-1.0, maximum=1.0, name="wheels")
+    _check_action(spec, np.array([0.5, -1.0]))
+    for bad, problem in (([np.nan, 0.0], "not finite"), ([np.inf, 0.0], "not finite"), ([2.0, 0.0], "")):
+        with pytest.raises(UsageError, match=f"action spec 'wheels': .*{problem}"):
+            _check_action(spec, np.array(bad))
