@@ -3,9 +3,11 @@
 `DaskTrials(address, timeout_s)` connects to the scheduler and waits until at least one worker has
 joined, before the run writes any file; it says ``waiting for Dask workers at ADDRESS`` on stderr after
 `NOTICE_S` and gives up (BackendError) after `timeout_s`, also when every worker leaves during the run.
-A worker that dies while running a trial is Dask's to handle: the scheduler runs the trial again
-elsewhere, up to its ``allowed-failures`` setting, then fails it with KilledWorker; this module then
-submits it once more and, if that fails too, records it with status "error" and the reason.
+A worker that dies while running a trial is Dask's to handle: the scheduler runs the trial again in
+another (or a restarted) worker, up to its ``distributed.scheduler.allowed-failures`` setting (3 by
+default), then fails it with KilledWorker; the trial is then recorded with status "error" and the
+reason, and the run goes on. (Submitting it again from here would count its new deaths against the
+trials that happened to share the dying workers.)
 """
 
 from __future__ import annotations
@@ -20,7 +22,6 @@ from sitrobot.experiments.trials import Trial, TrialFunction, error_record, exec
 
 NOTICE_S = 5.0  # without a worker this long, say what the run is waiting for, in [s]
 POLL_S = 0.5  # how often the worker count is checked while nothing finishes, in [s]
-RESUBMITS = 1  # extra submissions of a trial whose workers kept dying (KilledWorker)
 
 
 def check_address(scheduler: str) -> None:
@@ -86,7 +87,6 @@ class DaskTrials:
         from distributed.scheduler import KilledWorker
 
         pending = {self.client.submit(execute, trial_fn, trial, pure=False): trial for trial in todo}
-        submissions = dict.fromkeys((trial.key for trial in todo), 1)
         try:
             while pending:
                 try:
@@ -99,18 +99,26 @@ class DaskTrials:
                 except Exception as error:  # cancelled futures: the scheduler restarted or went away
                     raise BackendError(f"lost the Dask scheduler at {self.address}: "
                                        f"{type(error).__name__}: {error}") from None
+                if not any(future.status in ("finished", "error") for future in done):
+                    time.sleep(POLL_S)  # results lost with their worker ("lost"), being computed again
                 for future in done:
-                    trial = pending.pop(future)
                     if future.status == "finished":
-                        yield future.result()
+                        try:
+                            # its result lives on a worker: if that worker died meanwhile, the scheduler
+                            # computes it again, so wait a while and then look at the other trials
+                            record = future.result(timeout=POLL_S)
+                        except TimeoutError:
+                            continue
+                        pending.pop(future)
+                        yield record
                         continue
+                    if future.status != "error":
+                        continue
+                    trial = pending.pop(future)
                     error = future.exception()
-                    if isinstance(error, KilledWorker) and submissions[trial.key] <= RESUBMITS:
-                        submissions[trial.key] += 1
-                        pending[self.client.submit(execute, trial_fn, trial, pure=False)] = trial
-                        continue
-                    what = ("the Dask workers running this trial kept dying"
-                            if isinstance(error, KilledWorker) else "Dask could not run this trial")
+                    what = ("the Dask workers running this trial kept dying (killed, out of memory, or a "
+                            "crash in native code)" if isinstance(error, KilledWorker)
+                            else "Dask could not run this trial")
                     yield error_record(trial, f"{type(error).__name__}: {what}: {error}")
         finally:
             if pending:

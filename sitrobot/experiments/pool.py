@@ -67,6 +67,7 @@ def run_in_processes(trial_fn: TrialFunction, todo: list[Trial], workers: int) -
     alone: deque[Trial] = deque()  # in flight at a crash: run again one at a time
     crashes: Counter[tuple[str, int]] = Counter()
     executor = None
+    in_flight: dict[Any, Trial] = {}  # future -> trial
     try:
         while waiting or alone:
             if executor is None:
@@ -76,7 +77,7 @@ def run_in_processes(trial_fn: TrialFunction, todo: list[Trial], workers: int) -
             isolated = bool(alone)
             batch = [alone.popleft()] if isolated else [waiting.popleft()
                                                         for _ in range(min(workers, len(waiting)))]
-            in_flight = {executor.submit(execute, trial_fn, trial): trial for trial in batch}
+            in_flight.update({executor.submit(execute, trial_fn, trial): trial for trial in batch})
             lost: list[tuple[Trial, BaseException]] = []
             while in_flight:
                 done, _ = wait(list(in_flight), return_when=FIRST_COMPLETED)
@@ -94,7 +95,7 @@ def run_in_processes(trial_fn: TrialFunction, todo: list[Trial], workers: int) -
                         in_flight[executor.submit(execute, trial_fn, nxt)] = nxt
             if not lost:
                 continue
-            executor.shutdown(wait=True, kill_workers=True)
+            executor.shutdown(wait=True)  # broken: its workers are gone or going
             executor = None  # a broken pool takes no more work: the next trials get fresh workers
             for trial, error in lost:
                 crashes[trial.key] += 1
@@ -104,4 +105,17 @@ def run_in_processes(trial_fn: TrialFunction, todo: list[Trial], workers: int) -
                     alone.append(trial)
     finally:
         if executor is not None:
-            executor.shutdown(wait=True, kill_workers=True)
+            _kill(executor, in_flight)
+
+
+def _kill(executor: Any, futures: Any) -> None:
+    """Shut the pool down now, killing its workers mid-trial.
+
+    loky's shutdown(kill_workers=True) drops the work items not yet handed to a worker while a work id
+    may still wait in its queue, which then fails in its manager thread (a KeyError traceback). Every
+    future is handed over (running or done) within milliseconds of its submission: wait for that first.
+    """
+    deadline = time.monotonic() + 2.0
+    while not all(f.running() or f.done() for f in futures) and time.monotonic() < deadline:
+        time.sleep(0.005)
+    executor.shutdown(wait=True, kill_workers=True)

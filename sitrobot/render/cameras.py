@@ -197,7 +197,8 @@ class CameraView:
         self._track: int | None = _follow_body(physics, argument or None) if kind == "follow" else None
         index = None if kind == "follow" else _find(camera_names, camera)
         if kind != "follow" and index is None and camera != "overhead":
-            known = [*CAMERA_KINDS, "follow:BODY", *(n for n in camera_names if n)]
+            # dict.fromkeys: one mention per name, though the model's own camera may be called "overhead"
+            known = dict.fromkeys([*CAMERA_KINDS, "follow:BODY", *(n for n in camera_names if n)])
             raise UsageError(f"unknown camera {camera!r}; known: {', '.join(known)}")
         self._flags = {"shadow": self.quality.shadows, "reflection": self.quality.reflections}
         self._contexts = make_contexts(physics, self.width, self.height, self.quality)

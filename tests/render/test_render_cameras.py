@@ -49,7 +49,8 @@ def test_named_cameras_and_unknown_names():
     assert CameraView(physics, "side", 64, 48).render().shape == (48, 64, 3)
     with pytest.raises(UsageError) as error:
         CameraView(physics, "nosuch", 64, 48)
-    assert str(error.value) == "unknown camera 'nosuch'; known: overhead, follow, follow:BODY, overhead, side"
+    # each name once, though the model has a camera of its own called "overhead"
+    assert str(error.value) == "unknown camera 'nosuch'; known: overhead, follow, follow:BODY, side"
     with pytest.raises(UsageError, match="camera follow: no body named 'ghost'; bodies: cart, mast, block"):
         CameraView(physics, "follow:ghost", 64, 48)
 
