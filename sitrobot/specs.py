@@ -270,7 +270,7 @@ def check_params(kind: str, params: dict[str, Any], allowed: set[str] | dict[str
         for name in unknown:
             close = difflib.get_close_matches(name, allowed, n=1, cutoff=0.6)
             if close:
-                hints.append(f"{name!r} -> {close[0]!r}")
+                hints.append(f"{close[0]!r}" + (f" for {name!r}" if len(unknown) > 1 else ""))
         hint = f" (did you mean {', '.join(hints)}?)" if hints else ""
         raise UsageError(
             f"job {kind!r}: unknown parameter(s) {unknown}{hint}; known: {', '.join(sorted(allowed))}"
