@@ -47,10 +47,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from sitrobot.experiments.cleanup import format_summary, run_experiment
     from sitrobot.experiments.runner import check_scheduler_timeout
+    from sitrobot.experiments.trials import check_trial_count
     from sitrobot.render.cli_options import video_settings
     from sitrobot.sim.trial_config import check_seed, check_time_limit, parse_count_range
 
     check_seed(args.seed, "--seed")
+    check_trial_count(args.trials, "--trials")
     extra = {}
     if args.time_limit_s is not None:
         extra["time_limit_s"] = check_time_limit(args.time_limit_s, "--time-limit-s")

@@ -35,7 +35,7 @@ def test_bench_physics_prints_the_issue_figures(capsys):
          "--time-limit-s must be a positive number of seconds"),
         (["experiment", "cleanup", "--seed", "-1"], "--seed must be a non-negative integer"),
         (["experiment", "cleanup", "--time-limit", "nan"], "--time-limit-s must be a positive number"),
-        (["experiment", "cleanup", "--trials", "10000000000"], "the number of trials must lie within"),
+        (["experiment", "cleanup", "--trials", "10000000000"], "--trials must lie within 1..100000"),
         (["experiment", "cleanup", "--scheduler", "bogus"], "--scheduler 'bogus' is not a scheduler address"),
     ],
 )
