@@ -206,10 +206,11 @@ def test_a_trial_that_kills_its_dask_worker_twice_is_an_error_and_the_run_goes_o
     serial = {(r["condition_name"], r["trial"]): r
               for r in run_trials(draw_trial, trials, tmp_path / "serial", progress=False)}
     # the scheduler runs a trial again once after its worker died (the default is 3 times), and gives
-    # each worker no more trials than threads, so that no other trial is on a worker when it dies
+    # each worker no more trials than threads, so that no other trial is on a worker when it dies; two
+    # workers, so that the run goes on while the nanny restarts a killed one (slow on a loaded machine)
     settings = {"distributed.scheduler.allowed-failures": 1, "distributed.scheduler.worker-saturation": 1.0}
     with dask.config.set(settings), distributed.LocalCluster(
-        n_workers=1, threads_per_worker=1, processes=True, protocol="tcp", host="127.0.0.1",
+        n_workers=2, threads_per_worker=1, processes=True, protocol="tcp", host="127.0.0.1",
         dashboard_address=None,
     ) as cluster:
         records = run_trials(crashing_trial, trials, tmp_path / "dask", scheduler=cluster.scheduler_address,
