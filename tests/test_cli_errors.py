@@ -139,7 +139,7 @@ def test_the_scheduler_timeout_default_is_the_runners():
 
 
 def _loky_workers(pid: int) -> list[int]:
-    import psutil
+    psutil = pytest.importorskip("psutil")  # comes with distributed
 
     children = psutil.Process(pid).children(recursive=True)
     return [c.pid for c in children if "loky" in " ".join(c.cmdline()) and "resource_tracker"
@@ -147,7 +147,7 @@ def _loky_workers(pid: int) -> list[int]:
 
 
 def _gone(pid: int) -> bool:
-    import psutil
+    psutil = pytest.importorskip("psutil")  # comes with distributed
 
     try:
         return psutil.Process(pid).status() == psutil.STATUS_ZOMBIE
@@ -156,7 +156,7 @@ def _gone(pid: int) -> bool:
 
 
 def test_sigterm_stops_the_run_and_its_workers_cleanly(tmp_path):
-
+    pytest.importorskip("psutil")  # comes with distributed
     if len(os.sched_getaffinity(0)) < 2:
         pytest.skip("needs 2 CPUs for 2 workers")
     out = tmp_path / "run"

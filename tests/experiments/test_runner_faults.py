@@ -243,7 +243,7 @@ run_trials(busy, plan({"a": {"dir": sys.argv[1]}}, 2, 0), Path(sys.argv[1]) / "o
 
 
 def _gone(pid: int) -> bool:
-    import psutil
+    psutil = pytest.importorskip("psutil")  # comes with distributed
 
     try:
         return psutil.Process(pid).status() == psutil.STATUS_ZOMBIE
@@ -252,6 +252,7 @@ def _gone(pid: int) -> bool:
 
 
 def test_workers_stop_soon_after_their_parent_is_killed(tmp_path):
+    pytest.importorskip("psutil")
     if len(os.sched_getaffinity(0)) < 2:
         pytest.skip("needs 2 CPUs for 2 workers")
     parent = subprocess.Popen([sys.executable, "-c", textwrap.dedent(ORPHAN_SCRIPT), str(tmp_path)])
