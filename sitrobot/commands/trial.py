@@ -11,7 +11,9 @@ from typing import Any
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--condition", required=True, help="independent | dependent")
     parser.add_argument(
-        "--strategy", required=True, help="situation, or a transformation as a fixed control (max_own ...)"
+        "--strategy", required=True,
+        help="situation, partner_model (learns the operator's type over the rounds), or a transformation "
+             "as a fixed control (max_own ...)",
     )
     for kind in ("victims", "hazards"):
         parser.add_argument(
@@ -20,7 +22,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=0, help="the trial's seed (default 0)")
     parser.add_argument("--perception", default="state", help="state | camera (default state)")
     parser.add_argument(
-        "--operator", default="max_own", help="max_own | prompt (a person types the action on stdin)"
+        "--operator", default="max_own", metavar="TYPE",
+        help="the teleoperated robot's operator: any of the nine transformations (default max_own), "
+             "random, switch:A,B,K (type A, then B from round K), prompt (a person types the action)",
+    )
+    parser.add_argument(
+        "--rounds", type=int, default=1, metavar="N",
+        help="repeat the interaction up to N rounds, each on what is left in the disaster area (default 1)",
     )
     parser.add_argument(
         "--time-limit", type=float, default=None, metavar="S", help="simulated seconds before the trial ends"
@@ -32,10 +40,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def config_from_args(args: argparse.Namespace):
-    from sitrobot.sim.trial_config import TrialConfig, check_seed, check_time_limit, parse_count_range
+    from sitrobot.sim.trial_config import (
+        TrialConfig,
+        check_rounds,
+        check_seed,
+        check_time_limit,
+        parse_count_range,
+    )
 
     check_seed(args.seed, "--seed")
-    extra = {}
+    extra = {"rounds": check_rounds(args.rounds, "--rounds")}
     if args.time_limit is not None:
         extra["time_limit_s"] = check_time_limit(args.time_limit, "--time-limit")
     return TrialConfig(
@@ -100,7 +114,36 @@ def format_result(result: dict[str, Any]) -> str:
     for who, reason in result["failures"].items():
         if reason:
             lines.append(f"failure ({who}): {reason}")
+    if "rounds" in result:
+        lines += format_rounds(result)
     lines.append(
         f"status {result['status']}; {result['sim_time_s']:.1f} s simulated in {result['wall_time_s']:.1f} s"
     )
     return "\n".join(lines)
+
+
+def format_rounds(result: dict[str, Any]) -> list[str]:
+    """One line per round, the totals, and why the rounds ended."""
+    lines = [f"{len(result['rounds'])} round(s), ended by: {result['ended']}"]
+    for r in result["rounds"]:
+        belief = r.get("belief")
+        learned = ""
+        if belief:
+            posterior = belief["posterior"]
+            top = max(posterior.values())
+            likeliest = [t for t, p in posterior.items() if p > top - 1e-9]
+            learned = f"; operator's type: {' or '.join(likeliest)} (p={top:.2f} each)" if len(
+                likeliest) > 1 else f"; operator's type: {likeliest[0]} (p={top:.2f})"
+        lines.append(
+            f"  round {r['round']}: V={r['perceived']['victims']} H={r['perceived']['hazards']}, "
+            f"{r['location']} -> {r['transformation']}: robot {r['robot_action']}, operator "
+            f"{r['operator_action']}; delivered {r['delivered']['victims']} victims, "
+            f"{r['delivered']['hazards']} hazards; outcome {r['outcome']['robot']:g}, "
+            f"{r['outcome']['operator']:g}{learned}"
+        )
+    totals = result["totals"]
+    lines.append(
+        f"totals: {totals['delivered']['victims']} victims, {totals['delivered']['hazards']} hazards; "
+        f"outcome robot {totals['outcome']['robot']:g}, operator {totals['outcome']['operator']:g}"
+    )
+    return lines

@@ -2,13 +2,13 @@
 
 The autonomous robot builds the matrix from the counts it perceived and lets the situation module decide
 (Figure 5's process, or a fixed transformation as a control); the teleoperated robot's operator picks
-max_own on its own outcomes (the paper's static human strategy) or a person types the action at a prompt.
-All matrix algebra is the situation module's; this module only wires it up and talks to the person.
+max_own on its own outcomes (the paper's static human strategy), acts by another type
+(`sitrobot.interaction.operators`) or a person types the action at a prompt. All matrix algebra is the
+situation module's; this module holds what both chose and talks to the person.
 """
 
 from __future__ import annotations
 
-import sys
 from dataclasses import dataclass
 from typing import Any, TextIO
 
@@ -50,21 +50,17 @@ def choose(
     convention: str = "kelley",
     stdin: TextIO | None = None,
     stdout: TextIO | None = None,
+    seed=None,
 ) -> Choice:
-    """Build the Figure 1 matrix for the perceived counts and choose both robots' actions."""
-    from sitrobot.situation import decide, figure1
+    """Build the Figure 1 matrix for the perceived counts and choose both robots' actions, once (a
+    one-round interaction; `sitrobot.interaction` holds the strategies and operator types)."""
+    from sitrobot.interaction.choosers import make_chooser
+    from sitrobot.interaction.operators import check_operator
+    from sitrobot.interaction.view import round_view
 
-    matrix = figure1(condition, victims=victims, hazards=hazards)
-    fixed = None if strategy == "situation" else strategy
-    decision = decide(matrix, convention=convention, transformation=fixed)
-    robot_action = ACTIONS[int(decision.action_index)]
-    if operator == "max_own":
-        operator_action = ACTIONS[int(decide(matrix.swapped(), transformation="max_own").action_index)]
-    elif operator == "prompt":
-        operator_action = prompt_operator(matrix, stdin or sys.stdin, stdout or sys.stderr)
-    else:
-        raise UsageError(f"unknown operator {operator!r}; known: max_own, prompt")
-    return Choice(matrix, decision, robot_action, operator_action)
+    chooser = make_chooser(strategy, check_operator(operator), convention, seed=seed, stdin=stdin,
+                           stdout=stdout)
+    return chooser.choose(round_view(1, condition, victims, hazards, convention)).choice
 
 
 def prompt_operator(matrix: Any, stdin: TextIO, stdout: TextIO) -> str:

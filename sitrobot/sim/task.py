@@ -10,14 +10,18 @@ One episode is one interaction:
 3. the teleoperated robot's operator chooses (max_own, or a person at a prompt);
 4. both robots execute the chosen behaviours (`sitrobot.sim.behaviours`) physically, one control step
    per environment step; robots that chose the same heavy object carry it together;
-5. the episode ends when both behaviours are done (robots back at staging) or at the time limit.
+5. when both behaviours are done (robots back at staging) the round is over; with more rounds allowed
+   (`TrialConfig.rounds`) the robot perceives what is left in the disaster area and steps 2-4 repeat;
+   the episode ends after the last round, when the area is empty, or at the time limit.
 
 The outcomes come from where the objects physically ended up: a robot receives the matrix cell of the
-realised action pair when the object it carried lies in the right zone at the end (victims in triage,
-hazards in disposal; for a joint carry, both robots), else 0. The task never does matrix algebra.
+realised action pair when the object it carried lies in the right zone at the end of the round (victims
+in triage, hazards in disposal; for a joint carry, both robots), else 0. The task never does matrix
+algebra: the choosers of `sitrobot.interaction` do.
 
-The environment's action is empty: the robots are driven by their behaviours, the operator's choice is
-made at the start of the episode. The reward of the last step is the autonomous robot's outcome.
+The environment's action is empty: the robots are driven by their behaviours, both choices are made at
+each round's decision point (by the chooser; an outside agent's chooser makes the task wait, see
+`awaiting` and `resume`). The reward of the step that ends a round is the autonomous robot's outcome of it.
 """
 
 from __future__ import annotations
@@ -32,8 +36,11 @@ from dm_control.composer.observation import observable
 from dm_env import specs
 
 from sitrobot.errors import SitrobotError
+from sitrobot.interaction.choosers import Chooser, make_chooser
+from sitrobot.interaction.rounds import ENDED_EMPTY, ENDED_ROUNDS, ENDED_TIME, RoundState, area_empty, history
+from sitrobot.interaction.view import RoundView, round_view
 from sitrobot.sim.arena import zone_of
-from sitrobot.sim.choice import Choice, choose
+from sitrobot.sim.choice import Choice
 from sitrobot.sim.perception import perceive
 from sitrobot.sim.props import Prop
 from sitrobot.sim.scene import ROBOT_NAMES, Scene, build_scene
@@ -49,20 +56,31 @@ ROBOT, OPERATOR = ROBOT_NAMES  # "autonomous" (row chooser), "teleoperated" (col
 
 @dataclass
 class EpisodeState:
-    """What one episode decided and did, for the trial's result."""
+    """What one episode decided and did, for the trial's result: its rounds, the current one last."""
 
     clearance_m: float = 0.0  # free space the spawner kept between props [m]
-    perceived: dict[str, int] = field(default_factory=dict)
-    choice: Choice | None = None
-    behaviours: dict[str, Any] = field(default_factory=dict)  # robot name -> behaviour (shared if joint)
+    rounds: list[RoundState] = field(default_factory=list)
+    ended: str = ""  # why no round follows the current one ("" while one may)
+
+    @property
+    def current(self) -> RoundState | None:
+        return self.rounds[-1] if self.rounds else None
+
+    @property
+    def perceived(self) -> dict[str, int]:
+        return self.current.perceived if self.current else {}
+
+    @property
+    def choice(self) -> Choice | None:
+        return self.current.choice if self.current else None
+
+    @property
+    def behaviours(self) -> dict[str, Any]:
+        return self.current.behaviours if self.current else {}
 
     def unique_behaviours(self) -> list[Any]:
-        """The behaviour objects, each once (a joint carry drives both robots), autonomous first."""
-        unique: list[Any] = []
-        for behaviour in self.behaviours.values():
-            if all(behaviour is not other for other in unique):
-                unique.append(behaviour)
-        return unique
+        """The current round's behaviour objects, each once, autonomous first."""
+        return self.current.unique_behaviours() if self.current else []
 
 
 class CleanupRescue(composer.Task):
@@ -74,6 +92,9 @@ class CleanupRescue(composer.Task):
     make_behaviours: (scene, physics, {robot name: action}, joint) -> {robot name: behaviour}; default
         `start_behaviours` (the behaviours of `sitrobot.sim.behaviours`).
     stdin, stdout: where the prompt operator reads and writes (default standard input / error).
+    chooser: both robots' decider at each round (`sitrobot.interaction.choosers`); default the config's
+        strategy and operator (an operator that draws at random then needs `operator_seed`).
+    operator_seed: the seed of the default chooser's operator.
     """
 
     def __init__(
@@ -85,8 +106,14 @@ class CleanupRescue(composer.Task):
         stdin: TextIO | None = None,
         stdout: TextIO | None = None,
         control_timestep: float = CONTROL_TIMESTEP_S,
+        chooser: Chooser | None = None,
+        operator_seed: np.random.SeedSequence | None = None,
     ):
         self.config = config
+        self._chooser_given = chooser
+        self._operator_seed = operator_seed
+        self.chooser: Chooser | None = None  # made afresh for each episode unless given
+        self._step_reward = 0.0
         self.counts = {"victim": int(victims), "hazard": int(hazards)}
         weight = "heavy" if config.condition == "dependent" else "light"
         self.scene: Scene = build_scene({f"victim_{weight}": victims, f"hazard_{weight}": hazards})
@@ -133,38 +160,100 @@ class CleanupRescue(composer.Task):
         return specs.BoundedArray(shape=(0,), dtype=np.float64, minimum=(), maximum=(), name="none")
 
     def initialize_episode(self, physics, random_state):
-        state = EpisodeState()
-        state.clearance_m = self._spawn(physics, random_state)
-        state.perceived = perceive(physics, self.scene, self.config.perception)
-        state.choice = choose(
-            self.config.condition, state.perceived["victim"], state.perceived["hazard"], self.config.strategy,
-            self.config.operator, self.config.convention, stdin=self._stdin, stdout=self._stdout,
+        self.episode = EpisodeState()
+        self.episode.clearance_m = self._spawn(physics, random_state)
+        self.chooser = self._chooser_given or make_chooser(
+            self.config.strategy, self.config.operator, self.config.convention, seed=self._operator_seed,
+            stdin=self._stdin, stdout=self._stdout,
         )
-        actions = {ROBOT: state.choice.robot_action, OPERATOR: state.choice.operator_action}
-        joint = self.config.condition == "dependent" and actions[ROBOT] == actions[OPERATOR]
-        make = self._make_behaviours or start_behaviours
-        state.behaviours = make(self.scene, physics, actions, joint)
-        self.episode = state
+        self._step_reward = 0.0
+        self._begin_round(physics)
 
     def before_step(self, physics, action, random_state):
         del action, random_state
+        self._step_reward = 0.0
         for behaviour in self.episode.unique_behaviours():
             behaviour.step(physics)  # a done behaviour holds its robot still
 
+    def after_step(self, physics, random_state):
+        """End the round when both robots are done (or time is up) and begin the next one if allowed."""
+        del random_state
+        current = self.episode.current
+        if current is None or current.record is not None or current.chosen is None:
+            return
+        over, cut = current.done, physics.data.time >= self.config.trial_time_limit_s
+        if not (over or cut):
+            return
+        self._end_round(physics)
+        if not cut:
+            self._begin_round(physics)
+        elif over and len(self.episode.rounds) >= self.config.rounds:
+            self.episode.ended = ENDED_ROUNDS  # the last round ended just in time: a true end
+        else:
+            self.episode.ended = ENDED_TIME  # a truncation: rounds remained, or a robot was still busy
+
     def should_terminate_episode(self, physics):
         del physics
-        return bool(self.episode.behaviours) and all(b.done for b in self.episode.behaviours.values())
-
-    def _last_step(self, physics) -> bool:
-        """Whether this control step ends the episode (both done, or the config's time limit)."""
-        return self.should_terminate_episode(physics) or physics.data.time >= self.config.time_limit_s
+        return bool(self.episode.ended) and self.episode.ended != ENDED_TIME
 
     def get_reward(self, physics):
-        """The autonomous robot's outcome, given once, at the episode's last step; 0 before."""
-        return float(self.outcomes(physics)[ROBOT]) if self._last_step(physics) else 0.0
+        """The autonomous robot's outcome of the round that ended at this step; 0 at other steps."""
+        del physics
+        return self._step_reward
 
     def get_discount(self, physics):
         return 0.0 if self.should_terminate_episode(physics) else 1.0  # a time limit is a truncation
+
+    # -- the rounds ----------------------------------------------------------------------------
+    @property
+    def awaiting(self) -> RoundView | None:
+        """The decision point waiting for an outside chooser's actions (None when none is)."""
+        current = self.episode.current
+        if current is None or current.chosen is not None or self.episode.ended:
+            return None
+        return current.view
+
+    def resume(self, physics) -> None:
+        """Ask the chooser again at the waiting decision point (after an outside agent submitted)."""
+        if self.awaiting is None:
+            raise SitrobotError("no round is waiting for a decision")
+        self._choose(physics)
+
+    def _begin_round(self, physics) -> None:
+        """Perceive the disaster area and let both robots choose (or end the rounds: limit, empty area)."""
+        rounds = self.episode.rounds
+        if len(rounds) >= self.config.rounds:
+            self.episode.ended = ENDED_ROUNDS
+            return
+        perceived = perceive(physics, self.scene, self.config.perception)
+        if rounds and area_empty(perceived):
+            self.episode.ended = ENDED_EMPTY
+            return
+        number = len(rounds) + 1
+        view = round_view(number, self.config.condition, perceived["victim"], perceived["hazard"],
+                          self.config.convention, history(rounds))
+        rounds.append(RoundState(number, float(physics.data.time), perceived, self.delivered(physics), view))
+        self._choose(physics)
+
+    def _choose(self, physics) -> None:
+        current = self.episode.current
+        chosen = self.chooser.choose(current.view)
+        if chosen is None:
+            return  # an outside agent chooses: `awaiting` until `resume`
+        current.chosen = chosen
+        choice = chosen.choice
+        actions = {ROBOT: choice.robot_action, OPERATOR: choice.operator_action}
+        joint = self.config.condition == "dependent" and actions[ROBOT] == actions[OPERATOR]
+        make = self._make_behaviours or start_behaviours
+        current.behaviours = make(self.scene, physics, actions, joint)
+
+    def _end_round(self, physics) -> None:
+        """Freeze the current round's record (outcomes from where its objects lie now)."""
+        from sitrobot.interaction.record import round_record
+
+        current = self.episode.current
+        current.record = round_record(self, physics, current)
+        self._step_reward = float(current.record["outcome"]["robot"])
 
     # -- the interaction -----------------------------------------------------------------------
     def _spawn(self, physics, random_state) -> float:
@@ -186,37 +275,43 @@ class CleanupRescue(composer.Task):
             for c in ("victim", "hazard")
         }
 
-    def target(self, name: str) -> Prop | None:
-        """The prop robot `name`'s behaviour went for (None before it located one, or if none was left)."""
-        behaviour = self.episode.behaviours.get(name)
+    def target(self, name: str, state: RoundState | None = None) -> Prop | None:
+        """The prop robot `name`'s behaviour went for in round `state` (default the current one); None
+        before it located one, or if none was left."""
+        state = state or self.episode.current
+        behaviour = state.behaviours.get(name) if state else None
         object_name = getattr(behaviour, "object_name", None)
         return next((p for p in self.scene.props if prop_name(p) == object_name), None)
 
-    def arrived(self, physics, name: str) -> bool:
-        """Whether the object robot `name` went for lies in its category's goal zone now."""
-        target = self.target(name)
+    def arrived(self, physics, name: str, state: RoundState | None = None) -> bool:
+        """Whether the object robot `name` went for (in round `state`) lies in its goal zone now."""
+        target = self.target(name, state)
         return target is not None and zone_of(target.position(physics)) == GOAL_ZONE[target.category]
 
-    def outcomes(self, physics) -> dict[str, float]:
-        """Each robot's outcome: the realised cell if its object arrived in the right zone, else 0."""
-        choice = self.episode.choice
+    def outcomes(self, physics, state: RoundState | None = None) -> dict[str, float]:
+        """Each robot's outcome of round `state` (default the current one): the realised cell if its
+        object arrived in the right zone, else 0."""
+        state = state or self.episode.current
+        choice = state.choice if state else None
         if choice is None:
             return {ROBOT: 0.0, OPERATOR: 0.0}
         robot_cell, operator_cell = choice.cell()
         return {
-            ROBOT: robot_cell if self.arrived(physics, ROBOT) else 0.0,
-            OPERATOR: operator_cell if self.arrived(physics, OPERATOR) else 0.0,
+            ROBOT: robot_cell if self.arrived(physics, ROBOT, state) else 0.0,
+            OPERATOR: operator_cell if self.arrived(physics, OPERATOR, state) else 0.0,
         }
 
-    def failures(self) -> dict[str, str]:
-        """Each robot's behaviour failure reason ("" when none); a behaviour still running when the
-        episode ended was cut off by the time limit."""
+    def failures(self, state: RoundState | None = None) -> dict[str, str]:
+        """Each robot's behaviour failure reason in round `state` ("" when none); a behaviour still
+        running when the episode ended was cut off by the time limit."""
+        state = state or self.episode.current
         out = {}
         for key, name in (("robot", ROBOT), ("operator", OPERATOR)):
-            behaviour = self.episode.behaviours.get(name)
+            behaviour = state.behaviours.get(name) if state else None
             reason = "" if behaviour is None else str(getattr(behaviour, "failure_reason", "") or "")
             if behaviour is not None and not reason and not behaviour.done:
-                reason = f"time limit ({self.config.time_limit_s:g} s) reached in state {behaviour.state!r}"
+                limit = self.config.trial_time_limit_s
+                reason = f"time limit ({limit:g} s) reached in state {behaviour.state!r}"
             out[key] = reason
         return out
 

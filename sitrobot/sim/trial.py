@@ -8,7 +8,6 @@ trial (composer environments cannot be pickled).
 
 from __future__ import annotations
 
-import math
 import time
 from typing import Any, TextIO
 
@@ -17,7 +16,7 @@ import numpy as np
 from sitrobot.sim.trial_config import TrialConfig
 
 # Children of the trial's SeedSequence, by purpose (never reorder: results depend on them).
-_COUNTS, _SCENE = 0, 1
+_COUNTS, _SCENE, _OPERATOR = 0, 1, 2
 
 
 def child_seed(seed: np.random.SeedSequence, index: int) -> np.random.SeedSequence:
@@ -38,16 +37,23 @@ def make_environment(
     seed: np.random.SeedSequence,
     stdin: TextIO | None = None,
     stdout: TextIO | None = None,
+    chooser=None,
 ):
-    """The composer Environment of one trial (and its task): counts and placements from `seed`."""
+    """The composer Environment of one trial (and its task): counts and placements from `seed`.
+
+    chooser: both robots' decider (`sitrobot.interaction.choosers`); default the config's strategy and
+        operator, the operator seeded by a child of `seed`.
+    """
     from sitrobot.sim.environment import Environment
     from sitrobot.sim.task import CleanupRescue
 
     victims, hazards = draw_counts(config, seed)
-    task = CleanupRescue(config, victims, hazards, stdin=stdin, stdout=stdout)
+    task = CleanupRescue(config, victims, hazards, stdin=stdin, stdout=stdout, chooser=chooser,
+                         operator_seed=child_seed(seed, _OPERATOR))
     random_state = np.random.RandomState(child_seed(seed, _SCENE).generate_state(4))
     env = Environment(
-        task, time_limit=config.time_limit_s, random_state=random_state, strip_singleton_obs_buffer_dim=True,
+        task, time_limit=config.trial_time_limit_s, random_state=random_state,
+        strip_singleton_obs_buffer_dim=True,
         raise_exception_on_physics_error=True, recompile_mjcf_every_episode=False,
     )
     return env, task
@@ -92,15 +98,14 @@ def run_trial(
 
 
 def trial_result(config: TrialConfig, seed: np.random.SeedSequence, task, physics) -> dict[str, Any]:
-    """The JSON result of a finished (or stopped) episode."""
-    from sitrobot.sim.task import OPERATOR, ROBOT
+    """The JSON result of a finished (or stopped) episode: round 1 at the top level, as the paper's
+    single interaction, and every round in `rounds` (`sitrobot.interaction.record`)."""
+    from sitrobot.interaction.record import FIRST_ROUND_KEYS, lists_rounds, round_record, totals
 
     episode = task.episode
-    choice = episode.choice
-    decision = choice.decision if choice is not None else None
-    outcomes = task.outcomes(physics)
-    behaviours = episode.behaviours
-    return {
+    records = [state.record or round_record(task, physics, state) for state in episode.rounds]
+    first = records[0] if records else round_record(task, physics, _no_round())
+    result = {
         "condition": config.condition,
         "strategy": config.strategy,
         "operator_strategy": config.operator,
@@ -110,57 +115,19 @@ def trial_result(config: TrialConfig, seed: np.random.SeedSequence, task, physic
         "victims": task.counts["victim"],
         "hazards": task.counts["hazard"],
         "spawn_clearance_m": episode.clearance_m,
-        "perceived": {"victims": episode.perceived.get("victim"), "hazards": episode.perceived.get("hazard")},
-        "matrices": {
-            "figure1": choice.matrix.to_dict() if choice else None,
-            "effective": decision.effective.tolist() if decision is not None else None,
-        },
-        "location_tuple": decision.location.to_dict() if decision is not None else None,
-        "location": decision.area if decision is not None else None,
-        "transformation": decision.transformation if decision is not None else None,
-        "robot_action": choice.robot_action if choice else None,
-        "operator_action": choice.operator_action if choice else None,
-        "joint_carry": bool(
-            config.condition == "dependent" and choice and choice.robot_action == choice.operator_action
-        ),
-        "targets": {
-            "robot": _name(task.target(ROBOT)),
-            "operator": _name(task.target(OPERATOR)),
-        },
-        "delivered": task.delivered(physics),
-        "arrived": {"robot": task.arrived(physics, ROBOT), "operator": task.arrived(physics, OPERATOR)},
-        "outcome": {"robot": outcomes[ROBOT], "operator": outcomes[OPERATOR]},
-        "failures": task.failures(),
-        "behaviours": {
-            "robot": _summary(behaviours.get(ROBOT)),
-            "operator": _summary(behaviours.get(OPERATOR)),
-        },
+        **{key: first[key] for key in FIRST_ROUND_KEYS},
         "sim_time_s": float(physics.data.time),
     }
+    if lists_rounds(config):
+        result.update(rounds=records, totals=totals(records), ended=episode.ended or "stopped")
+    return result
 
 
-def _name(prop) -> str | None:
-    from sitrobot.sim.task import prop_name
+def _no_round():
+    """An empty round, for a result of an episode stopped before its first decision."""
+    from sitrobot.interaction.rounds import RoundState
 
-    return None if prop is None else prop_name(prop)
-
-
-def _summary(behaviour) -> dict[str, Any] | None:
-    """The behaviour's own JSON summary (object, success, failure, attempts, slip, transitions)."""
-    if behaviour is None or not hasattr(behaviour, "summary"):
-        return None
-    return _strict_json(behaviour.summary())
-
-
-def _strict_json(value: Any) -> Any:
-    """`value` with NaN and infinities as None (strict JSON has no NaN; e.g. an unfinished time)."""
-    if isinstance(value, float):
-        return value if math.isfinite(value) else None
-    if isinstance(value, dict):
-        return {k: _strict_json(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_strict_json(v) for v in value]
-    return value
+    return RoundState(0, 0.0, {}, {}, None)
 
 
 def _capture(recorder, physics, task) -> None:
@@ -179,20 +146,30 @@ def overlay_text(task, physics) -> dict[str, str]:
         "V, H": f"{task.counts['victim']}, {task.counts['hazard']}",
         "t": f"{physics.data.time:5.1f} s",
     }
+    current = episode.current
+    if task.config.rounds > 1 and current is not None:
+        left = f"{current.perceived['victim']}, {current.perceived['hazard']}"
+        lines["round"] = f"{current.number} of {task.config.rounds} (V, H left: {left})"
     choice = episode.choice
     if choice is not None:
-        location = choice.decision.location
-        alpha = getattr(location, "alpha_robot", None)
-        beta = getattr(location, "beta", None)
-        lines["alpha_R, beta"] = f"{_fmt(alpha)}, {_fmt(beta)}"
-        lines["area"] = str(choice.decision.area)
-        lines["transformation"] = str(choice.decision.transformation)
+        if choice.decision is not None:  # an outside agent's choice has no analysis
+            location = choice.decision.location
+            alpha = getattr(location, "alpha_robot", None)
+            beta = getattr(location, "beta", None)
+            lines["alpha_R, beta"] = f"{_fmt(alpha)}, {_fmt(beta)}"
+            lines["area"] = str(choice.decision.area)
+            lines["transformation"] = str(choice.decision.transformation)
         roles = (("robot", ROBOT, choice.robot_action), ("operator", OPERATOR, choice.operator_action))
         for key, name, action in roles:
             state = getattr(episode.behaviours.get(name), "state", "")
             lines[key] = f"{action} ({state})"
         outcomes = task.outcomes(physics)
         lines["outcomes"] = f"robot {outcomes[ROBOT]:g}, operator {outcomes[OPERATOR]:g}"
+        if task.config.rounds > 1:
+            earlier = [r.record["outcome"] for r in episode.rounds[:-1] if r.record is not None]
+            robot = outcomes[ROBOT] + sum(o["robot"] for o in earlier)
+            operator = outcomes[OPERATOR] + sum(o["operator"] for o in earlier)
+            lines["all rounds"] = f"robot {robot:g}, operator {operator:g}"
     return lines
 
 

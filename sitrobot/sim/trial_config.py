@@ -9,7 +9,6 @@ from typing import Any
 from sitrobot.errors import UsageError
 
 CONDITIONS = ("independent", "dependent")
-OPERATORS = ("max_own", "prompt")
 PERCEPTIONS = ("state", "camera")
 ACTIONS = ("cleanup", "rescue")  # index 0, 1 of the Figure 1 matrices
 MAX_PER_KIND = 6  # the paper's range of victims and of hazards: 1..6 each
@@ -36,6 +35,16 @@ def check_time_limit(value: Any, what: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 < value < math.inf:
         raise UsageError(f"{what} must be a positive number of seconds, got {value!r}")
     return float(value)
+
+
+MAX_ROUNDS = 100  # a trial's rounds at most: a round is ~1 min of simulated time, 100 of them hours of CPU
+
+
+def check_rounds(value: Any, what: str) -> int:
+    """A number of rounds: a whole number in 1..MAX_ROUNDS; refuses the rest naming `what`."""
+    if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= MAX_ROUNDS:
+        raise UsageError(f"{what} must be a whole number of rounds within 1..{MAX_ROUNDS}, got {value!r}")
+    return value
 
 
 def check_seed(value: Any, what: str) -> int:
@@ -65,13 +74,19 @@ class TrialConfig:
         robots needed).
     strategy: "situation" (the Figure 5 process chooses the transformation) or the name of a
         transformation applied as a fixed control (e.g. "max_own").
-    operator: "max_own" (the paper's static human strategy) or "prompt" (a person types the
-        teleoperated robot's action on standard input).
+    strategy: also "partner_model" (situation analysis responding to a learned model of the operator;
+        see `sitrobot.interaction.strategies`).
+    operator: the operator type (`sitrobot.interaction.operators`): "max_own" (the paper's static human
+        strategy) or any other of the nine transformations, "random", "switch:A,B,K", or "prompt" (a
+        person types the teleoperated robot's action on standard input).
     victims, hazards: inclusive ranges of how many are spawned (the count is drawn from the seed).
     perception: "state" (counts from the simulator's state) or "camera" (counts from a segmentation
         render of the overhead camera).
-    time_limit_s: simulated time after which the trial ends, in [s].
+    time_limit_s: simulated time allowed per round, in [s]: a trial ends at rounds x time_limit_s at the
+        latest (`trial_time_limit_s`), wherever its robots are.
     convention: the situation module's convention for the robot's control components.
+    rounds: the most rounds of the repeated interaction (1: the paper's single interaction); fewer are
+        played when the disaster area is empty earlier or the time limit comes first.
     """
 
     condition: str = "independent"
@@ -82,21 +97,33 @@ class TrialConfig:
     perception: str = "state"
     time_limit_s: float = 180.0  # a trial takes ~55 s; the limit only stops robots that are stuck
     convention: str = "kelley"
+    rounds: int = 1
 
     def __post_init__(self) -> None:
-        _one_of("condition", self.condition, CONDITIONS)
-        _one_of("operator", self.operator, OPERATORS)
-        _one_of("perception", self.perception, PERCEPTIONS)
-        from sitrobot.situation import TRANSFORMATION_NAMES
+        from sitrobot.interaction.operators import check_operator
+        from sitrobot.interaction.strategies import check_strategy
 
-        _one_of("strategy", self.strategy, ("situation", *TRANSFORMATION_NAMES))
+        _one_of("condition", self.condition, CONDITIONS)
+        check_operator(self.operator)
+        _one_of("perception", self.perception, PERCEPTIONS)
+        check_strategy(self.strategy)
         object.__setattr__(self, "victims", count_range(self.victims, "victims"))
         object.__setattr__(self, "hazards", count_range(self.hazards, "hazards"))
         check_time_limit(self.time_limit_s, "time_limit_s")
+        check_rounds(self.rounds, "rounds")
+
+    @property
+    def trial_time_limit_s(self) -> float:
+        """[s] simulated time after which the trial ends: time_limit_s per round."""
+        return self.time_limit_s * self.rounds
 
     def to_dict(self) -> dict[str, Any]:
         data = asdict(self)
         data["victims"], data["hazards"] = list(self.victims), list(self.hazards)
+        if self.rounds == 1:
+            # a one-round trial is described as it was before rounds existed, so that an experiment's
+            # results folder made then still resumes (its manifest compares these dictionaries)
+            del data["rounds"]
         return data
 
 

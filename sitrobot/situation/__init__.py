@@ -30,6 +30,7 @@ from sitrobot.situation.figure1 import ACTIONS, CONDITIONS, figure1
 from sitrobot.situation.location import LOCATION_FIELDS, Location, LocationArrays, location_arrays
 from sitrobot.situation.mapping import AREA_NAMES, DEFAULT_MAPPING, Mapping
 from sitrobot.situation.matrix import OutcomeMatrix
+from sitrobot.situation.partner import PARTNER_TYPES, PartnerBelief
 from sitrobot.situation.process import Decision, analyze, decide, transform
 from sitrobot.situation.transformations import (
     TRANSFORMATION_NAMES,
@@ -42,10 +43,10 @@ from sitrobot.situation.transformations import (
 
 __all__ = [
     "ACTIONS", "AREA_NAMES", "CONDITIONS", "CONVENTIONS", "DEFAULT_MAPPING", "LOCATION_FIELDS",
-    "TRANSFORMATION_NAMES", "BatchAnalysis", "BatchDecision", "Components2x2", "Convention", "Decision",
-    "Location", "LocationArrays", "Mapping", "Moments", "OutcomeMatrix", "PersonDecomposition", "analyze",
-    "analyze_batch", "components_2x2", "decide", "decide_batch", "decompose", "figure1", "get_convention",
-    "get_transformation", "known_transformations", "location_arrays", "moments_from_components",
-    "moments_general", "partner_actions", "register_transformation", "select_action", "select_actions",
-    "transform",
+    "PARTNER_TYPES", "TRANSFORMATION_NAMES", "BatchAnalysis", "BatchDecision", "Components2x2",
+    "Convention", "Decision", "Location", "LocationArrays", "Mapping", "Moments", "OutcomeMatrix",
+    "PartnerBelief", "PersonDecomposition", "analyze", "analyze_batch", "components_2x2", "decide",
+    "decide_batch", "decompose", "figure1", "get_convention", "get_transformation",
+    "known_transformations", "location_arrays", "moments_from_components", "moments_general",
+    "partner_actions", "register_transformation", "select_action", "select_actions", "transform",
 ]

@@ -47,7 +47,7 @@ def test_unparseable_ranges_are_refused(text):
     [
         ("condition", "bogus", "unknown condition 'bogus'; known: independent, dependent"),
         ("strategy", "bogus", "unknown strategy 'bogus'"),
-        ("operator", "bogus", "unknown operator 'bogus'; known: max_own, prompt"),
+        ("operator", "bogus", "unknown operator 'bogus'; known: max_own, min_own, "),
         ("perception", "bogus", "unknown perception 'bogus'; known: state, camera"),
         ("time_limit_s", 0.0, "time_limit_s must be a positive number of seconds"),
         ("time_limit_s", float("nan"), "time_limit_s must be a positive number of seconds"),

@@ -1,0 +1,85 @@
+"""Robot strategies: fixed transformations, situation analysis and the partner-modelling robot."""
+
+from __future__ import annotations
+
+import doctest
+
+import numpy as np
+import pytest
+
+import sitrobot.interaction.strategies as strategies
+from sitrobot.errors import UsageError
+from sitrobot.interaction import ExternalChooser, make_chooser, make_operator, make_strategy
+from sitrobot.interaction.view import round_view
+from sitrobot.situation import TRANSFORMATION_NAMES, decide
+
+CELLS = [(v, h) for v in range(1, 7) for h in range(1, 7)]
+
+
+def test_the_module_examples_hold():
+    assert doctest.testmod(strategies).failed == 0
+
+
+@pytest.mark.parametrize("name", ("situation", *TRANSFORMATION_NAMES))
+def test_fixed_and_situation_strategies_are_decide(name):
+    robot = make_strategy(name)
+    for v, h in CELLS:
+        view = round_view(1, "dependent", v, h)
+        fixed = None if name == "situation" else name
+        assert robot.decide(view).action_index == decide(view.matrix, transformation=fixed).action_index
+        assert robot.observe(view, "rescue") == {}
+
+
+def _coordination(strategy, operator, rounds=6, trials=100, seed=0):
+    """Rounds per trial in which both robots chose the same action (dependent: only then outcomes)."""
+    rng = np.random.default_rng(seed)
+    matches = 0
+    for _ in range(trials):
+        chooser = make_chooser(strategy, operator)
+        for r in range(1, rounds + 1):
+            v, h = CELLS[rng.integers(len(CELLS))]
+            choice = chooser.choose(round_view(r, "dependent", v, h)).choice
+            matches += choice.robot_action == choice.operator_action
+    return matches / trials
+
+
+def test_partner_model_coordinates_more_with_a_max_own_operator_than_situation_analysis():
+    # Figure 1, dependent: situation analysis presumes a partner maximising the joint outcome, which a
+    # max_own operator is not; the partner model learns what it is
+    assert _coordination("partner_model", "max_own") > _coordination("situation", "max_own") + 0.5
+
+
+def test_partner_model_reports_its_belief_each_round():
+    chooser = make_chooser("partner_model", "max_own")
+    first = chooser.choose(round_view(1, "dependent", 3, 4))
+    assert first.operator_type == "max_own"
+    belief = first.belief
+    assert set(belief) == {"prior", "predicted_operator", "posterior"}
+    assert np.isclose(sum(belief["prior"].values()), 1.0) and len(set(belief["prior"].values())) == 1
+    assert belief["posterior"]["max_own"] > belief["prior"]["max_own"]
+    second = chooser.choose(round_view(2, "dependent", 3, 3))
+    assert second.belief["prior"] == belief["posterior"]  # carried from round to round
+
+
+def test_unknown_strategies_are_refused_naming_the_known_ones():
+    known = "unknown strategy 'bogus'; known: situation, partner_model, max_own"
+    with pytest.raises(UsageError, match=known):
+        make_strategy("bogus")
+
+
+def test_an_external_chooser_waits_for_submitted_actions():
+    chooser = ExternalChooser()
+    view = round_view(1, "independent", 2, 2)
+    assert chooser.choose(view) is None
+    chooser.submit("rescue", "cleanup")
+    choice = chooser.choose(view).choice
+    assert (choice.robot_action, choice.operator_action, choice.decision) == ("rescue", "cleanup", None)
+    assert chooser.choose(view) is None  # one submission, one round
+    scripted = ExternalChooser(make_operator("max_own"))
+    scripted.submit("cleanup")
+    chosen = scripted.choose(view)
+    assert chosen.choice.operator_action == "rescue" and chosen.operator_type == "max_own"
+    with pytest.raises(UsageError, match="unknown robot action 'fly'"):
+        scripted.submit("fly")
+    with pytest.raises(UsageError, match="exactly when no scripted operator"):
+        scripted.submit("cleanup", "rescue")

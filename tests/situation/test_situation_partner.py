@@ -1,0 +1,84 @@
+"""The Bayesian partner-type posterior: one formula for the numerical and the physical partner model."""
+
+from __future__ import annotations
+
+import doctest
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import sitrobot.situation.partner as partner
+from sitrobot.situation import PARTNER_TYPES, OutcomeMatrix, PartnerBelief, figure1, partner_actions
+from sitrobot.situation.partner import action_distribution, normalise, type_predictions, update
+
+cells = st.integers(0, 23)
+matrices = st.tuples(*[cells] * 8).map(
+    lambda c: OutcomeMatrix([[c[0], c[1]], [c[2], c[3]]], [[c[4], c[5]], [c[6], c[7]]]))
+
+
+def test_the_module_examples_hold():
+    assert doctest.testmod(partner).failed == 0
+
+
+@given(st.lists(st.tuples(matrices, st.integers(0, 1)), min_size=1, max_size=6), st.floats(0.001, 0.3))
+@settings(max_examples=60, deadline=None)
+def test_the_posterior_stays_a_distribution_and_favours_types_that_predicted(history, epsilon):
+    belief = PartnerBelief(epsilon=epsilon)
+    for matrix, action in history:
+        predicted = belief.predictions(matrix)
+        before = belief.posterior()
+        p = belief.action_distribution(matrix)
+        assert np.isclose(p.sum(), 1.0) and (p >= 0).all()
+        belief.observe(matrix, action)
+        after = belief.posterior()
+        assert np.isclose(sum(after.values()), 1.0)
+        hits = [t for t, a in zip(PARTNER_TYPES, predicted, strict=True) if a == action]
+        misses = [t for t in PARTNER_TYPES if t not in hits]
+        if hits and misses:  # evidence moves mass from the types that missed to those that predicted
+            assert sum(after[t] for t in hits) > sum(before[t] for t in hits)
+
+
+@given(matrices)
+def test_each_type_predicts_what_partner_actions_gives(matrix):
+    predicted = PartnerBelief().predictions(matrix)
+    for t, action in zip(PARTNER_TYPES, predicted, strict=True):
+        assert action == partner_actions(matrix.robot[None], matrix.human[None], t)[0]
+
+
+def test_a_consistent_max_own_partner_is_learned_on_the_figure1_matrices():
+    # after ten dependent rounds with varied counts, the robot predicts a max_own partner's action in
+    # every one of the 36 situations with probability > 0.9
+    rng = np.random.default_rng(3)
+    belief = PartnerBelief()
+    for _ in range(10):
+        m = figure1("dependent", victims=int(rng.integers(1, 7)), hazards=int(rng.integers(1, 7)))
+        belief.observe(m, int(partner_actions(m.robot[None], m.human[None], "max_own")[0]))
+    for v in range(1, 7):
+        for h in range(1, 7):
+            m = figure1("dependent", victims=v, hazards=h)
+            actual = int(partner_actions(m.robot[None], m.human[None], "max_own")[0])
+            assert belief.action_distribution(m)[actual] > 0.9, (v, h)
+
+
+def test_the_batched_update_is_the_single_one():
+    rng = np.random.default_rng(0)
+    robot, human = rng.integers(0, 24, (2, 5, 2, 2)).astype(float)
+    actual = rng.integers(0, 2, 5)
+    predicted = type_predictions(robot, human)
+    log_post = update(np.zeros((5, len(PARTNER_TYPES))), predicted, actual, 2, 0.05)
+    p_col = action_distribution(normalise(log_post), predicted, 2)
+    for k in range(5):
+        belief = PartnerBelief(epsilon=0.05)
+        m = OutcomeMatrix(robot[k], human[k])
+        belief.observe(m, int(actual[k]))
+        assert np.allclose(list(belief.posterior().values()), normalise(log_post)[k])
+        assert np.allclose(belief.action_distribution(m), p_col[k])
+
+
+def test_epsilon_must_be_a_probability():
+    import pytest
+
+    for bad in (0.0, 1.0, -0.1):
+        with pytest.raises(ValueError, match="epsilon must lie strictly between 0 and 1"):
+            PartnerBelief(epsilon=bad)
