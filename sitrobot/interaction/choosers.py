@@ -23,7 +23,8 @@ from sitrobot.situation import ACTIONS
 class RoundChoice:
     """What both robots chose in one round and why.
 
-    choice: a `sitrobot.sim.choice.Choice` (matrix, the robot's Decision or None, both actions).
+    choice: a `sitrobot.tasks.cleanup_rescue.choice.Choice` (matrix, the robot's Decision or None,
+        both actions).
     operator_type: the transformation the operator acted by in this round (None: random, a person, an
         outside agent).
     belief: what a learning strategy knew before and after the round (prior, predicted operator
@@ -40,7 +41,7 @@ class Chooser(Protocol):
 
 
 def _choice(view: RoundView, decision, robot_action: str, operator_action: str):
-    from sitrobot.sim.choice import Choice
+    from sitrobot.tasks.cleanup_rescue.choice import Choice
 
     return Choice(view.matrix, decision, robot_action, operator_action)
 

@@ -186,7 +186,7 @@ class SwitchOperator:
 
 
 class PromptOperator:
-    """A person: types the action at a prompt (sitrobot.sim.choice.prompt_operator) each round."""
+    """A person: types the action at a prompt each round (`choice.prompt_operator` of the task)."""
 
     spec = "prompt"
 
@@ -194,7 +194,7 @@ class PromptOperator:
         self._stdin, self._stdout = stdin, stdout
 
     def act(self, view: RoundView) -> str:
-        from sitrobot.sim.choice import prompt_operator
+        from sitrobot.tasks.cleanup_rescue.choice import prompt_operator
 
         stdout = self._stdout or sys.stderr
         if view.round > 1:

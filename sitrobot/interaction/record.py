@@ -21,7 +21,7 @@ FIRST_ROUND_KEYS = (
 
 def round_record(task, physics, state) -> dict[str, Any]:
     """The JSON of round `state` of `task` (a `CleanupRescue`), its outcomes as the objects lie now."""
-    from sitrobot.sim.task import OPERATOR, ROBOT
+    from sitrobot.tasks.cleanup_rescue.task import OPERATOR, ROBOT
 
     config = task.config
     chosen = state.chosen
@@ -92,7 +92,7 @@ def trial_rounds(result: dict[str, Any]) -> list[dict[str, Any]]:
 
 
 def _name(prop) -> str | None:
-    from sitrobot.sim.task import prop_name
+    from sitrobot.tasks.cleanup_rescue.task import prop_name
 
     return None if prop is None else prop_name(prop)
 

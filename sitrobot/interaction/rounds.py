@@ -42,7 +42,7 @@ class RoundState:
 
     @property
     def choice(self):
-        """The round's `sitrobot.sim.choice.Choice`, or None before both robots chose."""
+        """The round's `sitrobot.tasks.cleanup_rescue.choice.Choice`, or None before both robots chose."""
         return None if self.chosen is None else self.chosen.choice
 
     @property

@@ -1,0 +1,177 @@
+"""`run_trial`: one physical cleanup-and-rescue interaction, from a config and a seed to a JSON result.
+
+The seed fixes everything random in the trial through two children of its SeedSequence: child 0 draws
+how many victims and hazards are spawned (within the config's ranges), child 1 seeds the environment's
+random_state (where they are placed). The environment is built here, inside whatever process runs the
+trial (composer environments cannot be pickled).
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any, TextIO
+
+import numpy as np
+
+from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig
+
+# Children of the trial's SeedSequence, by purpose (never reorder: results depend on them).
+_COUNTS, _SCENE, _OPERATOR = 0, 1, 2
+
+
+def child_seed(seed: np.random.SeedSequence, index: int) -> np.random.SeedSequence:
+    """The index-th child of `seed`, without advancing `seed`'s spawn counter (spawn() would)."""
+    return np.random.SeedSequence(seed.entropy, spawn_key=(*seed.spawn_key, index), pool_size=seed.pool_size)
+
+
+def draw_counts(config: TrialConfig, seed: np.random.SeedSequence) -> tuple[int, int]:
+    """(victims, hazards) for this trial, uniform within the config's inclusive ranges."""
+    rng = np.random.default_rng(child_seed(seed, _COUNTS))
+    victims = int(rng.integers(config.victims[0], config.victims[1] + 1))
+    hazards = int(rng.integers(config.hazards[0], config.hazards[1] + 1))
+    return victims, hazards
+
+
+def make_environment(
+    config: TrialConfig,
+    seed: np.random.SeedSequence,
+    stdin: TextIO | None = None,
+    stdout: TextIO | None = None,
+    chooser=None,
+):
+    """The composer Environment of one trial (and its task): counts and placements from `seed`.
+
+    chooser: both robots' decider (`sitrobot.interaction.choosers`); default the config's strategy and
+        operator, the operator seeded by a child of `seed`.
+    """
+    from sitrobot.tasks.cleanup_rescue.task import CleanupRescue
+    from sitrobot.tasks.environment import Environment
+
+    victims, hazards = draw_counts(config, seed)
+    task = CleanupRescue(config, victims, hazards, stdin=stdin, stdout=stdout, chooser=chooser,
+                         operator_seed=child_seed(seed, _OPERATOR))
+    random_state = np.random.RandomState(child_seed(seed, _SCENE).generate_state(4))
+    env = Environment(
+        task, time_limit=config.trial_time_limit_s, random_state=random_state,
+        strip_singleton_obs_buffer_dim=True,
+        raise_exception_on_physics_error=True, recompile_mjcf_every_episode=False,
+    )
+    return env, task
+
+
+def run_trial(
+    config: TrialConfig,
+    seed: np.random.SeedSequence | int,
+    recorder=None,
+    *,
+    stdin: TextIO | None = None,
+    stdout: TextIO | None = None,
+) -> dict[str, Any]:
+    """Run one interaction and return the result of `sitrobot trial` (JSON-serialisable).
+
+    recorder: a `sitrobot.render.video.VideoRecorder` (or anything with ``capture(physics, overlay)``),
+        called once per control step.
+    stdin, stdout: the prompt operator's input and output (default standard input / error).
+    A physically failed trial (an unstable simulation) returns ``status = "failed"`` and its reason.
+    """
+    from dm_control.rl.control import PhysicsError
+
+    if not isinstance(seed, np.random.SeedSequence):
+        seed = np.random.SeedSequence(int(seed))
+    start = time.perf_counter()
+    env, task = make_environment(config, seed, stdin=stdin, stdout=stdout)
+    status, reason = "ok", ""
+    try:
+        timestep = env.reset()
+        _capture(recorder, env.physics, task)
+        while not timestep.last():
+            timestep = env.step(np.zeros(0))
+            _capture(recorder, env.physics, task)
+    except PhysicsError as error:
+        status, reason = "failed", f"unstable simulation: {error}"
+    physics = env.physics
+    result = trial_result(config, seed, task, physics)
+    result.update(status=status, wall_time_s=time.perf_counter() - start)
+    if reason:
+        result["reason"] = reason
+    return result
+
+
+def trial_result(config: TrialConfig, seed: np.random.SeedSequence, task, physics) -> dict[str, Any]:
+    """The JSON result of a finished (or stopped) episode: round 1 at the top level, as the paper's
+    single interaction, and every round in `rounds` (`sitrobot.interaction.record`)."""
+    from sitrobot.interaction.record import FIRST_ROUND_KEYS, lists_rounds, round_record, totals
+
+    episode = task.episode
+    records = [state.record or round_record(task, physics, state) for state in episode.rounds]
+    first = records[0] if records else round_record(task, physics, _no_round())
+    result = {
+        "condition": config.condition,
+        "strategy": config.strategy,
+        "operator_strategy": config.operator,
+        "perception": config.perception,
+        "seed": int(seed.entropy) if not seed.spawn_key else {"entropy": int(seed.entropy),
+                                                                 "spawn_key": list(seed.spawn_key)},
+        "victims": task.counts["victim"],
+        "hazards": task.counts["hazard"],
+        "spawn_clearance_m": episode.clearance_m,
+        **{key: first[key] for key in FIRST_ROUND_KEYS},
+        "sim_time_s": float(physics.data.time),
+    }
+    if lists_rounds(config):
+        result.update(rounds=records, totals=totals(records), ended=episode.ended or "stopped")
+    return result
+
+
+def _no_round():
+    """An empty round, for a result of an episode stopped before its first decision."""
+    from sitrobot.interaction.rounds import RoundState
+
+    return RoundState(0, 0.0, {}, {}, None)
+
+
+def _capture(recorder, physics, task) -> None:
+    if recorder is None:
+        return
+    recorder.capture(physics, overlay_text(task, physics))
+
+
+def overlay_text(task, physics) -> dict[str, str]:
+    """The heads-up lines of a trial video: situation, choices, behaviour states, outcomes so far."""
+    from sitrobot.tasks.cleanup_rescue.task import OPERATOR, ROBOT
+
+    episode = task.episode
+    lines = {
+        "condition": task.config.condition,
+        "V, H": f"{task.counts['victim']}, {task.counts['hazard']}",
+        "t": f"{physics.data.time:5.1f} s",
+    }
+    current = episode.current
+    if task.config.rounds > 1 and current is not None:
+        left = f"{current.perceived['victim']}, {current.perceived['hazard']}"
+        lines["round"] = f"{current.number} of {task.config.rounds} (V, H left: {left})"
+    choice = episode.choice
+    if choice is not None:
+        if choice.decision is not None:  # an outside agent's choice has no analysis
+            location = choice.decision.location
+            alpha = getattr(location, "alpha_robot", None)
+            beta = getattr(location, "beta", None)
+            lines["alpha_R, beta"] = f"{_fmt(alpha)}, {_fmt(beta)}"
+            lines["area"] = str(choice.decision.area)
+            lines["transformation"] = str(choice.decision.transformation)
+        roles = (("robot", ROBOT, choice.robot_action), ("operator", OPERATOR, choice.operator_action))
+        for key, name, action in roles:
+            state = getattr(episode.behaviours.get(name), "state", "")
+            lines[key] = f"{action} ({state})"
+        outcomes = task.outcomes(physics)
+        lines["outcomes"] = f"robot {outcomes[ROBOT]:g}, operator {outcomes[OPERATOR]:g}"
+        if task.config.rounds > 1:
+            earlier = [r.record["outcome"] for r in episode.rounds[:-1] if r.record is not None]
+            robot = outcomes[ROBOT] + sum(o["robot"] for o in earlier)
+            operator = outcomes[OPERATOR] + sum(o["operator"] for o in earlier)
+            lines["all rounds"] = f"robot {robot:g}, operator {operator:g}"
+    return lines
+
+
+def _fmt(value) -> str:
+    return "undefined" if value is None else f"{float(value):.2f}"
