@@ -35,6 +35,8 @@ EXPERIMENTS: dict[str, tuple[str, str]] = {
     "table3": ("sitrobot.commands.experiment_table3", "Table 3: mean outcome per transformation and area"),
     "space": ("sitrobot.commands.experiment_space", "Figure 9: situation analysis vs controls, whole space"),
     "mapping": ("sitrobot.commands.experiment_mapping", "beyond the paper: finer f, partner-aware robot"),
+    "partners": ("sitrobot.commands.experiment_partners",
+                 "beyond the paper: repeated physical interaction with operator types"),
 }
 
 # `sitrobot bench NAME`: name -> (module, help)

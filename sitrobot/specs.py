@@ -37,6 +37,7 @@ JOB_KINDS: dict[str, str] = {
     "interdependence_space": "sitrobot.experiments.space:run_job",
     "mapping": "sitrobot.experiments.mapping:run_job",
     "cleanup": "sitrobot.experiments.cleanup:run_job",
+    "partners": "sitrobot.experiments.partners:run_job",
     "plugin_soccer": "sitrobot.plugin.soccer_job:run_job",
 }
 

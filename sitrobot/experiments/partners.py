@@ -1,0 +1,177 @@
+"""Beyond the paper: repeated physical interaction with operators of different types.
+
+The paper assumes the partner "consistently selects the max_own transformation" and leaves "the
+exploration of different partner types" to future work. This experiment crosses the autonomous robot's
+strategy (max_own, the paper's situation analysis, and partner_model, which learns the operator's type)
+with the operator's type (transformations, random, a switch of type) and the condition (independent,
+dependent). Every trial is a repeated interaction of up to ``rounds`` rounds in physics
+(`sitrobot.tasks.cleanup_rescue.trial.run_trial`), run, seeded, streamed and resumed by
+`sitrobot.experiments.runner` as Figure 8's trials are; `partners_stats` sums and tests them and
+`partners_plot` draws partners.png and partners_identification.png.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+from sitrobot.errors import UsageError
+from sitrobot.experiments.partners_plot import plot_identification, plot_partners
+from sitrobot.experiments.partners_stats import summarise
+from sitrobot.experiments.runner import plan, run_trials
+from sitrobot.tasks.cleanup_rescue.trial_config import CONDITIONS, TrialConfig, check_rounds
+
+STRATEGIES = ("max_own", "situation", "partner_model")
+OPERATORS = ("max_own", "max_joint", "max_other", "min_risk", "random", "switch:max_own,max_other,4")
+DEFAULT_SEED = 2008
+DEFAULT_TRIALS = 30
+DEFAULT_ROUNDS = 6
+FILES = ("results.jsonl", "summary.json", "partners.png", "partners_identification.png")
+
+
+def cell_name(condition: str, strategy: str, operator: str) -> str:
+    return f"{condition}-{strategy}-{operator}"
+
+
+def partners_cells(strategies=STRATEGIES, operators=OPERATORS, conditions=CONDITIONS,
+                   rounds: int = DEFAULT_ROUNDS, **config: Any) -> dict[str, TrialConfig]:
+    """condition x strategy x operator; ``config`` (victims, hazards, perception, time_limit_s) applies
+    to all. Every name is checked (TrialConfig refuses unknown ones) before any trial runs."""
+    for key in ("condition", "strategy", "operator", "rounds"):
+        if key in config:
+            raise UsageError(f"{key} is set by the partners experiment's own options")
+    for what, names in (("strategies", strategies), ("operators", operators), ("conditions", conditions)):
+        if not names or len(set(names)) != len(names):
+            raise UsageError(f"the partners experiment needs distinct {what}, got {list(names)!r}")
+    from sitrobot.interaction.operators import is_interactive
+
+    for operator in operators:
+        if is_interactive(operator):
+            raise UsageError(f"operator {operator!r} needs a person at the terminal; an experiment "
+                             "runs its trials unattended")
+    check_rounds(rounds, "rounds")
+    return {
+        cell_name(c, s, o): TrialConfig(condition=c, strategy=s, operator=o, rounds=rounds, **config)
+        for c in conditions for o in operators for s in strategies
+    }
+
+
+def timed_trial(config: TrialConfig, seed) -> dict[str, Any]:
+    """`run_trial` with the CPU time the trial took in its worker [s] (``cpu_time_s``), so the cost of a
+    trial-round is known however many jobs share the machine."""
+    import time
+
+    from sitrobot.tasks.cleanup_rescue.trial import run_trial
+
+    start = time.process_time()
+    result = run_trial(config, seed)
+    result["cpu_time_s"] = time.process_time() - start
+    return result
+
+
+def run_experiment(out: Path, *, trials: int = DEFAULT_TRIALS, rounds: int = DEFAULT_ROUNDS,
+                   seed: int = DEFAULT_SEED, jobs: int = 1, scheduler: str | None = None,
+                   progress: bool = True, strategies=STRATEGIES, operators=OPERATORS,
+                   conditions=CONDITIONS, **config: Any) -> dict[str, Any]:
+    """Run (or resume) the experiment into ``out``; write summary.json and the figures; return the summary."""
+    cells = partners_cells(strategies, operators, conditions, rounds, **config)
+    manifest = {"experiment": "partners", "seed": seed,
+                "conditions": {name: cfg.to_dict() for name, cfg in cells.items()}}
+    records = run_trials(timed_trial, plan(cells, trials, seed), out, manifest=manifest, jobs=jobs,
+                         scheduler=scheduler, progress=progress, description="partner trials")
+    summary = {"seed": seed, "trials_per_cell": trials, "rounds": rounds,
+               "strategies": list(strategies), "operators": list(operators), "conditions": list(conditions),
+               **summarise(records, cells, rounds)}
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    plot_partners(summary, out / "partners.png")
+    plot_identification(summary, out / "partners_identification.png")
+    summary["files"] = {name: str(out / name) for name in FILES}
+    return summary
+
+
+def _cell(summary: dict[str, Any], condition: str, strategy: str, operator: str) -> dict[str, Any]:
+    return summary["cells"][cell_name(condition, strategy, operator)]
+
+
+def _mean(stat: dict[str, Any]) -> str:
+    if stat["mean"] is None:
+        return "-"
+    ci = "" if stat["ci95"] is None else f"±{stat['ci95']:.1f}"
+    return f"{stat['mean']:.1f}{ci}"
+
+
+def format_summary(summary: dict[str, Any]) -> str:
+    """Tables for people: per cell the means with 95% half-widths, then the paired comparisons."""
+    lines = [f"partners: {summary['trials_per_cell']} trials per cell, up to {summary['rounds']} rounds; "
+             "means per trial ± 95% half-width"]
+    header = f"{'condition':<12}{'operator':<28}{'strategy':<15}{'victims':>10}{'hazards':>10}" \
+             f"{'net robot':>11}{'net oper.':>11}{'net':>11}{'coord.':>8}{'failed':>7}"
+    lines.append(header)
+    for condition in summary["conditions"]:
+        for operator in summary["operators"]:
+            for strategy in summary["strategies"]:
+                row = _cell(summary, condition, strategy, operator)
+                coordination = "-" if row["coordination"] is None else f"{row['coordination']:.2f}"
+                lines.append(
+                    f"{condition:<12}{operator:<28}{strategy:<15}{_mean(row['victims']):>10}"
+                    f"{_mean(row['hazards']):>10}{_mean(row['net_robot']):>11}{_mean(row['net_operator']):>11}"
+                    f"{_mean(row['net']):>11}{coordination:>8}{row['failed_trials']:>7}"
+                )
+    if summary["paired"]:
+        lines.append("partner_model minus situation, paired by trial: mean ± 95% (paired t p, Wilcoxon p)")
+        for key, comparison in summary["paired"].items():
+            parts = []
+            for metric in ("victims", "net"):
+                entry = comparison[metric]
+                if entry["mean_difference"] is None:
+                    parts.append(f"{metric} -")
+                    continue
+                ci = "" if entry["ci95"] is None else f" ± {entry['ci95']:.1f}"
+                ps = "" if entry["t_p"] is None else f" (p {entry['t_p']:.3f}, {entry['wilcoxon_p']:.3f})"
+                parts.append(f"{metric} {entry['mean_difference']:+.2f}{ci}{ps}")
+            lines.append(f"  {key:<40}{comparison['pairs']:>3} pairs: " + "; ".join(parts))
+    for condition in summary["conditions"]:
+        for operator in summary["operators"]:
+            name = cell_name(condition, "partner_model", operator)
+            ident = summary["cells"].get(name, {}).get("identification")
+            if ident:
+                known = ident["rounds_to_know"]
+                p = ", ".join("-" if v is None else f"{v:.2f}" for v in ident["p_actual_action"])
+                lines.append(f"  knows {condition} {operator} from round {known or 'never'}: "
+                             f"P(actual action) by round {p}")
+    cost = summary.get("cost", {})
+    if cost.get("cpu_s_per_trial_round") is not None:
+        lines.append(f"{cost['trial_rounds']} trial-rounds, {cost['cpu_time_s']:.0f} s of CPU: "
+                     f"{cost['cpu_s_per_trial_round']:.1f} s per trial-round")
+    for name in summary.get("files", {}).values():
+        lines.append(f"wrote {name}")
+    return "\n".join(lines)
+
+
+JOB_PARAMS = {"trials", "rounds", "seed", "strategies", "operators", "conditions", "victims", "hazards",
+              "perception", "time_limit_s", "scheduler"}
+
+
+def run_job(params: dict[str, Any], out: Path, options: Any) -> dict[str, Any]:
+    """The spec job kind "partners" (tasks/partners.toml)."""
+    from sitrobot.specs import check_params
+    from sitrobot.tasks.cleanup_rescue.trial_config import check_seed
+
+    check_params("partners", params, JOB_PARAMS)
+    trials, rounds = params.pop("trials", DEFAULT_TRIALS), params.pop("rounds", DEFAULT_ROUNDS)
+    for what, value in (("trials", trials), ("rounds", rounds)):
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise UsageError(f"job 'partners': {what} must be a whole number, got {value!r}")
+    for what in ("strategies", "operators", "conditions"):
+        if what in params:
+            value = params[what]
+            if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+                raise UsageError(f"job 'partners': {what} must be a list of names, got {value!r}")
+            params[what] = tuple(value)
+    if options.quick:
+        trials, rounds = min(trials, 2), min(rounds, 2)
+    seed = check_seed(params.pop("seed", DEFAULT_SEED), "job 'partners': seed")
+    summary = run_experiment(out, trials=trials, rounds=rounds, seed=seed, jobs=options.jobs,
+                             progress=True, **params)
+    return {**summary, "text": format_summary(summary)}
