@@ -169,8 +169,9 @@ def run_job(params: dict[str, Any], out: Path, options: Any) -> dict[str, Any]:
             if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
                 raise UsageError(f"job 'partners': {what} must be a list of names, got {value!r}")
             params[what] = tuple(value)
-    if options.quick:
-        trials, rounds = min(trials, 2), min(rounds, 2)
+    if options.quick:  # a smoke test: one trial of two rounds per cell, the first two operator types
+        trials, rounds = 1, min(rounds, 2)
+        params["operators"] = tuple(params.get("operators", OPERATORS))[:2]
     seed = check_seed(params.pop("seed", DEFAULT_SEED), "job 'partners': seed")
     summary = run_experiment(out, trials=trials, rounds=rounds, seed=seed, jobs=options.jobs,
                              progress=True, **params)
