@@ -27,6 +27,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "analyze": ("sitrobot.commands.analyze", "situation analysis of one outcome matrix (Figure 5)"),
     "trial": ("sitrobot.commands.trial", "one physical cleanup-and-rescue interaction"),
     "view": ("sitrobot.commands.view", "MuJoCo's interactive viewer on the scene (needs a display)"),
+    "study": ("sitrobot.commands.study", "a participant through a study at the operator's console (web)"),
 }
 
 # `sitrobot experiment NAME`: name -> (module, help)
@@ -46,6 +47,7 @@ BENCHMARKS: dict[str, tuple[str, str]] = {
     "plugin": ("sitrobot.commands.bench_plugin", "steps/s of dm_control soccer with the situation plug-in"),
     "physics": ("sitrobot.commands.bench_physics", "steps/s, drift, drive accuracy of the physics scene"),
     "grasp": ("sitrobot.commands.bench_grasp", "success, slip and sim time of pickups and joint carries"),
+    "console": ("sitrobot.commands.bench_console", "frames/s of the operator's console stream (640x480)"),
 }
 
 

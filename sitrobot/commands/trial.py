@@ -9,11 +9,12 @@ from typing import Any
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--condition", required=True, help="independent | dependent")
+    parser.add_argument("--condition", default="independent",
+                        help="independent | dependent (default independent)")
     parser.add_argument(
-        "--strategy", required=True,
-        help="situation, partner_model (learns the operator's type over the rounds), or a transformation "
-             "as a fixed control (max_own ...)",
+        "--strategy", default="situation",
+        help="situation (default), partner_model (learns the operator's type over the rounds), or a "
+             "transformation as a fixed control (max_own ...)",
     )
     for kind in ("victims", "hazards"):
         parser.add_argument(
@@ -21,10 +22,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         )
     parser.add_argument("--seed", type=int, default=0, help="the trial's seed (default 0)")
     parser.add_argument("--perception", default="state", help="state | camera (default state)")
+    from sitrobot.console.cli_options import add_console_arguments
+    from sitrobot.interaction.operators import operator_help
+
     parser.add_argument(
         "--operator", default="max_own", metavar="TYPE",
-        help="the teleoperated robot's operator: any of the nine transformations (default max_own), "
-             "random, switch:A,B,K (type A, then B from round K), prompt (a person types the action)",
+        help=f"the teleoperated robot's operator (default max_own): {operator_help()}",
     )
     parser.add_argument(
         "--rounds", type=int, default=1, metavar="N",
@@ -37,6 +40,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     from sitrobot.render.cli_options import add_video_arguments
 
     add_video_arguments(parser)  # --video PATH --camera --width --height --fps --quality
+    add_console_arguments(parser)  # --host --port --operator-timeout --speed
 
 
 def config_from_args(args: argparse.Namespace):
@@ -64,18 +68,29 @@ def config_from_args(args: argparse.Namespace):
 
 
 def run(args: argparse.Namespace) -> int:
+    import contextlib
+
     import numpy as np
 
+    from sitrobot.console.cli_options import console_from_args
     from sitrobot.render.cli_options import recorder_from_args
     from sitrobot.tasks.cleanup_rescue.trial import run_trial
 
     config = config_from_args(args)
+    console = console_from_args(args)  # None unless --operator web / web-drive; validates its options
     recorder = recorder_from_args(args)  # None without --video; validates the options first
-    if recorder is None:
-        result = run_trial(config, np.random.SeedSequence(args.seed))
-    else:
-        with recorder:
-            result = run_trial(config, np.random.SeedSequence(args.seed), recorder)
+    with contextlib.ExitStack() as stack:
+        if recorder is not None:
+            stack.enter_context(recorder)
+        operator = None
+        if console is not None:
+            stack.enter_context(console)
+            label = f"{config.condition}-{config.strategy}, seed {args.seed}"
+            operator = console.operator(config.operator, label)
+        result = run_trial(config, np.random.SeedSequence(args.seed), recorder, operator=operator)
+        if console is not None:
+            console.show_result(result, final=True)
+    if recorder is not None:
         result["video"] = recorder.summary()
     if args.json:
         json.dump(result, sys.stdout, indent=2)
@@ -111,6 +126,13 @@ def format_result(result: dict[str, Any]) -> str:
         f"delivered: {result['delivered']['victims']} victims, {result['delivered']['hazards']} hazards",
         f"outcome: robot {result['outcome']['robot']:g}, operator {result['outcome']['operator']:g}",
     ]
+    console = result.get("operator_console")
+    if console:
+        decided = console["decided_by"] or "nobody"
+        latency = console["decision_latency_s"]
+        lines.append(f"operator's console ({console['mode']}): decided by {decided}"
+                     + (f" after {latency:.1f} s" if latency is not None else "")
+                     + f"; {len(result['operator_inputs'])} inputs recorded")
     for who, reason in result["failures"].items():
         if reason:
             lines.append(f"failure ({who}): {reason}")

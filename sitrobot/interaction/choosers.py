@@ -61,10 +61,12 @@ class StrategyChooser:
 
 
 def make_chooser(strategy: str, operator: str, convention: str = "kelley",
-                 seed: np.random.SeedSequence | None = None, stdin=None, stdout=None) -> StrategyChooser:
-    """The chooser of a trial: strategy and operator by name, the operator's seed a child of the trial's."""
+                 seed: np.random.SeedSequence | None = None, stdin=None, stdout=None,
+                 ask=None) -> StrategyChooser:
+    """The chooser of a trial: strategy and operator by name, the operator's seed a child of the trial's,
+    `ask` the operator's console (for the web operators)."""
     return StrategyChooser(make_strategy(strategy, convention),
-                           make_operator(operator, OperatorContext(seed, stdin, stdout)))
+                           make_operator(operator, OperatorContext(seed, stdin, stdout, ask)))
 
 
 class ExternalChooser:

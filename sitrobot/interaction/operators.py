@@ -6,10 +6,12 @@
     random                 cleanup or rescue with probability 1/2 each round (seeded by the trial)
     switch:A,B,K           type A (a transformation or random) up to round K - 1, type B from round K
     prompt                 a person types the action on standard input each round
+    web, web-drive         a person answers at the operator's console (sitrobot.console), through the
+                           context's `ask`; no answer in time means max_own
 
-Another front end (a browser, a game pad) adds its own kind with `register_operator`: a kind checks its
-argument without building anything (so configurations can be validated when they are made, in any
-process) and builds the operator inside the process that runs the trial.
+Another front end (a game pad...) adds its own kind with `register_operator`: a kind checks its argument
+without building anything (so configurations can be validated when they are made, in any process) and
+builds the operator inside the process that runs the trial.
 
     >>> from sitrobot.interaction.view import round_view
     >>> operator = make_operator("switch:max_own,max_other,2")
@@ -54,11 +56,13 @@ class OperatorContext:
 
     seed: the operator's own seed (a child of the trial's), for operators that draw at random.
     stdin, stdout: where an interactive operator reads and writes (default standard input / error).
+    ask: the operator's console, ``ask(matrix, situation) -> action or None`` (None: no answer in time).
     """
 
     seed: np.random.SeedSequence | None = None
     stdin: TextIO | None = None
     stdout: TextIO | None = None
+    ask: Callable[..., str | None] | None = None
 
 
 @dataclass(frozen=True)
@@ -205,6 +209,24 @@ class PromptOperator:
         return None
 
 
+class ConsoleOperator:
+    """A person at the operator's console: asked each round; no answer in time means max_own."""
+
+    def __init__(self, spec: str, ask: Callable[..., str | None] | None):
+        if ask is None:
+            raise UsageError(f"operator {spec!r} needs the operator's console (sitrobot trial, "
+                             "experiment cleanup and study start one)")
+        self.spec, self._ask = spec, ask
+        self._fallback = TransformationOperator("max_own")
+
+    def act(self, view: RoundView) -> str:
+        situation = {"condition": view.condition, "victims": view.victims, "hazards": view.hazards}
+        return self._ask(view.matrix, situation) or self._fallback.act(view)
+
+    def type_at(self, round: int) -> str | None:
+        return None
+
+
 def _no_argument(name: str) -> Callable[[str | None], None]:
     def check(argument: str | None) -> None:
         if argument is not None:
@@ -269,3 +291,10 @@ register_operator(OperatorKind(
     "prompt", "a person types the action on standard input", _no_argument("prompt"),
     lambda argument, context: PromptOperator(context.stdin, context.stdout), interactive=True,
 ))
+_CONSOLE_KINDS = {"web": "a person chooses at the operator's console page",
+                  "web-drive": "a person chooses and drives the robot from the console page"}
+for _name, _summary in _CONSOLE_KINDS.items():
+    register_operator(OperatorKind(
+        _name, _summary, _no_argument(_name),
+        lambda argument, context, name=_name: ConsoleOperator(name, context.ask), interactive=True,
+    ))

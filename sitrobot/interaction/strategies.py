@@ -52,6 +52,11 @@ class Strategy(Protocol):
         ...
 
 
+# Equally good robot actions go to the one best against the operator's predicted max_own action
+# (sitrobot.situation.ties), as in the physical trials.
+TIE = "partner"
+
+
 class TransformationStrategy:
     """A fixed transformation (`name`), or the Figure 5 process when `name` is "situation"."""
 
@@ -60,7 +65,7 @@ class TransformationStrategy:
 
     def decide(self, view: RoundView) -> Decision:
         fixed = None if self.name == "situation" else self.name
-        return decide(view.matrix, convention=view.convention, transformation=fixed)
+        return decide(view.matrix, convention=view.convention, transformation=fixed, tie=TIE)
 
     def observe(self, view: RoundView, operator_action: str) -> dict[str, Any]:
         return {}
@@ -78,7 +83,7 @@ class PartnerModelStrategy:
 
     def decide(self, view: RoundView) -> Decision:
         self.belief.convention = view.convention
-        decision = decide(view.matrix, convention=view.convention)
+        decision = decide(view.matrix, convention=view.convention, tie=TIE)
         self._prior = self.belief.posterior()
         self._predicted = dict(zip(view.matrix.human_actions,
                                    self.belief.action_distribution(view.matrix).tolist(), strict=True))

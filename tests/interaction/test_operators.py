@@ -63,7 +63,9 @@ def test_switch_changes_type_from_round_k():
 @pytest.mark.parametrize(
     ("spec", "message"),
     [
-        ("bogus", "unknown operator 'bogus'; known: max_own, min_own, .*random, switch:A,B,K, prompt"),
+        ("bogus", "unknown operator 'bogus'; known: max_own, min_own, .*random, switch:A,B,K, prompt, web, "
+                  "web-drive"),
+        ("web:3", "operator 'web' takes no argument"),
         ("max_own:2", "operator 'max_own' takes no argument"),
         ("switch:max_own,max_joint", "operator switch needs three parts"),
         ("switch:max_own,prompt,2", "'prompt' cannot be switched to or from"),
@@ -113,3 +115,19 @@ def test_another_front_end_registers_its_own_kind():
         from sitrobot.interaction import operators
 
         operators._KINDS.pop("always")
+
+
+def test_the_console_operators_ask_the_person_and_fall_back_to_max_own():
+    asked = []
+
+    def ask(matrix, situation):
+        asked.append(situation)
+        return None if len(asked) > 1 else "cleanup"  # answers once, then times out
+
+    operator = make_operator("web", OperatorContext(ask=ask))
+    view = round_view(2, "dependent", 4, 2)
+    assert operator.act(view) == "cleanup"
+    assert operator.act(view) == make_operator("max_own").act(view) == "rescue"
+    assert asked[0] == {"condition": "dependent", "victims": 4, "hazards": 2}
+    with pytest.raises(UsageError, match="needs the operator's console"):
+        make_operator("web-drive")

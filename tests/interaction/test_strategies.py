@@ -26,12 +26,14 @@ def test_fixed_and_situation_strategies_are_decide(name):
     for v, h in CELLS:
         view = round_view(1, "dependent", v, h)
         fixed = None if name == "situation" else name
-        assert robot.decide(view).action_index == decide(view.matrix, transformation=fixed).action_index
+        expected = decide(view.matrix, transformation=fixed, tie="partner")  # the physical trials' rule
+        assert robot.decide(view).action_index == expected.action_index
         assert robot.observe(view, "rescue") == {}
 
 
-def _coordination(strategy, operator, rounds=6, trials=100, seed=0):
-    """Rounds per trial in which both robots chose the same action (dependent: only then outcomes)."""
+def _coordination(strategy, operator, rounds=6, trials=100, seed=0, after=0):
+    """Rounds per trial, after the first `after`, in which both robots chose the same action (dependent:
+    only then outcomes), each round's counts drawn afresh."""
     rng = np.random.default_rng(seed)
     matches = 0
     for _ in range(trials):
@@ -39,14 +41,22 @@ def _coordination(strategy, operator, rounds=6, trials=100, seed=0):
         for r in range(1, rounds + 1):
             v, h = CELLS[rng.integers(len(CELLS))]
             choice = chooser.choose(round_view(r, "dependent", v, h)).choice
-            matches += choice.robot_action == choice.operator_action
+            matches += r > after and choice.robot_action == choice.operator_action
     return matches / trials
 
 
-def test_partner_model_coordinates_more_with_a_max_own_operator_than_situation_analysis():
-    # Figure 1, dependent: situation analysis presumes a partner maximising the joint outcome, which a
-    # max_own operator is not; the partner model learns what it is
-    assert _coordination("partner_model", "max_own") > _coordination("situation", "max_own") + 0.5
+@pytest.mark.parametrize("operator", ["max_other", "min_risk"])
+def test_partner_model_learns_operators_that_situation_analysis_misreads(operator):
+    # Figure 1, dependent: situation analysis presumes a partner who acts for the pair (or max_own, on
+    # ties), which these operators are not; over six rounds the partner model learns what they are
+    assert _coordination("partner_model", operator) > _coordination("situation", operator) + 1.5
+
+
+@pytest.mark.parametrize("operator", ["max_own", "max_joint"])
+def test_once_it_has_learned_partner_model_coordinates_at_least_as_often(operator):
+    # rounds 4-6: after three observations it predicts these operators at least as well as the
+    # paper's analysis does from the start (its uniform prior costs it in the first rounds)
+    assert _coordination("partner_model", operator, after=3) > _coordination("situation", operator, after=3)
 
 
 def test_partner_model_reports_its_belief_each_round():

@@ -3,12 +3,14 @@
 The autonomous robot builds the matrix from the counts it perceived and lets the situation module decide
 (Figure 5's process, or a fixed transformation as a control); the teleoperated robot's operator picks
 max_own on its own outcomes (the paper's static human strategy), acts by another type
-(`sitrobot.interaction.operators`) or a person types the action at a prompt. All matrix algebra is the
+(`sitrobot.interaction.operators`), a person types the action at a prompt, or a person answers at the
+operator's console (`ask`: sitrobot.console; no answer in time means max_own). All matrix algebra is the
 situation module's; this module holds what both chose and talks to the person.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, TextIO
 
@@ -50,16 +52,22 @@ def choose(
     convention: str = "kelley",
     stdin: TextIO | None = None,
     stdout: TextIO | None = None,
+    ask: Callable[..., str | None] | None = None,
     seed=None,
 ) -> Choice:
     """Build the Figure 1 matrix for the perceived counts and choose both robots' actions, once (a
-    one-round interaction; `sitrobot.interaction` holds the strategies and operator types)."""
+    one-round interaction; `sitrobot.interaction` holds the strategies and operator types).
+
+    ask: for the console operators ("web", "web-drive"): ``ask(matrix, situation) -> action or None``
+        (None: the person did not answer in time, and the operator acts max_own).
+    seed: the operator's seed (a random operator needs one).
+    """
     from sitrobot.interaction.choosers import make_chooser
     from sitrobot.interaction.operators import check_operator
     from sitrobot.interaction.view import round_view
 
     chooser = make_chooser(strategy, check_operator(operator), convention, seed=seed, stdin=stdin,
-                           stdout=stdout)
+                           stdout=stdout, ask=ask)
     return chooser.choose(round_view(1, condition, victims, hazards, convention)).choice
 
 

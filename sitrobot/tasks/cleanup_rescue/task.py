@@ -5,9 +5,10 @@ One episode is one interaction:
 1. ``initialize_episode`` spawns the victims and hazards at random places in the disaster area (light
    props in the independent condition, heavy ones in the dependent condition) and puts both robots at
    home in the staging area;
-2. the autonomous robot perceives V and H (state or camera, `perception`) and chooses its action from
-   the Figure 1 matrix through the situation module (`choice`);
-3. the teleoperated robot's operator chooses (max_own, or a person at a prompt);
+2. the autonomous robot perceives V and H (state or camera, `perception`) and chooses its
+   action from the Figure 1 matrix through the situation module (`choice`);
+3. the teleoperated robot's operator chooses (max_own, a person at a prompt, or a person at the
+   operator's console, who may also drive the robot: sitrobot.console);
 4. both robots execute the chosen behaviours (`sitrobot.behaviours`) physically, one control step
    per environment step; robots that chose the same heavy object carry it together;
 5. when both behaviours are done (robots back at staging) the round is over; with more rounds allowed
@@ -26,6 +27,7 @@ each round's decision point (by the chooser; an outside agent's chooser makes th
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, TextIO
@@ -95,6 +97,9 @@ class CleanupRescue(composer.Task):
     chooser: both robots' decider at each round (`sitrobot.interaction.choosers`); default the config's
         strategy and operator (an operator that draws at random then needs `operator_seed`).
     operator_seed: the seed of the default chooser's operator.
+    operator: the console operator (a `sitrobot.console.operator.WebOperator`) for the "web" operators:
+        its ``decide(physics, matrix, situation)`` answers at the decision point and its
+        ``make_behaviours`` (unless `make_behaviours` is given) makes the robots' behaviours.
     """
 
     def __init__(
@@ -108,6 +113,7 @@ class CleanupRescue(composer.Task):
         control_timestep: float = CONTROL_TIMESTEP_S,
         chooser: Chooser | None = None,
         operator_seed: np.random.SeedSequence | None = None,
+        operator: Any = None,
     ):
         self.config = config
         self._chooser_given = chooser
@@ -119,6 +125,7 @@ class CleanupRescue(composer.Task):
         self.scene: Scene = build_scene({f"victim_{weight}": victims, f"hazard_{weight}": hazards})
         self._make_behaviours = make_behaviours
         self._stdin, self._stdout = stdin, stdout
+        self._operator = operator
         self.episode = EpisodeState()
         self._task_observables = {
             "time": observable.Generic(lambda physics: np.array([physics.data.time])),
@@ -162,9 +169,11 @@ class CleanupRescue(composer.Task):
     def initialize_episode(self, physics, random_state):
         self.episode = EpisodeState()
         self.episode.clearance_m = self._spawn(physics, random_state)
+        # the console operator answers through the physics it shows (the live scene)
+        ask = None if self._operator is None else functools.partial(self._operator.decide, physics)
         self.chooser = self._chooser_given or make_chooser(
             self.config.strategy, self.config.operator, self.config.convention, seed=self._operator_seed,
-            stdin=self._stdin, stdout=self._stdout,
+            stdin=self._stdin, stdout=self._stdout, ask=ask,
         )
         self._step_reward = 0.0
         self._begin_round(physics)
@@ -244,7 +253,7 @@ class CleanupRescue(composer.Task):
         choice = chosen.choice
         actions = {ROBOT: choice.robot_action, OPERATOR: choice.operator_action}
         joint = self.config.condition == "dependent" and actions[ROBOT] == actions[OPERATOR]
-        make = self._make_behaviours or start_behaviours
+        make = self._make_behaviours or getattr(self._operator, "make_behaviours", None) or start_behaviours
         current.behaviours = make(self.scene, physics, actions, joint)
 
     def _end_round(self, physics) -> None:

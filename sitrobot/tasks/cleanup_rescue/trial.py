@@ -38,18 +38,20 @@ def make_environment(
     stdin: TextIO | None = None,
     stdout: TextIO | None = None,
     chooser=None,
+    operator=None,
 ):
     """The composer Environment of one trial (and its task): counts and placements from `seed`.
 
     chooser: both robots' decider (`sitrobot.interaction.choosers`); default the config's strategy and
         operator, the operator seeded by a child of `seed`.
+    operator: the console operator of the "web" operators (see CleanupRescue).
     """
     from sitrobot.tasks.cleanup_rescue.task import CleanupRescue
     from sitrobot.tasks.environment import Environment
 
     victims, hazards = draw_counts(config, seed)
     task = CleanupRescue(config, victims, hazards, stdin=stdin, stdout=stdout, chooser=chooser,
-                         operator_seed=child_seed(seed, _OPERATOR))
+                         operator_seed=child_seed(seed, _OPERATOR), operator=operator)
     random_state = np.random.RandomState(child_seed(seed, _SCENE).generate_state(4))
     env = Environment(
         task, time_limit=config.trial_time_limit_s, random_state=random_state,
@@ -66,12 +68,16 @@ def run_trial(
     *,
     stdin: TextIO | None = None,
     stdout: TextIO | None = None,
+    operator=None,
 ) -> dict[str, Any]:
     """Run one interaction and return the result of `sitrobot trial` (JSON-serialisable).
 
     recorder: a `sitrobot.render.video.VideoRecorder` (or anything with ``capture(physics, overlay)``),
         called once per control step.
     stdin, stdout: the prompt operator's input and output (default standard input / error).
+    operator: for the "web" operators, the person at the console (`sitrobot.console.operator.WebOperator`):
+        it answers at the decision point, sees every control step (``capture(physics, task)``) and adds
+        ``operator_inputs`` and ``operator_console`` to the result.
     A physically failed trial (an unstable simulation) returns ``status = "failed"`` and its reason.
     """
     from dm_control.rl.control import PhysicsError
@@ -79,14 +85,14 @@ def run_trial(
     if not isinstance(seed, np.random.SeedSequence):
         seed = np.random.SeedSequence(int(seed))
     start = time.perf_counter()
-    env, task = make_environment(config, seed, stdin=stdin, stdout=stdout)
+    env, task = make_environment(config, seed, stdin=stdin, stdout=stdout, operator=operator)
     status, reason = "ok", ""
     try:
         timestep = env.reset()
-        _capture(recorder, env.physics, task)
+        _capture(recorder, env.physics, task, operator)
         while not timestep.last():
             timestep = env.step(np.zeros(0))
-            _capture(recorder, env.physics, task)
+            _capture(recorder, env.physics, task, operator)
     except PhysicsError as error:
         status, reason = "failed", f"unstable simulation: {error}"
     physics = env.physics
@@ -94,6 +100,8 @@ def run_trial(
     result.update(status=status, wall_time_s=time.perf_counter() - start)
     if reason:
         result["reason"] = reason
+    if operator is not None:
+        result.update(operator.result_fields())
     return result
 
 
@@ -130,10 +138,11 @@ def _no_round():
     return RoundState(0, 0.0, {}, {}, None)
 
 
-def _capture(recorder, physics, task) -> None:
-    if recorder is None:
-        return
-    recorder.capture(physics, overlay_text(task, physics))
+def _capture(recorder, physics, task, operator=None) -> None:
+    if operator is not None:
+        operator.capture(physics, task)
+    if recorder is not None:
+        recorder.capture(physics, overlay_text(task, physics))
 
 
 def overlay_text(task, physics) -> dict[str, str]:

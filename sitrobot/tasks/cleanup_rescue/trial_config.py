@@ -77,8 +77,10 @@ class TrialConfig:
     strategy: also "partner_model" (situation analysis responding to a learned model of the operator;
         see `sitrobot.interaction.strategies`).
     operator: the operator type (`sitrobot.interaction.operators`): "max_own" (the paper's static human
-        strategy) or any other of the nine transformations, "random", "switch:A,B,K", or "prompt" (a
-        person types the teleoperated robot's action on standard input).
+        strategy) or any other of the nine transformations, "random", "switch:A,B,K", "prompt" (a
+        person types the teleoperated robot's action on standard input), "web" (a person chooses it at
+        the operator's console, sitrobot.console) or "web-drive" (a person chooses it and drives the
+        robot there).
     victims, hazards: inclusive ranges of how many are spawned (the count is drawn from the seed).
     perception: "state" (counts from the simulator's state) or "camera" (counts from a segmentation
         render of the overhead camera).
