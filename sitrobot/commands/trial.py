@@ -34,7 +34,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="repeat the interaction up to N rounds, each on what is left in the disaster area (default 1)",
     )
     parser.add_argument(
-        "--time-limit", type=float, default=None, metavar="S", help="simulated seconds before the trial ends"
+        "--time-limit", type=float, default=None, metavar="S",
+        help="simulated seconds per round before the trial ends (default 180)",
     )
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
     from sitrobot.render.cli_options import add_video_arguments
