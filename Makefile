@@ -10,6 +10,8 @@ JOBS       ?= $(shell nproc 2>/dev/null || echo 1)
 LATEST     ?= .venv-latest
 
 .PHONY: run test install lint typecheck lock test-latest clean browser
+# A bare `make` installs (the README says so); without this the first rule, the uv bootstrap, would run.
+.DEFAULT_GOAL := install
 
 $(UV):
 	$(PYTHON) -m venv $(VENV)
@@ -43,8 +45,10 @@ browser:
 	  fi; \
 	fi
 
+# ruff, then mypy on sitrobot/ (its settings: pyproject.toml [tool.mypy])
 lint: install
 	$(VENV)/bin/ruff check .
+	$(VENV)/bin/mypy
 
 # Regenerate the lock from pyproject.toml's lower bounds: the newest versions they allow today, for
 # every platform and Python >= 3.11, with hashes. Run `make test-latest` first (see README).

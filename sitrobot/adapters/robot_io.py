@@ -3,7 +3,7 @@
 A behaviour reads the base pose, arm joints, grasp site and finger contacts and writes wheel, arm and
 gripper commands every control step; `physics.bind` costs tens of microseconds per call, so the indices
 are resolved once here, and the hot path reads and writes views of the MjData arrays (`DataViews`) taken
-when the RobotIO is built: the `physics` its methods take must be the one it was built for.
+when the RobotIO is built, so its methods take no `physics`: they act on the one it was built for.
 """
 
 from __future__ import annotations
@@ -17,40 +17,36 @@ import numpy as np
 from sitrobot.adapters.views import DataViews
 from sitrobot.skills.ik import ArmIK, pose_matrix
 from sitrobot.skills.navigation import DriveGeometry
-from sitrobot.world.assets import model_path
-from sitrobot.world.robot import (
-    ARM_JOINTS,
-    GRIPPER_CLOSED,
-    GRIPPER_OPEN,
-    MAX_WHEEL_SPEED,
-    TRACK_M,
-    WHEEL_RADIUS_M,
-)
-
-DRIVE = DriveGeometry(WHEEL_RADIUS_M, TRACK_M, MAX_WHEEL_SPEED)
-# The arm folded over the base (the model's `home` keyframe), used while driving empty.
-STOW_POSE = np.array([0.0, -0.6, 2.4, 1.2, 0.0])
+from sitrobot.world.robot import WHEELED_MANIPULATOR, RobotSpec
 
 
 @functools.cache
-def robot_only_model() -> mujoco.MjModel:
-    """The robot's MJCF compiled alone (free base, wheels, arm, fingers), shared by every ArmIK."""
-    return mujoco.MjModel.from_xml_path(str(model_path("wheeled_manipulator", "wheeled_manipulator.xml")))
+def robot_only_model(path: str) -> mujoco.MjModel:
+    """A robot's MJCF compiled alone (free base, wheels, arm, fingers), shared by every ArmIK of it."""
+    return mujoco.MjModel.from_xml_path(path)
 
 
-def make_arm_ik() -> ArmIK:
-    """mink IK on the robot-only model: base, wheels and fingers frozen, posture pulled toward a
-    forward-reaching arm (elbow up) so solutions stay on one branch."""
-    return ArmIK(robot_only_model(), "grasp_site", ARM_JOINTS, "base", posture=(0.0, 0.8, 1.2, 1.2, 0.0))
+def make_arm_ik(spec: RobotSpec = WHEELED_MANIPULATOR) -> ArmIK:
+    """mink IK on the robot-only model: base, wheels and fingers frozen, posture pulled toward the
+    spec's `ik_posture` so solutions stay on one branch."""
+    model = robot_only_model(str(spec.model_path))
+    return ArmIK(model, spec.grasp_site, spec.arm_joints, spec.base_body, posture=spec.ik_posture)
 
 
 class RobotIO:
-    """Indices of one robot (a `WheeledManipulator` entity) in `physics`; reads and writes its state
-    through `views` (the physics' `DataViews`, shared by everything built for that physics)."""
+    """Indices of one robot (a composer entity with a `spec` and the parts `WheeledManipulator` names:
+    base, grasp site, arm, finger and wheel joints and actuators, gripper) in `physics`; reads and writes
+    its state through `views` (the physics' `DataViews`, shared by everything built for that physics).
+    The robot's numbers (drive, gripper commands, stow pose, radius, IK model) come from its spec."""
 
     def __init__(self, physics, robot, views: DataViews | None = None):
         self.robot = robot
         self.name = robot.mjcf_model.model
+        spec: RobotSpec = robot.spec
+        self.spec = spec
+        self.drive_geometry = DriveGeometry(spec.wheel_radius_m, spec.track_m, spec.max_wheel_speed_rad_s)
+        self.radius_m = spec.radius_m  # [m] the disc bounding the base
+        self.stow_pose = np.array(spec.stow_pose, dtype=float)  # [rad] the arm folded, while driving empty
         bind = physics.bind
         self.base_id = int(bind(robot.base).element_id)
         self.site_id = int(bind(robot.grasp_site).element_id)
@@ -62,41 +58,34 @@ class RobotIO:
         self.pad_geoms = np.array(bind(robot.finger_geoms).element_id, dtype=int).ravel()
         # every geom of this robot (for contact filtering), and those of its gripper (palm + pads)
         self.geoms = np.array(bind(robot.mjcf_model.find_all("geom")).element_id, dtype=int).ravel()
-        gripper_body = robot.mjcf_model.find("body", "gripper")
-        self.gripper_geoms = np.array(
-            bind(gripper_body.find_all("geom")).element_id, dtype=int
-        ).ravel()
-        self.ik = make_arm_ik()
+        self.gripper_geoms = np.array(bind(robot.gripper_body.find_all("geom")).element_id, dtype=int).ravel()
+        self.ik = make_arm_ik(spec)
         self.views = views if views is not None else DataViews(physics)  # one shared per scene is cheaper
         self.twist = (0.0, 0.0)  # the last commanded (v [m/s], omega [rad/s])
 
     # --- reading -------------------------------------------------------------------------------
-    def base_pose(self, physics) -> tuple[float, float, float]:
+    def base_pose(self) -> tuple[float, float, float]:
         """(x [m], y [m], yaw [rad]) of the base on the floor."""
         xmat = self.views.xmat[self.base_id]
         xpos = self.views.xpos[self.base_id]
         return float(xpos[0]), float(xpos[1]), math.atan2(xmat[3], xmat[0])
 
-    def base_matrix(self, physics) -> np.ndarray:
+    def base_matrix(self) -> np.ndarray:
         """4x4 world pose of the base body."""
         return pose_matrix(self.views.xpos[self.base_id], self.views.xmat[self.base_id])
 
-    def base_tilt(self, physics) -> float:
-        """Angle [rad] between the base's z axis and the world's (0 when upright)."""
-        return math.acos(max(-1.0, min(1.0, float(self.views.xmat[self.base_id][8]))))
-
-    def arm_q(self, physics) -> np.ndarray:
+    def arm_q(self) -> np.ndarray:
         return self.views.qpos[self.arm_qpos]
 
-    def site_matrix(self, physics) -> np.ndarray:
+    def site_matrix(self) -> np.ndarray:
         """4x4 world pose of the grasp site."""
         return pose_matrix(self.views.site_xpos[self.site_id], self.views.site_xmat[self.site_id])
 
-    def gripper_gap(self, physics) -> float:
+    def gripper_gap(self) -> float:
         """[m] gap between the finger pads."""
         return float(np.sum(self.views.qpos[self.finger_qpos]))
 
-    def pad_contacts(self, physics, geoms: np.ndarray) -> tuple[bool, bool]:
+    def pad_contacts(self, geoms: np.ndarray) -> tuple[bool, bool]:
         """Whether the left and right pads each touch one of `geoms` (ids) now."""
         touching = self.views.touching()
         wanted = self.views.geom_set(geoms)
@@ -104,7 +93,7 @@ class RobotIO:
         return left, right
 
     # --- writing -------------------------------------------------------------------------------
-    def drive(self, physics, v: float, omega: float, dt: float | None = None,
+    def drive(self, v: float, omega: float, dt: float | None = None,
               accel: tuple[float, float] | None = None) -> None:
         """Command the base twist (v [m/s], omega [rad/s]); wheel limits keep the curvature.
 
@@ -115,23 +104,23 @@ class RobotIO:
             v = self.twist[0] + min(max(v - self.twist[0], -dv), dv)
             omega = self.twist[1] + min(max(omega - self.twist[1], -dw), dw)
         self.twist = (v, omega)
-        left, right = DRIVE.wheel_speeds(v, omega)
+        left, right = self.drive_geometry.wheel_speeds(v, omega)
         ctrl, wheels = self.views.ctrl, self.wheel_ctrl
         ctrl[wheels[0]], ctrl[wheels[1]] = left, right
 
-    def stop(self, physics) -> None:
+    def stop(self) -> None:
         self.twist = (0.0, 0.0)
         self.views.ctrl[self.wheel_ctrl] = 0.0
 
-    def command_arm(self, physics, q: np.ndarray) -> None:
+    def command_arm(self, q: np.ndarray) -> None:
         """Arm joint targets [rad] for the position actuators."""
         self.views.ctrl[self.arm_ctrl] = q
 
-    def arm_target(self, physics) -> np.ndarray:
+    def arm_target(self) -> np.ndarray:
         return self.views.ctrl[self.arm_ctrl]
 
-    def open_gripper(self, physics) -> None:
-        self.views.ctrl[self.gripper_ctrl] = GRIPPER_OPEN
+    def open_gripper(self) -> None:
+        self.views.ctrl[self.gripper_ctrl] = self.spec.gripper_open_m
 
-    def close_gripper(self, physics) -> None:
-        self.views.ctrl[self.gripper_ctrl] = GRIPPER_CLOSED
+    def close_gripper(self) -> None:
+        self.views.ctrl[self.gripper_ctrl] = self.spec.gripper_closed_m

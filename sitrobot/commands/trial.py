@@ -54,7 +54,7 @@ def config_from_args(args: argparse.Namespace):
     )
 
     check_seed(args.seed, "--seed")
-    extra = {"rounds": check_rounds(args.rounds, "--rounds")}
+    extra: dict[str, Any] = {"rounds": check_rounds(args.rounds, "--rounds")}
     if args.time_limit is not None:
         extra["time_limit_s"] = check_time_limit(args.time_limit, "--time-limit")
     return TrialConfig(

@@ -17,9 +17,11 @@ import numpy as np
 from sitrobot.interaction.choosers import ExternalChooser
 from sitrobot.interaction.operators import OperatorContext, make_operator
 from sitrobot.situation import ACTIONS, figure1
+from sitrobot.tasks.cleanup_rescue.domain import OPERATOR, ROBOT
 from sitrobot.tasks.cleanup_rescue.trial_config import MAX_PER_KIND, TrialConfig
 
-ROBOT_AGENT, OPERATOR_AGENT = "autonomous", "teleoperated"  # the task's robot names, the envs' agents
+# the agents are the task's roles: "robot" (the autonomous robot) and "operator" (the teleoperated one)
+ROBOT_AGENT, OPERATOR_AGENT = ROBOT, OPERATOR
 OBS_SIZE = 7  # victims, hazards, the agent's own 2x2 outcomes (row-major, its own action = row), rounds left
 OUTCOME_HIGH = float(MAX_PER_KIND)  # the largest Figure 1 cell: H or V
 

@@ -1,16 +1,17 @@
 """`CleanupRescueParallelEnv`: the physical cleanup-and-rescue task as a PettingZoo ParallelEnv.
 
-Both robots are agents ("autonomous", "teleoperated"). A step is one round: at the round's decision
-point each agent chooses cleanup (0) or rescue (1); the behaviours then execute physically (MuJoCo,
-pick-carry-drop-return, a joint carry when both chose the same heavy category) until both robots are
-back at staging; each agent's reward is its outcome of the round (its Figure 1 cell when the object it
+Both robots are agents: "robot" (the autonomous robot) and "operator" (the teleoperated robot). A step
+is one round: at the round's decision point each agent chooses cleanup (0) or rescue (1); the
+behaviours then execute physically (MuJoCo, pick-carry-drop-return, a joint carry when both chose the
+same heavy category) until both robots are back at staging; each agent's reward is its outcome of the
+round (its Figure 1 cell when the object it
 carried lies in the right zone, else 0). Observations: the perceived victims and hazards, the agent's
 own outcome matrix (its own action = row) and the rounds left. The episode terminates after the last
 round or when the disaster area is empty, and is truncated at the simulated time limit.
 
     >>> env = CleanupRescueParallelEnv()
     >>> observations, infos = env.reset(seed=0)
-    >>> observations["autonomous"].shape, env.action_space("teleoperated").n
+    >>> observations["robot"].shape, env.action_space("operator").n
     ((7,), 2)
 """
 
@@ -42,13 +43,14 @@ class CleanupRescueParallelEnv(ParallelEnv):
     render_mode: None or "rgb_array" (the overhead camera, 640 x 480).
     """
 
-    metadata = {"name": "sitrobot_cleanup_rescue_v0", "render_modes": ["rgb_array"],
-                "is_parallelizable": True}
+    metadata: dict[str, Any] = {"name": "sitrobot_cleanup_rescue_v0", "render_modes": ["rgb_array"],
+                                "is_parallelizable": True}
 
     def __init__(self, condition: str = "independent", victims: tuple[int, int] = (1, 2),
                  hazards: tuple[int, int] = (1, 2), rounds: int = 2, time_limit_s: float = 180.0,
                  perception: str = "state", render_mode: str | None = None):
-        self.config = EnvConfig(condition, tuple(victims), tuple(hazards), rounds, time_limit_s, perception)
+        self.config = EnvConfig(condition, (victims[0], victims[1]), (hazards[0], hazards[1]), rounds,
+                                time_limit_s, perception)
         self.config.trial_config()  # refuse a bad configuration now, not at the first reset
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"unknown render_mode {render_mode!r}; known: rgb_array")

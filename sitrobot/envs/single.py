@@ -40,7 +40,7 @@ class CleanupRescueEnv(gym.Env):
     render_mode: None or "rgb_array" (the overhead camera, 640 x 480).
     """
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 1}
+    metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 1}
 
     def __init__(self, operator: str = "max_own", condition: str = "independent",
                  victims: tuple[int, int] = (1, 2), hazards: tuple[int, int] = (1, 2), rounds: int = 2,
@@ -49,7 +49,8 @@ class CleanupRescueEnv(gym.Env):
         if is_interactive(operator):
             raise UsageError(f"operator {operator!r} needs a person; this environment's operator is scripted")
         self.operator = operator
-        self.config = EnvConfig(condition, tuple(victims), tuple(hazards), rounds, time_limit_s, perception)
+        self.config = EnvConfig(condition, (victims[0], victims[1]), (hazards[0], hazards[1]), rounds,
+                                time_limit_s, perception)
         self.config.trial_config(operator)  # refuse a bad configuration now
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"unknown render_mode {render_mode!r}; known: rgb_array")

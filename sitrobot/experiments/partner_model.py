@@ -10,6 +10,8 @@ partner action distribution P (ties to the lowest index), then observes the part
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from sitrobot.experiments.numerical import best_response, outcome
@@ -35,7 +37,8 @@ def interact(robots: list[np.ndarray], humans: list[np.ndarray], partner_types: 
     b = len(partner_types)
     log_post = uniform_log_prior(b, len(TRANSFORMATION_NAMES))
     rows = np.arange(b)
-    out = {name: [] for name in ("aware", "situation", "max_possible", "posterior_true")}
+    names = ("aware", "situation", "max_possible", "posterior_true")
+    out: dict[str, list[Any]] = {name: [] for name in names}
     for robot, human in zip(robots, humans, strict=True):
         m = robot.shape[2]
         predicted = type_predictions(robot, human, convention, TRANSFORMATION_NAMES)  # (B, types)

@@ -134,8 +134,9 @@ def summarise(records: Iterable[dict[str, Any]], cells: dict[str, Any], rounds: 
     (condition, operator) in which both were run. cells: name -> TrialConfig."""
     records = list(records)
     by_cell = {name: [r for r in records if r.get(KEY) == name] for name in cells}
-    summary = {"cells": {name: summarise_cell(rows, rounds) for name, rows in by_cell.items()},
-               "paired": {}}
+    summary: dict[str, Any] = {
+        "cells": {name: summarise_cell(rows, rounds) for name, rows in by_cell.items()}, "paired": {},
+    }
     played = sum(c["trial_rounds"] for c in summary["cells"].values())
     cpu = sum(c["cpu_time_s"] for c in summary["cells"].values())
     summary["cost"] = {"trial_rounds": played, "cpu_time_s": cpu,

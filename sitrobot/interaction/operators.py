@@ -275,26 +275,35 @@ def _build_switch(argument: str | None, context: OperatorContext) -> Operator:
     return SwitchOperator(f"switch:{first},{second},{from_round}", parts[0], parts[1], from_round)
 
 
+def _transformation_kind(name: str) -> OperatorKind:
+    def build(argument: str | None, context: OperatorContext) -> Operator:
+        return TransformationOperator(name)
+
+    return OperatorKind(name, f"acts by {name} on its own view of the matrix", _no_argument(name), build)
+
+
+def _build_random(argument: str | None, context: OperatorContext) -> Operator:
+    return RandomOperator(context.seed)
+
+
+def _build_prompt(argument: str | None, context: OperatorContext) -> Operator:
+    return PromptOperator(context.stdin, context.stdout)
+
+
+def _console_kind(name: str, summary: str) -> OperatorKind:
+    def build(argument: str | None, context: OperatorContext) -> Operator:
+        return ConsoleOperator(name, context.ask)
+
+    return OperatorKind(name, summary, _no_argument(name), build, interactive=True)
+
+
 for _name in TRANSFORMATION_NAMES:
-    register_operator(OperatorKind(
-        _name, f"acts by {_name} on its own view of the matrix", _no_argument(_name),
-        lambda argument, context, name=_name: TransformationOperator(name),
-    ))
-register_operator(OperatorKind(
-    "random", "cleanup or rescue with probability 1/2 each round", _no_argument("random"),
-    lambda argument, context: RandomOperator(context.seed),
-))
-register_operator(OperatorKind(
-    "switch", "type A, then type B from round K", _check_switch, _build_switch, usage="switch:A,B,K",
-))
-register_operator(OperatorKind(
-    "prompt", "a person types the action on standard input", _no_argument("prompt"),
-    lambda argument, context: PromptOperator(context.stdin, context.stdout), interactive=True,
-))
-_CONSOLE_KINDS = {"web": "a person chooses at the operator's console page",
-                  "web-drive": "a person chooses and drives the robot from the console page"}
-for _name, _summary in _CONSOLE_KINDS.items():
-    register_operator(OperatorKind(
-        _name, _summary, _no_argument(_name),
-        lambda argument, context, name=_name: ConsoleOperator(name, context.ask), interactive=True,
-    ))
+    register_operator(_transformation_kind(_name))
+register_operator(OperatorKind("random", "cleanup or rescue with probability 1/2 each round",
+                               _no_argument("random"), _build_random))
+register_operator(OperatorKind("switch", "type A, then type B from round K", _check_switch, _build_switch,
+                               usage="switch:A,B,K"))
+register_operator(OperatorKind("prompt", "a person types the action on standard input",
+                               _no_argument("prompt"), _build_prompt, interactive=True))
+register_operator(_console_kind("web", "a person chooses at the operator's console page"))
+register_operator(_console_kind("web-drive", "a person chooses and drives the robot from the console page"))

@@ -21,9 +21,8 @@ FIRST_ROUND_KEYS = (
 
 def round_record(task, physics, state) -> dict[str, Any]:
     """The JSON of round `state` of `task` (a `CleanupRescue`), its outcomes as the objects lie now."""
-    from sitrobot.tasks.cleanup_rescue.task import OPERATOR, ROBOT
+    from sitrobot.tasks.cleanup_rescue.domain import ROLES
 
-    config = task.config
     chosen = state.chosen
     choice = chosen.choice if chosen is not None else None
     decision = choice.decision if choice is not None else None
@@ -44,25 +43,14 @@ def round_record(task, physics, state) -> dict[str, Any]:
         "robot_action": choice.robot_action if choice else None,
         "operator_action": choice.operator_action if choice else None,
         "operator_type": chosen.operator_type if chosen is not None else None,
-        "joint_carry": bool(
-            config.condition == "dependent" and choice and choice.robot_action == choice.operator_action
-        ),
-        "targets": {
-            "robot": _name(task.target(ROBOT, state)),
-            "operator": _name(task.target(OPERATOR, state)),
-        },
+        "joint_carry": state.joint_carry,
+        "targets": {name: _name(task.target(name, state)) for name in ROLES},
         # what this round brought into the goal zones (objects already there stay there)
         "delivered": {k: in_zones[k] - state.in_zones.get(k, 0) for k in in_zones},
-        "arrived": {
-            "robot": task.arrived(physics, ROBOT, state),
-            "operator": task.arrived(physics, OPERATOR, state),
-        },
-        "outcome": {"robot": outcomes[ROBOT], "operator": outcomes[OPERATOR]},
+        "arrived": {name: task.arrived(physics, name, state) for name in ROLES},
+        "outcome": {name: outcomes[name] for name in ROLES},
         "failures": task.failures(state),
-        "behaviours": {
-            "robot": behaviour_summary(state.behaviours.get(ROBOT)),
-            "operator": behaviour_summary(state.behaviours.get(OPERATOR)),
-        },
+        "behaviours": {name: behaviour_summary(state.behaviours.get(name)) for name in ROLES},
     }
     if chosen is not None and chosen.belief is not None:
         record["belief"] = chosen.belief
@@ -99,9 +87,7 @@ def _name(prop) -> str | None:
 
 def behaviour_summary(behaviour) -> dict[str, Any] | None:
     """The behaviour's own JSON summary (object, success, failure, attempts, slip, transitions)."""
-    if behaviour is None or not hasattr(behaviour, "summary"):
-        return None
-    return strict_json(behaviour.summary())
+    return None if behaviour is None else strict_json(behaviour.summary())
 
 
 def strict_json(value: Any) -> Any:

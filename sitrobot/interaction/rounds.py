@@ -25,7 +25,8 @@ class RoundState:
     started_s: simulated time at the decision point [s].
     perceived: {"victim": V, "hazard": H} as the autonomous robot perceived the disaster area.
     in_zones: {"victims": ..., "hazards": ...} lying in their goal zones when the round began.
-    view: the decision point both deciders saw.
+    view: the decision point both deciders saw (None only for the empty round of an episode stopped
+        before its first decision).
     chosen: both robots' choice (None while an outside agent has not chosen yet).
     behaviours: robot name -> its behaviour (one shared object for a joint carry).
     record: the round's JSON, frozen when the round ended (None while it runs).
@@ -35,7 +36,7 @@ class RoundState:
     started_s: float
     perceived: dict[str, int]
     in_zones: dict[str, int]
-    view: RoundView
+    view: RoundView | None
     chosen: RoundChoice | None = None
     behaviours: dict[str, Any] = field(default_factory=dict)
     record: dict[str, Any] | None = None
@@ -49,6 +50,14 @@ class RoundState:
     def done(self) -> bool:
         """Whether both robots' behaviours finished (both back at staging, or given up)."""
         return bool(self.behaviours) and all(b.done for b in self.behaviours.values())
+
+    @property
+    def joint_carry(self) -> bool:
+        """Whether one behaviour drives both robots (they carry one object together)."""
+        from sitrobot.tasks.cleanup_rescue.domain import OPERATOR, ROBOT
+
+        robot = self.behaviours.get(ROBOT)
+        return robot is not None and robot is self.behaviours.get(OPERATOR)
 
     def unique_behaviours(self) -> list[Any]:
         """The behaviour objects, each once (a joint carry drives both robots), autonomous first."""

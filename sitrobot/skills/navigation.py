@@ -52,12 +52,6 @@ class DriveGeometry:
             left, right = left * scale, right * scale
         return left, right
 
-    def twist(self, left: float, right: float) -> tuple[float, float]:
-        """The twist (v [m/s], omega [rad/s]) that wheel speeds (left, right) [rad/s] produce."""
-        v = 0.5 * (left + right) * self.wheel_radius_m
-        omega = (right - left) * self.wheel_radius_m / self.track_m
-        return v, omega
-
 
 @dataclass(frozen=True)
 class Obstacle:
@@ -190,7 +184,7 @@ class UnicycleController:
 
 
 def park_pose(
-    handle_xy: Sequence[float], outward_xy: Sequence[float], reach_m: float
+    handle_xy: Sequence[float] | np.ndarray, outward_xy: Sequence[float] | np.ndarray, reach_m: float
 ) -> tuple[float, float, float]:
     """The base pose (x, y, yaw) from which a handle at `handle_xy` lies `reach_m` straight ahead.
 

@@ -37,17 +37,17 @@ def test_a_round_of_both_agents_is_physical_and_rewarded_by_its_outcomes():
     # each earns its cell (robot H = 1, operator V = 1) and the empty area ends the episode
     env = CleanupRescueParallelEnv(victims=(1, 1), hazards=(1, 1), rounds=3)
     observations, infos = env.reset(seed=3)
-    assert observations["autonomous"].tolist() == [1, 1, 1, 1, 0.5, 0.5, 3]  # V, H, R (rows: own), rounds
-    assert observations["teleoperated"].tolist() == [1, 1, 0.5, 0.5, 1, 1, 3]  # its own view: H^T
-    observations, rewards, terminations, truncations, infos = env.step({"autonomous": 0, "teleoperated": 1})
-    assert rewards == {"autonomous": 1.0, "teleoperated": 1.0}
-    assert terminations == {"autonomous": True, "teleoperated": True}
+    assert observations["robot"].tolist() == [1, 1, 1, 1, 0.5, 0.5, 3]  # V, H, R (rows: own), rounds
+    assert observations["operator"].tolist() == [1, 1, 0.5, 0.5, 1, 1, 3]  # its own view: H^T
+    observations, rewards, terminations, truncations, infos = env.step({"robot": 0, "operator": 1})
+    assert rewards == {"robot": 1.0, "operator": 1.0}
+    assert terminations == {"robot": True, "operator": True}
     assert not any(truncations.values()) and env.agents == []
-    assert infos["autonomous"]["ended"] == "area empty"
-    assert infos["autonomous"]["delivered"] == {"victims": 1, "hazards": 1}
-    assert observations["autonomous"].tolist() == [0] * 7
+    assert infos["robot"]["ended"] == "area empty"
+    assert infos["robot"]["delivered"] == {"victims": 1, "hazards": 1}
+    assert observations["robot"].tolist() == [0] * 7
     with pytest.raises(RuntimeError, match="call reset"):
-        env.step({"autonomous": 0, "teleoperated": 0})
+        env.step({"robot": 0, "operator": 0})
 
 
 def test_the_single_agent_env_plays_against_its_operator_and_is_seeded():

@@ -13,6 +13,7 @@ from typing import Any, TextIO
 
 import numpy as np
 
+from sitrobot.tasks.cleanup_rescue.domain import OPERATOR, ROBOT
 from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig
 
 # Children of the trial's SeedSequence, by purpose (never reorder: results depend on them).
@@ -118,8 +119,7 @@ def trial_result(config: TrialConfig, seed: np.random.SeedSequence, task, physic
         "strategy": config.strategy,
         "operator_strategy": config.operator,
         "perception": config.perception,
-        "seed": int(seed.entropy) if not seed.spawn_key else {"entropy": int(seed.entropy),
-                                                                 "spawn_key": list(seed.spawn_key)},
+        "seed": _seed_json(seed),
         "victims": task.counts["victim"],
         "hazards": task.counts["hazard"],
         "spawn_clearance_m": episode.clearance_m,
@@ -138,6 +138,13 @@ def _no_round():
     return RoundState(0, 0.0, {}, {}, None)
 
 
+def _seed_json(seed: np.random.SeedSequence) -> int | dict[str, Any]:
+    """The seed as the result records it: its entropy, with the spawn key when it has one."""
+    entropy = seed.entropy
+    assert isinstance(entropy, int)  # a trial's seed descends from one integer
+    return entropy if not seed.spawn_key else {"entropy": entropy, "spawn_key": list(seed.spawn_key)}
+
+
 def _capture(recorder, physics, task, operator=None) -> None:
     if operator is not None:
         operator.capture(physics, task)
@@ -147,8 +154,6 @@ def _capture(recorder, physics, task, operator=None) -> None:
 
 def overlay_text(task, physics) -> dict[str, str]:
     """The heads-up lines of a trial video: situation, choices, behaviour states, outcomes so far."""
-    from sitrobot.tasks.cleanup_rescue.task import OPERATOR, ROBOT
-
     episode = task.episode
     lines = {
         "condition": task.config.condition,
@@ -168,10 +173,10 @@ def overlay_text(task, physics) -> dict[str, str]:
             lines["alpha_R, beta"] = f"{_fmt(alpha)}, {_fmt(beta)}"
             lines["area"] = str(choice.decision.area)
             lines["transformation"] = str(choice.decision.transformation)
-        roles = (("robot", ROBOT, choice.robot_action), ("operator", OPERATOR, choice.operator_action))
-        for key, name, action in roles:
-            state = getattr(episode.behaviours.get(name), "state", "")
-            lines[key] = f"{action} ({state})"
+        for name, action in ((ROBOT, choice.robot_action), (OPERATOR, choice.operator_action)):
+            behaviour = episode.behaviours.get(name)
+            state = behaviour.state if behaviour is not None else ""
+            lines[name] = f"{action} ({state})"
         outcomes = task.outcomes(physics)
         lines["outcomes"] = f"robot {outcomes[ROBOT]:g}, operator {outcomes[OPERATOR]:g}"
         if task.config.rounds > 1:
