@@ -15,7 +15,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="independent | dependent (default independent)")
     parser.add_argument(
         "--strategy", default="situation",
-        help="situation (default), or a transformation as a fixed control (max_own ...)",
+        help="situation (default), partner_model (learns the operator's type over the rounds), or a "
+             "transformation as a fixed control (max_own ...)",
     )
     for kind in ("victims", "hazards"):
         parser.add_argument(
@@ -23,12 +24,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         )
     parser.add_argument("--seed", type=int, default=0, help="the trial's seed (default 0)")
     parser.add_argument("--perception", default="state", help="state | camera (default state)")
-    from sitrobot.console.cli_options import OPERATOR_HELP, add_console_arguments
+    from sitrobot.console.cli_options import add_console_arguments
+    from sitrobot.interaction.operators import operator_help
 
-    parser.add_argument("--operator", default="max_own", help=OPERATOR_HELP)
+    parser.add_argument(
+        "--operator", default="max_own", metavar="TYPE",
+        help=f"the teleoperated robot's operator (default max_own): {operator_help()}",
+    )
+    parser.add_argument(
+        "--rounds", type=int, default=1, metavar="N",
+        help="repeat the interaction up to N rounds, each on what is left in the disaster area (default 1)",
+    )
     parser.add_argument(
         "--time-limit-s", "--time-limit", dest="time_limit_s", type=float, default=None, metavar="S",
-        help="simulated seconds before the trial ends (the spec's time_limit_s; default 180)",
+        help="simulated seconds per round before the trial ends (the spec's time_limit_s; default 180)",
     )
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
     from sitrobot.render.cli_options import add_video_arguments
@@ -40,13 +49,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def config_from_args(args: argparse.Namespace):
     from sitrobot.tasks.cleanup_rescue.trial_config import (
         TrialConfig,
+        check_rounds,
         check_seed,
         check_time_limit,
         parse_count_range,
     )
 
     check_seed(args.seed, "--seed")
-    extra: dict[str, Any] = {}
+    extra: dict[str, Any] = {"rounds": check_rounds(args.rounds, "--rounds")}
     if args.time_limit_s is not None:
         extra["time_limit_s"] = check_time_limit(args.time_limit_s, "--time-limit-s")
     return TrialConfig(
@@ -127,7 +137,36 @@ def format_result(result: dict[str, Any]) -> str:
     for who, reason in result["failures"].items():
         if reason:
             lines.append(f"failure ({who}): {reason}")
+    if "rounds" in result:
+        lines += format_rounds(result)
     lines.append(
         f"status {result['status']}; {result['sim_time_s']:.1f} s simulated in {result['wall_time_s']:.1f} s"
     )
     return "\n".join(lines)
+
+
+def format_rounds(result: dict[str, Any]) -> list[str]:
+    """One line per round, the totals, and why the rounds ended."""
+    lines = [f"{len(result['rounds'])} round(s), ended by: {result['ended']}"]
+    for r in result["rounds"]:
+        belief = r.get("belief")
+        learned = ""
+        if belief:
+            posterior = belief["posterior"]
+            top = max(posterior.values())
+            likeliest = [t for t, p in posterior.items() if p > top - 1e-9]
+            learned = f"; operator's type: {' or '.join(likeliest)} (p={top:.2f} each)" if len(
+                likeliest) > 1 else f"; operator's type: {likeliest[0]} (p={top:.2f})"
+        lines.append(
+            f"  round {r['round']}: V={r['perceived']['victims']} H={r['perceived']['hazards']}, "
+            f"{r['location']} -> {r['transformation']}: robot {r['robot_action']}, operator "
+            f"{r['operator_action']}; delivered {r['delivered']['victims']} victims, "
+            f"{r['delivered']['hazards']} hazards; outcome {r['outcome']['robot']:g}, "
+            f"{r['outcome']['operator']:g}{learned}"
+        )
+    totals = result["totals"]
+    lines.append(
+        f"totals: {totals['delivered']['victims']} victims, {totals['delivered']['hazards']} hazards; "
+        f"outcome robot {totals['outcome']['robot']:g}, operator {totals['outcome']['operator']:g}"
+    )
+    return lines
