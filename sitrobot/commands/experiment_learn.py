@@ -7,6 +7,8 @@ import json
 import sys
 from pathlib import Path
 
+from sitrobot.commands.formatting import add_progress_argument
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--trials", type=int, default=40, metavar="K",
@@ -35,9 +37,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         )
     parser.add_argument("--perception", default="state", help="state | camera (default state)")
     parser.add_argument(
-        "--time-limit", type=float, default=None, metavar="S", help="simulated seconds per trial"
+        "--time-limit-s", "--time-limit", dest="time_limit_s", type=float, default=None, metavar="S",
+        help="simulated seconds per trial (default 180)",
     )
-    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_progress_argument(parser)
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
 
 
@@ -49,7 +52,7 @@ def run(args: argparse.Namespace) -> int:
     check_seed(args.eval_seed, "--eval-seed")
     extra = {}
     if args.time_limit is not None:
-        extra["time_limit_s"] = check_time_limit(args.time_limit, "--time-limit")
+        extra["time_limit_s"] = check_time_limit(args.time_limit_s, "--time-limit-s")
     summary = run_experiment(
         Path(args.out),
         trials=args.trials,
@@ -61,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
         area_samples=args.area_samples,
         jobs=args.jobs,
         scheduler=args.scheduler,
-        progress=not args.no_progress,
+        progress=args.progress,
         victims=parse_count_range(args.victims, "--victims"),
         hazards=parse_count_range(args.hazards, "--hazards"),
         perception=args.perception,

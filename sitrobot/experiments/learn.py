@@ -91,7 +91,7 @@ def run_experiment(
     area_samples: int = DEFAULT_AREA_SAMPLES,
     jobs: int = 1,
     scheduler: str | None = None,
-    progress: bool = True,
+    progress: bool | None = None,
     **config: Any,
 ) -> dict[str, Any]:
     """Run (or resume) the trials into `out`; write summary.json, learn.png and posterior-{prior}.json."""
@@ -212,26 +212,50 @@ JOB_PARAMS = {"trials", "eval_trials", "seed", "eval_seed", "priors", "samples",
               "hazards", "perception", "time_limit_s", "scheduler"}
 
 
-def run_job(params: dict[str, Any], out: Path, options: Any) -> dict[str, Any]:
-    """The spec job kind "learn" (tasks/learn.toml)."""
+def check_job(params: dict[str, Any]) -> dict[str, Any]:
+    """The spec job's parameters, checked (UsageError naming a bad one): the run_experiment keywords."""
+    from sitrobot.experiments.learn_curves import PRIORS
     from sitrobot.specs import check_params
     from sitrobot.tasks.cleanup_rescue.trial_config import check_seed
 
     check_params("learn", params, JOB_PARAMS)
-    counts: dict[str, Any] = {}
+    config = dict(params)
+    checked: dict[str, Any] = {}
     for key, default in (("trials", DEFAULT_TRIALS), ("eval_trials", DEFAULT_EVAL_TRIALS)):
-        value = params.pop(key, default)
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise UsageError(f"job 'learn': {key} must be a whole number, got {value!r}")
-        counts[key] = min(value, 4 if key == "trials" else 1) if options.quick else value
-    seeds: dict[str, Any] = {key: check_seed(params.pop(key, default), f"job 'learn': {key}")
-             for key, default in (("seed", DEFAULT_SEED), ("eval_seed", DEFAULT_EVAL_SEED))}
-    priors = params.pop("priors", ["uniform", "jeffreys"])
+        value = config.pop(key, default)
+        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+            raise UsageError(f"job 'learn': {key} must be a whole number >= 0, got {value!r}")
+        checked[key] = value
+    for key, default in (("seed", DEFAULT_SEED), ("eval_seed", DEFAULT_EVAL_SEED)):
+        checked[key] = check_seed(config.pop(key, default), f"job 'learn': {key}")
+    priors = config.pop("priors", ["uniform", "jeffreys"])
     if not isinstance(priors, list) or not all(isinstance(p, str) for p in priors):
         raise UsageError(f"job 'learn': priors must be a list of names, got {priors!r}")
+    unknown = [p for p in priors if p not in PRIORS]
+    if not priors or unknown:
+        raise UsageError(f"job 'learn': unknown prior(s) {', '.join(unknown) or '(none given)'}; "
+                         f"known: {', '.join(PRIORS)}")
+    checked["priors"] = tuple(priors)
+    for key in ("samples", "area_samples"):
+        n = config.get(key)
+        if n is not None and (isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= 100_000):
+            raise UsageError(f"job 'learn': {key} must be a whole number within 1..100000, got {n!r}")
+    scheduler = config.get("scheduler")
+    if scheduler is not None and not isinstance(scheduler, str):
+        raise UsageError(f"job 'learn': scheduler must be an address string, got {scheduler!r}")
     for key in ("victims", "hazards"):
-        if isinstance(params.get(key), list):
-            params[key] = tuple(params[key])
-    summary = run_experiment(out, **counts, **seeds, priors=tuple(priors), jobs=options.jobs, progress=True,
-                             **params)
+        if isinstance(config.get(key), list):
+            config[key] = tuple(config[key])
+    trial_config = {k: v for k, v in config.items() if k not in ("samples", "area_samples", "scheduler")}
+    experiment_trials(1, 1, checked["seed"], checked["eval_seed"], **trial_config)  # as TrialConfig checks
+    return {**checked, **config}
+
+
+def run_job(params: dict[str, Any], out: Path, options: Any) -> dict[str, Any]:
+    """The spec job kind "learn" (tasks/learn.toml)."""
+    keywords = check_job(params)
+    if options.quick:
+        keywords["trials"] = min(keywords["trials"], 4)
+        keywords["eval_trials"] = min(keywords["eval_trials"], 1)
+    summary = run_experiment(out, jobs=options.jobs, progress=options.progress, **keywords)
     return {**summary, "text": format_summary(summary)}

@@ -20,16 +20,18 @@ from typing import Any
 from sitrobot.tasks.cleanup_rescue.domain import ROLES
 
 
-def sent_for(task: Any, physics: Any) -> dict[str, dict[str, Any] | None]:
+def sent_for(task: Any, physics: Any, state: Any = None) -> dict[str, dict[str, Any] | None]:
     """Per robot: {"object": its prop's name, "class": "victim" | "hazard", "delivered": arrived in its
-    goal zone now}, or None when its behaviour went for no object."""
+    goal zone now}, or None when its behaviour went for no object; in round `state` (a RoundState,
+    default the current round)."""
     from sitrobot.tasks.cleanup_rescue.task import prop_name
 
     out: dict[str, dict[str, Any] | None] = {}
     for role in ROLES:
-        prop = task.target(role)
+        prop = task.target(role, state)
         out[role] = None if prop is None else {
-            "object": prop_name(prop), "class": prop.category, "delivered": bool(task.arrived(physics, role)),
+            "object": prop_name(prop), "class": prop.category,
+            "delivered": bool(task.arrived(physics, role, state)),
         }
     return out
 

@@ -7,11 +7,8 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 from sitrobot.errors import UsageError
-from sitrobot.tasks.cleanup_rescue.domain import ACTIONS, CONDITIONS
+from sitrobot.tasks.cleanup_rescue.domain import CONDITIONS
 
-# an action's name as the operator (or the robot's strategy): scripted, it takes that action whatever the
-# situation (the learning trials of `sitrobot experiment learn` explore every action pair this way)
-OPERATORS = ("max_own", "prompt", "web", "web-drive", *ACTIONS)
 PERCEPTIONS = ("state", "camera")
 SITUATIONS = ("figure1", "learned")  # the robot's outcome matrix: given (Figure 1) or learned (a posterior)
 DECISION_RULES = ("expected_outcome", "most_probable_area")  # sitrobot.situation.uncertainty's rules
@@ -19,7 +16,8 @@ MAX_PER_KIND = 6  # the paper's range of victims and of hazards: 1..6 each
 MAX_SAMPLES = 100_000  # posterior samples of a learned decision: more only costs memory
 # fields written into to_dict() only when they differ from these defaults, so that the manifest of a run
 # made before they existed still matches (and the run resumes)
-_OPTIONAL = {"situation": "figure1", "posterior": None, "decision_rule": "expected_outcome", "samples": 1000}
+_OPTIONAL = {"situation": "figure1", "posterior": None, "decision_rule": "expected_outcome", "samples": 1000,
+             "rounds": 1}
 
 
 def count_range(value: int | tuple[int, int] | list[int], what: str) -> tuple[int, int]:
@@ -43,6 +41,16 @@ def check_time_limit(value: Any, what: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 < value < math.inf:
         raise UsageError(f"{what} must be a positive number of seconds, got {value!r}")
     return float(value)
+
+
+MAX_ROUNDS = 100  # a trial's rounds at most: a round is ~1 min of simulated time, 100 of them hours of CPU
+
+
+def check_rounds(value: Any, what: str) -> int:
+    """A number of rounds: a whole number in 1..MAX_ROUNDS; refuses the rest naming `what`."""
+    if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= MAX_ROUNDS:
+        raise UsageError(f"{what} must be a whole number of rounds within 1..{MAX_ROUNDS}, got {value!r}")
+    return value
 
 
 def check_seed(value: Any, what: str) -> int:
@@ -70,23 +78,31 @@ class TrialConfig:
 
     condition: "independent" (light objects, one robot carries one) or "dependent" (heavy objects, two
         robots needed).
-    strategy: "situation" (the Figure 5 process chooses the transformation), the name of a
-        transformation applied as a fixed control (e.g. "max_own"), or an action ("cleanup", "rescue"):
-        a scripted robot that takes it (its analysis is still made and reported).
-    operator: "max_own" (the paper's static human strategy), "prompt" (a person types the
-        teleoperated robot's action on standard input), "web" (a person chooses it at the operator's
-        console, sitrobot.console), "web-drive" (a person chooses it and drives the robot there) or an
-        action (a scripted operator).
+    strategy: "situation" (the Figure 5 process chooses the transformation) or the name of a
+        transformation applied as a fixed control (e.g. "max_own").
+    strategy: also "partner_model" (situation analysis responding to a learned model of the operator;
+        see `sitrobot.interaction.strategies`).
+    operator: the operator type (`sitrobot.interaction.operators`): "max_own" (the paper's static human
+        strategy) or any other of the nine transformations, "random", "switch:A,B,K", "prompt" (a
+        person types the teleoperated robot's action on standard input), "web" (a person chooses it at
+        the operator's console, sitrobot.console) or "web-drive" (a person chooses it and drives the
+        robot there).
+    strategy, operator: also an action ("cleanup", "rescue"): scripted, it takes that action in every
+        round whatever the situation (the robot's analysis is still made and reported); the learning
+        trials of `sitrobot experiment learn` explore every action pair so.
     victims, hazards: inclusive ranges of how many are spawned (the count is drawn from the seed).
     perception: "state" (counts from the simulator's state) or "camera" (counts from a segmentation
         render of the overhead camera).
-    time_limit_s: simulated time after which the trial ends, in [s].
+    time_limit_s: simulated time allowed per round, in [s]: a trial ends at rounds x time_limit_s at the
+        latest (`trial_time_limit_s`), wherever its robots are.
     convention: the situation module's convention for the robot's control components.
     situation: the robot's outcome matrix: "figure1" (given) or "learned": the posterior mean of the
         delivery posterior saved in the file `posterior` (sitrobot.situation.learned), with `samples`
         posterior samples deciding by `decision_rule` (sitrobot.situation.uncertainty). The outcomes a
         trial scores stay Figure 1's: they are what a delivered object is worth, which the robot is given;
         what it learns is which action pairs deliver.
+    rounds: the most rounds of the repeated interaction (1: the paper's single interaction); fewer are
+        played when the disaster area is empty earlier or the time limit comes first.
     """
 
     condition: str = "independent"
@@ -101,17 +117,20 @@ class TrialConfig:
     posterior: str | None = None
     decision_rule: str = "expected_outcome"
     samples: int = 1000
+    rounds: int = 1
 
     def __post_init__(self) -> None:
-        _one_of("condition", self.condition, CONDITIONS)
-        _one_of("operator", self.operator, OPERATORS)
-        _one_of("perception", self.perception, PERCEPTIONS)
-        from sitrobot.situation import TRANSFORMATION_NAMES
+        from sitrobot.interaction.operators import check_operator
+        from sitrobot.interaction.strategies import check_strategy
 
-        _one_of("strategy", self.strategy, ("situation", *TRANSFORMATION_NAMES, *ACTIONS))
+        _one_of("condition", self.condition, CONDITIONS)
+        check_operator(self.operator)
+        _one_of("perception", self.perception, PERCEPTIONS)
+        check_strategy(self.strategy)
         object.__setattr__(self, "victims", count_range(self.victims, "victims"))
         object.__setattr__(self, "hazards", count_range(self.hazards, "hazards"))
         check_time_limit(self.time_limit_s, "time_limit_s")
+        check_rounds(self.rounds, "rounds")
         _one_of("situation", self.situation, SITUATIONS)
         _one_of("decision rule", self.decision_rule, DECISION_RULES)
         if self.situation == "learned" and not (isinstance(self.posterior, str) and self.posterior):
@@ -119,9 +138,17 @@ class TrialConfig:
         if self.situation != "learned" and self.posterior is not None:
             raise UsageError(f"a posterior file is used only with situation 'learned', "
                              f"not {self.situation!r}")
+        if self.situation == "learned" and self.rounds != 1:
+            # the learned belief and the experience a trial reports describe one interaction
+            raise UsageError(f"situation 'learned' plays a single round, got rounds {self.rounds}")
         samples = self.samples
         if isinstance(samples, bool) or not isinstance(samples, int) or not 1 <= samples <= MAX_SAMPLES:
             raise UsageError(f"samples must be a whole number within 1..{MAX_SAMPLES}, got {samples!r}")
+
+    @property
+    def trial_time_limit_s(self) -> float:
+        """[s] simulated time after which the trial ends: time_limit_s per round."""
+        return self.time_limit_s * self.rounds
 
     def to_dict(self) -> dict[str, Any]:
         data = asdict(self)
