@@ -87,6 +87,7 @@ def lift_trial(kind: str, n_robots: int = 1, mass_kg: float | None = None, lift_
     prop = Prop(kind=kind, name="load", mass_kg=mass_kg)
     scene.arena.add_free_entity(prop)
     scene.props.append(prop)
+    scene.slots.append(prop)
     physics = scene.physics()
 
     grasp = np.array(top_grasp_arm_pose(GRASP_REACH_M, GRASP_HEIGHT_M))

@@ -1,6 +1,10 @@
 """The full cleanup-and-rescue scene: arena, two robots, victims and hazards; used by the task and the
 benchmarks. `build_scene` makes the MJCF (entities attached); `Scene.reset` puts everything at its
-start: robots at home in the staging area, objects spawned in the disaster area."""
+start: robots at home in the staging area, objects spawned in the disaster area.
+
+A scene may hold more props (`slots`) than one episode uses (`props`, chosen with `Scene.select`): one
+compiled scene then serves episodes with different numbers of objects, the slots out of play parked
+(`sitrobot.world.parking`)."""
 
 from __future__ import annotations
 
@@ -29,11 +33,32 @@ DEFAULT_OBJECTS: dict[str, int] = {kind: 3 for kind in PROP_KINDS}
 
 @dataclass
 class Scene:
-    """The entities of one scene. `props` are in build order; names are `<kind>_<k>`."""
+    """The entities of one scene. `slots`: every prop attached, in build order, named `<kind>_<k>`;
+    `props`: the props in play (all slots unless `select` chose fewer), in slot order."""
 
     arena: CleanupArena
     robots: dict[str, WheeledManipulator]
     props: list[Prop] = field(default_factory=list)
+    slots: list[Prop] = field(default_factory=list)
+
+    def select(self, counts: Mapping[str, int]) -> list[Prop]:
+        """Put in play the first `counts[kind]` slots of each kind (in slot order) and no others;
+        SitrobotError when the scene holds fewer. Returns the props in play."""
+        chosen: set[int] = set()
+        for kind, count in counts.items():
+            of_kind = [p for p in self.slots if p.kind == kind]
+            if int(count) != count or not 0 <= count <= len(of_kind):
+                raise SitrobotError(
+                    f"the scene holds {len(of_kind)} {kind} slot(s); cannot put {count!r} in play")
+            chosen.update(id(p) for p in of_kind[: int(count)])
+        self.props = [p for p in self.slots if id(p) in chosen]
+        return self.props
+
+    @property
+    def parked(self) -> list[Prop]:
+        """The slots out of play."""
+        playing = {id(p) for p in self.props}
+        return [p for p in self.slots if id(p) not in playing]
 
     @property
     def mjcf_model(self):
@@ -89,6 +114,7 @@ def build_scene(
         prop = Prop(kind=kind, name=f"{kind}_{k}")
         arena.add_free_entity(prop)
         scene.props.append(prop)
+    scene.slots = list(scene.props)
     return scene
 
 

@@ -38,6 +38,7 @@ from sitrobot.tasks.cleanup_rescue.choice import Choice, choose
 from sitrobot.tasks.cleanup_rescue.perception import perceive
 from sitrobot.tasks.cleanup_rescue.trial_config import ACTIONS, TrialConfig
 from sitrobot.world.arena import zone_of
+from sitrobot.world.parking import Parking
 from sitrobot.world.props import Prop
 from sitrobot.world.scene import ROBOT_NAMES, Scene, build_scene
 from sitrobot.world.spawner import DEFAULT_CLEARANCE_M
@@ -71,14 +72,18 @@ class CleanupRescue(composer.Task):
     """One cleanup-and-rescue interaction per episode.
 
     config: condition, strategy, operator, perception (its victims/hazards ranges are not used here:
-        the counts are fixed per task because the props are part of the compiled model).
-    victims, hazards: how many props of each category the scene holds.
+        the counts are given).
+    victims, hazards: how many props of each category are in play.
     make_behaviours: (scene, physics, {robot name: action}, joint) -> {robot name: behaviour}; default
         `start_behaviours` (the behaviours of `sitrobot.behaviours`).
     stdin, stdout: where the prompt operator reads and writes (default standard input / error).
     operator: the console operator (a `sitrobot.console.operator.WebOperator`) for the "web" operators:
         its ``decide(physics, matrix, situation)`` answers at the decision point and its
         ``make_behaviours`` (unless `make_behaviours` is given) makes the robots' behaviours.
+    slots: how many props of each category the scene holds (default: exactly `victims` and `hazards`).
+        With more slots than props in play, the rest are parked out of play (`sitrobot.world.parking`)
+        and `prepare` can set up a later episode with other counts, or another config of the same
+        condition, on the same compiled model.
     """
 
     def __init__(
@@ -91,14 +96,12 @@ class CleanupRescue(composer.Task):
         stdout: TextIO | None = None,
         control_timestep: float = CONTROL_TIMESTEP_S,
         operator: Any = None,
+        slots: int | None = None,
     ):
-        self.config = config
-        self.counts = {"victim": int(victims), "hazard": int(hazards)}
-        weight = "heavy" if config.condition == "dependent" else "light"
-        self.scene: Scene = build_scene({f"victim_{weight}": victims, f"hazard_{weight}": hazards})
-        self._make_behaviours = make_behaviours
-        self._stdin, self._stdout = stdin, stdout
-        self._operator = operator
+        self.weight = _weight(config)
+        per_category = {"victim": int(victims if slots is None else slots),
+                        "hazard": int(hazards if slots is None else slots)}
+        self.scene: Scene = build_scene({f"{c}_{self.weight}": n for c, n in per_category.items()})
         self.episode = EpisodeState()
         self._task_observables = {
             "time": observable.Generic(lambda physics: np.array([physics.data.time])),
@@ -108,23 +111,52 @@ class CleanupRescue(composer.Task):
         # A compact set: composer's updater visits every enabled observable at every physics substep, so
         # the props' positions are one (N, 3) observable rather than N. Robots' other observables
         # (velocities, arm joints, finger contacts, camera) can be enabled by whoever needs them.
-        self._prop_bodies = [prop.body for prop in self.scene.props]
+        self._prop_bodies = [prop.body for prop in self.scene.slots]
         self._prop_body_ids = np.zeros(0, dtype=int)  # set in after_compile
+        self._parking: Parking  # set in after_compile
         self._task_observables["prop_positions"] = observable.Generic(self._prop_positions)
         enabled = list(self._task_observables.values())
         for robot in self.scene.robots.values():
             enabled += [robot.observables.base_position, robot.observables.base_quaternion]
         for obs in enabled:
             obs.enabled = True
+        self.prepare(config, victims, hazards, make_behaviours=make_behaviours, stdin=stdin, stdout=stdout,
+                     operator=operator)
+
+    def prepare(
+        self,
+        config: TrialConfig,
+        victims: int,
+        hazards: int,
+        *,
+        make_behaviours: Callable[..., dict[str, Any]] | None = None,
+        stdin: TextIO | None = None,
+        stdout: TextIO | None = None,
+        operator: Any = None,
+    ) -> None:
+        """Set up the next episode (the arguments as in the constructor): the config, which may differ in
+        all but its condition (the weight of the props the scene holds), and the props in play.
+        SitrobotError when the condition's props differ or the scene holds too few slots."""
+        if _weight(config) != self.weight:
+            raise SitrobotError(f"this task's scene holds {self.weight} props; a {config.condition} trial "
+                                f"needs {_weight(config)} ones")
+        self.config = config
+        self.counts = {"victim": int(victims), "hazard": int(hazards)}
+        self.scene.select({f"{c}_{self.weight}": n for c, n in self.counts.items()})
+        self._make_behaviours = make_behaviours
+        self._stdin, self._stdout = stdin, stdout
+        self._operator = operator
 
     def _prop_positions(self, physics) -> np.ndarray:
-        """[m] world positions of the props, (N, 3) in scene order (victims first, then hazards)."""
+        """[m] world positions of every prop slot, (N, 3) in slot order (victims first, then hazards);
+        a slot out of play lies parked below the floor."""
         return physics.data.xpos[self._prop_body_ids].copy()
 
     def after_compile(self, physics, random_state):
         del random_state
         # body ids once per compiled model: physics.bind costs tens of microseconds per call
         self._prop_body_ids = np.array(physics.bind(self._prop_bodies).element_id, dtype=int).reshape(-1)
+        self._parking = Parking(physics, self.scene.slots)
 
     # -- composer.Task -------------------------------------------------------------------------
     @property
@@ -176,8 +208,10 @@ class CleanupRescue(composer.Task):
 
     # -- the interaction -----------------------------------------------------------------------
     def _spawn(self, physics, random_state) -> float:
-        """Spawn the props; when they do not fit with the usual clearance (six heavy victims and six
-        heavy hazards rarely do), try again with less. Returns the clearance used [m]."""
+        """Park the slots out of play, then spawn the props in play; when they do not fit with the usual
+        clearance (six heavy victims and six heavy hazards rarely do), try again with less. Returns the
+        clearance used [m]."""
+        self._parking.apply(physics, self.scene.props)
         for clearance in SPAWN_CLEARANCES_M[:-1]:
             try:
                 self.scene.reset(physics, random_state, clearance=clearance)
@@ -227,6 +261,11 @@ class CleanupRescue(composer.Task):
                 reason = f"time limit ({self.config.time_limit_s:g} s) reached in state {behaviour.state!r}"
             out[key] = reason
         return out
+
+
+def _weight(config: TrialConfig) -> str:
+    """"heavy" props in the dependent condition (two robots must carry one), "light" otherwise."""
+    return "heavy" if config.condition == "dependent" else "light"
 
 
 def prop_name(prop: Prop) -> str:

@@ -39,20 +39,18 @@ def make_environment(
     stdin: TextIO | None = None,
     stdout: TextIO | None = None,
     operator=None,
+    reuse: bool = True,
 ):
     """The composer Environment of one trial (and its task): counts and placements from `seed`.
-    operator: the console operator of the "web" operators (see CleanupRescue)."""
-    from sitrobot.tasks.cleanup_rescue.task import CleanupRescue
-    from sitrobot.tasks.environment import Environment
+    operator: the console operator of the "web" operators (see CleanupRescue). reuse: run on this
+    process's environment for the config's condition (`environments`: compiled once per process)
+    rather than a new one; both give the same trial."""
+    from sitrobot.tasks.cleanup_rescue.environments import trial_environment
 
     victims, hazards = draw_counts(config, seed)
-    task = CleanupRescue(config, victims, hazards, stdin=stdin, stdout=stdout, operator=operator)
     random_state = np.random.RandomState(child_seed(seed, _SCENE).generate_state(4))
-    env = Environment(
-        task, time_limit=config.time_limit_s, random_state=random_state, strip_singleton_obs_buffer_dim=True,
-        raise_exception_on_physics_error=True, recompile_mjcf_every_episode=False,
-    )
-    return env, task
+    return trial_environment(config, victims, hazards, random_state, stdin=stdin, stdout=stdout,
+                             operator=operator, reuse=reuse)
 
 
 def run_trial(
@@ -63,6 +61,8 @@ def run_trial(
     stdin: TextIO | None = None,
     stdout: TextIO | None = None,
     operator=None,
+    reuse: bool = True,
+    timings: dict[str, float] | None = None,
 ) -> dict[str, Any]:
     """Run one interaction and return the result of `sitrobot trial` (JSON-serialisable).
 
@@ -72,14 +72,18 @@ def run_trial(
     operator: for the "web" operators, the person at the console (`sitrobot.console.operator.WebOperator`):
         it answers at the decision point, sees every control step (``capture(physics, task)``) and adds
         ``operator_inputs`` and ``operator_console`` to the result.
+    reuse: run on this process's environment for the condition (see `make_environment`).
+    timings: when given, receives ``build_cpu_s``, the CPU time [s] of getting the environment ready
+        (`make_environment`), and ``cpu_s``, that of the whole trial (benchmarks: `sitrobot.bench`).
     A physically failed trial (an unstable simulation) returns ``status = "failed"`` and its reason.
     """
     from dm_control.rl.control import PhysicsError
 
     if not isinstance(seed, np.random.SeedSequence):
         seed = np.random.SeedSequence(int(seed))
-    start = time.perf_counter()
-    env, task = make_environment(config, seed, stdin=stdin, stdout=stdout, operator=operator)
+    start, cpu_start = time.perf_counter(), time.process_time()
+    env, task = make_environment(config, seed, stdin=stdin, stdout=stdout, operator=operator, reuse=reuse)
+    build_cpu_s = time.process_time() - cpu_start
     status, reason = "ok", ""
     try:
         timestep = env.reset()
@@ -92,6 +96,8 @@ def run_trial(
     physics = env.physics
     result = trial_result(config, seed, task, physics)
     result.update(status=status, wall_time_s=time.perf_counter() - start)
+    if timings is not None:
+        timings.update(build_cpu_s=build_cpu_s, cpu_s=time.process_time() - cpu_start)
     if reason:
         result["reason"] = reason
     if operator is not None:

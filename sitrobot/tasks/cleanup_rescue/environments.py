@@ -1,0 +1,72 @@
+"""Trial environments compiled once per process and reused from trial to trial.
+
+Building a trial's environment from its MJCF (PyMJCF parsing 13 model files, writing the scene's XML,
+compiling it, composer's setup of the observables) costs ~0.3 s of CPU, a tenth of a whole trial, and
+the scene differs between trials only in how many victims and hazards it holds. So each process keeps
+one environment per condition's props (light or heavy) and time limit: its scene holds `MAX_PER_KIND`
+slots of each category, a trial puts its counts in play and parks the rest (`sitrobot.world.parking`),
+the task is set up for the trial (`CleanupRescue.prepare`) and the environment's random state reseeded
+from the trial's seed. A composer episode starts from MjData reset to the model's initial state, so a
+reused environment steps bit for bit as a new one (tests/test_trajectory_fingerprints.py checks both,
+and that the slots out of play change nothing).
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+from typing import Any, TextIO
+
+import numpy as np
+
+from sitrobot.tasks.cleanup_rescue.trial_config import MAX_PER_KIND, TrialConfig
+
+MAX_KEPT = 4  # environments kept per process (a Figure 8 worker needs two: light and heavy props)
+
+_kept: OrderedDict[tuple[Any, ...], tuple[Any, Any]] = OrderedDict()
+
+
+def trial_environment(
+    config: TrialConfig,
+    victims: int,
+    hazards: int,
+    random_state: np.random.RandomState,
+    *,
+    stdin: TextIO | None = None,
+    stdout: TextIO | None = None,
+    operator: Any = None,
+    reuse: bool = True,
+) -> tuple[Any, Any]:
+    """(environment, task) set up for one trial with `victims` and `hazards` in play, its random state
+    a copy of `random_state`'s. reuse: take this process's environment for the config's props and time
+    limit (built at its first use); False builds a new one (and keeps none)."""
+    from sitrobot.tasks.cleanup_rescue.task import CleanupRescue, _weight
+    from sitrobot.tasks.environment import Environment
+
+    key = (_weight(config), float(config.time_limit_s))
+    found = _kept.get(key) if reuse else None
+    if found is None:
+        task = CleanupRescue(config, victims, hazards, stdin=stdin, stdout=stdout, operator=operator,
+                             slots=MAX_PER_KIND)
+        env = Environment(
+            task, time_limit=config.time_limit_s, random_state=np.random.RandomState(),
+            strip_singleton_obs_buffer_dim=True, raise_exception_on_physics_error=True,
+            recompile_mjcf_every_episode=False,
+        )
+        if reuse:
+            _kept[key] = (env, task)
+            while len(_kept) > MAX_KEPT:
+                _kept.popitem(last=False)
+    else:
+        env, task = found
+        _kept.move_to_end(key)
+        task.prepare(config, victims, hazards, stdin=stdin, stdout=stdout, operator=operator)
+    env.random_state.set_state(random_state.get_state())
+    return env, task
+
+
+def forget() -> None:
+    """Drop the environments this process keeps (the next trial builds anew)."""
+    _kept.clear()
+
+
+__all__ = ["trial_environment", "forget", "MAX_KEPT"]
