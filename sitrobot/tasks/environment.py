@@ -39,6 +39,7 @@ class Environment(composer.Environment):
     """
 
     def __init__(self, task, *args, **kwargs):
+        self.closed = False
         super().__init__(task, *args, **kwargs)
         static = type(task).initialize_episode_mjcf is composer.Task.initialize_episode_mjcf and all(
             type(entity).initialize_episode_mjcf is composer.Entity.initialize_episode_mjcf
@@ -70,6 +71,10 @@ class Environment(composer.Environment):
             ):
                 return False
         return True
+
+    def close(self):
+        self.closed = True  # its physics is freed: whoever keeps environments must build anew
+        super().close()
 
     def reset(self):
         timestep = super().reset()

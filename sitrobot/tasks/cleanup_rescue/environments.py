@@ -44,6 +44,8 @@ def trial_environment(
 
     key = (_weight(config), float(config.time_limit_s))
     found = _kept.get(key) if reuse else None
+    if found is not None and found[0].closed:  # closed by whoever used it last: build anew
+        found = None
     if found is None:
         task = CleanupRescue(config, victims, hazards, stdin=stdin, stdout=stdout, operator=operator,
                              slots=MAX_PER_KIND)

@@ -39,12 +39,13 @@ def make_environment(
     stdin: TextIO | None = None,
     stdout: TextIO | None = None,
     operator=None,
-    reuse: bool = True,
+    reuse: bool = False,
 ):
     """The composer Environment of one trial (and its task): counts and placements from `seed`.
-    operator: the console operator of the "web" operators (see CleanupRescue). reuse: run on this
-    process's environment for the config's condition (`environments`: compiled once per process)
-    rather than a new one; both give the same trial."""
+    operator: the console operator of the "web" operators (see CleanupRescue). reuse: hand out this
+    process's environment for the config's condition (`environments`: compiled once per process,
+    shared by every later call, so use it before asking for the next) rather than a new one; both give
+    the same trial."""
     from sitrobot.tasks.cleanup_rescue.environments import trial_environment
 
     victims, hazards = draw_counts(config, seed)
@@ -72,7 +73,8 @@ def run_trial(
     operator: for the "web" operators, the person at the console (`sitrobot.console.operator.WebOperator`):
         it answers at the decision point, sees every control step (``capture(physics, task)``) and adds
         ``operator_inputs`` and ``operator_console`` to the result.
-    reuse: run on this process's environment for the condition (see `make_environment`).
+    reuse: run on this process's environment for the condition (`make_environment`), as every trial
+        of an experiment in one worker does; False builds a new one. Both give the same result.
     timings: when given, receives ``build_cpu_s``, the CPU time [s] of getting the environment ready
         (`make_environment`), and ``cpu_s``, that of the whole trial (benchmarks: `sitrobot.bench`).
     A physically failed trial (an unstable simulation) returns ``status = "failed"`` and its reason.
