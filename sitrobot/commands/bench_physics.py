@@ -14,6 +14,10 @@ Figures, each from one function in FIGURES (a new figure is one more function ap
   props' masses; `heavy_needs_two_robots` is M/2 < C < M.
 - task_figures: `task_over_raw`, the cleanup-and-rescue task's stepping (composer, behaviours, IK,
   observables) over raw mj_step of the same model, same controls, same steps (sitrobot.bench.task_overhead).
+- trial_figures: `trial_over_raw`, `--trials` whole trials of Figure 8 (build, reset, every control step,
+  the result) over raw mj_step replaying their trajectories, and `build_s`, getting a trial's
+  environment ready (median), `first_build_s` what a worker pays once per condition
+  (sitrobot.bench.trial_overhead).
 """
 
 from __future__ import annotations
@@ -28,6 +32,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seconds", type=float, default=20.0, metavar="S",
                         help="simulated seconds of the timed scene run (default 20)")
     parser.add_argument("--seed", type=int, default=0, help="seed of the object placement (default 0)")
+    parser.add_argument("--trials", type=int, default=8, metavar="K",
+                        help="whole trials of Figure 8 timed for trial_over_raw (default 8, at least 3)")
+    parser.add_argument("--trial-time-limit", type=float, default=None, metavar="S",
+                        help="cut those trials at S simulated seconds (default: their own time limit)")
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
 
 
@@ -129,9 +137,16 @@ def task_figures(args: argparse.Namespace) -> dict:
     return figures(args)
 
 
+def trial_figures(args: argparse.Namespace) -> dict:
+    """`trial_over_raw`: whole trials over raw mj_step of their trajectories (sitrobot.bench.trial_overhead)."""
+    from sitrobot.bench.trial_overhead import trial_figures as figures
+
+    return figures(args)
+
+
 # Each returns a dict of figures; `sitrobot bench physics` prints their union in this order.
 FIGURES: list[Callable[[argparse.Namespace], dict]] = [
-    scene_figures, drive_figures, lift_figures, task_figures,
+    scene_figures, drive_figures, lift_figures, task_figures, trial_figures,
 ]
 
 
@@ -145,6 +160,12 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"--seconds must lie in (0, {MAX_SECONDS:g}] simulated seconds, got {args.seconds}")
     if args.seed < 0:
         raise UsageError(f"--seed must be a non-negative integer, got {args.seed}")
+    if args.trials < 3:
+        raise UsageError(f"--trials must be at least 3 (both conditions), got {args.trials}")
+    if args.trial_time_limit is not None:
+        from sitrobot.tasks.cleanup_rescue.trial_config import check_time_limit
+
+        check_time_limit(args.trial_time_limit, "--trial-time-limit")
     figures: dict = {}
     for figure in FIGURES:
         figures.update(figure(args))
