@@ -138,7 +138,7 @@ def task_figures(args: argparse.Namespace) -> dict:
 
 
 def trial_figures(args: argparse.Namespace) -> dict:
-    """`trial_over_raw`: whole trials over raw mj_step of their trajectories (sitrobot.bench.trial_overhead)."""
+    """`trial_over_raw`: whole trials over raw mj_step of their trajectories (bench.trial_overhead)."""
     from sitrobot.bench.trial_overhead import trial_figures as figures
 
     return figures(args)

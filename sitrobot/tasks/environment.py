@@ -6,11 +6,15 @@ substeps per 50 ms control step here), about a quarter of what the physics itsel
 needs to run between substeps, that is when no task or entity overrides ``before_substep`` /
 ``after_substep``, no extra substep hooks were added, and every enabled observable is sampled only at
 the end of the control step (the default update_interval 1, delay 0, buffer_size 1), the same result
-comes from ``physics.step(n)``: one call that runs the identical sequence of mj_step2 / mj_step /
-mj_step1, and the observation updater's substep count advances by n - 1 at once, since none of its
+comes from the identical sequence of mj_step2 / mj_step(n - 1) / mj_step1 that ``physics.step(n)``
+runs, called here on the raw MuJoCo structs (dm_control's wrapper costs ~10 us a call in attribute
+look-ups), and the observation updater's substep count advances by n - 1 at once, since none of its
 observables is scheduled before the last substep (the test suite checks trajectories and
-observations are bit-identical). Otherwise, or for
-any other configuration, `step` is composer's own.
+observations are bit-identical). Otherwise, or for any other configuration, `step` is composer's own.
+
+With ``lazy_observations`` a batched step returns a `LazyObservation`, computed when first read: a
+trial that reads none of its observations (the cleanup-and-rescue trials drive their robots from
+the physics) then never pays for them.
 
 This relies on composer.Environment's internals (dm_control 1.0.x): `_hooks`, `_observation_updater`,
 `_physics`, `_physics_proxy`, `_n_sub_steps`, `_reset_next_step`, `_time_limit`, and the updater's
@@ -21,8 +25,12 @@ whenever one of them is missing, and composer's step runs.
 from __future__ import annotations
 
 import logging
+import weakref
+from collections.abc import Callable, Iterator, Mapping
+from typing import Any
 
 import dm_env
+import mujoco
 from dm_control import composer
 from dm_control.rl import control
 
@@ -36,10 +44,16 @@ class Environment(composer.Environment):
     It also skips the second compilation composer does at the first reset when no task or entity
     overrides ``initialize_episode_mjcf`` (the model cannot have changed since the constructor compiled
     it) and ``recompile_mjcf_every_episode`` is False: building a trial then compiles its scene once.
+
+    lazy_observations: batched steps return observations computed when read (`LazyObservation`);
+        the observables must then be pure functions of the physics. An attribute: may be changed
+        between steps.
     """
 
-    def __init__(self, task, *args, **kwargs):
+    def __init__(self, task, *args, lazy_observations: bool = False, **kwargs):
         self.closed = False
+        self.lazy_observations = lazy_observations
+        self._held: weakref.ref | None = None
         super().__init__(task, *args, **kwargs)
         static = type(task).initialize_episode_mjcf is composer.Task.initialize_episode_mjcf and all(
             type(entity).initialize_episode_mjcf is composer.Entity.initialize_episode_mjcf
@@ -77,37 +91,110 @@ class Environment(composer.Environment):
         super().close()
 
     def reset(self):
+        self._observe_held()
         timestep = super().reset()
         self._batched = self.batched  # hooks and observables are fixed once the episode is compiled
+        # the raw MuJoCo structs behind the physics: the same until the model is compiled again (reset)
+        self._raw = (self._physics.model.ptr, self._physics.data.ptr)
         return timestep
 
     def step(self, action):
+        self._observe_held()
         if self._reset_next_step or not getattr(self, "_batched", False):
             return super().step(action)
         physics, proxy, updater = self._physics, self._physics_proxy, self._observation_updater
+        n = self._n_sub_steps
         self._hooks.before_step(proxy, action, self._random_state)
-        updater.prepare_for_next_control_step()
         try:
-            physics.step(self._n_sub_steps)
+            _advance(physics, *self._raw, n)
             divergent = False
         except control.PhysicsError as error:
             if self._raise_exception_on_physics_error:
                 raise
             logging.warning(error)
             divergent = True
-        # Nothing is scheduled before the last substep (each observable samples once, at the end of
-        # the control step), so the substeps' updates would only count: count them at once.
-        updater._step_counter += self._n_sub_steps - 1
         self._hooks.after_step(proxy, self._random_state)
-        updater.update()
+        updater._step_counter += n  # the control step's substeps, unsampled: `_observe` samples its end
+        if self.lazy_observations:
+            observation: Any = LazyObservation(self._observe)
+            self._held = weakref.ref(observation)
+        else:
+            observation = self._observe()
         if divergent:
             reward, discount, terminating = 0.0, 0.0, True
         else:
             reward = self._task.get_reward(proxy)
             discount = self._task.get_discount(proxy)
             terminating = self._task.should_terminate_episode(proxy) or physics.time() >= self._time_limit
-        observation = updater.get_observation()
         if not terminating:
             return dm_env.TimeStep(dm_env.StepType.MID, reward, discount, observation)
         self._reset_next_step = True
         return dm_env.TimeStep(dm_env.StepType.LAST, reward, discount, observation)
+
+    def _observe(self) -> dict:
+        """The observation at the end of the control step just taken (updater counter at its end)."""
+        updater = self._observation_updater
+        # Nothing is scheduled before the last substep (each observable samples once, at the end of
+        # the control step), so the substeps' updates would only count: count them at once.
+        updater._step_counter -= self._n_sub_steps
+        updater.prepare_for_next_control_step()
+        updater._step_counter += self._n_sub_steps - 1
+        updater.update()
+        return updater.get_observation()
+
+    def _observe_held(self) -> None:
+        """Compute the last lazy observation now if anyone still holds it: the physics is about to move."""
+        held = self._held() if self._held is not None else None
+        self._held = None
+        if held is not None:
+            held.materialise()
+
+
+def _advance(physics, model, data, n: int) -> None:
+    """``physics.step(n)`` (dm_control's legacy stepping: mj_step2, n - 1 mj_step, mj_step1, so that
+    positions, velocities and sensors match the new state) through the raw structs, without its
+    wrapper's attribute look-ups; PhysicsError on a new MuJoCo warning as there."""
+    with physics.check_invalid_state():
+        if model.opt.integrator != mujoco.mjtIntegrator.mjINT_RK4:
+            mujoco.mj_step2(model, data)
+            if n > 1:
+                mujoco.mj_step(model, data, n - 1)
+        else:
+            mujoco.mj_step(model, data, n)
+        mujoco.mj_step1(model, data)
+
+
+class LazyObservation(Mapping):
+    """One control step's observation (a read-only mapping), computed from the physics when first
+    read. Computing it reads the physics as it is then: the environment computes it before it steps
+    or resets again if anyone still holds it (a weak reference tells), so it is the state at the end
+    of its step unless the physics was changed by hand in between; one nobody holds is never
+    computed. The observables must be pure functions of the physics."""
+
+    __slots__ = ("_compute", "_values", "__weakref__")
+
+    def __init__(self, compute: Callable[[], dict]):
+        self._compute: Callable[[], dict] | None = compute
+        self._values: dict | None = None
+
+    def materialise(self) -> None:
+        """Compute the observation now (if it is not yet)."""
+        self._get()
+
+    def _get(self) -> dict:
+        if self._values is None:
+            assert self._compute is not None
+            self._values, self._compute = self._compute(), None
+        return self._values
+
+    def __getitem__(self, key):
+        return self._get()[key]
+
+    def __iter__(self) -> Iterator:
+        return iter(self._get())
+
+    def __len__(self) -> int:
+        return len(self._get())
+
+    def __repr__(self) -> str:
+        return f"LazyObservation({self._get()!r})"

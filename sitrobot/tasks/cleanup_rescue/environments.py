@@ -35,10 +35,12 @@ def trial_environment(
     stdout: TextIO | None = None,
     operator: Any = None,
     reuse: bool = True,
+    lazy_observations: bool = False,
 ) -> tuple[Any, Any]:
     """(environment, task) set up for one trial with `victims` and `hazards` in play, its random state
     a copy of `random_state`'s. reuse: take this process's environment for the config's props and time
-    limit (built at its first use); False builds a new one (and keeps none)."""
+    limit (built at its first use); False builds a new one (and keeps none). lazy_observations: the
+    environment's steps return observations computed only when read (`Environment`)."""
     from sitrobot.tasks.cleanup_rescue.task import CleanupRescue, _weight
     from sitrobot.tasks.environment import Environment
 
@@ -63,6 +65,7 @@ def trial_environment(
         _kept.move_to_end(key)
         task.prepare(config, victims, hazards, stdin=stdin, stdout=stdout, operator=operator)
     env.random_state.set_state(random_state.get_state())
+    env.lazy_observations = lazy_observations
     return env, task
 
 

@@ -40,18 +40,19 @@ def make_environment(
     stdout: TextIO | None = None,
     operator=None,
     reuse: bool = False,
+    lazy_observations: bool = False,
 ):
     """The composer Environment of one trial (and its task): counts and placements from `seed`.
     operator: the console operator of the "web" operators (see CleanupRescue). reuse: hand out this
     process's environment for the config's condition (`environments`: compiled once per process,
     shared by every later call, so use it before asking for the next) rather than a new one; both give
-    the same trial."""
+    the same trial. lazy_observations: its steps' observations are computed only when read."""
     from sitrobot.tasks.cleanup_rescue.environments import trial_environment
 
     victims, hazards = draw_counts(config, seed)
     random_state = np.random.RandomState(child_seed(seed, _SCENE).generate_state(4))
     return trial_environment(config, victims, hazards, random_state, stdin=stdin, stdout=stdout,
-                             operator=operator, reuse=reuse)
+                             operator=operator, reuse=reuse, lazy_observations=lazy_observations)
 
 
 def run_trial(
@@ -84,14 +85,18 @@ def run_trial(
     if not isinstance(seed, np.random.SeedSequence):
         seed = np.random.SeedSequence(int(seed))
     start, cpu_start = time.perf_counter(), time.process_time()
-    env, task = make_environment(config, seed, stdin=stdin, stdout=stdout, operator=operator, reuse=reuse)
+    # Nothing here reads the observations (the behaviours read the physics): lazy ones cost nothing.
+    env, task = make_environment(config, seed, stdin=stdin, stdout=stdout, operator=operator, reuse=reuse,
+                                 lazy_observations=True)
     build_cpu_s = time.process_time() - cpu_start
     status, reason = "ok", ""
+    action = np.zeros(0)
     try:
-        timestep = env.reset()
+        # No time step is kept: one still held when the next step is taken gets its observation computed.
+        last = env.reset().last()
         _capture(recorder, env.physics, task, operator)
-        while not timestep.last():
-            timestep = env.step(np.zeros(0))
+        while not last:
+            last = env.step(action).last()
             _capture(recorder, env.physics, task, operator)
     except PhysicsError as error:
         status, reason = "failed", f"unstable simulation: {error}"
