@@ -3,7 +3,7 @@
 A scene built with a slot for every prop a trial may use (`build_scene` with the most of each kind)
 compiles once; each trial puts the props it uses in play and parks the rest. A parked prop lies still
 under the floor, out of every camera's view (its geoms in group 5, which MuJoCo's default visual
-options do not draw), collides with nothing (its geoms' contype and conaffinity are 0) and floats
+options do not draw), collides with nothing (its geoms' and bodies' contype and conaffinity are 0) and floats
 (gravity compensation 1), so it never moves and MuJoCo's sleeping puts
 it to sleep after its minimum awake steps (mjMINAWAKE, 10 physics steps). Sleeping bodies take no part
 in the pipeline, and an unconstrained tree belongs to no constraint island, so the objects in play step
@@ -46,6 +46,7 @@ class Parking:
             self._compiled.append(_Slot(
                 geoms, bodies, model.geom_contype[geoms].copy(), model.geom_conaffinity[geoms].copy(),
                 model.geom_group[geoms].copy(), model.body_gravcomp[bodies].copy(),
+                model.body_contype[bodies].copy(), model.body_conaffinity[bodies].copy(),
             ))
 
     def apply(self, physics, in_play: Sequence) -> list:
@@ -62,6 +63,10 @@ class Parking:
             model.geom_conaffinity[slot.geoms] = slot.conaffinity if playing_now else 0
             model.geom_group[slot.geoms] = slot.group if playing_now else HIDDEN_GROUP
             model.body_gravcomp[slot.bodies] = slot.gravcomp if playing_now else 1.0
+            # the bodies' flags (the OR of their geoms', compiled) keep the broad phase from even
+            # bounding a parked prop
+            model.body_contype[slot.bodies] = slot.body_contype if playing_now else 0
+            model.body_conaffinity[slot.bodies] = slot.body_conaffinity if playing_now else 0
             if not playing_now:
                 position = (first_x + PARK_SPACING_M * k, 0.0, -PARK_DEPTH_M)
                 prop.set_pose(physics, position=position, quaternion=(1.0, 0.0, 0.0, 0.0))
@@ -80,6 +85,8 @@ class _Slot:
     conaffinity: np.ndarray
     group: np.ndarray
     gravcomp: np.ndarray
+    body_contype: np.ndarray
+    body_conaffinity: np.ndarray
 
 
 __all__ = ["Parking", "PARK_DEPTH_M"]
