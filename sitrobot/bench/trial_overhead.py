@@ -16,8 +16,10 @@ per condition). Each trial runs twice:
 
 ``trial_over_raw`` is the ratio of the summed CPU times (summed over the K trials). Times are CPU
 time of this process (`time.process_time`), which other load on a shared machine tilts much less than
-wall time; the two runs of a trial are back to back. Before the timed trials, each condition's
-environment is built once (`first_build_s`: what a worker pays once per condition).
+wall time; the two runs of a trial are back to back, in alternating order. Before the timed trials,
+each condition's environment is built once (`first_build_s`: what a worker pays once per condition)
+and the first trial of each of the four conditions runs untimed (imports and first allocations, also
+paid once per worker).
 """
 
 from __future__ import annotations
@@ -86,16 +88,21 @@ def trial_over_raw(k: int = 8, seed: int = 2008, time_limit_s: float | None = No
     for condition in ("independent", "dependent"):  # the environments a worker builds once
         trial = next(t for t in trials if t.config.condition == condition)
         cpu = time.process_time()
-        env, _ = make_environment(trial.config, trial.seed, reuse=True)
+        make_environment(trial.config, trial.seed, reuse=True)
         first_builds.append(time.process_time() - cpu)
-        env.reset()  # and the first reset's imports (planner, IK)
+    for trial in trials[:4]:  # and what a worker's first trials import and allocate once
+        run_trial(trial.config, trial.seed)
     per: dict[str, dict[str, float]] = {}
     builds, exact, same = [], True, True
-    for trial in trials:
+    for index, trial in enumerate(trials):
         timings: dict[str, float] = {}
-        result = run_trial(trial.config, trial.seed, timings=timings)
         replay = RawReplay()
-        again = run_trial(trial.config, trial.seed, replay)
+        if index % 2:  # alternate which run comes first: neither gains from the other's warm caches
+            again = run_trial(trial.config, trial.seed, replay)
+            result = run_trial(trial.config, trial.seed, timings=timings)
+        else:
+            result = run_trial(trial.config, trial.seed, timings=timings)
+            again = run_trial(trial.config, trial.seed, replay)
         exact &= replay.exact
         same &= {**result, "wall_time_s": 0} == {**again, "wall_time_s": 0}
         builds.append(timings["build_cpu_s"])

@@ -11,10 +11,12 @@ The solution is meant to be sent as position-actuator targets.
 
 from __future__ import annotations
 
+import ctypes
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+import daqp
 import mink
 import mujoco
 import numpy as np
@@ -118,6 +120,14 @@ class ArmIK:
         frozen = [dof for dof in range(model.nv) if dof not in arm_dofs]
         self.constraints = [mink.DofFreezingTask(model, dof_indices=frozen)] if frozen else []
         self.limits = [mink.ConfigurationLimit(model)]
+        self.tasks = [self.frame_task, self.posture_task]
+        # The frozen DoFs' equality rows A dq = b, as mink stacks them: constant (a selection of DoFs
+        # and a zero error), so built once rather than at every solve.
+        self._equality = (
+            (np.vstack([c.compute_jacobian(self.configuration) for c in self.constraints]),
+             np.hstack([-c.gain * c.compute_error(self.configuration) for c in self.constraints]))
+            if self.constraints else None
+        )
         self.damping = damping
         self.dt = dt
         self.max_iterations = max_iterations
@@ -174,25 +184,45 @@ class ArmIK:
             self._q[self.arm_qpos] = q_arm
         self._last_target = target
         self.configuration.update(self._q)
-        tasks = [self.frame_task, self.posture_task]
         iterations = 0
         position_error, rot_error = self._errors(target)
         while not self._converged(position_error, rot_error) and iterations < self.max_iterations:
             iterations += 1
-            velocity = mink.solve_ik(
-                self.configuration,
-                tasks,
-                self.dt,
-                "daqp",
-                damping=self.damping,
-                limits=self.limits,
-                constraints=self.constraints,
-            )
-            self.configuration.integrate_inplace(velocity, self.dt)
+            self.configuration.integrate_inplace(self._velocity(), self.dt)
             position_error, rot_error = self._errors(target)
         q = self.configuration.q[self.arm_qpos].copy()
         self._q[:] = self.configuration.q
         return IKResult(q, position_error, rot_error, iterations)
+
+    def _velocity(self) -> np.ndarray:
+        """One differential IK step's velocity: ``mink.solve_ik(configuration, tasks, dt, "daqp",
+        damping, limits=limits, constraints=constraints)``, with the constant equality rows built once
+        and DAQP called directly with the arrays qpsolvers would pass it (the same numbers in the same
+        order, so the same velocity bit for bit), without the per-call wrapping of mink's and
+        qpsolvers' problem and solution objects."""
+        configuration = self.configuration
+        configuration.check_limits(safety_break=False)
+        problem = mink.build_ik(configuration, self.tasks, self.dt, self.damping, self.limits, None)
+        H, c, G, h = problem.P, problem.q, problem.G, problem.h
+        A, b = self._equality if self._equality is not None else (None, None)
+        n_ineq = 0 if G is None else G.shape[0]
+        n_eq = 0 if A is None else A.shape[0]
+        # as qpsolvers' DAQP interface lays them out: inequalities first, then equalities (sense 5)
+        if n_ineq and n_eq:
+            upper = np.empty(n_ineq + n_eq)
+            upper[:n_ineq], upper[n_ineq:] = h, b
+            rows = np.empty((n_ineq + n_eq, c.size))
+            rows[:n_ineq], rows[n_ineq:] = G, A
+        else:
+            upper = h if n_ineq else (b if n_eq else np.zeros(0))
+            rows = G if n_ineq else (A if n_eq else np.zeros((0, c.size)))
+        lower = np.full(n_ineq + n_eq, -1e30)
+        sense = np.zeros(n_ineq + n_eq, dtype=ctypes.c_int)
+        sense[n_ineq:] = 5
+        x, _, exitflag, _ = daqp.solve(H, c, rows, upper, lower, sense, primal_start=None)
+        if exitflag <= 0:
+            raise mink.NoSolutionFound("daqp")
+        return x / self.dt
 
     def _errors(self, target: np.ndarray) -> tuple[float, float]:
         """(position [m], rotation [rad]) error of the grasp site in the configuration now."""

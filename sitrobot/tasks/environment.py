@@ -7,9 +7,9 @@ needs to run between substeps, that is when no task or entity overrides ``before
 ``after_substep``, no extra substep hooks were added, and every enabled observable is sampled only at
 the end of the control step (the default update_interval 1, delay 0, buffer_size 1), the same result
 comes from the identical sequence of mj_step2 / mj_step(n - 1) / mj_step1 that ``physics.step(n)``
-runs, called here on the raw MuJoCo structs (dm_control's wrapper costs ~10 us a call in attribute
-look-ups), and the observation updater's substep count advances by n - 1 at once, since none of its
-observables is scheduled before the last substep (the test suite checks trajectories and
+runs, called here on the raw MuJoCo structs (dm_control's wrapper and its check for warnings cost
+~30 us a control step), and the observation updater's substep count advances by n - 1 at once, since
+none of its observables is scheduled before the last substep (the test suite checks trajectories and
 observations are bit-identical). Otherwise, or for any other configuration, `step` is composer's own.
 
 With ``lazy_observations`` a batched step returns a `LazyObservation`, computed when first read: a
@@ -95,7 +95,7 @@ class Environment(composer.Environment):
         timestep = super().reset()
         self._batched = self.batched  # hooks and observables are fixed once the episode is compiled
         # the raw MuJoCo structs behind the physics: the same until the model is compiled again (reset)
-        self._raw = (self._physics.model.ptr, self._physics.data.ptr)
+        self._stepper = _Stepper(self._physics)
         return timestep
 
     def step(self, action):
@@ -106,7 +106,7 @@ class Environment(composer.Environment):
         n = self._n_sub_steps
         self._hooks.before_step(proxy, action, self._random_state)
         try:
-            _advance(physics, *self._raw, n)
+            self._stepper.step(n)
             divergent = False
         except control.PhysicsError as error:
             if self._raise_exception_on_physics_error:
@@ -150,18 +150,37 @@ class Environment(composer.Environment):
             held.materialise()
 
 
-def _advance(physics, model, data, n: int) -> None:
-    """``physics.step(n)`` (dm_control's legacy stepping: mj_step2, n - 1 mj_step, mj_step1, so that
-    positions, velocities and sensors match the new state) through the raw structs, without its
-    wrapper's attribute look-ups; PhysicsError on a new MuJoCo warning as there."""
-    with physics.check_invalid_state():
-        if model.opt.integrator != mujoco.mjtIntegrator.mjINT_RK4:
+class _Stepper:
+    """``physics.step(n)`` as dm_control's legacy stepping runs it (mj_step2, n - 1 mj_step, mj_step1,
+    so that positions, velocities and sensors match the new state) on the raw MuJoCo structs, with
+    its check for new MuJoCo warnings (a PhysicsError, unless inside the physics'
+    ``suppress_physics_errors``) done on a view of the warning counters: dm_control's wrapper and its
+    checking context cost ~30 us a control step, ~2 % of the physics here."""
+
+    def __init__(self, physics) -> None:
+        self.physics = physics
+        self.model, self.data = physics.model.ptr, physics.data.ptr
+        self.rk4 = self.model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
+        self.warnings = physics.data.warning.number  # a view: it follows the counters as MuJoCo steps
+        self.before = self.warnings.copy()
+
+    def step(self, n: int) -> None:
+        model, data, warnings, before = self.model, self.data, self.warnings, self.before
+        before[:] = warnings
+        if self.rk4:
+            mujoco.mj_step(model, data, n)
+        else:
             mujoco.mj_step2(model, data)
             if n > 1:
                 mujoco.mj_step(model, data, n - 1)
-        else:
-            mujoco.mj_step(model, data, n)
         mujoco.mj_step1(model, data)
+        if (warnings > before).any():
+            names = [name for name, new in zip(mujoco.mjtWarning.__members__, warnings > before,
+                                               strict=False) if new]
+            message = f"Physics state is invalid. Warning(s) raised: {', '.join(names)}"
+            if getattr(self.physics, "_warnings_cause_exception", True):
+                raise control.PhysicsError(message)
+            logging.warning(message)
 
 
 class LazyObservation(Mapping):
