@@ -10,7 +10,8 @@ from sitrobot.cli import main
 
 
 def test_bench_physics_prints_the_issue_figures(capsys):
-    assert main(["bench", "physics", "--seconds", "0.5", "--json"]) == 0
+    assert main(["bench", "physics", "--seconds", "0.5", "--trials", "3", "--trial-time-limit", "1",
+                 "--json"]) == 0
     figures = json.loads(capsys.readouterr().out)
     for key in ("n_robots", "steps_per_s", "compile_s", "warnings", "rest_drift_m", "drive_speed_rel_error"):
         assert key in figures
@@ -20,6 +21,10 @@ def test_bench_physics_prints_the_issue_figures(capsys):
     # the task's cost over raw stepping, in both conditions (a ratio of CPU times: > 1, finite)
     ratios = [figures[f"task_over_raw_{c}"] for c in ("independent", "dependent")]
     assert figures["task_over_raw"] == max(ratios) and all(1.0 < r < 10.0 for r in ratios)
+    # whole trials over raw mj_step of the same trajectories, replayed bit for bit
+    assert figures["trials"] == 3 and 1.0 < figures["trial_over_raw"] < 10.0
+    assert figures["trial_replay_exact"] and figures["trial_same_result"]
+    assert 0.0 <= figures["build_s"] < figures["first_build_s"]
 
 
 @pytest.mark.parametrize(
@@ -28,6 +33,10 @@ def test_bench_physics_prints_the_issue_figures(capsys):
         (["bench", "physics", "--seconds", "0"], "--seconds must lie in (0, 3600]"),
         (["bench", "physics", "--seconds", "inf"], "--seconds must lie in (0, 3600]"),  # was a traceback
         (["bench", "physics", "--seed", "-1"], "--seed must be a non-negative integer"),
+        (["bench", "physics", "--trials", "2"], "--trials must be at least 3"),
+        (["bench", "physics", "--trial-time-limit", "0"], "--trial-time-limit must be a positive number"),
+        (["bench", "figure8", "--backends", "3"], "--backends must list some of 1, 2, dask"),
+        (["bench", "figure8", "--trials", "0"], "--trials must be >= 1"),
         (["view", "--seed", "-1"], "--seed must be a non-negative integer"),
         (["view", "--victims", "1000"], "--victims 1000 --hazards 3: 2006 objects need"),  # was minutes
         (["trial", "--condition", "independent", "--strategy", "max_own", "--seed", "-1"], "--seed must"),

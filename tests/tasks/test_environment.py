@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from dm_control import composer
+from dm_control.composer.observation import observable
+from dm_control.rl import control
 
 from sitrobot.tasks.cleanup_rescue.task import CleanupRescue
 from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig
@@ -63,3 +66,55 @@ def test_a_static_model_is_compiled_once_and_episodes_still_reset():
     env.reset()  # a second episode: new placements from the same random_state stream
     assert env.physics.data.time == 0.0
     assert not np.array_equal(env.physics.data.qpos, first)
+
+
+class _Counted(CleanupRescue):
+    """The task with one more observable, counting how often it is computed."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.computed = 0
+
+        def clock(physics):
+            self.computed += 1
+            return np.array([physics.data.time])
+
+        self._task_observables["clock"] = observable.Generic(clock)
+        self._task_observables["clock"].enabled = True
+
+
+def test_lazy_observations_are_those_of_their_step_and_only_computed_when_read():
+    eager, eager_obs, eager_rewards = _run(Environment, steps=8)
+    task = _Counted(CONFIG, 2, 2)
+    env = Environment(task, time_limit=CONFIG.time_limit_s, random_state=np.random.RandomState(3),
+                      strip_singleton_obs_buffer_dim=True, lazy_observations=True)
+    env.reset()
+    computed = task.computed
+    for _ in range(3):
+        env.step(np.zeros(0))  # nobody keeps these steps' observations
+    assert task.computed == computed
+    kept = env.step(np.zeros(0))  # step 4, kept while the environment steps on
+    for _ in range(3):
+        env.step(np.zeros(0))
+    latest = env.step(np.zeros(0))  # step 8
+    assert task.computed == computed + 1  # step 4's, computed before step 5 moved the physics
+    for mine, theirs in ((kept.observation, eager_obs[4]), (latest.observation, eager_obs[8])):
+        assert set(mine) == set(theirs) | {"clock"}
+        for key in theirs:
+            np.testing.assert_array_equal(mine[key], theirs[key])
+    assert task.computed == computed + 2  # and step 8's, when read
+    np.testing.assert_array_equal(env.physics.data.qpos, eager.physics.data.qpos)
+
+
+def test_a_batched_step_raises_on_an_invalid_physics_state_as_composers_does():
+    messages = []
+    for environment_class in (composer.Environment, Environment):
+        task = CleanupRescue(CONFIG, 1, 1)
+        env = environment_class(task, time_limit=CONFIG.time_limit_s, random_state=np.random.RandomState(2),
+                                raise_exception_on_physics_error=True)
+        env.reset()
+        env.physics.data.qvel[0] = np.nan  # MuJoCo warns of the bad state (and resets it)
+        with pytest.raises(control.PhysicsError) as raised:
+            env.step(np.zeros(0))
+        messages.append(str(raised.value))
+    assert messages[0] == messages[1]

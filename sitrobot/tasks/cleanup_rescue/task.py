@@ -140,9 +140,9 @@ class CleanupRescue(composer.Task):
         if _weight(config) != self.weight:
             raise SitrobotError(f"this task's scene holds {self.weight} props; a {config.condition} trial "
                                 f"needs {_weight(config)} ones")
-        self.config = config
-        self.counts = {"victim": int(victims), "hazard": int(hazards)}
-        self.scene.select({f"{c}_{self.weight}": n for c, n in self.counts.items()})
+        counts = {"victim": int(victims), "hazard": int(hazards)}
+        self.scene.select({f"{c}_{self.weight}": n for c, n in counts.items()})  # first: it may refuse
+        self.config, self.counts = config, counts
         self._make_behaviours = make_behaviours
         self._stdin, self._stdout = stdin, stdout
         self._operator = operator

@@ -1,0 +1,41 @@
+"""One trial environment per condition and time limit per process, reused; closed ones rebuilt."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from sitrobot.tasks.cleanup_rescue import environments
+from sitrobot.tasks.cleanup_rescue.trial import make_environment
+from sitrobot.tasks.cleanup_rescue.trial_config import MAX_PER_KIND, TrialConfig
+
+LIGHT = TrialConfig(condition="independent", strategy="max_own", time_limit_s=1.0)
+HEAVY = TrialConfig(condition="dependent", strategy="situation", time_limit_s=1.0)
+
+
+def test_trials_of_a_condition_share_one_environment_with_every_slot():
+    environments.forget()
+    first, task = make_environment(LIGHT, np.random.SeedSequence(1), reuse=True)
+    again, same_task = make_environment(TrialConfig(condition="independent", strategy="situation",
+                                                    time_limit_s=1.0), np.random.SeedSequence(2), reuse=True)
+    assert again is first and same_task is task and task.config.strategy == "situation"
+    assert len(task.scene.slots) == 2 * MAX_PER_KIND
+    heavy, _ = make_environment(HEAVY, np.random.SeedSequence(1), reuse=True)
+    longer, _ = make_environment(TrialConfig(time_limit_s=2.0), np.random.SeedSequence(1), reuse=True)
+    fresh, _ = make_environment(LIGHT, np.random.SeedSequence(1))
+    assert len({id(first), id(heavy), id(longer), id(fresh)}) == 4
+
+
+def test_a_reused_environment_is_reseeded_and_a_closed_one_rebuilt():
+    environments.forget()
+    env, _ = make_environment(LIGHT, np.random.SeedSequence(5), reuse=True)
+    env.reset()
+    placed = env.physics.data.qpos.copy()
+    make_environment(LIGHT, np.random.SeedSequence(6), reuse=True)[0].reset()  # another trial between
+    again, _ = make_environment(LIGHT, np.random.SeedSequence(5), reuse=True)
+    again.reset()
+    np.testing.assert_array_equal(again.physics.data.qpos, placed)
+    again.close()
+    rebuilt, _ = make_environment(LIGHT, np.random.SeedSequence(5), reuse=True)
+    assert rebuilt is not again and not rebuilt.closed
+    rebuilt.reset()
+    np.testing.assert_array_equal(rebuilt.physics.data.qpos, placed)
