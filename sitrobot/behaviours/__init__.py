@@ -1,17 +1,19 @@
 """The robots' behaviours of section 4.1: locate, pick up, transport, drop off, return (and joint carry).
 
-Modules: `state_machine` (states, timeouts, transition log), `navigation` (differential-drive control),
-`planner` (grid A*), `ik` (mink IK on a robot-only model), `grasp` (friction grasps, lift check, slip),
-`robot_io` / `context` (a scene's robots and props as indices; shared claims), `cleanup_rescue` (one
-robot), `joint_carry` (two robots, one heavy prop). Behaviours never know which strategy chose them:
-they are given an action ("cleanup" / "rescue") and a robot.
+Modules: `protocol` (`Behaviour`, what a task needs of one), `params` (`BehaviourParams`: every speed,
+distance, time and limit), `context` (`BehaviourContext`: a scene's robots and props, the planner,
+shared claims), `carry` (`CarryBehaviour`: the skeleton shared by one carrier and two), `pick_carry`
+(one robot) and `joint_carry` (two robots, one heavy prop). They are built from `sitrobot.skills`
+(planning, navigation legs, IK and arm motion, grasps, state machines) over `sitrobot.adapters`.
+Behaviours never know which strategy chose them: they are given an action ("cleanup" / "rescue") and
+robots.
 
     context = BehaviourContext(scene, physics)          # after scene.reset(physics, random_state)
-    behaviours = make_behaviours(context, physics, {"autonomous": "cleanup", "teleoperated": "rescue"})
+    behaviours = make_behaviours(context, {"robot": "cleanup", "operator": "rescue"})
     while not all(b.done for b in behaviours):           # one control step = N physics steps
         for b in behaviours:
             b.step(physics)                              # writes only its own robots' controls
-        for _ in range(25):
+        for _ in range(PHYSICS_STEPS_PER_CONTROL_STEP):  # sitrobot.tasks.cleanup_rescue.domain
             physics.step()
 """
 
@@ -21,21 +23,23 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from sitrobot.behaviours.context import ACTIONS, BehaviourContext, BehaviourParams
+from sitrobot.behaviours.carry import CarryBehaviour
+from sitrobot.behaviours.context import BehaviourContext
 from sitrobot.behaviours.joint_carry import JointCarry
+from sitrobot.behaviours.params import BehaviourParams
 from sitrobot.behaviours.pick_carry import PickCarry
+from sitrobot.behaviours.protocol import Behaviour
 from sitrobot.skills.state_machine import DONE, STATES
 
-Behaviour = PickCarry | JointCarry
 
-
-def make_behaviours(context: BehaviourContext, physics, actions: Mapping[str, str]) -> list[Behaviour]:
+def make_behaviours(context: BehaviourContext, actions: Mapping[str, str]) -> list[Behaviour]:
     """The behaviours for the robots' chosen actions ({robot name: "cleanup" | "rescue"}).
 
-    Robots that chose different actions each get a `PickCarry` (nearest prop of the action's category;
-    a heavy one they will fail to lift, physically, and give up on). Two robots that chose the same
-    action form one `JointCarry` when the prop nearest to them of that category is heavy; otherwise each
-    gets a `PickCarry` and they go for different props (each claims its prop on its first step).
+    This is where the joint-carry rule lives: two robots that chose the same action form one
+    `JointCarry` when the prop of that category nearest to them is heavy (one robot cannot lift it);
+    otherwise each gets a `PickCarry` and they go for different props (each claims its prop on its
+    first step, in the order of `actions`). Robots that chose different actions each get a `PickCarry`
+    (nearest prop of the action's category; a heavy one they fail to lift, physically, and give up on).
     """
     for robot, action in actions.items():
         context.robot(robot)
@@ -47,8 +51,8 @@ def make_behaviours(context: BehaviourContext, physics, actions: Mapping[str, st
     for action, robots in by_action.items():
         if len(robots) == 2:
             category, _ = context.action(action)
-            middle = np.mean([context.robots[r].base_pose(physics)[:2] for r in robots], axis=0)
-            nearest = context.candidates(physics, category, middle)
+            middle = np.mean([context.robots[r].base_pose()[:2] for r in robots], axis=0)
+            nearest = context.candidates(category, middle)
             if nearest and nearest[0].heavy:
                 behaviours.append(JointCarry(context, (robots[0], robots[1]), action, target=nearest[0].name))
                 continue
@@ -57,12 +61,12 @@ def make_behaviours(context: BehaviourContext, physics, actions: Mapping[str, st
 
 
 __all__ = [
-    "ACTIONS",
     "DONE",
     "STATES",
     "Behaviour",
     "BehaviourContext",
     "BehaviourParams",
+    "CarryBehaviour",
     "JointCarry",
     "PickCarry",
     "make_behaviours",

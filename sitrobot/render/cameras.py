@@ -11,10 +11,11 @@ never changed by recording a video. Camera specifications:
                     it: the first robot of sitrobot's scene), 3 m away, 30 degrees down, turning
                     smoothly with the robot's heading
     "follow:BODY"   the same, following the body named BODY (or "BODY/", a composer attachment, or
-                    ".../BODY"), e.g. follow:teleoperated
+                    ".../BODY"), e.g. follow:operator
     NAME            the model camera NAME (or ".../NAME"); an unknown name lists the model's cameras
 
-Quality presets (facts.md: default shadows + 4x multisampling render ~7x slower on a CPU):
+Quality presets (MuJoCo's default shadows and 4x multisampling render ~7x slower on a CPU, through
+Mesa's software EGL):
 
     fast    shadows and reflections off, no multisampling (offsamples 0), coarse curved primitives
             (12 slices x 6 stacks, 1 quad per box face): a trial scene is bound by its props' triangle
@@ -197,7 +198,8 @@ class CameraView:
         self._track: int | None = _follow_body(physics, argument or None) if kind == "follow" else None
         index = None if kind == "follow" else _find(camera_names, camera)
         if kind != "follow" and index is None and camera != "overhead":
-            known = [*CAMERA_KINDS, "follow:BODY", *(n for n in camera_names if n)]
+            # dict.fromkeys: one mention per name, though the model's own camera may be called "overhead"
+            known = dict.fromkeys([*CAMERA_KINDS, "follow:BODY", *(n for n in camera_names if n)])
             raise UsageError(f"unknown camera {camera!r}; known: {', '.join(known)}")
         self._flags = {"shadow": self.quality.shadows, "reflection": self.quality.reflections}
         self._contexts = make_contexts(physics, self.width, self.height, self.quality)

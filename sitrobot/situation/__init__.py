@@ -31,6 +31,7 @@ from sitrobot.situation.learned import Deliveries, DeliveryPosterior
 from sitrobot.situation.location import LOCATION_FIELDS, Location, LocationArrays, location_arrays
 from sitrobot.situation.mapping import AREA_NAMES, DEFAULT_MAPPING, Mapping
 from sitrobot.situation.matrix import OutcomeMatrix
+from sitrobot.situation.partner import PARTNER_TYPES, PartnerBelief
 from sitrobot.situation.process import Decision, analyze, decide, transform
 from sitrobot.situation.ties import TIE_RULES
 from sitrobot.situation.transformations import (
@@ -52,10 +53,10 @@ from sitrobot.situation.uncertainty import (
 
 __all__ = [
     "ACTIONS", "AREA_NAMES", "CONDITIONS", "CONVENTIONS", "DEFAULT_MAPPING", "DIMENSIONS", "LOCATION_FIELDS",
-    "OBJECT_CLASSES", "TARGET_CLASS", "TIE_RULES", "TRANSFORMATION_NAMES", "UNCERTAIN_RULES", "VALUES",
-    "BatchAnalysis", "BatchDecision", "Components2x2", "Convention", "Decision", "Deliveries",
+    "OBJECT_CLASSES", "PARTNER_TYPES", "TARGET_CLASS", "TIE_RULES", "TRANSFORMATION_NAMES", "UNCERTAIN_RULES",
+    "VALUES", "BatchAnalysis", "BatchDecision", "Components2x2", "Convention", "Decision", "Deliveries",
     "DeliveryPosterior", "Location", "LocationArrays", "LocationDistribution", "Mapping", "Moments",
-    "OutcomeMatrix", "PersonDecomposition", "UncertainDecision", "analyze", "analyze_batch",
+    "OutcomeMatrix", "PartnerBelief", "PersonDecomposition", "UncertainDecision", "analyze", "analyze_batch",
     "components_2x2", "decide", "decide_batch", "decide_uncertain", "decompose", "figure1",
     "get_convention", "get_transformation", "known_transformations", "location_arrays",
     "location_distribution", "moments_from_components", "moments_general", "partner_actions",

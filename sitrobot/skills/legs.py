@@ -14,17 +14,11 @@ import numpy as np
 
 from sitrobot.adapters.prop_io import PropIO
 from sitrobot.skills.navigation import NavParams, Obstacle, PathFollower, PointFollower, UnicycleController
-from sitrobot.world.robot import ROBOT_RADIUS_M
+from sitrobot.tasks.cleanup_rescue.domain import CONTROL_TIMESTEP_S
 
 if TYPE_CHECKING:
     from sitrobot.behaviours.context import BehaviourContext
 
-STALL_S = 3.0  # [s] without 5 cm of progress toward a goal counts as stuck
-YIELD_GAP_M = 0.4  # [m] the later robot waits while the earlier one is this close ahead
-SAFETY_GAP_M = 0.2  # [m] any robot stops rather than drive closer than this to the other one
-YIELD_CARRY_GAP_M = 0.7  # [m] the same when either carries a prop (props swing wide in turns)
-PARK_YAW_TOLERANCE_RAD = 0.07  # [rad] (4 deg) a park pose reached more askew is approached again
-CARRY_RADIUS_M = 0.45  # [m] planning radius while carrying (the prop rides ahead of the base)
 # the quarter turn a carried prop sweeps next, in 7 steps (for the turning check of NavLeg)
 _SWEEP_ARC = tuple((math.cos(a), math.sin(a)) for a in np.linspace(0.0, math.pi / 2, 7).tolist())
 
@@ -54,84 +48,88 @@ class NavLeg:
         self.controller = UnicycleController(
             NavParams(max_speed_m_s=speed_m_s, max_turn_rad_s=turn_rad_s), robot_radius_m=radius_m
         )
-        self.follower: PathFollower | None = None
+        self.follower: PathFollower | PointFollower | None = None  # a CarryLeg's is a PointFollower
         self.planned_at = -math.inf
         self.progress = (math.inf, math.inf)  # (best distance so far, time it was reached)
         self.failed_plans = 0
         self.back_offs = 0
         self.backing_until = -math.inf
 
-    def _point(self, physics, pose) -> np.ndarray:
+    def _point(self, pose) -> np.ndarray:
         """The point brought to the goal: the base (a CarryLeg: the carried prop)."""
         return np.asarray(pose[:2], dtype=float)
 
-    def _plan(self, physics, now: float, pose) -> None:
-        rects, discs = self.context.obstacles(physics, self.exclude_props, (self.robot,))
+    def _plan(self, now: float, pose) -> None:
+        rects, discs = self.context.obstacles(self.exclude_props, (self.robot,))
         occupied = self.context.planner.occupancy(rects, discs, self.radius_m)
         path = self.context.planner.plan(pose[:2], self.goal, occupied, start_clearance_m=self.radius_m)
         if path is None:
             self.failed_plans += 1
             path = [tuple(self.goal)]  # no free path: head straight for it and let physics decide
-        self.follower = PathFollower(self.controller, path, lookahead_m=0.45)
+        self.follower = PathFollower(self.controller, path, lookahead_m=self.context.params.leg_lookahead_m)
         self.planned_at = now
 
-    def _follow(self, physics, pose, point) -> tuple[float, float]:
-        others = [Obstacle(*self.context.robots[n].base_pose(physics)[:2], ROBOT_RADIUS_M)
-                  for n in self.context.robots if n != self.robot]
+    def _follow(self, pose, point) -> tuple[float, float]:
+        others = [Obstacle(*io.base_pose()[:2], io.radius_m)
+                  for n, io in self.context.robots.items() if n != self.robot]
+        assert isinstance(self.follower, PathFollower)  # planned before the first follow
         v, omega, _ = self.follower.step(pose, others)
         return v, omega
 
-    def step(self, physics, now: float, tolerance_m: float = 0.08, dt: float = 0.05) -> bool:
+    def step(self, now: float, tolerance_m: float = 0.08, dt: float = CONTROL_TIMESTEP_S) -> bool:
         """Drive one control step; True when the point is within `tolerance_m` of the goal (then stopped).
 
-        No progress for `STALL_S` means the robot is pushing against something (often the other robot,
+        No progress for `params.stall_s` means the robot is pushing against something (often the other robot,
         itself stuck): it backs off for a while (longer for the second robot, which breaks the symmetry
         of two robots stuck against each other) and then plans afresh."""
+        params = self.context.params
         io = self.context.robots[self.robot]
-        pose = io.base_pose(physics)
-        point = self._point(physics, pose)
+        pose = io.base_pose()
+        point = self._point(pose)
         distance = math.hypot(self.goal[0] - point[0], self.goal[1] - point[1])
         if distance < tolerance_m:
-            io.stop(physics)
+            io.stop()
             return True
-        if distance < self.progress[0] - 0.05:
+        if distance < self.progress[0] - params.progress_m:
             self.progress = (distance, now)
         if now < self.backing_until:
-            if not self._rear_blocked(physics, pose):
-                io.drive(physics, -0.15, 0.0, dt, self.accel)
+            if not self._rear_blocked(pose):
+                io.drive(-params.back_off_speed_m_s, 0.0, dt, self.accel)
                 return False
             self.backing_until = now  # something behind: stop backing (it would be pushed) and replan
             self.progress = (distance, now)
-        if now - self.progress[1] > STALL_S:
+        if now - self.progress[1] > params.stall_s:
             rank = list(self.context.robots).index(self.robot)
-            self.backing_until = now + 1.5 + 1.5 * rank
+            self.backing_until = now + params.back_off_s + params.back_off_s * rank
             self.progress = (distance, self.backing_until)
             self.follower = None
             self.back_offs += 1
-            if not self._rear_blocked(physics, pose):
-                io.drive(physics, -0.15, 0.0, dt, self.accel)
+            if not self._rear_blocked(pose):
+                io.drive(-params.back_off_speed_m_s, 0.0, dt, self.accel)
                 return False
             self.backing_until = now
             self.progress = (distance, now)
-        if self.follower is None or now - self.planned_at > self.context.params.replan_s:
-            self._plan(physics, now, pose)
-        v, omega = self._follow(physics, pose, point)
-        if (v > 0 and self._must_yield(physics, pose)) or self._sweep_blocked(physics, pose, v, omega):
+        if self.follower is None or now - self.planned_at > params.replan_s:
+            self._plan(now, pose)
+        v, omega = self._follow(pose, point)
+        if (v > 0 and self._must_yield(pose)) or self._sweep_blocked(pose, v, omega):
             v, omega = 0.0, 0.0
-        io.drive(physics, v, omega, dt, self.accel)
+        io.drive(v, omega, dt, self.accel)
         return False
 
-    def _rear_blocked(self, physics, pose, reach_m: float = 0.15) -> bool:
-        """Whether a prop (other than the one carried) or the other robot lies within `reach_m` [m]
-        behind the base: backing off blind would push it across the floor (a prop set down for a
+    def _rear_blocked(self, pose) -> bool:
+        """Whether a prop (other than the one carried) or the other robot lies within `rear_reach_m`
+        [m] behind the base: backing off blind would push it across the floor (a prop set down for a
         regrasp, or the one the other robot is about to grasp)."""
+        reach_m = self.context.params.rear_reach_m
         base = np.asarray(pose[:2], dtype=float)
-        rear = base - ROBOT_RADIUS_M * np.array([math.cos(pose[2]), math.sin(pose[2])])
+        own_radius = self.context.robots[self.robot].radius_m
+        rear = base - own_radius * np.array([math.cos(pose[2]), math.sin(pose[2])])
         carried = self.context.carried.get(self.robot)
         for prop in self.context.props:
             if carried is not None and prop.name == carried.name:
                 continue
-            r = prop.rect(physics, 0.0)
+            r = prop.rect(0.0)
             dx, dy = rear[0] - r.x, rear[1] - r.y
             c, s = math.cos(r.yaw), math.sin(r.yaw)
             lx, ly = abs(c * dx + s * dy) - r.half_x, abs(-s * dx + c * dy) - r.half_y
@@ -139,21 +137,21 @@ class NavLeg:
                 return True
         for other, io in self.context.robots.items():
             if other != self.robot:
-                x, y, _ = io.base_pose(physics)
-                if math.hypot(rear[0] - x, rear[1] - y) < ROBOT_RADIUS_M + reach_m:
+                x, y, _ = io.base_pose()
+                if math.hypot(rear[0] - x, rear[1] - y) < io.radius_m + reach_m:
                     return True
         return False
 
-    def _footprint(self, physics, robot: str, pose) -> list[tuple[float, float, float]]:
+    def _footprint(self, robot: str, pose) -> list[tuple[float, float, float]]:
         """Discs covering a robot and the prop it carries: [(x [m], y [m], radius [m])]."""
-        discs = [(float(pose[0]), float(pose[1]), ROBOT_RADIUS_M)]
+        discs = [(float(pose[0]), float(pose[1]), self.context.robots[robot].radius_m)]
         prop = self.context.carried.get(robot)
         if prop is not None:
             x, y, _ = prop.views.xpos[prop.body_id]
             discs.append((float(x), float(y), math.hypot(prop.half_x, prop.half_y)))
         return discs
 
-    def _sweep_blocked(self, physics, pose, v: float, omega: float) -> bool:
+    def _sweep_blocked(self, pose, v: float, omega: float) -> bool:
         """While carrying and turning more than driving, whether the other robot or its prop lies in
         the disc the carried prop sweeps round the base (then wait: a swinging prop would hit it)."""
         prop = self.context.carried.get(self.robot)
@@ -174,36 +172,37 @@ class NavLeg:
         for other in self.context.robots:
             if other == self.robot:
                 continue
-            other_pose = self.context.robots[other].base_pose(physics)
-            for x, y, radius in self._footprint(physics, other, other_pose):
-                reach = radius + prop_radius + 0.1
+            other_pose = self.context.robots[other].base_pose()
+            for x, y, radius in self._footprint(other, other_pose):
+                reach = radius + prop_radius + self.context.params.sweep_clearance_m
                 if any(math.hypot(sx - x, sy - y) < reach for sx, sy in swung):
                     return True
         return False
 
-    def _must_yield(self, physics, pose) -> bool:
+    def _must_yield(self, pose) -> bool:
         """A traffic rule between the two robots: the later-listed robot waits while a robot listed
         before it (with what it carries) is close ahead of it (closer still when either carries a prop,
         which swings wide in turns); the earlier one plans around it."""
+        params = self.context.params
         names = list(self.context.robots)
-        mine = self._footprint(physics, self.robot, pose)
+        mine = self._footprint(self.robot, pose)
         cos, sin = math.cos(pose[2]), math.sin(pose[2])
         for other in names:  # whoever has the right of way: never drive into the other robot
             if other == self.robot:
                 continue
-            theirs = self._footprint(physics, other, self.context.robots[other].base_pose(physics))
+            theirs = self._footprint(other, self.context.robots[other].base_pose())
             for x, y, radius in mine:
                 for other_x, other_y, other_radius in theirs:
                     dx, dy = other_x - x, other_y - y
-                    close = math.hypot(dx, dy) - radius - other_radius < SAFETY_GAP_M
+                    close = math.hypot(dx, dy) - radius - other_radius < params.safety_gap_m
                     if close and dx * cos + dy * sin > 0.0:
                         return True
         for other in names[: names.index(self.robot)]:
-            if abs(self.context.robots[other].twist[0]) < 0.05:
+            if abs(self.context.robots[other].twist[0]) < params.standing_speed_m_s:
                 continue  # a robot standing still is an obstacle to plan around, not one to wait for
-            theirs = self._footprint(physics, other, self.context.robots[other].base_pose(physics))
+            theirs = self._footprint(other, self.context.robots[other].base_pose())
             carrying = self.robot in self.context.carried or other in self.context.carried
-            limit = YIELD_CARRY_GAP_M if carrying else YIELD_GAP_M
+            limit = params.yield_carry_gap_m if carrying else params.yield_gap_m
             for x, y, radius in mine:
                 for other_x, other_y, other_radius in theirs:
                     dx, dy = other_x - x, other_y - y
@@ -221,25 +220,26 @@ class CarryLeg(NavLeg):
                  speed_m_s: float, turn_rad_s: float, accel: tuple[float, float]):
         super().__init__(context, robot, goal, radius_m, (prop.name,), speed_m_s, turn_rad_s, accel)
         self.prop = prop
-        self.follower: PointFollower | None = None
 
-    def _point(self, physics, pose) -> np.ndarray:
-        return self.prop.position(physics)[:2]
+    def _point(self, pose) -> np.ndarray:
+        return self.prop.position()[:2]
 
-    def _plan(self, physics, now: float, pose) -> None:
-        rects, discs = self.context.obstacles(physics, self.exclude_props, (self.robot,))
+    def _plan(self, now: float, pose) -> None:
+        rects, discs = self.context.obstacles(self.exclude_props, (self.robot,))
         occupied = self.context.planner.occupancy(rects, discs, self.radius_m)
-        point = self._point(physics, pose)
+        point = self._point(pose)
         path = self.context.planner.plan(point, self.goal, occupied, start_clearance_m=self.radius_m)
         if path is None:
             self.failed_plans += 1
             path = [tuple(self.goal)]
-        self.follower = PointFollower(path, self.speed_m_s, lookahead_m=0.5,
+        self.follower = PointFollower(path, self.speed_m_s, lookahead_m=self.context.params.carry_lookahead_m,
                                       max_turn_rad_s=self.controller.params.max_turn_rad_s)
         self.planned_at = now
 
-    def _follow(self, physics, pose, point) -> tuple[float, float]:
-        offset = max(0.3, (point[0] - pose[0]) * math.cos(pose[2]) + (point[1] - pose[1]) * math.sin(pose[2]))
+    def _follow(self, pose, point) -> tuple[float, float]:
+        ahead = (point[0] - pose[0]) * math.cos(pose[2]) + (point[1] - pose[1]) * math.sin(pose[2])
+        offset = max(self.context.params.carry_min_offset_m, ahead)
+        assert isinstance(self.follower, PointFollower)  # planned before the first follow
         v, omega, _ = self.follower.step(pose, point, offset)
         return v, omega
 
@@ -260,8 +260,9 @@ class ParkManeuver:
         x, y, yaw = park
         back_m = params.approach_back_m
         back = np.array([x - back_m * math.cos(yaw), y - back_m * math.sin(yaw)])
-        self.leg = NavLeg(context, robot, back, ROBOT_RADIUS_M, speed_m_s=params.drive_speed_m_s)
-        self.turner = UnicycleController(NavParams(max_turn_rad_s=1.5))
+        radius = context.robots[robot].radius_m
+        self.leg = NavLeg(context, robot, back, radius, speed_m_s=params.drive_speed_m_s)
+        self.turner = UnicycleController(NavParams(max_turn_rad_s=params.park_turn_rate_rad_s))
         self.phase = "path"
         self.phase_s = -math.inf
         self.redos = 0  # approaches done again because the base ended askew
@@ -270,10 +271,11 @@ class ParkManeuver:
     def done(self) -> bool:
         return self.phase == "parked"
 
-    def step(self, physics, now: float, dt: float) -> bool:
+    def step(self, now: float, dt: float) -> bool:
         """One control step; True once parked (then the wheels are stopped)."""
+        params = self.context.params
         io = self.context.robots[self.robot]
-        pose = io.base_pose(physics)
+        pose = io.base_pose()
         x, y, yaw = self.park
         if self.phase == "path":
             if self.phase_s == -math.inf:
@@ -281,43 +283,45 @@ class ParkManeuver:
             near = math.hypot(self.leg.goal[0] - pose[0], self.leg.goal[1] - pose[1])
             # a goal wedged between props may be unreachable to the planner's disc: close enough, late
             # enough, start the straight approach anyway (the IK absorbs a few centimetres)
-            if self.leg.step(physics, now, 0.08, dt) or (near < 0.3 and now - self.phase_s > 20.0):
-                io.stop(physics)
+            late = near < params.park_near_m and now - self.phase_s > params.park_give_up_s
+            if self.leg.step(now, params.park_tolerance_m, dt) or late:
+                io.stop()
                 self.phase = "align"
         elif self.phase == "align":
             _, omega, error = self.turner.turn_to(pose, yaw)
-            io.drive(physics, 0.0, omega)
-            if abs(error) < 0.04:
-                io.stop(physics)
+            io.drive(0.0, omega)
+            if abs(error) < params.park_align_rad:
+                io.stop()
                 self.phase = "approach"
         elif self.phase == "approach":
             # straight in along the park line, slowly; the remaining distance is measured along it
             along = (x - pose[0]) * math.cos(yaw) + (y - pose[1]) * math.sin(yaw)
-            speed = float(np.clip(1.5 * along, 0.03, self.context.params.approach_speed_m_s))
+            speed = float(np.clip(params.approach_gain * along, params.approach_min_speed_m_s,
+                                  params.approach_speed_m_s))
             v, omega = self.turner.straight(pose, (x, y), yaw, speed)
-            io.drive(physics, v, omega)
-            if along < 0.01:
-                io.stop(physics)
+            io.drive(v, omega)
+            if along < params.parked_m:
+                io.stop()
                 # parked askew (the approach began off the line and the line law turned the base to
                 # reach it): back out along the line and come in again, since a handle reached at an
                 # angle is held askew (in a joint carry the pair's common heading then wrenches it)
-                askew = abs(math.remainder(yaw - pose[2], 2 * math.pi)) > PARK_YAW_TOLERANCE_RAD
-                if askew and self.redos < 2:
+                askew = abs(math.remainder(yaw - pose[2], 2 * math.pi)) > params.park_yaw_tolerance_rad
+                if askew and self.redos < params.park_redos:
                     self.redos += 1
                     self.phase, self.phase_s = "back_up", now
                 else:
                     self.phase, self.phase_s = "settle", now
         elif self.phase == "back_up":
             along = (x - pose[0]) * math.cos(yaw) + (y - pose[1]) * math.sin(yaw)
-            v, omega = self.turner.straight(pose, (x, y), yaw, -0.15)
-            io.drive(physics, v, omega)
-            if along >= self.context.params.approach_back_m or now - self.phase_s > 4.0:
-                io.stop(physics)
+            v, omega = self.turner.straight(pose, (x, y), yaw, -params.park_back_up_speed_m_s)
+            io.drive(v, omega)
+            if along >= params.approach_back_m or now - self.phase_s > params.park_back_up_s:
+                io.stop()
                 self.phase = "align"
         elif self.phase == "settle":
-            io.stop(physics)
-            if now - self.phase_s > 0.3:
+            io.stop()
+            if now - self.phase_s > params.park_settle_s:
                 self.phase = "parked"
         else:
-            io.stop(physics)
+            io.stop()
         return self.done

@@ -31,8 +31,11 @@ from typing import Any
 
 import dm_env
 import mujoco
+import numpy as np
 from dm_control import composer
 from dm_control.rl import control
+
+from sitrobot.errors import UsageError
 
 _INTERNALS = ("_hooks", "_observation_updater", "_physics", "_physics_proxy", "_n_sub_steps",
               "_reset_next_step", "_time_limit", "_raise_exception_on_physics_error")
@@ -44,6 +47,8 @@ class Environment(composer.Environment):
     It also skips the second compilation composer does at the first reset when no task or entity
     overrides ``initialize_episode_mjcf`` (the model cannot have changed since the constructor compiled
     it) and ``recompile_mjcf_every_episode`` is False: building a trial then compiles its scene once.
+    `step` refuses (UsageError, a ValueError) an action whose shape, dtype, finiteness or bounds do not
+    match the action spec, where composer would pass it on unchecked.
 
     lazy_observations: batched steps return observations computed when read (`LazyObservation`);
         the observables must then be pure functions of the physics. An attribute: may be changed
@@ -86,6 +91,8 @@ class Environment(composer.Environment):
                 return False
         return True
 
+    _reset_next_step: bool  # composer.Environment's own flag (set by its reset and step)
+
     def close(self):
         self.closed = True  # its physics is freed: whoever keeps environments must build anew
         super().close()
@@ -94,11 +101,14 @@ class Environment(composer.Environment):
         self._observe_held()
         timestep = super().reset()
         self._batched = self.batched  # hooks and observables are fixed once the episode is compiled
+        self._checked_spec = self.action_spec()  # so is the action spec (building it costs ~40 us)
         # the raw MuJoCo structs behind the physics: the same until the model is compiled again (reset)
         self._stepper = _Stepper(self._physics)
         return timestep
 
     def step(self, action):
+        spec = getattr(self, "_checked_spec", None) if not self._reset_next_step else None
+        _check_action(spec if spec is not None else self.action_spec(), action)
         self._observe_held()
         if self._reset_next_step or not getattr(self, "_batched", False):
             return super().step(action)
@@ -217,3 +227,22 @@ class LazyObservation(Mapping):
 
     def __repr__(self) -> str:
         return f"LazyObservation({self._get()!r})"
+
+
+def _check_action(spec, action) -> None:
+    """Refuse an action that does not match `spec` (composer passes any value on unchecked)."""
+    value = np.asarray(action)
+    problem = None
+    if value.shape != spec.shape or value.dtype != spec.dtype:
+        problem = f"shape {value.shape} and dtype {value.dtype}, the spec wants {spec.shape} and {spec.dtype}"
+    elif value.size:
+        if value.dtype.kind in "fc" and not np.isfinite(value).all():
+            problem = "it is not finite"
+        else:
+            try:
+                spec.validate(value)  # bounds
+            except ValueError as error:
+                problem = str(error)
+    if problem is not None:
+        raise UsageError(f"step(): the action {action!r} does not match the action spec {spec.name!r}: "
+                         f"{problem}")

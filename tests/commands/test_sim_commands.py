@@ -9,7 +9,7 @@ import pytest
 from sitrobot.cli import main
 
 
-def test_bench_physics_prints_the_issue_figures(capsys):
+def test_bench_physics_prints_its_figures(capsys):
     assert main(["bench", "physics", "--seconds", "0.5", "--trials", "3", "--trial-time-limit", "1",
                  "--json"]) == 0
     figures = json.loads(capsys.readouterr().out)
@@ -41,10 +41,10 @@ def test_bench_physics_prints_the_issue_figures(capsys):
         (["view", "--victims", "1000"], "--victims 1000 --hazards 3: 2006 objects need"),  # was minutes
         (["trial", "--condition", "independent", "--strategy", "max_own", "--seed", "-1"], "--seed must"),
         (["trial", "--condition", "independent", "--strategy", "max_own", "--time-limit", "0"],
-         "--time-limit must be a positive number of seconds"),
+         "--time-limit-s must be a positive number of seconds"),
         (["experiment", "cleanup", "--seed", "-1"], "--seed must be a non-negative integer"),
-        (["experiment", "cleanup", "--time-limit", "nan"], "--time-limit must be a positive number"),
-        (["experiment", "cleanup", "--trials", "10000000000"], "the number of trials must lie within"),
+        (["experiment", "cleanup", "--time-limit", "nan"], "--time-limit-s must be a positive number"),
+        (["experiment", "cleanup", "--trials", "10000000000"], "--trials must lie within 1..100000"),
         (["experiment", "cleanup", "--scheduler", "bogus"], "--scheduler 'bogus' is not a scheduler address"),
     ],
 )
@@ -73,6 +73,6 @@ def test_view_says_plainly_that_it_needs_a_display(capsys, monkeypatch):
 def test_view_json_lists_the_scene(capsys):
     assert main(["view", "--json", "--victims", "1", "--hazards", "1"]) == 0
     scene = json.loads(capsys.readouterr().out)
-    assert scene["robots"] == ["autonomous", "teleoperated"]
+    assert scene["robots"] == ["robot", "operator"]
     expected = ["hazard_heavy_0", "hazard_light_0", "victim_heavy_0", "victim_light_0"]
     assert sorted(scene["objects"]) == expected

@@ -121,7 +121,7 @@ def test_an_experiment_at_the_console_shows_a_page_between_trials_and_resumes(tm
         (["trial", "--operator", "web", "--operator-timeout", "0"], "--operator-timeout must be a positive"),
         (["trial", "--operator", "web", "--port", "70000"], "--port must be a whole number in 0..65535"),
         (["trial", "--operator", "web", "--speed", "-1"], "--speed must be a number >= 0"),
-        (["trial", "--operator", "webb"], "unknown operator 'webb'; known: max_own, prompt, web, web-drive"),
+        (["trial", "--operator", "webb"], "unknown operator 'webb'; known: max_own, min_own,"),
         (["experiment", "cleanup", "--operator", "web", "--jobs", "2"], "--operator web needs --jobs 1"),
     ],
 )

@@ -8,6 +8,7 @@ from dm_control import composer
 from dm_control.composer.observation import observable
 from dm_control.rl import control
 
+from sitrobot.errors import UsageError
 from sitrobot.tasks.cleanup_rescue.task import CleanupRescue
 from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig
 from sitrobot.tasks.environment import Environment
@@ -118,3 +119,26 @@ def test_a_batched_step_raises_on_an_invalid_physics_state_as_composers_does():
             env.step(np.zeros(0))
         messages.append(str(raised.value))
     assert messages[0] == messages[1]
+
+
+def test_step_refuses_an_action_that_does_not_match_the_spec():
+    task = CleanupRescue(CONFIG, 1, 1)
+    env = Environment(task, time_limit=CONFIG.time_limit_s, random_state=np.random.RandomState(3),
+                      strip_singleton_obs_buffer_dim=True)
+    env.reset()
+    for bad in (np.zeros(3), None, [np.nan], np.zeros(0, dtype=np.float32), "cleanup"):
+        with pytest.raises(UsageError, match="^step\\(\\): the action .* does not match the action spec"):
+            env.step(bad)
+    assert env.step(np.zeros(0)).mid() and env.step([]).mid()  # what the spec describes still steps
+
+
+def test_step_refuses_a_non_finite_or_out_of_bounds_action_of_a_real_spec():
+    from dm_env import specs
+
+    from sitrobot.tasks.environment import _check_action
+
+    spec = specs.BoundedArray(shape=(2,), dtype=np.float64, minimum=-1.0, maximum=1.0, name="wheels")
+    _check_action(spec, np.array([0.5, -1.0]))
+    for bad, problem in (([np.nan, 0.0], "not finite"), ([np.inf, 0.0], "not finite"), ([2.0, 0.0], "")):
+        with pytest.raises(UsageError, match=f"action spec 'wheels': .*{problem}"):
+            _check_action(spec, np.array(bad))

@@ -2,20 +2,20 @@
 
 The autonomous robot builds the matrix from the counts it perceived and lets the situation module decide
 (Figure 5's process, or a fixed transformation as a control); the teleoperated robot's operator picks
-max_own on its own outcomes (the paper's static human strategy), a person types the action at a prompt, or
-a person answers at the operator's console (`ask`: sitrobot.console; no answer in time means max_own).
-All matrix algebra is the situation module's; this module only wires it up and talks to the person.
+max_own on its own outcomes (the paper's static human strategy), acts by another type
+(`sitrobot.interaction.operators`), a person types the action at a prompt, or a person answers at the
+operator's console (`ask`: sitrobot.console; no answer in time means max_own). All matrix algebra is the
+situation module's; this module holds what both chose and talks to the person.
 """
 
 from __future__ import annotations
 
-import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, TextIO
 
 from sitrobot.errors import UsageError
-from sitrobot.tasks.cleanup_rescue.trial_config import ACTIONS
+from sitrobot.tasks.cleanup_rescue.domain import ACTIONS
 
 PROMPT_ATTEMPTS = 5  # wrong answers accepted before the prompt gives up
 
@@ -53,33 +53,22 @@ def choose(
     stdin: TextIO | None = None,
     stdout: TextIO | None = None,
     ask: Callable[..., str | None] | None = None,
+    seed=None,
 ) -> Choice:
-    """Build the Figure 1 matrix for the perceived counts and choose both robots' actions.
+    """Build the Figure 1 matrix for the perceived counts and choose both robots' actions, once (a
+    one-round interaction; `sitrobot.interaction` holds the strategies and operator types).
 
     ask: for the console operators ("web", "web-drive"): ``ask(matrix, situation) -> action or None``
         (None: the person did not answer in time, and the operator acts max_own).
+    seed: the operator's seed (a random operator needs one).
     """
-    from sitrobot.situation import decide, figure1
+    from sitrobot.interaction.choosers import make_chooser
+    from sitrobot.interaction.operators import check_operator
+    from sitrobot.interaction.view import round_view
 
-    matrix = figure1(condition, victims=victims, hazards=hazards)
-    fixed = None if strategy == "situation" else strategy
-    # ties go to the action best against the operator's max_own action (sitrobot.situation.ties)
-    decision = decide(matrix, convention=convention, transformation=fixed, tie="partner")
-    robot_action = ACTIONS[int(decision.action_index)]
-    max_own = ACTIONS[int(decide(matrix.swapped(), transformation="max_own").action_index)]
-    if operator == "max_own":
-        operator_action = max_own
-    elif operator == "prompt":
-        operator_action = prompt_operator(matrix, stdin or sys.stdin, stdout or sys.stderr)
-    elif operator in ("web", "web-drive"):
-        if ask is None:
-            raise UsageError(f"operator {operator!r} needs the operator's console (sitrobot trial, "
-                             "experiment cleanup and study start one)")
-        situation = {"condition": condition, "victims": victims, "hazards": hazards}
-        operator_action = ask(matrix, situation) or max_own
-    else:
-        raise UsageError(f"unknown operator {operator!r}; known: max_own, prompt, web, web-drive")
-    return Choice(matrix, decision, robot_action, operator_action)
+    chooser = make_chooser(strategy, check_operator(operator), convention, seed=seed, stdin=stdin,
+                           stdout=stdout, ask=ask)
+    return chooser.choose(round_view(1, condition, victims, hazards, convention)).choice
 
 
 def prompt_operator(matrix: Any, stdin: TextIO, stdout: TextIO) -> str:

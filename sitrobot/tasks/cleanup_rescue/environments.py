@@ -33,26 +33,31 @@ def trial_environment(
     *,
     stdin: TextIO | None = None,
     stdout: TextIO | None = None,
+    chooser: Any = None,
+    operator_seed: np.random.SeedSequence | None = None,
     operator: Any = None,
     reuse: bool = True,
     lazy_observations: bool = False,
 ) -> tuple[Any, Any]:
     """(environment, task) set up for one trial with `victims` and `hazards` in play, its random state
-    a copy of `random_state`'s. reuse: take this process's environment for the config's props and time
-    limit (built at its first use); False builds a new one (and keeps none). lazy_observations: the
-    environment's steps return observations computed only when read (`Environment`)."""
+    a copy of `random_state`'s; chooser, operator_seed, operator as for `CleanupRescue`.
+
+    reuse: take this process's environment for the config's props and trial time limit (built at
+        its first use); False builds a new one (and keeps none).
+    lazy_observations: the environment's steps return observations computed only when read
+        (`Environment`)."""
     from sitrobot.tasks.cleanup_rescue.task import CleanupRescue, _weight
     from sitrobot.tasks.environment import Environment
 
-    key = (_weight(config), float(config.time_limit_s))
+    key = (_weight(config), float(config.trial_time_limit_s))
     found = _kept.get(key) if reuse else None
     if found is not None and found[0].closed:  # closed by whoever used it last: build anew
         found = None
     if found is None:
-        task = CleanupRescue(config, victims, hazards, stdin=stdin, stdout=stdout, operator=operator,
-                             slots=MAX_PER_KIND)
+        task = CleanupRescue(config, victims, hazards, stdin=stdin, stdout=stdout, chooser=chooser,
+                             operator_seed=operator_seed, operator=operator, slots=MAX_PER_KIND)
         env = Environment(
-            task, time_limit=config.time_limit_s, random_state=np.random.RandomState(),
+            task, time_limit=config.trial_time_limit_s, random_state=np.random.RandomState(),
             strip_singleton_obs_buffer_dim=True, raise_exception_on_physics_error=True,
             recompile_mjcf_every_episode=False,
         )
@@ -63,7 +68,8 @@ def trial_environment(
     else:
         env, task = found
         _kept.move_to_end(key)
-        task.prepare(config, victims, hazards, stdin=stdin, stdout=stdout, operator=operator)
+        task.prepare(config, victims, hazards, stdin=stdin, stdout=stdout, chooser=chooser,
+                     operator_seed=operator_seed, operator=operator)
     env.random_state.set_state(random_state.get_state())
     env.lazy_observations = lazy_observations
     return env, task
