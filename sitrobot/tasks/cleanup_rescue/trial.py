@@ -45,28 +45,28 @@ def make_environment(
     stdout: TextIO | None = None,
     chooser=None,
     operator=None,
+    reuse: bool = False,
+    lazy_observations: bool = False,
 ):
     """The composer Environment of one trial (and its task): counts and placements from `seed`.
 
     chooser: both robots' decider (`sitrobot.interaction.choosers`); default the config's strategy and
         operator, the operator seeded by a child of `seed`.
     operator: the console operator of the "web" operators (see CleanupRescue).
+    reuse: hand out this process's environment for the config's condition (`environments`: compiled
+        once per process, shared by every later call, so use it before asking for the next) rather
+        than a new one; both give the same trial.
+    lazy_observations: its steps' observations are computed only when read.
     """
+    from sitrobot.tasks.cleanup_rescue.environments import trial_environment
     from sitrobot.tasks.cleanup_rescue.learned_choice import learned_situation
-    from sitrobot.tasks.cleanup_rescue.task import CleanupRescue
-    from sitrobot.tasks.environment import Environment
 
     victims, hazards = draw_counts(config, seed)
     learned = learned_situation(config, decision_seed(seed))
-    task = CleanupRescue(config, victims, hazards, stdin=stdin, stdout=stdout, chooser=chooser,
-                         operator_seed=child_seed(seed, _OPERATOR), operator=operator, learned=learned)
     random_state = np.random.RandomState(child_seed(seed, _SCENE).generate_state(4))
-    env = Environment(
-        task, time_limit=config.trial_time_limit_s, random_state=random_state,
-        strip_singleton_obs_buffer_dim=True,
-        raise_exception_on_physics_error=True, recompile_mjcf_every_episode=False,
-    )
-    return env, task
+    return trial_environment(config, victims, hazards, random_state, stdin=stdin, stdout=stdout,
+                             chooser=chooser, operator_seed=child_seed(seed, _OPERATOR), operator=operator,
+                             learned=learned, reuse=reuse, lazy_observations=lazy_observations)
 
 
 def run_trial(
@@ -77,6 +77,8 @@ def run_trial(
     stdin: TextIO | None = None,
     stdout: TextIO | None = None,
     operator=None,
+    reuse: bool = True,
+    timings: dict[str, float] | None = None,
 ) -> dict[str, Any]:
     """Run one interaction and return the result of `sitrobot trial` (JSON-serialisable).
 
@@ -86,26 +88,37 @@ def run_trial(
     operator: for the "web" operators, the person at the console (`sitrobot.console.operator.WebOperator`):
         it answers at the decision point, sees every control step (``capture(physics, task)``) and adds
         ``operator_inputs`` and ``operator_console`` to the result.
+    reuse: run on this process's environment for the condition (`make_environment`), as every trial
+        of an experiment in one worker does; False builds a new one. Both give the same result.
+    timings: when given, receives ``build_cpu_s``, the CPU time [s] of getting the environment ready
+        (`make_environment`), and ``cpu_s``, that of the whole trial (benchmarks: `sitrobot.bench`).
     A physically failed trial (an unstable simulation) returns ``status = "failed"`` and its reason.
     """
     from dm_control.rl.control import PhysicsError
 
     if not isinstance(seed, np.random.SeedSequence):
         seed = np.random.SeedSequence(int(seed))
-    start = time.perf_counter()
-    env, task = make_environment(config, seed, stdin=stdin, stdout=stdout, operator=operator)
+    start, cpu_start = time.perf_counter(), time.process_time()
+    # Nothing here reads the observations (the behaviours read the physics): lazy ones cost nothing.
+    env, task = make_environment(config, seed, stdin=stdin, stdout=stdout, operator=operator, reuse=reuse,
+                                 lazy_observations=True)
+    build_cpu_s = time.process_time() - cpu_start
     status, reason = "ok", ""
+    action = np.zeros(0)
     try:
-        timestep = env.reset()
+        # No time step is kept: one still held when the next step is taken gets its observation computed.
+        last = env.reset().last()
         _capture(recorder, env.physics, task, operator)
-        while not timestep.last():
-            timestep = env.step(np.zeros(0))
+        while not last:
+            last = env.step(action).last()
             _capture(recorder, env.physics, task, operator)
     except PhysicsError as error:
         status, reason = "failed", f"unstable simulation: {error}"
     physics = env.physics
     result = trial_result(config, seed, task, physics)
     result.update(status=status, wall_time_s=time.perf_counter() - start)
+    if timings is not None:
+        timings.update(build_cpu_s=build_cpu_s, cpu_s=time.process_time() - cpu_start)
     if reason:
         result["reason"] = reason
     if operator is not None:
