@@ -186,7 +186,10 @@ class CameraView:
                  quality: str = "fast") -> None:
         from dm_control.mujoco import engine
 
+        from sitrobot.render.gl import require_rendering
+
         check_size(width, height)
+        require_rendering()  # before any context: a half-made one complains again when collected
         self.quality = quality_preset(quality)
         self.spec = camera
         self.width, self.height = int(width), int(height)
