@@ -51,7 +51,7 @@ def run(args: argparse.Namespace) -> int:
     check_seed(args.seed, "--seed")
     check_seed(args.eval_seed, "--eval-seed")
     extra = {}
-    if args.time_limit is not None:
+    if args.time_limit_s is not None:
         extra["time_limit_s"] = check_time_limit(args.time_limit_s, "--time-limit-s")
     summary = run_experiment(
         Path(args.out),

@@ -57,7 +57,7 @@ def add_situation_arguments(parser: argparse.ArgumentParser) -> None:
         "--posterior", metavar="FILE", help="a delivery posterior saved by `sitrobot experiment learn`"
     )
     parser.add_argument(
-        "--rule", default="expected_outcome",
+        "--rule", "--decision-rule", dest="rule", default="expected_outcome",
         help="a learned robot's decision rule: expected_outcome (default) | most_probable_area",
     )
     parser.add_argument(

@@ -88,7 +88,8 @@ def test_choose_scores_by_figure_1_and_lets_the_operator_act_on_it():
      ({"situation": "guessed"}, "unknown situation 'guessed'; known: figure1, learned"),
      ({"situation": "learned", "posterior": "p.json", "decision_rule": "vote"}, "unknown decision rule"),
      ({"situation": "learned", "posterior": "p.json", "samples": 0}, "samples must be a whole number"),
-     ({"operator": "dance"}, "known: max_own, prompt, web, web-drive, cleanup, rescue")],
+     ({"situation": "learned", "posterior": "p.json", "rounds": 2}, "plays a single round"),
+     ({"operator": "dance"}, "known: max_own, .*random, cleanup, rescue, ")],
 )
 def test_the_config_refuses_bad_situations(keywords, message):
     with pytest.raises(UsageError, match=message):
