@@ -132,8 +132,10 @@ def test_a_participant_runs_through_the_study_and_resumes_after_a_crash(tmp_path
                for r in records)
     assert [e["type"] for e in records[0]["operator_inputs"]][:2] == ["connect", "next"]  # the welcome page
     assert any(e["type"] == "next" for e in records[1]["operator_inputs"])  # the page between trials
-    assert client.titles == ["Welcome, participant P02", "Trial over", "Next: trial 2 of 2",
-                             "The study is over: thank you"]
+    # The server sends each browser only the newest state, so the brief "Trial over" overlay between
+    # two trials may be superseded by the next page before a loaded machine delivers it.
+    assert [t for t in client.titles if t != "Trial over"] == [
+        "Welcome, participant P02", "Next: trial 2 of 2", "The study is over: thank you"]
     summary = json.loads(capsys.readouterr().out)
     assert summary["completed"] == 2 and list(summary["conditions"]) == ["dep", "ind"]
     # the process dies during the second trial: its line never made it to the file

@@ -63,7 +63,7 @@ def test_switch_changes_type_from_round_k():
 @pytest.mark.parametrize(
     ("spec", "message"),
     [
-        ("bogus", "unknown operator 'bogus'; known: max_own, min_own, .*random, switch:A,B,K, prompt, web, "
+        ("bogus", "unknown operator 'bogus'; known: max_own, min_own, .*random, .*switch:A,B,K, prompt, web, "
                   "web-drive"),
         ("web:3", "operator 'web' takes no argument"),
         ("max_own:2", "operator 'max_own' takes no argument"),
