@@ -140,7 +140,9 @@ def drive_config(**overrides) -> TrialConfig:
 
 
 def test_web_drive_the_person_drives_the_teleoperated_robot_and_finishes():
-    with Console(port=0, timeout_s=20, speed=0, announce=io.StringIO()) as console:
+    # paced at real time: unpaced, the trial's 8 simulated seconds can pass before the person's messages
+    # arrive on a loaded machine; paced, the person has about 5 wall seconds after t = 3 s to finish
+    with Console(port=0, timeout_s=20, speed=1, announce=io.StringIO()) as console:
         client = ConsoleClient(console.url, answer={"decide": "rescue"}).start()
         assert client.wait_for(lambda c: c.role == "control")
         operator = console.operator("web-drive", "test")
@@ -155,7 +157,7 @@ def test_web_drive_the_person_drives_the_teleoperated_robot_and_finishes():
 
         thread = threading.Thread(target=person)
         thread.start()
-        result = run_trial(drive_config(time_limit_s=6.0), np.random.SeedSequence(3), operator=operator)
+        result = run_trial(drive_config(time_limit_s=8.0), np.random.SeedSequence(3), operator=operator)
         thread.join()
         client.close()
     teleop = result["operator_console"]["teleop"]
