@@ -6,10 +6,9 @@ Target: >= 10 frames/s received at 640x480 on a 2-core CPU without a GPU, in rea
 from __future__ import annotations
 
 import argparse
-import json
 import math
-import sys
 
+from sitrobot.commands.formatting import print_summary
 from sitrobot.errors import UsageError
 
 
@@ -31,9 +30,5 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"--fps must lie in (0, 120], got {args.fps}")
     check_seed(args.seed, "--seed")
     figures = bench_console(args.seconds, args.fps, seed=args.seed)
-    if args.json:
-        json.dump(figures, sys.stdout, indent=2)
-        print()
-    else:
-        print(format_figures(figures))
+    print_summary(figures, args.json, format_figures)
     return 0

@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import argparse
-from collections.abc import Mapping
+import json
+import sys
+from collections.abc import Callable, Mapping
+from typing import Any
 
 
 def number(value: float | None) -> str:
@@ -27,3 +30,12 @@ def add_progress_argument(parser: argparse.ArgumentParser) -> None:
     """``--progress`` / ``--no-progress``; by default a progress bar only when stderr is a terminal."""
     parser.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                         help="a progress bar on stderr (default: only when stderr is a terminal)")
+
+
+def print_summary(summary: object, as_json: bool, readable: Callable[[Any], str], indent: int = 2) -> None:
+    """The summary on stdout: as JSON (`as_json`, for machines) or as `readable(summary)` (for people)."""
+    if as_json:
+        json.dump(summary, sys.stdout, indent=indent)
+        print()
+    else:
+        print(readable(summary))

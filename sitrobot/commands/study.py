@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import json
-import sys
 from pathlib import Path
+
+from sitrobot.commands.formatting import print_summary
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -50,9 +50,5 @@ def run(args: argparse.Namespace) -> int:
                           timeout_s=DEFAULT_TIMEOUT_S if timeout is None else timeout)
     with console if console is not None else contextlib.nullcontext():
         summary = run_study(spec, args.participant, index, console, out, progress=not args.no_progress)
-    if args.json:
-        json.dump(summary, sys.stdout, indent=2)
-        print()
-    else:
-        print(format_summary(summary))
+    print_summary(summary, args.json, format_summary)
     return 0

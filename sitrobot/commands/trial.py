@@ -7,6 +7,7 @@ import json
 import sys
 from typing import Any
 
+from sitrobot.commands.experiment_options import add_scene_arguments, scene_config
 from sitrobot.commands.formatting import location_text, plural
 
 
@@ -18,12 +19,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="situation (default), partner_model (learns the operator's type over the rounds), or a "
              "transformation as a fixed control (max_own ...)",
     )
-    for kind in ("victims", "hazards"):
-        parser.add_argument(
-            f"--{kind}", default="1..6", metavar="N|LO..HI", help=f"{kind} spawned (default 1..6)"
-        )
     parser.add_argument("--seed", type=int, default=0, help="the trial's seed (default 0)")
-    parser.add_argument("--perception", default="state", help="state | camera (default state)")
+    add_scene_arguments(parser, per="round")
     from sitrobot.console.cli_options import add_console_arguments
     from sitrobot.interaction.operators import operator_help
 
@@ -34,10 +31,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--rounds", type=int, default=1, metavar="N",
         help="repeat the interaction up to N rounds, each on what is left in the disaster area (default 1)",
-    )
-    parser.add_argument(
-        "--time-limit-s", "--time-limit", dest="time_limit_s", type=float, default=None, metavar="S",
-        help="simulated seconds per round before the trial ends (the spec's time_limit_s; default 180)",
     )
     add_situation_arguments(parser)
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
@@ -74,27 +67,16 @@ def situation_config(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def config_from_args(args: argparse.Namespace):
-    from sitrobot.tasks.cleanup_rescue.trial_config import (
-        TrialConfig,
-        check_rounds,
-        check_seed,
-        check_time_limit,
-        parse_count_range,
-    )
+    from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig, check_rounds, check_seed
 
     check_seed(args.seed, "--seed")
-    extra: dict[str, Any] = {"rounds": check_rounds(args.rounds, "--rounds")}
-    if args.time_limit_s is not None:
-        extra["time_limit_s"] = check_time_limit(args.time_limit_s, "--time-limit-s")
     return TrialConfig(
         condition=args.condition,
         strategy=args.strategy,
         operator=args.operator,
-        victims=parse_count_range(args.victims, "--victims"),
-        hazards=parse_count_range(args.hazards, "--hazards"),
-        perception=args.perception,
+        rounds=check_rounds(args.rounds, "--rounds"),
         **situation_config(args),
-        **extra,
+        **scene_config(args),
     )
 
 
