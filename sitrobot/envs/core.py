@@ -152,12 +152,25 @@ def action_name(action: Any) -> str:
     return ACTIONS[index]
 
 
-def render_frame(episode: RoundEpisode | None, view: Any, width: int = 640, height: int = 480):
-    """(frame (height, width, 3) uint8, the CameraView) of the overhead camera; reuses `view`."""
-    from sitrobot.render.cameras import CameraView
+class OverheadView:
+    """An episode's overhead camera as rgb_array frames: opened at the first frame, reused, closed with
+    `close()` (a new episode needs a new view: its physics is another)."""
 
-    if episode is None:
-        return np.zeros((height, width, 3), dtype=np.uint8), view
-    if view is None:
-        view = CameraView(episode.physics, "overhead", width, height)
-    return np.array(view.render(), copy=True), view
+    def __init__(self, width: int = 640, height: int = 480):
+        self.width, self.height = width, height  # [px]
+        self._camera: Any = None
+
+    def frame(self, episode: RoundEpisode | None) -> np.ndarray:
+        """(height, width, 3) uint8: the overhead camera's frame, black before the first reset."""
+        from sitrobot.render.cameras import CameraView
+
+        if episode is None:
+            return np.zeros((self.height, self.width, 3), dtype=np.uint8)
+        if self._camera is None:
+            self._camera = CameraView(episode.physics, "overhead", self.width, self.height)
+        return np.array(self._camera.render(), copy=True)
+
+    def close(self) -> None:
+        if self._camera is not None:
+            self._camera.close()
+            self._camera = None

@@ -28,10 +28,10 @@ from sitrobot.envs.core import (
     OPERATOR_AGENT,
     ROBOT_AGENT,
     EnvConfig,
+    OverheadView,
     RoundEpisode,
     action_name,
     observation_high,
-    render_frame,
 )
 
 
@@ -59,7 +59,7 @@ class CleanupRescueParallelEnv(ParallelEnv):
         self.agents: list[str] = []
         self._episode: RoundEpisode | None = None
         self._rng: np.random.Generator | None = None
-        self._view = None
+        self._view = OverheadView()
         high = observation_high(rounds)
         self._observation_space = spaces.Box(np.zeros(OBS_SIZE, np.float32), high, dtype=np.float32)
         self._action_space = spaces.Discrete(2)
@@ -77,7 +77,7 @@ class CleanupRescueParallelEnv(ParallelEnv):
         if seed is not None or self._rng is None:
             self._rng = np.random.default_rng(seed)
         entropy = int(self._rng.integers(2**63))
-        self._close_view()
+        self._view.close()
         self._episode = RoundEpisode(self.config, np.random.SeedSequence(entropy))
         self.agents = list(self.possible_agents)
         info = self._episode.info()
@@ -110,8 +110,7 @@ class CleanupRescueParallelEnv(ParallelEnv):
         """The overhead camera's frame (rgb_array), or None without a render_mode."""
         if self.render_mode is None:
             return None
-        frame, self._view = render_frame(self._episode, self._view)
-        return frame
+        return self._view.frame(self._episode)
 
     def state(self) -> np.ndarray:
         """Both agents' observations side by side (the global state)."""
@@ -119,11 +118,6 @@ class CleanupRescueParallelEnv(ParallelEnv):
             raise RuntimeError("state() before reset()")
         return np.concatenate([self._episode.observation(a) for a in self.possible_agents])
 
-    def _close_view(self) -> None:
-        if self._view is not None:
-            self._view.close()
-            self._view = None
-
     def close(self) -> None:
-        self._close_view()
+        self._view.close()
         self._episode = None

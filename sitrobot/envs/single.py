@@ -23,10 +23,10 @@ from sitrobot.envs.core import (
     OBS_SIZE,
     ROBOT_AGENT,
     EnvConfig,
+    OverheadView,
     RoundEpisode,
     action_name,
     observation_high,
-    render_frame,
 )
 from sitrobot.errors import UsageError
 from sitrobot.interaction.operators import check_operator, is_interactive
@@ -59,14 +59,14 @@ class CleanupRescueEnv(gym.Env):
                                             dtype=np.float32)
         self.action_space = spaces.Discrete(2)
         self._episode: RoundEpisode | None = None
-        self._view = None
+        self._view = OverheadView()
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         """A new episode: scene and operator draws from the environment's generator (seeded by `seed`)."""
         super().reset(seed=seed)
         del options
         entropy = int(self.np_random.integers(2**63))
-        self._close_view()
+        self._view.close()
         self._episode = RoundEpisode(self.config, np.random.SeedSequence(entropy), operator=self.operator)
         return self._episode.observation(ROBOT_AGENT), dict(self._episode.info(), seed=entropy)
 
@@ -83,14 +83,8 @@ class CleanupRescueEnv(gym.Env):
     def render(self):
         if self.render_mode is None:
             return None
-        frame, self._view = render_frame(self._episode, self._view)
-        return frame
-
-    def _close_view(self) -> None:
-        if self._view is not None:
-            self._view.close()
-            self._view = None
+        return self._view.frame(self._episode)
 
     def close(self) -> None:
-        self._close_view()
+        self._view.close()
         self._episode = None
