@@ -1,11 +1,14 @@
 """`task_over_raw`: what the CleanupRescue task costs on top of MuJoCo's own stepping.
 
-A trial runs through the task for a stretch of simulated time. At every control step the state before
+A trial runs through the task for a stretch of simulated time, as `run_trial` runs it: on this
+process's environment for the condition (compiled once, `make_environment(reuse=True)`), its
+observations computed only when read (none are: the behaviours read the physics), no time step held
+from one control step to the next. At every control step the state before
 the step is copied aside; the task's step is timed (composer's environment step, the behaviours with
 their planning, navigation and mink IK, the observables), then raw ``mujoco.mj_step`` is timed from the
 copied state for the same number of physics steps with the controls the behaviours just wrote, so both
 do the same physics (the same contacts, the same sleeping bodies). ``task_over_raw`` is the ratio of
-the summed times (the target: <= 1.3). Timing the two back to back, step by step, in this
+the summed times (the target: <= 1.15). Timing the two back to back, step by step, in this
 process's CPU time (`time.process_time`) keeps other load on a shared machine from tilting the ratio;
 the best of `repeats` runs is kept.
 """
@@ -23,8 +26,8 @@ from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig
 
 
 def _one_run(config: TrialConfig, seed: int, sim_seconds: float) -> dict[str, float]:
-    env, task = make_environment(config, np.random.SeedSequence(seed))
-    timestep = env.reset()
+    env, task = make_environment(config, np.random.SeedSequence(seed), reuse=True, lazy_observations=True)
+    last = env.reset().last()
     physics = env.physics
     model, data = physics.model.ptr, physics.data.ptr
     shadow = mujoco.MjData(model)
@@ -32,10 +35,10 @@ def _one_run(config: TrialConfig, seed: int, sim_seconds: float) -> dict[str, fl
     empty = np.zeros(0)
     task_cpu = raw_cpu = task_wall = raw_wall = 0.0
     steps = 0
-    while not timestep.last() and physics.data.time < sim_seconds:
+    while not last and physics.data.time < sim_seconds:
         mujoco.mj_copyData(shadow, model, data)
         wall, cpu = time.perf_counter(), time.process_time()
-        timestep = env.step(empty)
+        last = env.step(empty).last()  # the time step is not kept: its lazy observation is never computed
         task_wall += time.perf_counter() - wall
         task_cpu += time.process_time() - cpu
         shadow.ctrl[:] = data.ctrl

@@ -9,10 +9,15 @@ the task is set up for the trial (`CleanupRescue.prepare`) and the environment's
 from the trial's seed. A composer episode starts from MjData reset to the model's initial state, so a
 reused environment steps bit for bit as a new one (tests/test_trajectory_fingerprints.py checks both,
 and that the slots out of play change nothing).
+
+The environments are kept per thread: a Dask worker running trials in several threads gives each
+thread its own (a MuJoCo scene stepped by two threads at once would mix their trials), and each
+thread pays the build once, as a loky worker process does.
 """
 
 from __future__ import annotations
 
+import threading
 from collections import OrderedDict
 from typing import Any, TextIO
 
@@ -20,9 +25,17 @@ import numpy as np
 
 from sitrobot.tasks.cleanup_rescue.trial_config import MAX_PER_KIND, TrialConfig
 
-MAX_KEPT = 4  # environments kept per process (a Figure 8 worker needs two: light and heavy props)
+MAX_KEPT = 4  # environments kept per thread (a Figure 8 worker needs two: light and heavy props)
 
-_kept: OrderedDict[tuple[Any, ...], tuple[Any, Any]] = OrderedDict()
+_local = threading.local()
+
+
+def _kept() -> OrderedDict[tuple[Any, ...], tuple[Any, Any]]:
+    """This thread's kept environments, by (props' weight, trial time limit [s])."""
+    kept = getattr(_local, "kept", None)
+    if kept is None:
+        kept = _local.kept = OrderedDict()
+    return kept
 
 
 def trial_environment(
@@ -43,7 +56,7 @@ def trial_environment(
     """(environment, task) set up for one trial with `victims` and `hazards` in play, its random state
     a copy of `random_state`'s; chooser, operator_seed, operator, learned as for `CleanupRescue`.
 
-    reuse: take this process's environment for the config's props and trial time limit (built at
+    reuse: take this thread's environment for the config's props and trial time limit (built at
         its first use); False builds a new one (and keeps none).
     lazy_observations: the environment's steps return observations computed only when read
         (`Environment`)."""
@@ -51,7 +64,8 @@ def trial_environment(
     from sitrobot.tasks.environment import Environment
 
     key = (_weight(config), float(config.trial_time_limit_s))
-    found = _kept.get(key) if reuse else None
+    kept = _kept()
+    found = kept.get(key) if reuse else None
     if found is not None and found[0].closed:  # closed by whoever used it last: build anew
         found = None
     if found is None:
@@ -64,12 +78,12 @@ def trial_environment(
             recompile_mjcf_every_episode=False,
         )
         if reuse:
-            _kept[key] = (env, task)
-            while len(_kept) > MAX_KEPT:
-                _kept.popitem(last=False)
+            kept[key] = (env, task)
+            while len(kept) > MAX_KEPT:
+                kept.popitem(last=False)
     else:
         env, task = found
-        _kept.move_to_end(key)
+        kept.move_to_end(key)
         task.prepare(config, victims, hazards, stdin=stdin, stdout=stdout, chooser=chooser,
                      operator_seed=operator_seed, operator=operator, learned=learned)
     env.random_state.set_state(random_state.get_state())
@@ -78,8 +92,8 @@ def trial_environment(
 
 
 def forget() -> None:
-    """Drop the environments this process keeps (the next trial builds anew)."""
-    _kept.clear()
+    """Drop the environments this thread keeps (its next trial builds anew)."""
+    _kept().clear()
 
 
 __all__ = ["trial_environment", "forget", "MAX_KEPT"]

@@ -1,6 +1,8 @@
-"""One trial environment per condition and time limit per process, reused; closed ones rebuilt."""
+"""One trial environment per condition and time limit per thread, reused; closed ones rebuilt."""
 
 from __future__ import annotations
+
+import threading
 
 import numpy as np
 
@@ -39,3 +41,20 @@ def test_a_reused_environment_is_reseeded_and_a_closed_one_rebuilt():
     assert rebuilt is not again and not rebuilt.closed
     rebuilt.reset()
     np.testing.assert_array_equal(rebuilt.physics.data.qpos, placed)
+
+
+def test_each_thread_keeps_its_own_environment():
+    """Two threads running trials at once (a Dask worker's threads) never share a scene."""
+    environments.forget()
+    mine, _ = make_environment(LIGHT, np.random.SeedSequence(1), reuse=True)
+    theirs: list = []
+
+    def other() -> None:
+        theirs.append(make_environment(LIGHT, np.random.SeedSequence(1), reuse=True)[0])
+        theirs.append(make_environment(LIGHT, np.random.SeedSequence(2), reuse=True)[0])
+
+    thread = threading.Thread(target=other)
+    thread.start()
+    thread.join()
+    assert theirs[0] is not mine and theirs[1] is theirs[0]
+    assert make_environment(LIGHT, np.random.SeedSequence(3), reuse=True)[0] is mine
