@@ -18,9 +18,13 @@ $(UV):
 	$(PY) -m pip install -q --disable-pip-version-check uv==$(UV_VERSION)
 
 # `uv pip sync` makes the venv hold exactly the locked versions (it removes anything else).
+# --compile-bytecode and compileall write the .pyc files once here: where PYTHONDONTWRITEBYTECODE is set
+# (as on the team's machine) every process would otherwise compile numpy, scipy, dm_control, mink and
+# sitrobot from source again, ~1.5 s of CPU per process (each experiment worker, each CLI test).
 $(VENV)/.installed: requirements.lock pyproject.toml | $(UV)
-	$(UV) pip sync -q --python $(PY) --require-hashes requirements.lock
+	$(UV) pip sync -q --compile-bytecode --python $(PY) --require-hashes requirements.lock
 	$(UV) pip install -q --python $(PY) --no-deps -e .
+	$(PY) -m compileall -q sitrobot >/dev/null
 	touch $@
 
 install: $(VENV)/.installed
