@@ -36,6 +36,9 @@
                 priority="1"/>
         </default>
       </default>
+      <default class="self_contact">
+        <pair margin="0.01" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.004 1"/>
+      </default>
       <default class="wheel_joint">
         <joint type="hinge" axis="0 1 0" damping="0.01" armature="0.002"/>
       </default>
@@ -92,18 +95,18 @@
       <body name="arm_base" pos="0.12 0 0.20" gravcomp="1">
         <inertial pos="0 0 0.05" mass="1.2" diaginertia="0.003 0.003 0.002"/>
         <joint name="arm_yaw" class="arm_joint" axis="0 0 1" range="-2.6 2.6"/>
-        <geom class="collision" type="cylinder" size="0.05 0.05" pos="0 0 0.05"/>
+        <geom name="arm_column" class="collision" type="cylinder" size="0.05 0.05" pos="0 0 0.05"/>
         <geom class="visual" type="cylinder" size="0.05 0.05" pos="0 0 0.05" material="dark"/>
         <body name="upper_arm" pos="0 0 0.10" gravcomp="1">
           <inertial pos="0 0 0.15" mass="1.0" diaginertia="0.008 0.008 0.0006"/>
           <joint name="shoulder" class="arm_joint" axis="0 1 0" range="-1.2 2.3"/>
-          <geom class="collision" type="capsule" size="0.035" fromto="0 0 0.02 0 0 0.28"/>
+          <geom name="upper_arm" class="collision" type="capsule" size="0.035" fromto="0 0 0.02 0 0 0.28"/>
           <geom class="visual" type="capsule" size="0.035" fromto="0 0 0.02 0 0 0.28" material="paint"/>
           <geom class="visual" type="cylinder" size="0.042 0.04" zaxis="0 1 0" material="dark"/>
           <body name="forearm" pos="0 0 0.30" gravcomp="1">
             <inertial pos="0 0 0.12" mass="0.7" diaginertia="0.004 0.004 0.0003"/>
             <joint name="elbow" class="arm_joint" axis="0 1 0" range="-0.3 2.6"/>
-            <geom class="collision" type="capsule" size="0.03" fromto="0 0 0.02 0 0 0.24"/>
+            <geom name="forearm" class="collision" type="capsule" size="0.03" fromto="0 0 0.02 0 0 0.24"/>
             <geom class="visual" type="capsule" size="0.03" fromto="0 0 0.02 0 0 0.24" material="paint"/>
             <geom class="visual" type="cylinder" size="0.036 0.035" zaxis="0 1 0" material="dark"/>
             <body name="wrist" pos="0 0 0.26" gravcomp="1">
@@ -146,6 +149,39 @@
     <exclude body1="left_finger" body2="right_finger"/>
     <exclude body1="gripper" body2="left_finger"/>
     <exclude body1="gripper" body2="right_finger"/>
+    <!-- The arm against the base: explicit pairs (they replace the dynamic ones) with a 10 mm margin, so
+         the contact pushes back from 10 mm out and a link driven at the base by the arm's servos stops
+         at the surface instead of sinking into it (without: 11-15 mm of pad in the chassis under random
+         controls; tests/world/test_models.py). Stiff like the collision class's contacts. -->
+    <pair class="self_contact" geom1="chassis" geom2="upper_arm"/>
+    <pair class="self_contact" geom1="chassis" geom2="forearm"/>
+    <pair class="self_contact" geom1="chassis" geom2="palm"/>
+    <pair class="self_contact" geom1="chassis" geom2="left_pad"/>
+    <pair class="self_contact" geom1="chassis" geom2="right_pad"/>
+    <pair class="self_contact" geom1="left_wheel" geom2="upper_arm"/>
+    <pair class="self_contact" geom1="left_wheel" geom2="forearm"/>
+    <pair class="self_contact" geom1="left_wheel" geom2="palm"/>
+    <pair class="self_contact" geom1="left_wheel" geom2="left_pad"/>
+    <pair class="self_contact" geom1="left_wheel" geom2="right_pad"/>
+    <pair class="self_contact" geom1="right_wheel" geom2="upper_arm"/>
+    <pair class="self_contact" geom1="right_wheel" geom2="forearm"/>
+    <pair class="self_contact" geom1="right_wheel" geom2="palm"/>
+    <pair class="self_contact" geom1="right_wheel" geom2="left_pad"/>
+    <pair class="self_contact" geom1="right_wheel" geom2="right_pad"/>
+    <pair class="self_contact" geom1="caster_front" geom2="upper_arm"/>
+    <pair class="self_contact" geom1="caster_front" geom2="forearm"/>
+    <pair class="self_contact" geom1="caster_front" geom2="palm"/>
+    <pair class="self_contact" geom1="caster_front" geom2="left_pad"/>
+    <pair class="self_contact" geom1="caster_front" geom2="right_pad"/>
+    <pair class="self_contact" geom1="caster_rear" geom2="upper_arm"/>
+    <pair class="self_contact" geom1="caster_rear" geom2="forearm"/>
+    <pair class="self_contact" geom1="caster_rear" geom2="palm"/>
+    <pair class="self_contact" geom1="caster_rear" geom2="left_pad"/>
+    <pair class="self_contact" geom1="caster_rear" geom2="right_pad"/>
+    <pair class="self_contact" geom1="arm_column" geom2="forearm"/>
+    <pair class="self_contact" geom1="arm_column" geom2="palm"/>
+    <pair class="self_contact" geom1="arm_column" geom2="left_pad"/>
+    <pair class="self_contact" geom1="arm_column" geom2="right_pad"/>
   </contact>
 
   <tendon>

@@ -1,5 +1,6 @@
 """Every MJCF model compiles and steps 1 s under random controls without a MuJoCo warning
-(MuJoCo Menagerie's model test), and the full scene does too."""
+(MuJoCo Menagerie's model test), and the full scene does too; 20 s of random controls do not sink the
+robot's arm into its own base (self-contact penetration <= 5 mm)."""
 
 from __future__ import annotations
 
@@ -13,14 +14,23 @@ from sitrobot.world.scene import build_scene, warning_count
 MODEL_FILES = sorted(str(p.relative_to(MODELS_DIR)) for p in MODELS_DIR.glob("*/*.xml"))
 
 
-def _random_controls(model: mujoco.MjModel, data: mujoco.MjData, seconds: float, seed: int) -> None:
+def _random_controls(model: mujoco.MjModel, data: mujoco.MjData, seconds: float, seed: int) -> float:
+    """Step under controls drawn anew every 0.1 s; returns the deepest penetration [m] of a contact
+    between two bodies that are not the world (in a robot-only scene: the robot's self-contacts)."""
     rng = np.random.default_rng(seed)
     low, high = model.actuator_ctrlrange[:, 0], model.actuator_ctrlrange[:, 1]
     steps_per_change = int(0.1 / model.opt.timestep)
+    deepest = 0.0
     for step in range(int(seconds / model.opt.timestep)):
         if model.nu and step % steps_per_change == 0:
             data.ctrl[:] = rng.uniform(low, high)
         mujoco.mj_step(model, data)
+        if data.ncon:
+            geoms = data.contact.geom[: data.ncon]
+            off_world = (model.geom_bodyid[geoms[:, 0]] != 0) & (model.geom_bodyid[geoms[:, 1]] != 0)
+            if off_world.any():
+                deepest = max(deepest, float(-data.contact.dist[: data.ncon][off_world].min()))
+    return deepest
 
 
 def test_all_models_are_found():
@@ -40,6 +50,17 @@ def test_model_steps_under_random_controls_without_warnings(path):
     assert np.all(np.isfinite(data.qpos))
     raised = [mujoco.mjtWarning(i).name for i in np.flatnonzero(data.warning.number)]
     assert not raised, raised
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_the_arm_does_not_sink_into_its_own_base_under_20_s_of_random_controls(seed):
+    """The arm's links and pads against the chassis, wheels and casters (explicit pairs with a margin,
+    models/wheeled_manipulator/README.md): without them a pad went 11-15 mm into the chassis."""
+    model = mujoco.MjModel.from_xml_path(str(MODELS_DIR / "wheeled_manipulator/scene.xml"))
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+    assert _random_controls(model, data, 20.0, seed=seed) <= 0.005
+    assert not data.warning.number.any()
 
 
 def test_full_scene_steps_under_random_controls_without_warnings():
