@@ -88,12 +88,15 @@ class CarryBehaviour:
         self.context = context
         self.params = context.params
         self.carriers = [Carrier(context.robot(name)) for name in robots]
+        for name in robots:  # this behaviour's robots carry together (a lone carrier has no partner)
+            context.partners[name] = frozenset(robots) - {name}
         self.action = action
         self.category, self.zone = context.action(action)
         self._requested = target
         self.machine = StateMachine(state_specs(self.params), "locate", name=f"{'+'.join(robots)}:{action}")
         self.prop: PropIO | None = None
         self.attempts = 0
+        self.reparks = 0  # times it parked somewhere else because the arm or the pair could not get there
         self.started_s: float | None = None
         self.finished_s: float | None = None
         self.holding = False
@@ -149,6 +152,7 @@ class CarryBehaviour:
             "success": self.success,
             "failure_reason": self.failure_reason,
             "grasp_attempts": self.attempts,
+            "reparks": self.reparks,
             "max_slip_m": round(self.max_slip_m, 5),
             "sim_time_s": None if elapsed is None else round(elapsed, 3),
             "transitions": self.machine.log(),
@@ -221,8 +225,27 @@ class CarryBehaviour:
             self.finished_s = now
             self.machine.finish(now)
 
+    # the states whose timeout first tries another place to park (`_repark`), and how often
+    _repark_states: tuple[str, ...] = ()
+
+    def _repark_limit(self) -> int:
+        return 0
+
+    def _repark(self, now: float, why: str) -> bool:
+        """Park somewhere else (another approach pose, another side, another prop) after `why`; False
+        when there is nowhere else to try."""
+        return False
+
     def _on_timeout(self, now: float) -> None:
         spec = self.machine.specs[self.state]
+        if (self.state in self._repark_states and self.reparks < self._repark_limit()
+                and self._repark(now, f"{self.state}: {spec.timeout_reason}")):
+            self.reparks += 1
+            self.holding = False
+            for c in self.carriers:
+                c.slip.stop()
+                c.io.open_gripper()
+            return
         if self.state == "pre_grasp":
             self.attempts += 1  # an arm that cannot reach the handle uses up an attempt too
         if self.state in ("grasp", "lift", "pre_grasp") and self.attempts < self.params.grasp_attempts:
@@ -265,6 +288,13 @@ class CarryBehaviour:
             c.q, _ = move_joints(c.io, c.io.stow_pose, c.q, self._max_step)
             c.io.open_gripper()
             c.park.step(now, self.dt)
+        if "go_to" in self._repark_states and self.reparks < self._repark_limit():
+            for c in self.carriers:
+                assert c.park is not None
+                why = c.park.blocked(now)
+                if why and self._repark(now, f"go_to: {c.name} could not park ({why})"):
+                    self.reparks += 1
+                    return
         if all(c.park is not None and c.park.done for c in self.carriers):
             if len(self.carriers) == 1:
                 pose = self.carriers[0].io.base_pose()

@@ -44,6 +44,9 @@ class BehaviourContext:
         self.planner = GridPlanner((-half_x, half_x, -half_y, half_y), resolution=0.1)
         self.claims: dict[str, str] = {}  # prop name -> robot name(s) that claimed it
         self.carried: dict[str, PropIO] = {}  # robot name -> the prop it holds aloft now
+        # robot name -> the robots it carries with (set by each behaviour for its robots): partners keep
+        # clear of touching, not of the traffic gap (they park side by side)
+        self.partners: dict[str, frozenset[str]] = {}
         self.floor_geom = int(physics.model.name2id("floor", "geom"))
         all_gripper_geoms = [io.gripper_geoms for io in self.robots.values()]
         self.gripper_geoms = np.concatenate(all_gripper_geoms) if all_gripper_geoms else np.zeros(0, int)

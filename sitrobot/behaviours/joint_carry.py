@@ -20,7 +20,7 @@ from sitrobot.behaviours.context import BehaviourContext
 from sitrobot.errors import SitrobotError
 from sitrobot.skills.arm import move_joints, track_arm
 from sitrobot.skills.grasp import grasp_target, lifted
-from sitrobot.skills.legs import NavLeg, ParkManeuver
+from sitrobot.skills.legs import NavLeg, ParkManeuver, keep_out_discs
 from sitrobot.skills.navigation import PointFollower, park_pose, wrap_angle
 
 
@@ -48,6 +48,8 @@ class JointCarry(CarryBehaviour):
         self._drop = np.zeros(2)
         self._progress = (math.inf, 0.0, 0.0)  # (best distance, time it was reached, pair heading then)
         self._twist = (0.0, 0.0)  # the pair's last commanded (v, omega), rate limited as one body
+        self._side: tuple[str, float] = ("", 1.0)  # (prop, side) the pair parks at now
+        self._tried: set[tuple[str, float]] = set()  # (prop, side) where the pair could not park
 
     def _home_anyway(self, now: float, reason: str) -> None:
         for c in self.carriers:
@@ -66,9 +68,21 @@ class JointCarry(CarryBehaviour):
         if not found:
             self._fail(now, f"locate: no {self.category} left to pick up")
             return
-        self.prop = found[0]
-        self.context.claims[self.prop.name] = "+".join(self.robots)
-        parks = self._choose_side()
+        self._tried = set()
+        prop = found[0]
+        self._park_at(prop, self._sides(prop)[0][2])
+        self._go("go_to", now, f"joint carry of {prop.name}: "
+                 + ", ".join(f"{c.name} at handle_{c.handle}" for c in self.carriers))
+
+    def _park_at(self, prop, sign: float) -> None:
+        """Claim `prop` and send both robots to park on its side `sign` (+1: along the prop's +y)."""
+        if self.prop is not None and self.prop is not prop:
+            self.context.claims.pop(self.prop.name, None)
+        self.prop = prop
+        self._side = (prop.name, sign)
+        self.context.claims[prop.name] = "+".join(self.robots)
+        parks = self._side_parks(sign)
+        poses = [c.io.base_pose() for c in self.carriers]
         # each robot takes the handle whose park pose is nearer to it (the assignment of least travel)
         straight = sum(np.hypot(*(np.array(parks[k][:2]) - poses[k][:2])) for k in (0, 1))
         crossed = sum(np.hypot(*(np.array(parks[1 - k][:2]) - poses[k][:2])) for k in (0, 1))
@@ -76,32 +90,60 @@ class JointCarry(CarryBehaviour):
         for c, handle in zip(self.carriers, order, strict=True):
             c.handle = handle
             c.park = ParkManeuver(self.context, c.name, parks[handle])
-        self._go("go_to", now, f"joint carry of {self.prop.name}: "
-                 + ", ".join(f"{c.name} at handle_{c.handle}" for c in self.carriers))
 
-    def _choose_side(self) -> list[tuple[float, float, float]]:
-        """Park poses for handle_0 and handle_1, side by side on the side of the prop that faces away
-        from the destination (the pair then drives forward, prop first, into the zone)."""
+    def _side_parks(self, sign: float) -> list[tuple[float, float, float]]:
+        """Park poses for handle_0 and handle_1, side by side on the prop's side `sign`."""
         assert self.prop is not None
-        centre = self.prop.position()[:2]
-        drop = self.context.drop_point(self.zone, centre, self._footprint())
-        to_zone = (drop - centre) / max(float(np.hypot(*(drop - centre))), 1e-9)
         handles = [self.prop.handle_matrix(k) for k in (0, 1)]
         side = handles[0][:2, 1] / max(float(np.hypot(*handles[0][:2, 1])), 1e-9)  # the prop's y axis
-        rects, _ = self.context.obstacles(exclude_props=(self.prop.name,))
+        return [park_pose(h[:2, 3], sign * side, self.params.joint_reach_m) for h in handles]
+
+    def _sides(self, prop) -> list[tuple[int, float, float]]:
+        """The prop's two sides for the pair to park on, best first: (blocked cells, facing, sign). Best:
+        the park poses and the points the final straight approaches start from free, on the side that
+        faces away from the destination (the pair then drives forward, prop first, into the zone)."""
+        centre = prop.position()[:2]
+        drop = self.context.drop_point(self.zone, centre, math.hypot(prop.half_x, prop.half_y))
+        to_zone = (drop - centre) / max(float(np.hypot(*(drop - centre))), 1e-9)
+        handles = [prop.handle_matrix(k) for k in (0, 1)]
+        side = handles[0][:2, 1] / max(float(np.hypot(*handles[0][:2, 1])), 1e-9)  # the prop's y axis
+        rects, _ = self.context.obstacles(exclude_props=(prop.name,))
         occupied = self.context.planner.occupancy(rects, [], max(c.io.radius_m for c in self.carriers))
-        options: list[tuple[int, float, list[tuple[float, float, float]]]] = []
+        options: list[tuple[int, float, float]] = []
         for sign in (1.0, -1.0):
             n = sign * side  # robots stand on this side, facing -n
             parks = [park_pose(h[:2, 3], n, self.params.joint_reach_m) for h in handles]
-            # the park poses and the points the final straight approaches start from must be free
             backs = [np.array(p[:2]) + self.params.approach_back_m * n for p in parks]
             cell = self.context.planner.cell
             cells = [cell(p[:2]) for p in parks] + [cell(b[:2]) for b in backs]
             blocked = sum(bool(occupied[c]) for c in cells)
-            options.append((blocked, float(np.dot(n, to_zone)), parks))
-        options.sort(key=lambda o: (o[0], o[1]))
-        return options[0][2]
+            options.append((blocked, float(np.dot(n, to_zone)), sign))
+        options.sort()
+        return options
+
+    _repark_states = ("go_to", "pre_grasp")
+
+    def _repark_limit(self) -> int:
+        return self.params.pair_repark_attempts
+
+    def _repark(self, now: float, why: str) -> bool:
+        """The pair could not park at its prop (or an arm not reach from there): the other side of the
+        same prop first, then the next-nearest unclaimed heavy prop of the kind, both robots together."""
+        assert self.prop is not None
+        self._tried.add(self._side)
+        middle = np.mean([c.io.base_pose()[:2] for c in self.carriers], axis=0)
+        others = [p for p in self.context.candidates(self.category, middle, heavy=self.prop.heavy)
+                  if p.name != self.prop.name]
+        for prop in [self.prop, *others]:
+            for _, _, sign in self._sides(prop):
+                if (prop.name, sign) in self._tried:
+                    continue
+                which = "the other side of" if prop is self.prop else "the next-nearest"
+                self._park_at(prop, sign)
+                self._go("go_to", now, f"re-park after {why}: {which} {prop.name}, "
+                         + ", ".join(f"{c.name} at handle_{c.handle}" for c in self.carriers))
+                return True
+        return False
 
     def _footprint(self) -> float:
         assert self.prop is not None
@@ -285,7 +327,9 @@ class JointCarry(CarryBehaviour):
         """Plan the ensemble's centre to the point that puts the prop on the drop point."""
         assert self.prop is not None
         params = self.params
-        rects, discs = self.context.obstacles((self.prop.name,), self.robots)
+        rects, _ = self.context.obstacles((self.prop.name,), tuple(self.context.robots))
+        # robots outside the pair (and what they carry) kept out by the traffic gap, as for a lone leg
+        discs = keep_out_discs(self.context, self.robots[0], exclude=self.robots)
         point = self.prop.position()[:2]
         goal = self._drop + (control - point)  # the prop rides this far from the control point
         path = None

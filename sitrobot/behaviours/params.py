@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from sitrobot.skills.traffic import SAFETY_GAP_M
+
 
 @dataclass(frozen=True)
 class BehaviourParams:
@@ -27,7 +29,7 @@ class BehaviourParams:
     progress_m: float = 0.05  # what counts as progress toward a goal
     yield_gap_m: float = 0.4  # the later robot waits while the earlier one is this close ahead
     yield_carry_gap_m: float = 0.7  # the same when either carries a prop (props swing wide in turns)
-    safety_gap_m: float = 0.2  # any robot stops rather than drive closer than this to the other one
+    safety_gap_m: float = SAFETY_GAP_M  # no robot drives closer to one ahead; its planner keeps it too
     standing_speed_m_s: float = 0.05  # a robot slower than this stands: plan around it, do not wait
     sweep_clearance_m: float = 0.1  # a prop swinging round its carrier keeps this clear of the other
     leg_lookahead_m: float = 0.45  # pure-pursuit lookahead of a leg's base
@@ -53,6 +55,12 @@ class BehaviourParams:
     park_back_up_speed_m_s: float = 0.15  # backing out along the park line for another approach ...
     park_back_up_s: float = 4.0  # ... for at most this long
     park_settle_s: float = 0.3  # parked: the base stands still this long before the arm reaches
+    repark_attempts: int = 2  # an arm that cannot reach the pre-grasp pose re-parks at most this often
+    repark_closer_m: float = 0.06  # a re-park may stand this much closer to the handle than `reach_m`
+    pair_repark_attempts: int = 3  # a pair that cannot park (or reach): other side, next prop, this often
+    park_failed_plans: int = 4  # a park leg whose planner found no way this often cannot park ...
+    park_path_s: float = 30.0  # ... nor one still short of its approach after this long ...
+    park_approach_stall_s: float = 6.0  # ... nor one whose straight approach gains nothing this long
     # --- the arm and the grasp ---------------------------------------------------------------
     joint_speed_rad_s: float = 2.0  # rate limit on arm commands
     pre_grasp_height_m: float = 0.12  # the hand waits this far above the handle before descending

@@ -41,6 +41,8 @@ class PickCarry(CarryBehaviour):
         self._held_s = 0.0  # [s] when a pad last touched the handle in transport
         self._aloft_s = 0.0  # [s] when the carried prop last touched nothing but grippers
         self._back_out_m = 0.0  # [m] how far to back out before turning with the prop
+        self._approach = (0, 0)  # (handle, closer?) of the park pose in use
+        self._tried: set[tuple[int, int]] = set()  # approaches from which the arm did not reach
 
     @property
     def arm(self) -> Carrier:
@@ -62,28 +64,59 @@ class PickCarry(CarryBehaviour):
             return
         self.prop = found[0]
         self.context.claims[self.prop.name] = self.robot
+        self._tried = set()
         self.arm.handle, park = self._choose_handle(pose)
         self.arm.park = ParkManeuver(self.context, self.robot, park)
         self._go("go_to", now, f"nearest {self.category}: {self.prop.name}, handle_{self.arm.handle}")
 
-    def _choose_handle(self, pose) -> tuple[int, tuple[float, float, float]]:
-        """The handle to grasp and the park pose for it: of the two outward approaches, the one whose
-        base footprint is free of other props and walls, nearest to the robot."""
+    def _approaches(self, pose) -> list[tuple[int, int, float, int, tuple[float, float, float]]]:
+        """The ways to park at the prop, best first: (blocked cells, closer?, distance [m], handle, park
+        pose) for each handle at `reach_m` and `repark_closer_m` closer. Best: the base footprint free of
+        other props and walls, at the usual reach, nearest to the robot."""
         assert self.prop is not None
+        params = self.params
         rects, _ = self.context.obstacles(exclude_props=(self.prop.name,))
         occupied = self.context.planner.occupancy(rects, [], self.io.radius_m)
         options = []
-        for handle in (0, 1):
-            h = self.prop.handle_matrix(handle)
-            outward = h[:2, 0] / max(float(np.hypot(*h[:2, 0])), 1e-9)
-            park = park_pose(h[:2, 3], outward, self.params.reach_m)
-            back = np.array(park[:2]) + self.params.approach_back_m * outward
-            blocked = bool(occupied[self.context.planner.cell(park[:2])]) + bool(
-                occupied[self.context.planner.cell(back)])
-            distance = float(np.hypot(*(back - np.array(pose[:2]))))
-            options.append((blocked, distance, handle, park))
-        blocked, _, handle, park = min(options)
+        for closer, reach in enumerate((params.reach_m, params.reach_m - params.repark_closer_m)):
+            for handle in (0, 1):
+                h = self.prop.handle_matrix(handle)
+                outward = h[:2, 0] / max(float(np.hypot(*h[:2, 0])), 1e-9)
+                park = park_pose(h[:2, 3], outward, reach)
+                back = np.array(park[:2]) + params.approach_back_m * outward
+                blocked = bool(occupied[self.context.planner.cell(park[:2])]) + bool(
+                    occupied[self.context.planner.cell(back)])
+                distance = float(np.hypot(*(back - np.array(pose[:2]))))
+                options.append((blocked, closer, distance, handle, park))
+        return sorted(options)
+
+    def _choose_handle(self, pose) -> tuple[int, tuple[float, float, float]]:
+        """The handle to grasp and the park pose for it, at the usual reach: of the two outward
+        approaches, the one whose base footprint is free of other props and walls, nearest to the robot."""
+        _, closer, _, handle, park = next(o for o in self._approaches(pose) if o[1] == 0)
+        self._approach = (handle, closer)
         return handle, park
+
+    _repark_states = ("pre_grasp",)
+
+    def _repark_limit(self) -> int:
+        return self.params.repark_attempts
+
+    def _repark(self, now: float, why: str) -> bool:
+        """The arm did not reach the pre-grasp pose from where the robot parked: park again at the
+        best approach not yet tried (the other handle, or the same one closer)."""
+        assert self.prop is not None
+        self._tried.add(self._approach)
+        options = [o for o in self._approaches(self.io.base_pose()) if (o[3], o[1]) not in self._tried]
+        if not options:
+            return False
+        _, closer, _, handle, park = options[0]
+        self._approach = (handle, closer)
+        self.arm.handle = handle
+        self.arm.park = ParkManeuver(self.context, self.robot, park)
+        self._go("go_to", now, f"re-park after {why}: {self.prop.name}, handle_{handle}"
+                 + (f", {self.params.repark_closer_m:.2f} m closer" if closer else ""))
+        return True
 
     def _pre_grasp(self, now: float) -> None:
         assert self.prop is not None

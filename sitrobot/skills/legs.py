@@ -7,20 +7,54 @@ they read the scene through the behaviours' shared context (robots, props, plann
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from sitrobot.adapters.prop_io import PropIO
+from sitrobot.skills import traffic
 from sitrobot.skills.navigation import NavParams, Obstacle, PathFollower, PointFollower, UnicycleController
+from sitrobot.skills.planner import Disc
 from sitrobot.tasks.cleanup_rescue.domain import CONTROL_TIMESTEP_S
 
 if TYPE_CHECKING:
     from sitrobot.behaviours.context import BehaviourContext
 
-# the quarter turn a carried prop sweeps next, in 7 steps (for the turning check of NavLeg)
-_SWEEP_ARC = tuple((math.cos(a), math.sin(a)) for a in np.linspace(0.0, math.pi / 2, 7).tolist())
+
+
+def traffic_rules(context: BehaviourContext) -> traffic.TrafficRules:
+    """The traffic rules with the behaviours' parameters."""
+    p = context.params
+    return traffic.TrafficRules(p.safety_gap_m, p.yield_gap_m, p.yield_carry_gap_m, p.standing_speed_m_s,
+                                p.sweep_clearance_m, p.back_off_s)
+
+
+def mover(context: BehaviourContext, robot: str) -> traffic.Mover:
+    """The robot `robot` as the traffic rules see it: pose, forward speed, the discs of its base and of
+    the prop it carries, its partners."""
+    io = context.robots[robot]
+    x, y, yaw = io.base_pose()
+    discs: list[traffic.Disc] = [(float(x), float(y), io.radius_m)]
+    prop = context.carried.get(robot)
+    if prop is not None:
+        px, py, _ = prop.views.xpos[prop.body_id]
+        discs.append((float(px), float(py), math.hypot(prop.half_x, prop.half_y)))
+    return traffic.Mover(robot, (float(x), float(y), float(yaw)), float(io.twist[0]), tuple(discs),
+                         prop is not None, context.partners.get(robot, frozenset()))
+
+
+def keep_out_discs(context: BehaviourContext, robot: str, exclude=(), gap: bool = True) -> list[Disc]:
+    """The other robots (but `exclude`) and what they carry as planner discs grown by the traffic gap
+    plus the grid's half-diagonal (`traffic.keep_out`), so a planned path is one the rule lets it drive;
+    `gap` False: their bare footprints."""
+    others = [mover(context, name) for name in context.robots if name != robot and name not in exclude]
+    rules = traffic_rules(context)
+    if not gap:
+        rules = dataclasses.replace(rules, safety_gap_m=0.0)
+    margin = context.planner.resolution / math.sqrt(2.0)
+    return [Disc(*d) for d in traffic.keep_out(mover(context, robot), others, margin, rules)]
 
 
 class NavLeg:
@@ -60,14 +94,27 @@ class NavLeg:
         return np.asarray(pose[:2], dtype=float)
 
     def _plan(self, now: float, pose) -> None:
-        rects, discs = self.context.obstacles(self.exclude_props, (self.robot,))
-        occupied = self.context.planner.occupancy(rects, discs, self.radius_m)
-        path = self.context.planner.plan(pose[:2], self.goal, occupied, start_clearance_m=self.radius_m)
+        path = self._plan_path(pose[:2])
         if path is None:
             self.failed_plans += 1
             path = [tuple(self.goal)]  # no free path: head straight for it and let physics decide
         self.follower = PathFollower(self.controller, path, lookahead_m=self.context.params.leg_lookahead_m)
         self.planned_at = now
+
+    def _plan_path(self, start) -> list[tuple[float, float]] | None:
+        """A path from `start` to the goal around the props and the other robots kept out by the traffic
+        gap; where the gap leaves no way (a robot standing in a narrow passage), one around their bare
+        footprints: the traffic rule then stops this robot short, and the stall back-off sorts it out."""
+        rects, _ = self.context.obstacles(self.exclude_props, tuple(self.context.robots))
+        planner = self.context.planner
+        path = None
+        for gap in (True, False):
+            discs = keep_out_discs(self.context, self.robot, gap=gap)
+            occupied = planner.occupancy(rects, discs, self.radius_m)
+            path = planner.plan(start, self.goal, occupied, start_clearance_m=self.radius_m)
+            if path is not None:
+                break
+        return path
 
     def _follow(self, pose, point) -> tuple[float, float]:
         others = [Obstacle(*io.base_pose()[:2], io.radius_m)
@@ -99,8 +146,8 @@ class NavLeg:
             self.backing_until = now  # something behind: stop backing (it would be pushed) and replan
             self.progress = (distance, now)
         if now - self.progress[1] > params.stall_s:
-            rank = list(self.context.robots).index(self.robot)
-            self.backing_until = now + params.back_off_s + params.back_off_s * rank
+            ranked = list(self.context.robots)
+            self.backing_until = now + traffic.back_off_s(self.robot, ranked, traffic_rules(self.context))
             self.progress = (distance, self.backing_until)
             self.follower = None
             self.back_offs += 1
@@ -142,73 +189,20 @@ class NavLeg:
                     return True
         return False
 
-    def _footprint(self, robot: str, pose) -> list[tuple[float, float, float]]:
-        """Discs covering a robot and the prop it carries: [(x [m], y [m], radius [m])]."""
-        discs = [(float(pose[0]), float(pose[1]), self.context.robots[robot].radius_m)]
-        prop = self.context.carried.get(robot)
-        if prop is not None:
-            x, y, _ = prop.views.xpos[prop.body_id]
-            discs.append((float(x), float(y), math.hypot(prop.half_x, prop.half_y)))
-        return discs
-
     def _sweep_blocked(self, pose, v: float, omega: float) -> bool:
-        """While carrying and turning more than driving, whether the other robot or its prop lies in
-        the disc the carried prop sweeps round the base (then wait: a swinging prop would hit it)."""
-        prop = self.context.carried.get(self.robot)
-        if prop is None:
+        """While carrying and turning, whether another robot lies in the arc the prop swings through
+        next (`traffic.sweep_blocked`)."""
+        me = mover(self.context, self.robot)
+        if not me.carrying:
             return False
-        px, py, _ = prop.views.xpos[prop.body_id]
-        arm_x, arm_y = float(px) - pose[0], float(py) - pose[1]
-        prop_radius = math.hypot(prop.half_x, prop.half_y)
-        sweep = math.hypot(arm_x, arm_y) + prop_radius
-        if abs(omega) * sweep <= abs(v):
-            return False
-        # only the arc the prop swings through next (a quarter turn in the direction of the turn)
-        # matters: a neighbour on the other side is no reason to wait (both robots waiting on each
-        # other was a deadlock)
-        turn = 1.0 if omega >= 0 else -1.0
-        swung = [(pose[0] + c * arm_x - turn * s * arm_y, pose[1] + turn * s * arm_x + c * arm_y)
-                 for c, s in _SWEEP_ARC]
-        for other in self.context.robots:
-            if other == self.robot:
-                continue
-            other_pose = self.context.robots[other].base_pose()
-            for x, y, radius in self._footprint(other, other_pose):
-                reach = radius + prop_radius + self.context.params.sweep_clearance_m
-                if any(math.hypot(sx - x, sy - y) < reach for sx, sy in swung):
-                    return True
-        return False
+        others = [mover(self.context, name) for name in self.context.robots if name != self.robot]
+        return traffic.sweep_blocked(me, me.footprint[1], v, omega, others, traffic_rules(self.context))
 
     def _must_yield(self, pose) -> bool:
-        """A traffic rule between the two robots: the later-listed robot waits while a robot listed
-        before it (with what it carries) is close ahead of it (closer still when either carries a prop,
-        which swings wide in turns); the earlier one plans around it."""
-        params = self.context.params
-        names = list(self.context.robots)
-        mine = self._footprint(self.robot, pose)
-        cos, sin = math.cos(pose[2]), math.sin(pose[2])
-        for other in names:  # whoever has the right of way: never drive into the other robot
-            if other == self.robot:
-                continue
-            theirs = self._footprint(other, self.context.robots[other].base_pose())
-            for x, y, radius in mine:
-                for other_x, other_y, other_radius in theirs:
-                    dx, dy = other_x - x, other_y - y
-                    close = math.hypot(dx, dy) - radius - other_radius < params.safety_gap_m
-                    if close and dx * cos + dy * sin > 0.0:
-                        return True
-        for other in names[: names.index(self.robot)]:
-            if abs(self.context.robots[other].twist[0]) < params.standing_speed_m_s:
-                continue  # a robot standing still is an obstacle to plan around, not one to wait for
-            theirs = self._footprint(other, self.context.robots[other].base_pose())
-            carrying = self.robot in self.context.carried or other in self.context.carried
-            limit = params.yield_carry_gap_m if carrying else params.yield_gap_m
-            for x, y, radius in mine:
-                for other_x, other_y, other_radius in theirs:
-                    dx, dy = other_x - x, other_y - y
-                    if dx * cos + dy * sin > 0.0 and math.hypot(dx, dy) - radius - other_radius < limit:
-                        return True
-        return False
+        """The traffic rule (`traffic.must_wait`), robots ranked in the scene's order."""
+        ranked = [mover(self.context, name) for name in self.context.robots]
+        me = next(m for m in ranked if m.name == self.robot)
+        return traffic.must_wait(me, ranked, traffic_rules(self.context))
 
 
 class CarryLeg(NavLeg):
@@ -225,10 +219,7 @@ class CarryLeg(NavLeg):
         return self.prop.position()[:2]
 
     def _plan(self, now: float, pose) -> None:
-        rects, discs = self.context.obstacles(self.exclude_props, (self.robot,))
-        occupied = self.context.planner.occupancy(rects, discs, self.radius_m)
-        point = self._point(pose)
-        path = self.context.planner.plan(point, self.goal, occupied, start_clearance_m=self.radius_m)
+        path = self._plan_path(self._point(pose))
         if path is None:
             self.failed_plans += 1
             path = [tuple(self.goal)]
@@ -266,6 +257,21 @@ class ParkManeuver:
         self.phase = "path"
         self.phase_s = -math.inf
         self.redos = 0  # approaches done again because the base ended askew
+        self._approach_best = (math.inf, -math.inf)  # (least distance still to go [m], when reached [s])
+
+    def blocked(self, now: float) -> str:
+        """Why this park pose looks out of reach ('' while it does not): the planner found no way to the
+        approach's start `park_failed_plans` times, the robot is not there after `park_path_s`, or its
+        straight approach gained nothing for `park_approach_stall_s` (pushing against something)."""
+        params = self.context.params
+        if self.phase == "path":
+            if self.leg.failed_plans >= params.park_failed_plans:
+                return f"no way to the approach after {self.leg.failed_plans} plans"
+            if self.phase_s > -math.inf and now - self.phase_s > params.park_path_s:
+                return f"not at the approach after {params.park_path_s:.0f} s"
+        if self.phase == "approach" and now - self._approach_best[1] > params.park_approach_stall_s:
+            return f"the straight approach stalled for {params.park_approach_stall_s:.0f} s"
+        return ""
 
     @property
     def done(self) -> bool:
@@ -293,9 +299,12 @@ class ParkManeuver:
             if abs(error) < params.park_align_rad:
                 io.stop()
                 self.phase = "approach"
+                self._approach_best = (math.inf, now)
         elif self.phase == "approach":
             # straight in along the park line, slowly; the remaining distance is measured along it
             along = (x - pose[0]) * math.cos(yaw) + (y - pose[1]) * math.sin(yaw)
+            if along < self._approach_best[0] - params.progress_m:
+                self._approach_best = (along, now)
             speed = float(np.clip(params.approach_gain * along, params.approach_min_speed_m_s,
                                   params.approach_speed_m_s))
             v, omega = self.turner.straight(pose, (x, y), yaw, speed)

@@ -1,0 +1,47 @@
+"""Re-parking instead of giving up: a robot whose arm cannot reach the pre-grasp pose parks again (another
+approach, bounded), and a pair that cannot park at its prop tries the other side and then the next-nearest
+heavy prop of the kind, both robots together. The failures are provoked by short limits, not scripted."""
+
+from behaviours.test_behaviours import run, scene_of
+
+from sitrobot.behaviours import BehaviourContext, BehaviourParams, JointCarry, PickCarry
+
+
+def reasons(behaviour) -> list[str]:
+    return [t["reason"] for t in behaviour.summary()["transitions"]]
+
+
+def test_an_arm_that_cannot_reach_re_parks_a_bounded_number_of_times():
+    scene, physics = scene_of(["hazard_light"], seed=4, robots=("robot",))
+    # the arm never gets to the pre-grasp pose within 0.1 s: every park is one it cannot reach from
+    params = BehaviourParams(pre_grasp_s=0.1, grasp_attempts=1)
+    context = BehaviourContext(scene, physics, params)
+    behaviour = PickCarry(context, "robot", "cleanup")
+    run(physics, [behaviour], limit_s=120.0)
+    reparks = [r for r in reasons(behaviour) if r.startswith("re-park after pre_grasp")]
+    assert len(reparks) == params.repark_attempts == behaviour.reparks
+    assert "handle_" in reparks[0]
+    # each re-park is a new park pose: the other handle first, then the same one closer
+    parked = [r for r in reasons(behaviour) if r.startswith("parked at")]
+    assert len(set(parked)) == len(parked) == params.repark_attempts + 1
+    assert behaviour.failure_reason == "pre_grasp: arm did not reach the pre-grasp pose (hazard_light_0)"
+
+
+def test_a_pair_that_cannot_park_tries_the_other_side_then_the_next_nearest_prop():
+    scene, physics = scene_of(["victim_heavy", "victim_heavy"], seed=3)
+    # no plan counts as a way to the approach: every park pose looks blocked at once
+    params = BehaviourParams(park_failed_plans=0, go_to_s=1.0)
+    context = BehaviourContext(scene, physics, params)
+    carry = JointCarry(context, ("robot", "operator"), "rescue")
+    run(physics, [carry], limit_s=60.0)
+    log = reasons(carry)
+    first = carry.summary()["transitions"][0]["reason"]
+    nearest = first.split("joint carry of ")[1].split(":")[0]
+    other = ({"victim_heavy_0", "victim_heavy_1"} - {nearest}).pop()
+    reparks = [r for r in log if r.startswith("re-park after go_to")]
+    assert len(reparks) == params.pair_repark_attempts == carry.reparks
+    assert f"the other side of {nearest}" in reparks[0]
+    assert f"the next-nearest {other}" in reparks[1] and f"the other side of {other}" in reparks[2]
+    # one claim for the pair, moved with it; given up once the tries are used up
+    assert carry.failure_reason == f"go_to: could not reach the object ({other})"
+    assert nearest not in context.claims and other not in context.claims
