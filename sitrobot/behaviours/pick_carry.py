@@ -219,7 +219,10 @@ class PickCarry(CarryBehaviour):
             backed = -((pose[0] - x0) * math.cos(yaw0) + (pose[1] - y0) * math.sin(yaw0))
             v, omega = self.turner.straight(pose, (x0, y0), yaw0, -params.back_out_speed_m_s)
             io.drive(v, omega, self.dt, params.carry_accel)
-            if backed >= self._back_out_m or now - self._phase_s > params.back_out_s:
+            # the other robot right behind ends it too: backing on would push it
+            assert arm.leg is not None
+            if (backed >= self._back_out_m or now - self._phase_s > params.back_out_s
+                    or arm.leg.rear_blocked(pose, props=False)):
                 self._set_phase("carry", now)
             return
         margin = math.hypot(prop.half_x, prop.half_y) * 0.5 + params.arrive_margin_m

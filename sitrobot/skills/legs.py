@@ -140,7 +140,7 @@ class NavLeg:
         if distance < self.progress[0] - params.progress_m:
             self.progress = (distance, now)
         if now < self.backing_until:
-            if not self._rear_blocked(pose):
+            if not self.rear_blocked(pose):
                 io.drive(-params.back_off_speed_m_s, 0.0, dt, self.accel)
                 return False
             self.backing_until = now  # something behind: stop backing (it would be pushed) and replan
@@ -151,7 +151,7 @@ class NavLeg:
             self.progress = (distance, self.backing_until)
             self.follower = None
             self.back_offs += 1
-            if not self._rear_blocked(pose):
+            if not self.rear_blocked(pose):
                 io.drive(-params.back_off_speed_m_s, 0.0, dt, self.accel)
                 return False
             self.backing_until = now
@@ -159,21 +159,23 @@ class NavLeg:
         if self.follower is None or now - self.planned_at > params.replan_s:
             self._plan(now, pose)
         v, omega = self._follow(pose, point)
-        if (v > 0 and self._must_yield(pose)) or self._sweep_blocked(pose, v, omega):
+        if v > 0 and self._give_way(pose):
+            v, omega = -params.back_off_speed_m_s, 0.0  # make room for a carrier that must turn
+        elif (v > 0 and self._must_yield(pose)) or self._sweep_blocked(pose, v, omega):
             v, omega = 0.0, 0.0
         io.drive(v, omega, dt, self.accel)
         return False
 
-    def _rear_blocked(self, pose) -> bool:
-        """Whether a prop (other than the one carried) or the other robot lies within `rear_reach_m`
-        [m] behind the base: backing off blind would push it across the floor (a prop set down for a
-        regrasp, or the one the other robot is about to grasp)."""
+    def rear_blocked(self, pose, props: bool = True) -> bool:
+        """Whether a prop (other than the one carried; `props` False: none) or the other robot lies
+        within `rear_reach_m` [m] behind the base: backing off blind would push it across the floor (a
+        prop set down for a regrasp, or the one the other robot is about to grasp)."""
         reach_m = self.context.params.rear_reach_m
         base = np.asarray(pose[:2], dtype=float)
         own_radius = self.context.robots[self.robot].radius_m
         rear = base - own_radius * np.array([math.cos(pose[2]), math.sin(pose[2])])
         carried = self.context.carried.get(self.robot)
-        for prop in self.context.props:
+        for prop in self.context.props if props else ():
             if carried is not None and prop.name == carried.name:
                 continue
             r = prop.rect(0.0)
@@ -198,11 +200,21 @@ class NavLeg:
         others = [mover(self.context, name) for name in self.context.robots if name != self.robot]
         return traffic.sweep_blocked(me, me.footprint[1], v, omega, others, traffic_rules(self.context))
 
+    def _ranked(self) -> tuple[traffic.Mover, list[traffic.Mover]]:
+        """This robot's mover and every robot's in order of right of way (`traffic.right_of_way`)."""
+        ranked = traffic.right_of_way([mover(self.context, name) for name in self.context.robots])
+        return next(m for m in ranked if m.name == self.robot), ranked
+
     def _must_yield(self, pose) -> bool:
-        """The traffic rule (`traffic.must_wait`), robots ranked in the scene's order."""
-        ranked = [mover(self.context, name) for name in self.context.robots]
-        me = next(m for m in ranked if m.name == self.robot)
+        """The traffic rule (`traffic.must_wait`)."""
+        me, ranked = self._ranked()
         return traffic.must_wait(me, ranked, traffic_rules(self.context))
+
+    def _give_way(self, pose) -> bool:
+        """Whether to back away from a carrier it waits for (`traffic.must_give_way`), when nothing is
+        right behind."""
+        me, ranked = self._ranked()
+        return traffic.must_give_way(me, ranked, traffic_rules(self.context)) and not self.rear_blocked(pose)
 
 
 class CarryLeg(NavLeg):

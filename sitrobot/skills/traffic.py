@@ -143,6 +143,30 @@ def sweep_blocked(me: Mover, prop: Disc, v: float, omega: float, others: Sequenc
     return False
 
 
+def right_of_way(movers: Sequence[Mover]) -> list[Mover]:
+    """The movers in order of right of way: carriers first (a robot with a prop aloft is the slower and
+    the wider one to steer), then in the given order (the scene's)."""
+    return [m for _, m in sorted(enumerate(movers), key=lambda im: (not im[1].carrying, im[0]))]
+
+
+def must_give_way(me: Mover, ranked: Sequence[Mover], rules: TrafficRules = TrafficRules()) -> bool:
+    """Whether `me`, free and waiting, should back away rather than stand: it stands within the disc a
+    carrier's prop sweeps round that carrier's base, where it may be what keeps the carrier from turning
+    while the carrier is what `me` waits for (each waiting on the other was a deadlock)."""
+    if me.carrying or not must_wait(me, ranked, rules):
+        return False
+    x, y, _ = me.pose
+    for other in ranked:
+        if other.name == me.name or not other.carrying or len(other.footprint) < 2:
+            continue
+        bx, by, _ = other.pose
+        px, py, prop_radius = other.footprint[-1]
+        sweep = math.hypot(px - bx, py - by) + prop_radius + rules.sweep_clearance_m
+        if math.hypot(x - bx, y - by) - me.footprint[0][2] < sweep:
+            return True
+    return False
+
+
 def back_off_s(me: str, ranked: Sequence[str], rules: TrafficRules = TrafficRules()) -> float:
     """[s] how long a stuck robot backs off: `back_off_s` once more for each robot ranked above it, so
     two robots stuck against each other do not come back at the same time."""

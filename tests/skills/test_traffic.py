@@ -109,10 +109,12 @@ class Driver:
         return math.hypot(self.goal[0] - self.pose[0], self.goal[1] - self.pose[1])
 
 
-def drive(drivers: list[Driver], rects=(), seconds: float = 90.0) -> tuple[float, dict[str, float]]:
-    """Step every driver (ranked in list order) with the legs' loop: plan around the others kept out
-    by the traffic gap (every 2 s), follow by pure pursuit, wait where the rule says, back off after
-    3 s without progress. Returns the least gap seen between any two footprints [m] and when each
+def drive(drivers: list[Driver], rects=(), seconds: float = 90.0,
+          give_way: bool = True) -> tuple[float, dict[str, float]]:
+    """Step every driver with the legs' loop: plan around the others kept out by the traffic gap (every
+    2 s), follow by pure pursuit, wait where the rule says (carriers first, then in list order), give
+    way to a carrier, back off after 3 s without progress (`give_way` False: rank in list order and
+    never give way, the rules before). Returns the least gap seen between any two footprints [m] and when each
     driver arrived [s] (inf: never)."""
     arrived = {d.name: math.inf for d in drivers}
     least = math.inf
@@ -149,7 +151,11 @@ def drive(drivers: list[Driver], rects=(), seconds: float = 90.0) -> tuple[float
                     d.follower = PathFollower(controller, path or [d.goal], lookahead_m=0.45)
                 obstacles = [Obstacle(x, y, r) for m in others for x, y, r in m.footprint]
                 v, omega, _ = d.follower.step(d.pose, obstacles)
-                if v > 0 and traffic.must_wait(me, movers, RULES):
+                ranked = traffic.right_of_way(movers) if give_way else movers
+                if give_way and v > 0 and traffic.must_give_way(me, ranked, RULES):
+                    v, omega = -0.15, 0.0
+                elif v > 0 and traffic.must_wait(me, ranked, RULES) or (
+                        me.carrying and traffic.sweep_blocked(me, me.footprint[-1], v, omega, others, RULES)):
                     v, omega = 0.0, 0.0
                     d.waited_s += DT
             d.speed = v
@@ -212,3 +218,16 @@ def test_a_pair_and_a_lone_robot_pass_each_other(pair_first):
     least, arrived = drive([pair, lone] if pair_first else [lone, pair])
     assert all(t < 60.0 for t in arrived.values()), arrived
     assert least > 0.0
+
+
+@pytest.mark.parametrize("free_first", [True, False])
+def test_a_free_robot_in_a_carriers_swing_makes_room_for_it(free_first):
+    # seed 1, independent trial 3: the carrier must turn right with its prop; the free robot, bound for
+    # a park pose where the carrier stands, is in that swing and too close ahead to go on. Each waited
+    # for the other until the stall back-offs. Now the carrier has the right of way, the free robot
+    # backs out of its swing, and the carrier never waits.
+    carrier = Driver("carrier", [0.0, 0.0, 0.0], (-1.5, -2.0), CARRYING, carrying=True)
+    free = Driver("free", [-0.58, -0.49, 1.13], (-0.29, 0.06), LONE)
+    least, arrived = drive([free, carrier] if free_first else [carrier, free])
+    assert all(t < 30.0 for t in arrived.values()), arrived
+    assert carrier.waited_s == 0.0 and least > 0.0
