@@ -97,6 +97,7 @@ class CarryBehaviour:
         self.prop: PropIO | None = None
         self.attempts = 0
         self.reparks = 0  # times it parked somewhere else because the arm or the pair could not get there
+        self._no_repark = False  # every other place to park was tried
         self.started_s: float | None = None
         self.finished_s: float | None = None
         self.holding = False
@@ -238,7 +239,7 @@ class CarryBehaviour:
 
     def _on_timeout(self, now: float) -> None:
         spec = self.machine.specs[self.state]
-        if (self.state in self._repark_states and self.reparks < self._repark_limit()
+        if (self.state in self._repark_states and self.reparks < self._repark_limit() and not self._no_repark
                 and self._repark(now, f"{self.state}: {spec.timeout_reason}")):
             self.reparks += 1
             self.holding = False
@@ -288,13 +289,16 @@ class CarryBehaviour:
             c.q, _ = move_joints(c.io, c.io.stow_pose, c.q, self._max_step)
             c.io.open_gripper()
             c.park.step(now, self.dt)
-        if "go_to" in self._repark_states and self.reparks < self._repark_limit():
+        if "go_to" in self._repark_states and self.reparks < self._repark_limit() and not self._no_repark:
             for c in self.carriers:
                 assert c.park is not None
                 why = c.park.blocked(now)
-                if why and self._repark(now, f"go_to: {c.name} could not park ({why})"):
-                    self.reparks += 1
-                    return
+                if why:
+                    if self._repark(now, f"go_to: {c.name} could not park ({why})"):
+                        self.reparks += 1
+                        return
+                    self._no_repark = True  # nowhere else left: go on until go_to times out
+                    break
         if all(c.park is not None and c.park.done for c in self.carriers):
             if len(self.carriers) == 1:
                 pose = self.carriers[0].io.base_pose()

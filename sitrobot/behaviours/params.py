@@ -57,7 +57,9 @@ class BehaviourParams:
     park_settle_s: float = 0.3  # parked: the base stands still this long before the arm reaches
     repark_attempts: int = 2  # an arm that cannot reach the pre-grasp pose re-parks at most this often
     repark_closer_m: float = 0.06  # a re-park may stand this much closer to the handle than `reach_m`
-    pair_repark_attempts: int = 3  # a pair that cannot park (or reach): other side, next prop, this often
+    # a pair that cannot park (or reach) tries the other side, then the next-nearest heavy prop: every
+    # side of up to 6 props (the most of a kind a trial spawns) before it gives up
+    pair_repark_attempts: int = 11
     park_failed_plans: int = 4  # a park leg whose planner found no way this often cannot park ...
     park_path_s: float = 30.0  # ... nor one still short of its approach after this long ...
     park_approach_stall_s: float = 6.0  # ... nor one whose straight approach gains nothing this long

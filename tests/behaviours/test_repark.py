@@ -39,9 +39,9 @@ def test_a_pair_that_cannot_park_tries_the_other_side_then_the_next_nearest_prop
     nearest = first.split("joint carry of ")[1].split(":")[0]
     other = ({"victim_heavy_0", "victim_heavy_1"} - {nearest}).pop()
     reparks = [r for r in log if r.startswith("re-park after go_to")]
-    assert len(reparks) == params.pair_repark_attempts == carry.reparks
+    assert len(reparks) == 3 == carry.reparks < params.pair_repark_attempts  # every side of both props
     assert f"the other side of {nearest}" in reparks[0]
     assert f"the next-nearest {other}" in reparks[1] and f"the other side of {other}" in reparks[2]
-    # one claim for the pair, moved with it; given up once the tries are used up
+    # one claim for the pair, moved with it; given up once every side was tried
     assert carry.failure_reason == f"go_to: could not reach the object ({other})"
     assert nearest not in context.claims and other not in context.claims
