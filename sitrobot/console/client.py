@@ -109,10 +109,12 @@ class ConsoleClient:
 
     def close(self) -> None:
         if self._loop is not None and self._ws is not None and not self.closed.is_set():
+            closing = self._ws.close()
             try:
-                asyncio.run_coroutine_threadsafe(self._ws.close(), self._loop).result(5.0)
-            except Exception:  # noqa: BLE001, S110 - already gone
-                pass
+                asyncio.run_coroutine_threadsafe(closing, self._loop).result(5.0)
+            except Exception:  # noqa: BLE001 - already gone
+                if not self._loop.is_running():
+                    closing.close()  # the loop ended before it ran: nothing will await it
         self._thread.join(5.0)
 
     def wait_for(self, predicate, timeout_s: float = 10.0) -> bool:
