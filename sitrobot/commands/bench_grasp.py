@@ -42,7 +42,7 @@ def parse_seeds(text: str) -> list[int]:
     return seeds
 
 
-def _print_figures(result: dict, trials: int) -> None:
+def _print_figures(result: dict) -> None:
     times = result["mean_sim_time_s"]
     pickup, joint = result["pickup_success_rate"], result["joint_carry_success_rate"]
     print(f"  pickup success              {pickup:.1%} of {result['pickups']} (target >= 99.5%)")
@@ -79,11 +79,11 @@ def run(args: argparse.Namespace) -> int:
     if seeds:
         for seed, figures in result["per_seed"].items():
             print(f"seed {seed}")
-            _print_figures(figures, args.trials)
+            _print_figures(figures)
         print(f"pooled over seeds {','.join(map(str, seeds))}")
-        _print_figures(result["pooled"], args.trials)
+        _print_figures(result["pooled"])
     else:
         print(f"seed {args.seed}")
-        _print_figures(result, args.trials)
+        _print_figures(result)
     print(f"wall time                     {result['wall_time_s']} s with {args.jobs} job(s)")
     return 0

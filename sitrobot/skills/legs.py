@@ -23,7 +23,6 @@ if TYPE_CHECKING:
     from sitrobot.behaviours.context import BehaviourContext
 
 
-
 def traffic_rules(context: BehaviourContext) -> traffic.TrafficRules:
     """The traffic rules with the behaviours' parameters."""
     p = context.params
@@ -88,6 +87,7 @@ class NavLeg:
         self.failed_plans = 0
         self.back_offs = 0
         self.backing_until = -math.inf
+        self.rules = traffic_rules(context)  # the params are frozen: the rules hold for the whole leg
 
     def _point(self, pose) -> np.ndarray:
         """The point brought to the goal: the base (a CarryLeg: the carried prop)."""
@@ -147,7 +147,7 @@ class NavLeg:
             self.progress = (distance, now)
         if now - self.progress[1] > params.stall_s:
             ranked = list(self.context.robots)
-            self.backing_until = now + traffic.back_off_s(self.robot, ranked, traffic_rules(self.context))
+            self.backing_until = now + traffic.back_off_s(self.robot, ranked, self.rules)
             self.progress = (distance, self.backing_until)
             self.follower = None
             self.back_offs += 1
@@ -158,13 +158,26 @@ class NavLeg:
             self.progress = (distance, now)
         if self.follower is None or now - self.planned_at > params.replan_s:
             self._plan(now, pose)
-        v, omega = self._follow(pose, point)
-        if v > 0 and self._give_way(pose):
-            v, omega = -params.back_off_speed_m_s, 0.0  # make room for a carrier that must turn
-        elif (v > 0 and self._must_yield(pose)) or self._sweep_blocked(pose, v, omega):
-            v, omega = 0.0, 0.0
+        v, omega = self._obey_traffic(pose, *self._follow(pose, point))
         io.drive(v, omega, dt, self.accel)
         return False
+
+    def _obey_traffic(self, pose, v: float, omega: float) -> tuple[float, float]:
+        """(v [m/s], omega [rad/s]) after the traffic rules (`sitrobot.skills.traffic`), all read from one
+        snapshot of the robots this control step: a robot that must wait backs away instead where it
+        stands in the swing of a carrier it waits for (`must_give_way`, when nothing is right behind),
+        else stops (`must_wait`); a carrier also stops while its prop's swing is blocked."""
+        ranked = traffic.right_of_way([mover(self.context, name) for name in self.context.robots])
+        me = next(m for m in ranked if m.name == self.robot)
+        if v > 0 and traffic.must_wait(me, ranked, self.rules):
+            if traffic.must_give_way(me, ranked, self.rules) and not self.rear_blocked(pose):
+                return -self.context.params.back_off_speed_m_s, 0.0  # make room for a carrier that must turn
+            return 0.0, 0.0
+        if me.carrying:
+            others = [m for m in ranked if m.name != self.robot]
+            if traffic.sweep_blocked(me, me.footprint[1], v, omega, others, self.rules):
+                return 0.0, 0.0
+        return v, omega
 
     def rear_blocked(self, pose, props: bool = True) -> bool:
         """Whether a prop (other than the one carried; `props` False: none) or the other robot lies
@@ -190,31 +203,6 @@ class NavLeg:
                 if math.hypot(rear[0] - x, rear[1] - y) < io.radius_m + reach_m:
                     return True
         return False
-
-    def _sweep_blocked(self, pose, v: float, omega: float) -> bool:
-        """While carrying and turning, whether another robot lies in the arc the prop swings through
-        next (`traffic.sweep_blocked`)."""
-        me = mover(self.context, self.robot)
-        if not me.carrying:
-            return False
-        others = [mover(self.context, name) for name in self.context.robots if name != self.robot]
-        return traffic.sweep_blocked(me, me.footprint[1], v, omega, others, traffic_rules(self.context))
-
-    def _ranked(self) -> tuple[traffic.Mover, list[traffic.Mover]]:
-        """This robot's mover and every robot's in order of right of way (`traffic.right_of_way`)."""
-        ranked = traffic.right_of_way([mover(self.context, name) for name in self.context.robots])
-        return next(m for m in ranked if m.name == self.robot), ranked
-
-    def _must_yield(self, pose) -> bool:
-        """The traffic rule (`traffic.must_wait`)."""
-        me, ranked = self._ranked()
-        return traffic.must_wait(me, ranked, traffic_rules(self.context))
-
-    def _give_way(self, pose) -> bool:
-        """Whether to back away from a carrier it waits for (`traffic.must_give_way`), when nothing is
-        right behind."""
-        me, ranked = self._ranked()
-        return traffic.must_give_way(me, ranked, traffic_rules(self.context)) and not self.rear_blocked(pose)
 
 
 class CarryLeg(NavLeg):
