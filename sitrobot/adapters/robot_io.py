@@ -46,6 +46,7 @@ class RobotIO:
         self.spec = spec
         self.drive_geometry = DriveGeometry(spec.wheel_radius_m, spec.track_m, spec.max_wheel_speed_rad_s)
         self.radius_m = spec.radius_m  # [m] the disc bounding the base
+        self.footprint_half_m = spec.footprint_half_m  # [m] the base's half length and half width
         self.stow_pose = np.array(spec.stow_pose, dtype=float)  # [rad] the arm folded, while driving empty
         bind = physics.bind
         self.base_id = int(bind(robot.base).element_id)

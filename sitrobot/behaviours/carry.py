@@ -282,6 +282,11 @@ class CarryBehaviour:
             self._fail(now, f"{self.state}: {why} after {self.attempts} attempts ({self.prop.name})")
 
     # --- the states every carry shares ---------------------------------------------------------
+    def _no_way_out(self) -> str:
+        """Why the carriers, parked, could not carry the prop away from here ("" if they can): a carrier
+        that knows checks before it grasps, and parks elsewhere instead."""
+        return ""
+
     def _go_to(self, now: float) -> None:
         """Drive each carrier to its park pose, arm stowed and gripper open."""
         for c in self.carriers:
@@ -300,6 +305,13 @@ class CarryBehaviour:
                     self._no_repark = True  # nowhere else left: go on until go_to times out
                     break
         if all(c.park is not None and c.park.done for c in self.carriers):
+            blocked = self._no_way_out()
+            if (blocked and "go_to" in self._repark_states and self.reparks < self._repark_limit()
+                    and not self._no_repark):
+                if self._repark(now, f"go_to: {blocked}"):
+                    self.reparks += 1
+                    return
+                self._no_repark = True  # nowhere better left: try from here
             if len(self.carriers) == 1:
                 pose = self.carriers[0].io.base_pose()
                 reason = f"parked at ({pose[0]:.2f}, {pose[1]:.2f})"

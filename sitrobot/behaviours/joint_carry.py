@@ -22,6 +22,7 @@ from sitrobot.skills.arm import move_joints, track_arm
 from sitrobot.skills.grasp import grasp_target, lifted
 from sitrobot.skills.legs import NavLeg, ParkManeuver, keep_out_discs
 from sitrobot.skills.navigation import PointFollower, park_pose, wrap_angle
+from sitrobot.skills.planner import Rect
 
 
 class JointCarry(CarryBehaviour):
@@ -327,27 +328,131 @@ class JointCarry(CarryBehaviour):
         """Plan the ensemble's centre to the point that puts the prop on the drop point."""
         assert self.prop is not None
         params = self.params
-        rects, _ = self.context.obstacles((self.prop.name,), tuple(self.context.robots))
-        # robots outside the pair (and what they carry) kept out by the traffic gap, as for a lone leg
-        discs = keep_out_discs(self.context, self.robots[0], exclude=self.robots)
         point = self.prop.position()[:2]
         goal = self._drop + (control - point)  # the prop rides this far from the control point
-        path = None
-        for scale in params.pair_corridor_scales:  # narrow the corridor if the area is too cluttered
-            occupied = self.context.planner.occupancy(rects, discs, radius * scale)
-            # the pair stands where it is now: the cells within the corridor radius of the start count
-            # as free (as for NavLeg); otherwise, with props close around the pair, the full corridor
-            # has no path and the pair would be steered along a narrowed one (or straight at the goal)
-            # that its wheels and the carried prop do not clear
-            path = self.context.planner.plan(control, goal, occupied, start_clearance_m=radius * scale)
-            if path is not None:
-                break
+        path = self._path(control, radius, goal)
         if path is None:
             path = [tuple(goal)]
         self._follower = PointFollower(path, params.carry_speed_m_s * params.pair_speed_fraction,
                                        lookahead_m=params.pair_lookahead_m,
                                        max_turn_rad_s=params.pair_turn_rad_s)
         self._planned_s = now
+
+    def _path(self, control, radius: float, goal, last_resort: bool = True):
+        """A path of the ensemble's control point from `control` to `goal` [m], or None.
+
+        The corridor is the ensemble's bounding disc (`radius` [m]), narrowed if the area is too
+        cluttered. Near the start the disc is too coarse (the pair stands among props closer than its
+        radius, which is what it is leaving), so there the planner reads the ensemble's true shape:
+        free where the robots, their arms and the prop, over the small turns the pair makes while it sets
+        off, touch nothing. Freeing that whole neighbourhood instead (as a lone robot's leg does) let
+        every replan steer the pair's wheels onto the props beside it; it is the `last_resort` only, for
+        a pair already pressed against something."""
+        assert self.prop is not None
+        params = self.params
+        rects, _ = self.context.obstacles((self.prop.name,), tuple(self.context.robots))
+        # robots outside the pair (and what they carry) kept out by the traffic gap, as for a lone leg
+        discs = keep_out_discs(self.context, self.robots[0], exclude=self.robots)
+        planner = self.context.planner
+        parts = self._footprint_parts(control)
+        heading = self._pair_frame()[1]
+        escape = planner.footprint_occupancy(rects, discs, parts, heading)
+        for turn in (-params.pair_escape_turn_rad, params.pair_escape_turn_rad):
+            escape |= planner.footprint_occupancy(rects, discs, parts, heading + turn)
+        tries: list[tuple[float, np.ndarray | None]] = [(scale, escape) for scale in params.pair_corridor_scales]
+        if last_resort:
+            tries.append((params.pair_corridor_scales[-1], None))
+        for scale, near in tries:
+            occupied = planner.occupancy(rects, discs, radius * scale)
+            for _ in range(params.pair_path_repairs + 1):
+                path = planner.plan(control, goal, occupied, start_clearance_m=radius * scale, escape=near)
+                if path is None or near is None:
+                    break
+                hit = self._first_hit(rects, discs, parts, control, heading, path, radius * scale)
+                if hit is None:
+                    break
+                # the pair would touch something there once it has turned along the path: plan round it
+                i, j = planner.cell(hit)
+                near[max(i - 1, 0):i + 2, max(j - 1, 0):j + 2] = True
+                occupied[max(i - 1, 0):i + 2, max(j - 1, 0):j + 2] = True
+            else:
+                path = None
+            if path is not None:
+                return path
+        return None
+
+    def _first_hit(self, rects, discs, parts, control, heading: float, path, within_m: float):
+        """Where the pair, following `path` from `control` with its heading along the path (after
+        turning there from `heading` [rad]), first touches an obstacle within `within_m` [m] of the start
+        (the disc's corridor keeps it clear beyond): that point (2,), or None. A touch while turning at
+        the start is put at the path's first step, so that the plan leaves in another direction."""
+        step = self.context.planner.resolution
+        start = np.asarray(control, dtype=float)
+        first = np.asarray(path[0], dtype=float) - start
+        if float(np.hypot(*first)) < 1e-9:
+            return None
+        bearing = math.atan2(first[1], first[0])
+        turn = wrap_angle(bearing - heading)
+        sweep = heading + np.linspace(0.0, turn, max(2, int(abs(turn) / 0.1) + 1))
+        poses = np.column_stack([np.full(len(sweep), start[0]), np.full(len(sweep), start[1]), sweep])
+        if self.context.planner.footprint_hits(rects, discs, parts, poses).any():
+            return start + first * min(1.0, 2 * step / float(np.hypot(*first)))
+        samples = []
+        a = start
+        for b in (np.asarray(w, dtype=float) for w in path):
+            length = float(np.hypot(*(b - a)))
+            yaw = math.atan2(b[1] - a[1], b[0] - a[0])
+            for t in np.arange(step, length + 1e-9, step):
+                point = a + (b - a) * (t / length)
+                if float(np.hypot(*(point - start))) > within_m:
+                    break
+                samples.append((point[0], point[1], yaw))
+            a = b
+            if float(np.hypot(*(a - start))) > within_m:
+                break
+        if not samples:
+            return None
+        hits = self.context.planner.footprint_hits(rects, discs, parts, np.array(samples))
+        if not hits.any():
+            return None
+        return np.array(samples[int(np.argmax(hits))][:2])
+
+    def _no_way_out(self) -> str:
+        """Why the parked pair could not carry its prop to the zone from here ("" if it can): checked
+        before the grasp, so that a pair boxed in by the props around it parks elsewhere."""
+        assert self.prop is not None
+        control, radius, _ = self._ensemble()
+        drop = self.context.drop_point(self.zone, self.prop.position()[:2], self._footprint())
+        goal = drop + (control - self.prop.position()[:2])
+        if self._path(control, radius, goal, last_resort=False) is None:
+            return f"no way out with {self.prop.name} from this side"
+        return ""
+
+    def _footprint_parts(self, control) -> list[Rect]:
+        """The pair's shape as rectangles in its frame (origin `control`, x along the pair's heading):
+        both bases, both arms (base centre to its handle, a bar of the arm's width: where the arm is while
+        carrying, and will be once it grasps) and the prop."""
+        assert self.prop is not None
+        _, heading, _, poses = self._pair_frame()
+        c, s = math.cos(heading), math.sin(heading)
+
+        def local(x: float, y: float) -> tuple[float, float]:
+            dx, dy = x - float(control[0]), y - float(control[1])
+            return c * dx + s * dy, -s * dx + c * dy
+
+        parts = []
+        for carrier, pose in zip(self.carriers, poses, strict=True):
+            half_length, half_width = carrier.io.footprint_half_m
+            parts.append(Rect(*local(pose[0], pose[1]), float(pose[2]) - heading, half_length, half_width))
+            grip = self.prop.handle_matrix(carrier.handle)[:2, 3]
+            base = np.array(pose[:2])
+            arm = float(np.hypot(*(grip - base)))
+            middle = 0.5 * (grip + base)
+            parts.append(Rect(*local(*middle), math.atan2(*(grip - base)[::-1]) - heading,
+                              0.5 * arm, self.params.arm_half_width_m))
+        prop = self.prop.rect()
+        parts.append(Rect(*local(prop.x, prop.y), prop.yaw - heading, prop.half_x, prop.half_y))
+        return parts
 
     def _return(self, now: float) -> None:
         params = self.params

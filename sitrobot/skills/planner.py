@@ -89,6 +89,58 @@ class GridPlanner:
             occupied[window] |= (self._cx[window] - d.x) ** 2 + (self._cy[window] - d.y) ** 2 < reach * reach
         return occupied
 
+    def footprint_occupancy(self, rects: Sequence[Rect], discs: Sequence[Disc], parts: Sequence[Rect],
+                            heading: float) -> np.ndarray:
+        """Boolean grid: True where a rigid footprint placed with its origin on the cell centre and its x
+        axis at `heading` [rad] would overlap an obstacle or cross the bounds.
+
+        parts: the footprint as rectangles in its own frame (x forward, y left, origin at the planned
+        point) [m]; e.g. a pair of robots and the prop between them. Unlike `occupancy`'s disc, which
+        bounds the footprint at every heading, this is the footprint's true shape at one heading."""
+        occupied = np.zeros((self.nx, self.ny), dtype=bool)
+        ch, sh = math.cos(heading), math.sin(heading)
+        for part in parts:
+            ox, oy = ch * part.x - sh * part.y, sh * part.x + ch * part.y  # the part's centre off the cell
+            occupied |= self._off_bounds(self._cx + ox, self._cy + oy, heading + part.yaw, part)
+            part_radius = math.hypot(part.half_x, part.half_y)
+            for r in rects:
+                window = self._window(r.x - ox, r.y - oy, math.hypot(r.half_x, r.half_y) + part_radius)
+                if window is not None:
+                    occupied[window] |= _rects_overlap(self._cx[window] + ox, self._cy[window] + oy,
+                                                       heading + part.yaw, part, r)
+            for d in discs:
+                window = self._window(d.x - ox, d.y - oy, d.radius + part_radius)
+                if window is not None:
+                    occupied[window] |= _disc_overlaps(self._cx[window] + ox, self._cy[window] + oy,
+                                                       heading + part.yaw, part, d)
+        return occupied
+
+    def footprint_hits(self, rects: Sequence[Rect], discs: Sequence[Disc], parts: Sequence[Rect],
+                       poses: np.ndarray) -> np.ndarray:
+        """For each pose (x [m], y [m], heading [rad]) of `poses` (shape (n, 3)), whether the footprint
+        `parts` (as for `footprint_occupancy`) placed there overlaps an obstacle or crosses the bounds."""
+        poses = np.asarray(poses, dtype=float).reshape(-1, 3)
+        x, y, heading = poses[:, 0], poses[:, 1], poses[:, 2]
+        ch, sh = np.cos(heading), np.sin(heading)
+        hits = np.zeros(len(poses), dtype=bool)
+        for part in parts:
+            px, py = x + ch * part.x - sh * part.y, y + sh * part.x + ch * part.y
+            a = heading + part.yaw
+            hits |= self._off_bounds(px, py, a, part)
+            for r in rects:
+                hits |= _rects_overlap(px, py, a, part, r)
+            for d in discs:
+                hits |= _disc_overlaps(px, py, a, part, d)
+        return hits
+
+    def _off_bounds(self, px, py, yaw, part: Rect) -> np.ndarray:
+        """Whether the rectangle `part`'s half extents, centred at (px, py) at `yaw`, cross the bounds."""
+        ca, sa = np.abs(np.cos(yaw)), np.abs(np.sin(yaw))
+        reach_x = part.half_x * ca + part.half_y * sa
+        reach_y = part.half_x * sa + part.half_y * ca
+        x_min, x_max, y_min, y_max = self.bounds
+        return (px - reach_x < x_min) | (px + reach_x > x_max) | (py - reach_y < y_min) | (py + reach_y > y_max)
+
     def _walls(self, inflate: float) -> np.ndarray:
         """The cells within `inflate` [m] of the bounds (cached per radius: the walls never move)."""
         walls = self._wall_cache.get(inflate)
@@ -118,19 +170,22 @@ class GridPlanner:
 
     def plan(
         self, start: Sequence[float] | np.ndarray, goal: Sequence[float] | np.ndarray, occupied: np.ndarray,
-        start_clearance_m: float = 0.1,
+        start_clearance_m: float = 0.1, escape: np.ndarray | None = None,
     ) -> list[tuple[float, float]] | None:
         """Waypoints from `start` to `goal` (both [m]) avoiding `occupied` cells, or None if none exists.
 
         Cells within `start_clearance_m` of the start count as free (the robot is there already, perhaps
-        close to what it just put down, or pressed against a neighbour); an occupied goal is moved to the
-        nearest free cell. The path is shortened by line of sight and ends exactly at `goal` when the
-        goal cell is free.
+        close to what it just put down, or pressed against a neighbour), or, with `escape` given, as
+        free as `escape` says: a finer grid for the neighbourhood of the start, such as the footprint's
+        true shape at its present heading (`footprint_occupancy`), where the bounding disc of
+        `occupied` is most often wrong and freeing every cell would plan through what is there. An
+        occupied goal is moved to the nearest free cell. The path is shortened by line of sight and ends
+        exactly at `goal` when the goal cell is free.
         """
         occupied = occupied.copy()
         si, sj = self.cell(start)
         near = (self._cx - start[0]) ** 2 + (self._cy - start[1]) ** 2 <= start_clearance_m**2
-        occupied[near] = False
+        occupied[near] = False if escape is None else escape[near]
         occupied[max(si - 1, 0) : si + 2, max(sj - 1, 0) : sj + 2] = False
         goal_cell = self.cell(goal)
         exact_goal = not occupied[goal_cell]
@@ -236,3 +291,27 @@ class GridPlanner:
             out.append(cells[far])
             k = far
         return out
+
+
+def _rects_overlap(px, py, yaw, part: Rect, rect: Rect) -> np.ndarray:
+    """Whether `part`'s half extents centred at (px, py) [m] at `yaw` [rad] (arrays or scalars) overlap
+    `rect`: the separating axis test, projections overlapping on each of the four edge normals."""
+    ca, sa = np.cos(yaw), np.sin(yaw)
+    cb, sb = math.cos(rect.yaw), math.sin(rect.yaw)
+    dx, dy = px - rect.x, py - rect.y
+    overlap = np.ones(np.broadcast(dx, ca).shape, dtype=bool)
+    for ux, uy in ((ca, sa), (-sa, ca), (cb, sb), (-sb, cb)):
+        reach = (part.half_x * np.abs(ca * ux + sa * uy) + part.half_y * np.abs(-sa * ux + ca * uy)
+                 + rect.half_x * np.abs(cb * ux + sb * uy) + rect.half_y * np.abs(-sb * ux + cb * uy))
+        overlap &= np.abs(dx * ux + dy * uy) <= reach
+    return overlap
+
+
+def _disc_overlaps(px, py, yaw, part: Rect, disc: Disc) -> np.ndarray:
+    """Whether `part`'s half extents centred at (px, py) [m] at `yaw` [rad] overlap `disc`: its centre
+    within its radius of the rectangle."""
+    ca, sa = np.cos(yaw), np.sin(yaw)
+    dx, dy = disc.x - px, disc.y - py
+    lx = np.maximum(np.abs(ca * dx + sa * dy) - part.half_x, 0.0)
+    ly = np.maximum(np.abs(-sa * dx + ca * dy) - part.half_y, 0.0)
+    return lx * lx + ly * ly < disc.radius * disc.radius

@@ -32,6 +32,8 @@ class RobotSpec:
     wheel_radius_m [m], track_m [m] (between the wheel centres), max_wheel_speed_rad_s [rad/s] (the
         wheel actuators' ctrlrange): the drive's kinematics.
     radius_m [m]: the disc bounding the base, for planning and keeping robots apart.
+    footprint_half_m [m]: half the base's length (along x) and width (along y, wheels included): its
+        true shape, for planning where the bounding disc is too coarse (two robots carrying a prop).
     gripper_open_m / gripper_closed_m [m]: gripper actuator commands for open and for closed (mean
         finger opening; the gap is twice it).
     arm_joints: the arm's joints (and its position actuators, same names), base to wrist.
@@ -47,6 +49,7 @@ class RobotSpec:
     track_m: float
     max_wheel_speed_rad_s: float
     radius_m: float
+    footprint_half_m: tuple[float, float]
     gripper_open_m: float
     gripper_closed_m: float
     arm_joints: tuple[str, ...]
@@ -57,8 +60,10 @@ class RobotSpec:
     ik_posture: tuple[float, ...]
 
     def __post_init__(self) -> None:
-        if min(self.wheel_radius_m, self.track_m, self.max_wheel_speed_rad_s, self.radius_m) <= 0:
-            raise SitrobotError(f"robot spec needs positive wheel radius, track, wheel speed, radius: {self}")
+        if min(self.wheel_radius_m, self.track_m, self.max_wheel_speed_rad_s, self.radius_m,
+               *self.footprint_half_m) <= 0:
+            raise SitrobotError("robot spec needs positive wheel radius, track, wheel speed, radius and "
+                                f"footprint: {self}")
         for what in ("stow_pose", "ik_posture"):
             if len(getattr(self, what)) != len(self.arm_joints):
                 raise SitrobotError(f"robot spec {what} needs one value per arm joint {self.arm_joints}")
@@ -77,6 +82,7 @@ WHEELED_MANIPULATOR = RobotSpec(
     track_m=0.46,
     max_wheel_speed_rad_s=10.0,
     radius_m=0.34,  # 0.5 x 0.5 m with the wheels
+    footprint_half_m=(0.25, 0.25),  # chassis 0.50 m long; wheels' outer faces 0.25 m off the centre line
     gripper_open_m=0.045,
     gripper_closed_m=0.0,  # on a 3 cm handle the fingers then squeeze with 26 N per pad
     arm_joints=("arm_yaw", "shoulder", "elbow", "wrist_pitch", "wrist_roll"),

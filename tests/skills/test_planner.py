@@ -114,3 +114,87 @@ def test_astar_paths_are_free_connected_without_corner_cuts_and_found_when_one_e
         assert max(abs(a - i), abs(b - j)) == 1 and not occupied[a, b]
         if a != i and b != j:
             assert not occupied[i, b] and not occupied[a, j]  # no corner cutting
+
+
+# --- a footprint's true shape ------------------------------------------------------------------------
+
+def _corners(x, y, yaw, half_x, half_y):
+    c, s = math.cos(yaw), math.sin(yaw)
+    return [(x + c * a - s * b, y + s * a + c * b) for a, b in
+            ((half_x, half_y), (-half_x, half_y), (-half_x, -half_y), (half_x, -half_y))]
+
+
+def _inside(point, rect, eps):
+    c, s = math.cos(rect.yaw), math.sin(rect.yaw)
+    dx, dy = point[0] - rect.x, point[1] - rect.y
+    return abs(c * dx + s * dy) <= rect.half_x + eps and abs(-s * dx + c * dy) <= rect.half_y + eps
+
+
+def _sampled_overlap(a: Rect, b: Rect, eps: float) -> bool:
+    """Whether two rectangles overlap, by a grid of points over each tested against the other (a
+    shape-agnostic reference for the separating axis test, within `eps` [m])."""
+    for one, other in ((a, b), (b, a)):
+        c, s = math.cos(one.yaw), math.sin(one.yaw)
+        for u in np.linspace(-1, 1, 21):
+            for v in np.linspace(-1, 1, 21):
+                px = one.x + c * u * one.half_x - s * v * one.half_y
+                py = one.y + s * u * one.half_x + c * v * one.half_y
+                if _inside((px, py), other, eps):
+                    return True
+    return False
+
+
+rect_args = st.tuples(st.floats(-1, 1), st.floats(-1, 1), st.floats(-4, 4), st.floats(0.05, 0.8),
+                      st.floats(0.05, 0.8))
+
+
+@settings(max_examples=150, deadline=None)
+@given(part=rect_args, obstacle=rect_args, heading=st.floats(-4, 4))
+def test_footprint_hits_agree_with_sampling_the_rectangles(part, obstacle, heading):
+    part, obstacle = Rect(*part), Rect(*obstacle)
+    hit = bool(PLANNER.footprint_hits([obstacle], [], [part], np.array([[0.0, 0.0, heading]]))[0])
+    c, s = math.cos(heading), math.sin(heading)
+    placed = Rect(c * part.x - s * part.y, s * part.x + c * part.y, heading + part.yaw, part.half_x,
+                  part.half_y)
+    if _sampled_overlap(placed, obstacle, eps=0.0):
+        assert hit
+    if hit:  # sampling at 5 % of each side finds any overlap deeper than that
+        assert _sampled_overlap(placed, obstacle, eps=0.05 * max(part.half_x, part.half_y, obstacle.half_x,
+                                                                 obstacle.half_y) + 1e-9)
+
+
+@settings(max_examples=30, deadline=None)
+@given(
+    rects=st.lists(st.tuples(st.floats(-7, 7), st.floats(-6, 6), st.floats(-4, 4), st.floats(0.05, 1.0),
+                             st.floats(0.05, 1.0)), max_size=5),
+    discs=st.lists(st.tuples(st.floats(-7, 7), st.floats(-6, 6), st.floats(0.05, 0.6)), max_size=2),
+    parts=st.lists(rect_args, min_size=1, max_size=3),
+    heading=st.floats(-4, 4),
+)
+def test_footprint_occupancy_is_footprint_hits_on_every_cell(rects, discs, parts, heading):
+    rects, discs, parts = [Rect(*r) for r in rects], [Disc(*d) for d in discs], [Rect(*p) for p in parts]
+    poses = np.column_stack([PLANNER._cx.ravel(), PLANNER._cy.ravel(), np.full(PLANNER._cx.size, heading)])
+    expected = PLANNER.footprint_hits(rects, discs, parts, poses).reshape(PLANNER._cx.shape)
+    np.testing.assert_array_equal(PLANNER.footprint_occupancy(rects, discs, parts, heading), expected)
+
+
+def test_a_long_footprint_beside_a_prop_leaves_along_its_length_not_through_the_prop():
+    # a 1.6 m x 0.4 m footprint (a pair of robots with a prop) lying along y, a prop 0.15 m beside its
+    # end: its bounding disc (0.83 m) covers the prop, so the start region must be read by the shape
+    planner = GridPlanner((-3.0, 3.0, -2.0, 6.0), resolution=0.1)
+    footprint = [Rect(0.0, 0.0, 0.0, 0.2, 0.8)]
+    prop = Rect(0.0, 1.2, 0.0, 0.3, 0.25)
+    occupied = planner.occupancy([prop], [], 0.83)
+    escape = planner.footprint_occupancy([prop], [], footprint, 0.0)
+    assert not escape[planner.cell((0.0, 0.0))] and escape[planner.cell((0.0, 0.4))]
+    freed = planner.plan((0.0, 0.0), (0.0, 4.0), occupied, start_clearance_m=0.83)
+    shaped = planner.plan((0.0, 0.0), (0.0, 4.0), occupied, start_clearance_m=0.83, escape=escape)
+    assert freed is not None and shaped is not None
+
+    def clearance(path):  # the footprint's least gap to the prop along the path, sampled at 2 cm
+        points = np.vstack([np.linspace(a, b, 50) for a, b in zip([(0.0, 0.0)] + path[:-1], path)])
+        poses = np.column_stack([points, np.zeros(len(points))])
+        return planner.footprint_hits([prop], [], footprint, poses).any()
+
+    assert clearance(freed)  # freeing the whole start disc plans the footprint through the prop
+    assert not clearance(shaped)
