@@ -55,7 +55,8 @@ class BehaviourParams:
     park_back_up_speed_m_s: float = 0.15  # backing out along the park line for another approach ...
     park_back_up_s: float = 4.0  # ... for at most this long
     park_settle_s: float = 0.3  # parked: the base stands still this long before the arm reaches
-    repark_attempts: int = 2  # an arm that cannot reach the pre-grasp pose re-parks at most this often
+    repark_attempts: int = 4  # a robot that cannot park, or whose arm cannot reach the pre-grasp pose,
+    # re-parks at most this often (both handles, each closer, then the next-nearest prop)
     repark_closer_m: float = 0.06  # a re-park may stand this much closer to the handle than `reach_m`
     # a pair that cannot park (or reach) tries the other side, then the next-nearest heavy prop: every
     # side of up to 6 props (the most of a kind a trial spawns) before it gives up

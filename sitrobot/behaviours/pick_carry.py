@@ -97,24 +97,36 @@ class PickCarry(CarryBehaviour):
         self._approach = (handle, closer)
         return handle, park
 
-    _repark_states = ("pre_grasp",)
+    _repark_states = ("go_to", "pre_grasp")
 
     def _repark_limit(self) -> int:
         return self.params.repark_attempts
 
     def _repark(self, now: float, why: str) -> bool:
-        """The arm did not reach the pre-grasp pose from where the robot parked: park again at the
-        best approach not yet tried (the other handle, or the same one closer)."""
+        """The robot could not park at its prop, or its arm not reach the pre-grasp pose from where it
+        parked: park again at the best approach not yet tried (the other handle, or the same one
+        closer), and once every approach to the prop is tried, at the next-nearest unclaimed prop of
+        the kind (a blocked park at a light victim is no reason to give up the rescue)."""
         assert self.prop is not None
         self._tried.add(self._approach)
-        options = [o for o in self._approaches(self.io.base_pose()) if (o[3], o[1]) not in self._tried]
+        pose = self.io.base_pose()
+        options = [o for o in self._approaches(pose) if (o[3], o[1]) not in self._tried]
+        which = self.prop.name
         if not options:
-            return False
+            others = self.context.candidates(self.category, np.array(pose[:2]), heavy=self.prop.heavy)
+            if not others:
+                return False
+            self.context.claims.pop(self.prop.name, None)
+            self.prop = others[0]
+            self.context.claims[self.prop.name] = self.robot
+            self._tried = set()
+            options = self._approaches(pose)
+            which = f"the next-nearest {self.prop.name}"
         _, closer, _, handle, park = options[0]
         self._approach = (handle, closer)
         self.arm.handle = handle
         self.arm.park = ParkManeuver(self.context, self.robot, park)
-        self._go("go_to", now, f"re-park after {why}: {self.prop.name}, handle_{handle}"
+        self._go("go_to", now, f"re-park after {why}: {which}, handle_{handle}"
                  + (f", {self.params.repark_closer_m:.2f} m closer" if closer else ""))
         return True
 

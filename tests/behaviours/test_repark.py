@@ -1,5 +1,5 @@
-"""Re-parking instead of giving up: a robot whose arm cannot reach the pre-grasp pose parks again (another
-approach, bounded), and a pair that cannot park at its prop tries the other side and then the next-nearest
+"""Re-parking instead of giving up: a robot that cannot park, or whose arm cannot reach the pre-grasp pose,
+parks again (another approach, then the next-nearest prop of the kind, bounded), and a pair that cannot park at its prop tries the other side and then the next-nearest
 heavy prop of the kind, both robots together. The failures are provoked by short limits, not scripted."""
 
 from behaviours.test_behaviours import run, scene_of
@@ -19,12 +19,29 @@ def test_an_arm_that_cannot_reach_re_parks_a_bounded_number_of_times():
     behaviour = PickCarry(context, "robot", "cleanup")
     run(physics, [behaviour], limit_s=120.0)
     reparks = [r for r in reasons(behaviour) if r.startswith("re-park after pre_grasp")]
-    assert len(reparks) == params.repark_attempts == behaviour.reparks
+    # every approach to the only prop (both handles, each at the usual reach and closer), then it gives up
+    assert len(reparks) == 3 == behaviour.reparks < params.repark_attempts
     assert "handle_" in reparks[0]
-    # each re-park is a new park pose: the other handle first, then the same one closer
     parked = [r for r in reasons(behaviour) if r.startswith("parked at")]
-    assert len(set(parked)) == len(parked) == params.repark_attempts + 1
+    assert len(set(parked)) == len(parked) == 4
     assert behaviour.failure_reason == "pre_grasp: arm did not reach the pre-grasp pose (hazard_light_0)"
+
+
+def test_a_robot_that_cannot_park_tries_its_other_approaches_then_the_next_nearest_prop():
+    scene, physics = scene_of(["hazard_light", "hazard_light"], seed=4, robots=("robot",))
+    # no plan counts as a way to the approach: every park pose looks blocked at once
+    params = BehaviourParams(park_failed_plans=0, go_to_s=1.0)
+    context = BehaviourContext(scene, physics, params)
+    behaviour = PickCarry(context, "robot", "cleanup")
+    run(physics, [behaviour], limit_s=30.0)
+    log = reasons(behaviour)
+    nearest = log[0].split("nearest hazard: ")[1].split(",")[0]
+    other = ({"hazard_light_0", "hazard_light_1"} - {nearest}).pop()
+    reparks = [r for r in log if r.startswith("re-park after go_to")]
+    assert len(reparks) == params.repark_attempts == behaviour.reparks
+    assert all(nearest in r for r in reparks[:3])  # its three other approaches first ...
+    assert f"the next-nearest {other}" in reparks[3]  # ... then the other hazard
+    assert behaviour.failure_reason.startswith("go_to: could not reach the object")
 
 
 def test_a_pair_that_cannot_park_tries_the_other_side_then_the_next_nearest_prop():
