@@ -1,6 +1,7 @@
 """Re-parking instead of giving up: a robot that cannot park, or whose arm cannot reach the pre-grasp pose,
-parks again (another approach, then the next-nearest prop of the kind, bounded), and a pair that cannot park at its prop tries the other side and then the next-nearest
-heavy prop of the kind, both robots together. The failures are provoked by short limits, not scripted."""
+parks again (another approach, then the next-nearest prop of the kind, bounded), and a pair that cannot
+park at its prop tries the other side and then the next-nearest heavy prop of the kind, both robots
+together. The failures are provoked by short limits, not scripted."""
 
 from behaviours.test_behaviours import run, scene_of
 
