@@ -2,9 +2,12 @@
 
 Both robots park on the same side of the prop, each facing one handle (the handles lie on the prop's
 x axis, so the robots stand side by side along it), grasp in step, lift in step, and then move as one
-differential-drive vehicle: a single desired twist (v, omega) of the pair, steering the prop's centre
-along a planned path, gives each robot the base twist (v - omega * y_i, omega) for its lateral offset
-y_i in the pair's frame, plus small corrections that keep the formation. They lower the prop and open
+differential-drive vehicle: a single desired twist (v, omega) of the pair, steering it along a planned
+path, gives each robot the base twist (v - omega * y_i, omega) for its lateral offset
+y_i in the pair's frame, plus small corrections that keep the formation. The pair plans on the
+(x, y, heading) lattice by its true shape (`sitrobot.skills.lattice`: it is 2 m wide, wider than most
+gaps between props, but fits through them at the right heading), and checks that it can leave with the
+prop before it grasps, parking elsewhere if it cannot. They lower the prop and open
 their grippers in step, back away and each returns to its staging pose (`CarryBehaviour`'s skeleton,
 for two carriers). Friction only, as for one robot.
 """
@@ -20,6 +23,7 @@ from sitrobot.behaviours.context import BehaviourContext
 from sitrobot.errors import SitrobotError
 from sitrobot.skills.arm import move_joints, track_arm
 from sitrobot.skills.grasp import grasp_target, lifted
+from sitrobot.skills.lattice import LatticeCosts, LatticeFollower, LatticePlanner
 from sitrobot.skills.legs import NavLeg, ParkManeuver, keep_out_discs
 from sitrobot.skills.navigation import PointFollower, park_pose, wrap_angle
 from sitrobot.skills.planner import Rect
@@ -44,7 +48,8 @@ class JointCarry(CarryBehaviour):
         super().__init__(context, robots, action, target, params.joint_turn_rate_rad_s,
                          params.joint_place_speed_m_s)
         self._held_s = 0.0  # [s] when both grippers last touched their handles in transport
-        self._follower: PointFollower | None = None
+        self._follower: PointFollower | None = None  # the disc plan's, where the lattice found none
+        self._lattice: LatticeFollower | None = None
         self._planned_s = -math.inf
         self._drop = np.zeros(2)
         self._progress = (math.inf, 0.0, 0.0)  # (best distance, time it was reached, pair heading then)
@@ -297,13 +302,15 @@ class JointCarry(CarryBehaviour):
             if now - self._phase_s > params.pair_back_off_s:
                 self._phase = "plan"
         else:
-            if self._phase == "plan" or now - self._planned_s > params.replan_s:
+            pair_pose = (float(centre[0]), float(centre[1]), heading)
+            if self._phase == "plan" or self._replan_due(now, pair_pose):
                 self._plan_pair(control, radius, now)
                 self._phase = "carry"
-            pair_pose = (float(control[0] - offset * math.cos(heading)),
-                         float(control[1] - offset * math.sin(heading)), heading)
-            assert self._follower is not None
-            v, omega, _ = self._follower.step(pair_pose, control, max(offset, params.pair_min_offset_m))
+            if self._lattice is not None:
+                v, omega = self._lattice.step(pair_pose)
+            else:
+                assert self._follower is not None
+                v, omega, _ = self._follower.step(pair_pose, control, max(offset, params.pair_min_offset_m))
         # Rate limit the pair's twist, once, as one rigid body. Limiting each robot's own twist instead
         # (as a lone carrier does) breaks the formation whenever omega changes: the outer robot's speed
         # v - omega * y_i must then change by |y_i| (0.78 m) times omega's change, more than the
@@ -324,112 +331,75 @@ class JointCarry(CarryBehaviour):
             omega_i = omega + params.formation_heading_gain * wrap_angle(heading - pose[2])
             c.io.drive(v_i, omega_i)
 
+    def _replan_due(self, now: float, pose) -> bool:
+        """Plan again: a lattice path every `pair_lattice_replan_s` (the other robot moves), when done
+        short of the zone or `pair_off_path_m` off it; a disc path every `replan_s`."""
+        params = self.params
+        if self._lattice is None:
+            return now - self._planned_s > params.replan_s
+        return (now - self._planned_s > params.pair_lattice_replan_s or self._lattice.done
+                or self._lattice.off_path_m(pose) > params.pair_off_path_m)
+
     def _plan_pair(self, control, radius: float, now: float) -> None:
-        """Plan the ensemble's centre to the point that puts the prop on the drop point."""
+        """Plan the pair to the pose that puts the prop on the drop point: on the (x, y, heading) lattice
+        by the ensemble's true shape; where that finds nothing, the ensemble's centre on the grid by its
+        bounding disc (`radius` [m]), as before the lattice."""
         assert self.prop is not None
         params = self.params
-        point = self.prop.position()[:2]
-        goal = self._drop + (control - point)  # the prop rides this far from the control point
-        path = self._path(control, radius, goal)
-        if path is None:
-            path = [tuple(goal)]
-        self._follower = PointFollower(path, params.carry_speed_m_s * params.pair_speed_fraction,
-                                       lookahead_m=params.pair_lookahead_m,
-                                       max_turn_rad_s=params.pair_turn_rad_s)
         self._planned_s = now
-
-    def _path(self, control, radius: float, goal, last_resort: bool = True):
-        """A path of the ensemble's control point from `control` to `goal` [m], or None.
-
-        The corridor is the ensemble's bounding disc (`radius` [m]), narrowed if the area is too
-        cluttered. Near the start the disc is too coarse (the pair stands among props closer than its
-        radius, which is what it is leaving), so there the planner reads the ensemble's true shape:
-        free where the robots, their arms and the prop, over the small turns the pair makes while it sets
-        off, touch nothing. Freeing that whole neighbourhood instead (as a lone robot's leg does) let
-        every replan steer the pair's wheels onto the props beside it; it is the `last_resort` only, for
-        a pair already pressed against something."""
-        assert self.prop is not None
-        params = self.params
+        path = self._lattice_path(self._drop)
+        if path is not None and len(path) > 1:  # (a path of one pose: there already, by the lattice)
+            self._lattice = LatticeFollower(path, params.carry_speed_m_s * params.pair_speed_fraction,
+                                            lookahead_m=params.pair_lattice_lookahead_m,
+                                            max_turn_rad_s=params.pair_turn_rad_s)
+            return
+        self._lattice = None
         rects, _ = self.context.obstacles((self.prop.name,), tuple(self.context.robots))
         # robots outside the pair (and what they carry) kept out by the traffic gap, as for a lone leg
         discs = keep_out_discs(self.context, self.robots[0], exclude=self.robots)
-        planner = self.context.planner
-        parts = self._footprint_parts(control)
-        heading = self._pair_frame()[1]
-        escape = planner.footprint_occupancy(rects, discs, parts, heading)
-        for turn in (-params.pair_escape_turn_rad, params.pair_escape_turn_rad):
-            escape |= planner.footprint_occupancy(rects, discs, parts, heading + turn)
-        tries: list[tuple[float, np.ndarray | None]] = [(scale, escape) for scale in params.pair_corridor_scales]
-        if last_resort:
-            tries.append((params.pair_corridor_scales[-1], None))
-        for scale, near in tries:
-            occupied = planner.occupancy(rects, discs, radius * scale)
-            for _ in range(params.pair_path_repairs + 1):
-                path = planner.plan(control, goal, occupied, start_clearance_m=radius * scale, escape=near)
-                if path is None or near is None:
-                    break
-                hit = self._first_hit(rects, discs, parts, control, heading, path, radius * scale)
-                if hit is None:
-                    break
-                # the pair would touch something there once it has turned along the path: plan round it
-                i, j = planner.cell(hit)
-                near[max(i - 1, 0):i + 2, max(j - 1, 0):j + 2] = True
-                occupied[max(i - 1, 0):i + 2, max(j - 1, 0):j + 2] = True
-            else:
-                path = None
-            if path is not None:
-                return path
-        return None
-
-    def _first_hit(self, rects, discs, parts, control, heading: float, path, within_m: float):
-        """Where the pair, following `path` from `control` with its heading along the path (after
-        turning there from `heading` [rad]), first touches an obstacle within `within_m` [m] of the start
-        (the disc's corridor keeps it clear beyond): that point (2,), or None. A touch while turning at
-        the start is put at the path's first step, so that the plan leaves in another direction."""
-        step = self.context.planner.resolution
-        start = np.asarray(control, dtype=float)
-        first = np.asarray(path[0], dtype=float) - start
-        if float(np.hypot(*first)) < 1e-9:
-            return None
-        bearing = math.atan2(first[1], first[0])
-        turn = wrap_angle(bearing - heading)
-        sweep = heading + np.linspace(0.0, turn, max(2, int(abs(turn) / 0.1) + 1))
-        poses = np.column_stack([np.full(len(sweep), start[0]), np.full(len(sweep), start[1]), sweep])
-        if self.context.planner.footprint_hits(rects, discs, parts, poses).any():
-            return start + first * min(1.0, 2 * step / float(np.hypot(*first)))
-        samples = []
-        a = start
-        for b in (np.asarray(w, dtype=float) for w in path):
-            length = float(np.hypot(*(b - a)))
-            yaw = math.atan2(b[1] - a[1], b[0] - a[0])
-            for t in np.arange(step, length + 1e-9, step):
-                point = a + (b - a) * (t / length)
-                if float(np.hypot(*(point - start))) > within_m:
-                    break
-                samples.append((point[0], point[1], yaw))
-            a = b
-            if float(np.hypot(*(a - start))) > within_m:
+        point = self.prop.position()[:2]
+        goal = self._drop + (control - point)  # the prop rides this far from the control point
+        disc_path = None
+        for scale in params.pair_corridor_scales:  # narrow the corridor if the area is too cluttered
+            occupied = self.context.planner.occupancy(rects, discs, radius * scale)
+            # the pair stands where it is now: the cells within the corridor radius of the start count
+            # as free (as for NavLeg); otherwise, with props close around the pair, the full corridor
+            # has no path and the pair would be steered along a narrowed one (or straight at the goal)
+            # that its wheels and the carried prop do not clear
+            disc_path = self.context.planner.plan(control, goal, occupied, start_clearance_m=radius * scale)
+            if disc_path is not None:
                 break
-        if not samples:
-            return None
-        hits = self.context.planner.footprint_hits(rects, discs, parts, np.array(samples))
-        if not hits.any():
-            return None
-        return np.array(samples[int(np.argmax(hits))][:2])
+        if disc_path is None:
+            disc_path = [tuple(goal)]
+        self._follower = PointFollower(disc_path, params.carry_speed_m_s * params.pair_speed_fraction,
+                                       lookahead_m=params.pair_lookahead_m,
+                                       max_turn_rad_s=params.pair_turn_rad_s)
+
+    def _lattice_path(self, drop):
+        """The pair's path on the lattice (poses of its centre) until the prop lies on `drop` (x, y) [m],
+        or None."""
+        assert self.prop is not None
+        rects, _ = self.context.obstacles((self.prop.name,), tuple(self.context.robots))
+        discs = keep_out_discs(self.context, self.robots[0], exclude=self.robots)
+        centre, heading, _, _ = self._pair_frame()
+        parts = self._footprint_parts(centre)
+        carried = parts[-1]  # the prop, in the pair's frame
+        planner = LatticePlanner(self.context.planner, LatticeCosts(
+            max_expansions=self.params.pair_lattice_expansions))
+        return planner.plan(rects, discs, parts, (float(centre[0]), float(centre[1]), heading), drop,
+                            (carried.x, carried.y), self.params.pair_goal_tolerance_m)
 
     def _no_way_out(self) -> str:
         """Why the parked pair could not carry its prop to the zone from here ("" if it can): checked
         before the grasp, so that a pair boxed in by the props around it parks elsewhere."""
         assert self.prop is not None
-        control, radius, _ = self._ensemble()
         drop = self.context.drop_point(self.zone, self.prop.position()[:2], self._footprint())
-        goal = drop + (control - self.prop.position()[:2])
-        if self._path(control, radius, goal, last_resort=False) is None:
+        if self._lattice_path(drop) is None:
             return f"no way out with {self.prop.name} from this side"
         return ""
 
-    def _footprint_parts(self, control) -> list[Rect]:
-        """The pair's shape as rectangles in its frame (origin `control`, x along the pair's heading):
+    def _footprint_parts(self, origin) -> list[Rect]:
+        """The pair's shape as rectangles in its frame (origin `origin`, x along the pair's heading):
         both bases, both arms (base centre to its handle, a bar of the arm's width: where the arm is while
         carrying, and will be once it grasps) and the prop."""
         assert self.prop is not None
@@ -437,7 +407,7 @@ class JointCarry(CarryBehaviour):
         c, s = math.cos(heading), math.sin(heading)
 
         def local(x: float, y: float) -> tuple[float, float]:
-            dx, dy = x - float(control[0]), y - float(control[1])
+            dx, dy = x - float(origin[0]), y - float(origin[1])
             return c * dx + s * dy, -s * dx + c * dy
 
         parts = []

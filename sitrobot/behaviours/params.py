@@ -112,9 +112,12 @@ class BehaviourParams:
     pair_turn_rad_s: float = 0.3  # the pair's turn rate limit
     pair_min_offset_m: float = 0.25  # least offset of the control point ahead of the pair's axle
     pair_corridor_scales: tuple[float, ...] = (1.0, 0.8, 0.6)  # corridor radii tried when planning
-    pair_path_repairs: int = 8  # a pair's plan that would touch a prop near the start is re-planned round it
-    pair_escape_turn_rad: float = 0.1  # near its start the pair's true shape is kept clear over +- this
-    arm_half_width_m: float = 0.06  # [m] an arm's half width seen from above (links 0.06-0.07 m wide, palm 0.12 m)
+    pair_lattice_replan_s: float = 4.0  # a pair on a lattice path plans again this often [s] ...
+    pair_off_path_m: float = 0.25  # ... or once this far off it [m]
+    pair_lattice_lookahead_m: float = 0.4  # pursuit distance along a lattice path's straight runs [m]
+    pair_lattice_expansions: int = 40000  # a lattice search gives up after this many states
+    pair_goal_tolerance_m: float = 0.2  # the prop's centre this near the drop point ends a pair's path [m]
+    arm_half_width_m: float = 0.06  # [m] an arm's half width from above (links 0.06-0.07 m, palm 0.12 m)
     pair_progress_rad: float = 0.25  # a turn of the pair this large toward its path counts as progress
     pair_stall_s: float = 4.0  # without progress this long the pair is stuck: it backs off ...
     pair_back_off_speed_m_s: float = 0.12  # ... at this speed ...

@@ -139,7 +139,8 @@ class GridPlanner:
         reach_x = part.half_x * ca + part.half_y * sa
         reach_y = part.half_x * sa + part.half_y * ca
         x_min, x_max, y_min, y_max = self.bounds
-        return (px - reach_x < x_min) | (px + reach_x > x_max) | (py - reach_y < y_min) | (py + reach_y > y_max)
+        return ((px - reach_x < x_min) | (px + reach_x > x_max)
+                | (py - reach_y < y_min) | (py + reach_y > y_max))
 
     def _walls(self, inflate: float) -> np.ndarray:
         """The cells within `inflate` [m] of the bounds (cached per radius: the walls never move)."""
@@ -170,22 +171,19 @@ class GridPlanner:
 
     def plan(
         self, start: Sequence[float] | np.ndarray, goal: Sequence[float] | np.ndarray, occupied: np.ndarray,
-        start_clearance_m: float = 0.1, escape: np.ndarray | None = None,
+        start_clearance_m: float = 0.1,
     ) -> list[tuple[float, float]] | None:
         """Waypoints from `start` to `goal` (both [m]) avoiding `occupied` cells, or None if none exists.
 
         Cells within `start_clearance_m` of the start count as free (the robot is there already, perhaps
-        close to what it just put down, or pressed against a neighbour), or, with `escape` given, as
-        free as `escape` says: a finer grid for the neighbourhood of the start, such as the footprint's
-        true shape at its present heading (`footprint_occupancy`), where the bounding disc of
-        `occupied` is most often wrong and freeing every cell would plan through what is there. An
-        occupied goal is moved to the nearest free cell. The path is shortened by line of sight and ends
-        exactly at `goal` when the goal cell is free.
+        close to what it just put down, or pressed against a neighbour); an occupied goal is moved to the
+        nearest free cell. The path is shortened by line of sight and ends exactly at `goal` when the
+        goal cell is free.
         """
         occupied = occupied.copy()
         si, sj = self.cell(start)
         near = (self._cx - start[0]) ** 2 + (self._cy - start[1]) ** 2 <= start_clearance_m**2
-        occupied[near] = False if escape is None else escape[near]
+        occupied[near] = False
         occupied[max(si - 1, 0) : si + 2, max(sj - 1, 0) : sj + 2] = False
         goal_cell = self.cell(goal)
         exact_goal = not occupied[goal_cell]

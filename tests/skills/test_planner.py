@@ -176,25 +176,3 @@ def test_footprint_occupancy_is_footprint_hits_on_every_cell(rects, discs, parts
     poses = np.column_stack([PLANNER._cx.ravel(), PLANNER._cy.ravel(), np.full(PLANNER._cx.size, heading)])
     expected = PLANNER.footprint_hits(rects, discs, parts, poses).reshape(PLANNER._cx.shape)
     np.testing.assert_array_equal(PLANNER.footprint_occupancy(rects, discs, parts, heading), expected)
-
-
-def test_a_long_footprint_beside_a_prop_leaves_along_its_length_not_through_the_prop():
-    # a 1.6 m x 0.4 m footprint (a pair of robots with a prop) lying along y, a prop 0.15 m beside its
-    # end: its bounding disc (0.83 m) covers the prop, so the start region must be read by the shape
-    planner = GridPlanner((-3.0, 3.0, -2.0, 6.0), resolution=0.1)
-    footprint = [Rect(0.0, 0.0, 0.0, 0.2, 0.8)]
-    prop = Rect(0.0, 1.2, 0.0, 0.3, 0.25)
-    occupied = planner.occupancy([prop], [], 0.83)
-    escape = planner.footprint_occupancy([prop], [], footprint, 0.0)
-    assert not escape[planner.cell((0.0, 0.0))] and escape[planner.cell((0.0, 0.4))]
-    freed = planner.plan((0.0, 0.0), (0.0, 4.0), occupied, start_clearance_m=0.83)
-    shaped = planner.plan((0.0, 0.0), (0.0, 4.0), occupied, start_clearance_m=0.83, escape=escape)
-    assert freed is not None and shaped is not None
-
-    def clearance(path):  # the footprint's least gap to the prop along the path, sampled at 2 cm
-        points = np.vstack([np.linspace(a, b, 50) for a, b in zip([(0.0, 0.0)] + path[:-1], path)])
-        poses = np.column_stack([points, np.zeros(len(points))])
-        return planner.footprint_hits([prop], [], footprint, poses).any()
-
-    assert clearance(freed)  # freeing the whole start disc plans the footprint through the prop
-    assert not clearance(shaped)

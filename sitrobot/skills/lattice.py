@@ -1,0 +1,260 @@
+"""A lattice planner in (x, y, heading) for a rigid footprint that drives like one differential-drive base.
+
+Two robots carrying a prop between them are a footprint 2 m wide: the disc that bounds it at every heading
+is wider than most gaps between the props of the disaster area, while the footprint itself fits through
+them at the right heading. So the pair plans over the grid's cells and 16 headings: a state moves one
+lattice step forward or back along its heading, or turns in place to the next heading; a state is free
+where the footprint's true shape at that heading touches nothing (`GridPlanner.footprint_occupancy`,
+one grid per heading and one per half-step of turning). Weighted A*, pure Python over flat lists, as
+`GridPlanner`'s.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from sitrobot.skills.planner import Disc, GridPlanner, Rect
+
+# one step of each of the 16 headings, in cells: every move ends on a cell centre
+STEPS = ((1, 0), (2, 1), (1, 1), (1, 2), (0, 1), (-1, 2), (-1, 1), (-2, 1),
+         (-1, 0), (-2, -1), (-1, -1), (-1, -2), (0, -1), (1, -2), (1, -1), (2, -1))
+HEADINGS = tuple(math.atan2(dj, di) for di, dj in STEPS)  # [rad]
+K = len(STEPS)
+
+
+@dataclass(frozen=True)
+class LatticeCosts:
+    """Costs of the moves, in cells of travel: a turn in place of one heading step (about 25 deg) costs
+    `turn`; a step backward `reverse` times its length (the pair backs up only where it must)."""
+
+    turn: float = 3.0
+    reverse: float = 3.0
+    weight: float = 1.5  # weighted A*: paths a few percent longer at most, far fewer expansions
+    max_expansions: int = 40000
+
+
+def nearest_heading(angle: float) -> int:
+    """The index of the lattice heading nearest `angle` [rad]."""
+    return min(range(K), key=lambda k: abs(math.remainder(angle - HEADINGS[k], math.tau)))
+
+
+class LatticePlanner:
+    """Plans a rigid footprint's pose (x, y, heading) on the grid of `planner` [m, rad].
+
+    Args:
+        planner: the grid (bounds, resolution) and its footprint occupancy.
+        costs: move costs and search limits.
+    """
+
+    def __init__(self, planner: GridPlanner, costs: LatticeCosts = LatticeCosts()):
+        self.grid = planner
+        self.costs = costs
+
+    def plan(self, rects: Sequence[Rect], discs: Sequence[Disc], parts: Sequence[Rect],
+             start: Sequence[float], goal: Sequence[float], carried: Sequence[float],
+             tolerance_m: float, escape_m: float = 0.15) -> list[tuple[float, float, float]] | None:
+        """Poses (x, y, heading) from `start` until the footprint's point `carried` (x, y in its own
+        frame [m], e.g. the prop's centre) lies within `tolerance_m` of `goal` (x, y) [m]; or None.
+
+        parts: the footprint, rectangles in its own frame (as for `GridPlanner.footprint_occupancy`).
+        escape_m: states within this distance of the start may touch what the footprint touches now
+            (it is pressed against something and must be able to move away).
+        The path begins with the start's cell at its nearest lattice heading, and each next pose is one
+        move on: a turn in place (same x, y) or a step along the heading (forward or back)."""
+        grid = self.grid
+        nx, ny = grid.nx, grid.ny
+        layers = [grid.footprint_occupancy(rects, discs, parts, a).ravel().tolist() for a in HEADINGS]
+        halfway = [grid.footprint_occupancy(rects, discs, parts, HEADINGS[k] + 0.5 * _turn(k)).ravel()
+                   .tolist() for k in range(K)]  # the turn from heading k to k + 1, half done
+        si, sj = grid.cell(start)
+        sk = nearest_heading(float(start[2]))
+        reach = escape_m / grid.resolution
+        res = grid.resolution
+        # goal cells per heading: where the carried point lands within the tolerance of the goal
+        goal_cells: list[set[int]] = []
+        for a in HEADINGS:
+            c, s = math.cos(a), math.sin(a)
+            gx = goal[0] - (c * carried[0] - s * carried[1])
+            gy = goal[1] - (s * carried[0] + c * carried[1])
+            gi, gj = grid.cell((gx, gy))
+            span = int(math.ceil(tolerance_m / res))
+            cells = set()
+            for i in range(max(gi - span, 0), min(gi + span + 1, nx)):
+                for j in range(max(gj - span, 0), min(gj + span + 1, ny)):
+                    cx, cy = grid.centre((i, j))
+                    if math.hypot(cx - gx, cy - gy) <= tolerance_m:
+                        cells.add(i * ny + j)
+            goal_cells.append(cells)
+        carried_reach = math.hypot(*carried[:2]) / res
+        gx0, gy0 = (goal[0] - grid.bounds[0]) / res - 0.5, (goal[1] - grid.bounds[2]) / res - 0.5
+        weight, hypot = self.costs.weight, math.hypot
+
+        def h(i: int, j: int) -> float:
+            return weight * max(0.0, hypot(i - gx0, j - gy0) - carried_reach - tolerance_m / res)
+
+        def near_start(i: int, j: int) -> bool:
+            return hypot(i - si, j - sj) <= reach
+
+        n = nx * ny
+        start_s = sk * n + si * ny + sj
+        best = {start_s: 0.0}
+        parent: dict[int, int] = {}
+        frontier = [(h(si, sj), 0.0, start_s)]
+        pop, push = heapq.heappop, heapq.heappush
+        expansions = 0
+        lengths = [math.hypot(*step) for step in STEPS]
+        while frontier:
+            _, cost, s = pop(frontier)
+            if cost > best.get(s, math.inf):
+                continue
+            k, cell = divmod(s, n)
+            i, j = divmod(cell, ny)
+            if cell in goal_cells[k]:
+                return self._poses(s, parent, n, ny)
+            expansions += 1
+            if expansions > self.costs.max_expansions:
+                return None
+            moves = []
+            di, dj = STEPS[k]
+            for sign, factor in ((1, 1.0), (-1, self.costs.reverse)):
+                a, b = i + sign * di, j + sign * dj
+                if not (0 <= a < nx and 0 <= b < ny):
+                    continue
+                # the move's end and its middle (a two-cell step passes a cell between)
+                ma, mb = i + sign * int(round(0.5 * di)), j + sign * int(round(0.5 * dj))
+                if ((layers[k][a * ny + b] and not near_start(a, b))
+                        or (layers[k][ma * ny + mb] and not near_start(ma, mb))):
+                    continue
+                moves.append((k * n + a * ny + b, factor * lengths[k]))
+            for turn in (1, -1):
+                k2 = (k + turn) % K
+                mid = halfway[k] if turn == 1 else halfway[k2]
+                if (layers[k2][cell] or mid[cell]) and not near_start(i, j):
+                    continue
+                moves.append((k2 * n + cell, self.costs.turn))
+            for s2, step in moves:
+                new = cost + step
+                if new < best.get(s2, math.inf):
+                    best[s2] = new
+                    parent[s2] = s
+                    c2 = s2 % n
+                    push(frontier, (new + h(*divmod(c2, ny)), new, s2))
+        return None
+
+    def _poses(self, s: int, parent: dict[int, int], n: int, ny: int) -> list[tuple[float, float, float]]:
+        states = [s]
+        while states[-1] in parent:
+            states.append(parent[states[-1]])
+        poses = []
+        for state in reversed(states):
+            k, cell = divmod(state, n)
+            x, y = self.grid.centre(divmod(cell, ny))
+            poses.append((x, y, HEADINGS[k]))
+        return poses
+
+
+def _turn(k: int) -> float:
+    """The angle [rad] from lattice heading k to heading k + 1."""
+    return math.remainder(HEADINGS[(k + 1) % K] - HEADINGS[k], math.tau)
+
+
+def simplify(poses: Sequence[tuple[float, float, float]]) -> list[tuple[float, float, float]]:
+    """The path's corners: the poses where it turns in place or changes heading or direction; the
+    straight runs between them are kept as their two ends."""
+    if len(poses) <= 2:
+        return list(poses)
+    out = [poses[0]]
+    for before, here, after in zip(poses, poses[1:], poses[2:], strict=False):
+        if _move(before, here) != _move(here, after):
+            out.append(here)
+    out.append(poses[-1])
+    return out
+
+
+def _move(a, b) -> tuple:
+    """What kind of move leads from pose a to pose b: a turn, or a step (direction of travel, forward?)."""
+    if math.isclose(a[0], b[0]) and math.isclose(a[1], b[1]):
+        return ("turn",)
+    bearing = math.atan2(b[1] - a[1], b[0] - a[0])
+    forward = abs(math.remainder(bearing - a[2], math.tau)) < 0.5 * math.pi
+    return ("step", round(b[2], 6), forward)
+
+
+class LatticeFollower:
+    """Drives a base along a lattice path: turns in place where the path does, and pursues each straight
+    run (forward or back) at `speed_m_s`, slowing into its end; the twist is (v [m/s], omega [rad/s]).
+
+    Args:
+        path: the poses of `LatticePlanner.plan`; speed_m_s: cruise speed; lookahead_m: pursuit distance
+        along the run; max_turn_rad_s: turn rate limit; heading_tolerance_rad: a turn is done within it;
+        slow_m: the speed ramps down over this distance before each corner; reach_m: a run is done
+        this near its end.
+    """
+
+    def __init__(self, path: Sequence[tuple[float, float, float]], speed_m_s: float, lookahead_m: float = 0.4,
+                 max_turn_rad_s: float = 0.3, heading_tolerance_rad: float = 0.06, slow_m: float = 0.4,
+                 turn_gain: float = 1.5, reach_m: float = 0.05):
+        self.corners = simplify(path)
+        self.speed_m_s = speed_m_s
+        self.lookahead_m = lookahead_m
+        self.max_turn_rad_s = max_turn_rad_s
+        self.heading_tolerance_rad = heading_tolerance_rad
+        self.slow_m = slow_m
+        self.turn_gain = turn_gain
+        self.reach_m = reach_m
+        self.index = 0  # the path runs from corner `index` to the next one now
+
+    @property
+    def done(self) -> bool:
+        return self.index >= len(self.corners) - 1
+
+    def off_path_m(self, pose: Sequence[float]) -> float:
+        """How far [m] the base's (x, y) is from the run it follows now (0 when done)."""
+        if self.done:
+            return 0.0
+        a, b = np.array(self.corners[self.index][:2]), np.array(self.corners[self.index + 1][:2])
+        p = np.array(pose[:2], dtype=float)
+        seg = b - a
+        length = float(np.hypot(*seg))
+        if length < 1e-9:
+            return float(np.hypot(*(p - a)))
+        t = min(max(float(np.dot(p - a, seg)) / length**2, 0.0), 1.0)
+        return float(np.hypot(*(p - (a + t * seg))))
+
+    def _turn(self, error: float) -> float:
+        return min(max(self.turn_gain * error, -self.max_turn_rad_s), self.max_turn_rad_s)
+
+    def step(self, pose: Sequence[float]) -> tuple[float, float]:
+        """The twist (v, omega) for the base at `pose` (x, y, heading) [m, rad]; (0, 0) once done."""
+        x, y, heading = (float(v) for v in pose)
+        while not self.done:
+            a, b = self.corners[self.index], self.corners[self.index + 1]
+            move = _move(a, b)
+            if move[0] == "turn":
+                error = math.remainder(b[2] - heading, math.tau)
+                if abs(error) < self.heading_tolerance_rad:
+                    self.index += 1
+                    continue
+                return 0.0, self._turn(error)
+            seg = np.array(b[:2]) - np.array(a[:2])
+            length = float(np.hypot(*seg))
+            u = seg / length
+            along = float(np.dot(np.array([x, y]) - np.array(a[:2]), u))
+            if along >= length - self.reach_m:
+                self.index += 1
+                continue
+            forward = bool(move[2])
+            target = np.array(a[:2]) + u * min(length, max(along, 0.0) + self.lookahead_m)
+            bearing = math.atan2(target[1] - y, target[0] - x) + (0.0 if forward else math.pi)
+            alpha = math.remainder(bearing - heading, math.tau)
+            if abs(alpha) > 0.6:  # far off the run's direction: face it first
+                return 0.0, self._turn(alpha)
+            speed = self.speed_m_s * min(1.0, max((length - along) / self.slow_m, 0.15))
+            omega = 2.0 * speed * math.sin(alpha) / self.lookahead_m
+            return (speed if forward else -speed), min(max(omega, -self.max_turn_rad_s), self.max_turn_rad_s)
+        return 0.0, 0.0

@@ -1,0 +1,103 @@
+"""The (x, y, heading) lattice planner and its follower: a long footprint that no disc corridor lets
+through a gap passes it by turning; every pose of a path is free and one move from the last; the
+follower drives a unicycle along the path."""
+
+import math
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from sitrobot.skills.lattice import HEADINGS, LatticeFollower, LatticePlanner, simplify
+from sitrobot.skills.planner import GridPlanner, Rect
+
+GRID = GridPlanner((-3.0, 3.0, -2.0, 2.0), resolution=0.1)
+LONG = [Rect(0.0, 0.0, 0.0, 0.8, 0.2)]  # 1.6 m along its heading, 0.4 m across
+
+
+def wall_with_gap(gap_m: float) -> list[Rect]:
+    """A wall along x = 0 from y = -2 to 2 with an opening of `gap_m` [m] about y = 0."""
+    half = (4.0 - gap_m) / 4  # two segments, each reaching from a wall of the grid to the opening
+    return [Rect(0.0, -2.0 + half, 0.0, 0.1, half), Rect(0.0, 2.0 - half, 0.0, 0.1, half)]
+
+
+def one_move_apart(a, b) -> bool:
+    if math.isclose(a[0], b[0]) and math.isclose(a[1], b[1]):  # a turn in place by one heading
+        k, k2 = HEADINGS.index(a[2]), HEADINGS.index(b[2])
+        return (k2 - k) % len(HEADINGS) in (1, len(HEADINGS) - 1)
+    if a[2] != b[2]:
+        return False
+    step = np.array(b[:2]) - np.array(a[:2])
+    along = step @ np.array([math.cos(a[2]), math.sin(a[2])])
+    return math.isclose(abs(along), float(np.hypot(*step)), abs_tol=1e-6)  # straight along the heading
+
+
+def free_along(rects, parts, path, start_escape=0.15) -> bool:
+    """Every pose of `path` and the points between (every 2 cm, at the pose's heading) is free, but
+    within `start_escape` of the start."""
+    samples = []
+    for a, b in zip(path, path[1:], strict=False):
+        for t in np.linspace(0.0, 1.0, 6):
+            heading = a[2] + t * math.remainder(b[2] - a[2], math.tau)
+            samples.append((a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), heading))
+    samples = np.array(samples)
+    far = np.hypot(samples[:, 0] - path[0][0], samples[:, 1] - path[0][1]) > start_escape
+    return not GRID.footprint_hits(rects, [], parts, samples[far]).any()
+
+
+def test_a_long_footprint_turns_to_pass_a_gap_no_disc_corridor_passes():
+    rects = wall_with_gap(0.9)
+    # its bounding disc (0.82 m) finds no way through the 0.9 m gap
+    occupied = GRID.occupancy(rects, [], math.hypot(0.8, 0.2))
+    assert GRID.plan((-2.0, 0.0), (2.0, 0.0), occupied, start_clearance_m=0.0) is None
+    path = LatticePlanner(GRID).plan(rects, [], LONG, (-2.0, 0.0, math.pi / 2), (2.0, 0.0), (0.0, 0.0),
+                                     tolerance_m=0.15)
+    assert path is not None
+    assert all(one_move_apart(a, b) for a, b in zip(path, path[1:], strict=False))
+    assert free_along(rects, LONG, path)
+    assert math.hypot(path[-1][0] - 2.0, path[-1][1]) <= 0.15
+    crossing = [p for p in path if abs(p[0]) < 0.15]
+    assert crossing and all(abs(math.sin(p[2])) < 0.5 for p in crossing)  # end first through the gap
+
+
+def test_no_path_where_the_gap_is_narrower_than_the_footprint():
+    path = LatticePlanner(GRID).plan(wall_with_gap(0.3), [], LONG, (-2.0, 0.0, 0.0), (2.0, 0.0), (0.0, 0.0),
+                                     tolerance_m=0.15)
+    assert path is None
+
+
+@settings(max_examples=25, deadline=None)
+@given(props=st.lists(st.tuples(st.floats(-1.5, 1.5), st.floats(-1.5, 1.5), st.floats(-3, 3),
+                                st.floats(0.1, 0.4), st.floats(0.1, 0.4)), max_size=4),
+       heading=st.floats(-3.2, 3.2), carried=st.floats(-0.5, 0.5))
+def test_paths_are_single_free_moves_that_bring_the_carried_point_to_the_goal(props, heading, carried):
+    rects = [Rect(*p) for p in props]
+    parts = [Rect(0.0, 0.0, 0.0, 0.3, 0.5), Rect(carried, 0.0, 0.0, 0.1, 0.1)]
+    start, goal = (-2.3, -1.3, heading), (2.2, 1.2)
+    path = LatticePlanner(GRID).plan(rects, [], parts, start, goal, (carried, 0.0), tolerance_m=0.2)
+    if path is None:
+        return
+    assert all(one_move_apart(a, b) for a, b in zip(path, path[1:], strict=False))
+    assert free_along(rects, parts, path)
+    x, y, h = path[-1]
+    assert math.hypot(x + carried * math.cos(h) - goal[0], y + carried * math.sin(h) - goal[1]) <= 0.2
+
+
+def test_the_follower_drives_a_unicycle_along_the_path_to_its_end():
+    rects = wall_with_gap(0.9)
+    start = (-2.0, 0.3, math.pi / 2)
+    path = LatticePlanner(GRID).plan(rects, [], LONG, start, (2.0, 0.0), (0.0, 0.0), tolerance_m=0.15)
+    assert path is not None
+    follower = LatticeFollower(path, speed_m_s=0.4, max_turn_rad_s=0.5)
+    x, y, h = start
+    dt, worst = 0.02, 0.0
+    for _ in range(5000):
+        v, omega = follower.step((x, y, h))
+        worst = max(worst, follower.off_path_m((x, y, h)))
+        if follower.done:
+            break
+        x, y, h = x + v * math.cos(h) * dt, y + v * math.sin(h) * dt, h + omega * dt
+    assert follower.done
+    assert math.hypot(x - path[-1][0], y - path[-1][1]) < 0.1
+    assert worst < 0.12  # the footprint stays within the grown obstacles' margin of its path
+    assert len(simplify(path)) < len(path)
