@@ -288,8 +288,10 @@ class JointCarry(CarryBehaviour):
         control, radius, offset = self._ensemble(frame)
         centre, heading, offsets, poses = frame
         distance = float(np.hypot(*(self._drop - point)))
-        # progress: `progress_m` nearer the drop point, or a turn of the pair toward the path (turning on
-        # the spot is not being stuck)
+        if self._lattice is not None:  # a lattice path may lead away from the goal to get round a prop
+            distance = self._lattice.remaining_m((float(centre[0]), float(centre[1]), heading))
+        # progress: `progress_m` nearer the drop point (or the lattice path's end), or a turn of the
+        # pair toward the path (turning on the spot is not being stuck)
         turned = abs(wrap_angle(heading - self._progress[2])) > params.pair_progress_rad
         if distance < self._progress[0] - params.progress_m or turned:
             self._progress = (min(distance, self._progress[0]), now, heading)
@@ -352,6 +354,7 @@ class JointCarry(CarryBehaviour):
             self._lattice = LatticeFollower(path, params.carry_speed_m_s * params.pair_speed_fraction,
                                             lookahead_m=params.pair_lattice_lookahead_m,
                                             max_turn_rad_s=params.pair_turn_rad_s)
+            self._progress = (math.inf, now, path[0][2])  # progress is measured along the new path
             return
         self._lattice = None
         rects, _ = self.context.obstacles((self.prop.name,), tuple(self.context.robots))
@@ -379,15 +382,18 @@ class JointCarry(CarryBehaviour):
         """The pair's path on the lattice (poses of its centre) until the prop lies on `drop` (x, y) [m],
         or None."""
         assert self.prop is not None
-        rects, _ = self.context.obstacles((self.prop.name,), tuple(self.context.robots))
+        params = self.params
+        # props grown by what the pair strays from its path in a turn, not only the planner's margin
+        rects, _ = self.context.obstacles((self.prop.name,), tuple(self.context.robots),
+                                          grow=params.pair_lattice_clearance_m)
         discs = keep_out_discs(self.context, self.robots[0], exclude=self.robots)
         centre, heading, _, _ = self._pair_frame()
         parts = self._footprint_parts(centre)
         carried = parts[-1]  # the prop, in the pair's frame
         planner = LatticePlanner(self.context.planner, LatticeCosts(
-            max_expansions=self.params.pair_lattice_expansions))
+            turn=params.pair_lattice_turn_cost, max_expansions=params.pair_lattice_expansions))
         return planner.plan(rects, discs, parts, (float(centre[0]), float(centre[1]), heading), drop,
-                            (carried.x, carried.y), self.params.pair_goal_tolerance_m)
+                            (carried.x, carried.y), params.pair_goal_tolerance_m)
 
     def _no_way_out(self) -> str:
         """Why the parked pair could not carry its prop to the zone from here ("" if it can): checked

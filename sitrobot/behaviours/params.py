@@ -112,10 +112,12 @@ class BehaviourParams:
     pair_turn_rad_s: float = 0.3  # the pair's turn rate limit
     pair_min_offset_m: float = 0.25  # least offset of the control point ahead of the pair's axle
     pair_corridor_scales: tuple[float, ...] = (1.0, 0.8, 0.6)  # corridor radii tried when planning
-    pair_lattice_replan_s: float = 4.0  # a pair on a lattice path plans again this often [s] ...
+    pair_lattice_replan_s: float = 8.0  # a pair on a lattice path plans again this often [s] ...
     pair_off_path_m: float = 0.25  # ... or once this far off it [m]
     pair_lattice_lookahead_m: float = 0.4  # pursuit distance along a lattice path's straight runs [m]
     pair_lattice_expansions: int = 40000  # a lattice search gives up after this many states
+    pair_lattice_clearance_m: float = 0.1  # props grown by this for the lattice (the pair strays ~0.1 m)
+    pair_lattice_turn_cost: float = 5.0  # a turn in place (~25 deg, ~1.5 s) costs as much as 0.5 m of travel
     pair_goal_tolerance_m: float = 0.2  # the prop's centre this near the drop point ends a pair's path [m]
     arm_half_width_m: float = 0.06  # [m] an arm's half width from above (links 0.06-0.07 m, palm 0.12 m)
     pair_progress_rad: float = 0.25  # a turn of the pair this large toward its path counts as progress

@@ -226,6 +226,25 @@ class LatticeFollower:
         t = min(max(float(np.dot(p - a, seg)) / length**2, 0.0), 1.0)
         return float(np.hypot(*(p - (a + t * seg))))
 
+    def remaining_m(self, pose: Sequence[float], turn_m_per_rad: float = 0.5) -> float:
+        """What is left of the path from `pose` [m]: the straight runs' lengths, the turns in place
+        counted at `turn_m_per_rad` [m/rad] (the measure of progress along a path that may lead away
+        from its goal to get round something)."""
+        left = 0.0
+        for k in range(self.index, len(self.corners) - 1):
+            a, b = self.corners[k], self.corners[k + 1]
+            if _move(a, b)[0] == "turn":
+                start = pose[2] if k == self.index else a[2]
+                left += turn_m_per_rad * abs(math.remainder(b[2] - start, math.tau))
+                continue
+            length = math.hypot(b[0] - a[0], b[1] - a[1])
+            if k == self.index:
+                u = ((b[0] - a[0]) / length, (b[1] - a[1]) / length)
+                along = (pose[0] - a[0]) * u[0] + (pose[1] - a[1]) * u[1]
+                length -= min(max(along, 0.0), length)
+            left += length
+        return left
+
     def _turn(self, error: float) -> float:
         return min(max(self.turn_gain * error, -self.max_turn_rad_s), self.max_turn_rad_s)
 
