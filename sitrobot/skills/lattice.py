@@ -192,13 +192,15 @@ class LatticeFollower:
     Args:
         path: the poses of `LatticePlanner.plan`; speed_m_s: cruise speed; lookahead_m: pursuit distance
         along the run; max_turn_rad_s: turn rate limit; heading_tolerance_rad: a turn is done within it;
-        slow_m: the speed ramps down over this distance before each corner; reach_m: a run is done
-        this near its end.
+        slow_m: the speed ramps down over this distance before a corner where it stops (a turn in
+        place of `blend_rad` [rad] or more, a change of direction, the end); reach_m: a run is done
+        this near its end. A smaller turn between two runs is driven through, not stopped for: the
+        base's heading blends from one run to the next under pursuit.
     """
 
     def __init__(self, path: Sequence[tuple[float, float, float]], speed_m_s: float, lookahead_m: float = 0.4,
                  max_turn_rad_s: float = 0.3, heading_tolerance_rad: float = 0.06, slow_m: float = 0.4,
-                 turn_gain: float = 1.5, reach_m: float = 0.05):
+                 turn_gain: float = 1.5, reach_m: float = 0.05, blend_rad: float = 0.5):
         self.corners = simplify(path)
         self.speed_m_s = speed_m_s
         self.lookahead_m = lookahead_m
@@ -207,6 +209,7 @@ class LatticeFollower:
         self.slow_m = slow_m
         self.turn_gain = turn_gain
         self.reach_m = reach_m
+        self.blend_rad = blend_rad
         self.index = 0  # the path runs from corner `index` to the next one now
 
     @property
@@ -245,6 +248,20 @@ class LatticeFollower:
             left += length
         return left
 
+    def _stops_after(self, k: int) -> bool:
+        """Whether the base stops at corner k: the end, a reversal, or a turn too large to drive through."""
+        if k + 1 >= len(self.corners):
+            return True
+        a, b = self.corners[k], self.corners[k + 1]
+        move = _move(a, b)
+        if move[0] == "turn":
+            if abs(math.remainder(b[2] - a[2], math.tau)) >= self.blend_rad or k + 2 >= len(self.corners):
+                return True
+            a, b = b, self.corners[k + 2]
+            move = _move(a, b)
+        before = _move(self.corners[k - 1], self.corners[k]) if k > 0 else move
+        return move[0] == "step" and before[0] == "step" and move[2] != before[2]
+
     def _turn(self, error: float) -> float:
         return min(max(self.turn_gain * error, -self.max_turn_rad_s), self.max_turn_rad_s)
 
@@ -255,6 +272,10 @@ class LatticeFollower:
             a, b = self.corners[self.index], self.corners[self.index + 1]
             move = _move(a, b)
             if move[0] == "turn":
+                if (abs(math.remainder(b[2] - a[2], math.tau)) < self.blend_rad and 0 < self.index
+                        and self.index + 2 < len(self.corners)):
+                    self.index += 1  # a small turn between two runs: driven through
+                    continue
                 error = math.remainder(b[2] - heading, math.tau)
                 if abs(error) < self.heading_tolerance_rad:
                     self.index += 1
@@ -273,7 +294,9 @@ class LatticeFollower:
             alpha = math.remainder(bearing - heading, math.tau)
             if abs(alpha) > 0.6:  # far off the run's direction: face it first
                 return 0.0, self._turn(alpha)
-            speed = self.speed_m_s * min(1.0, max((length - along) / self.slow_m, 0.15))
+            speed = self.speed_m_s
+            if self._stops_after(self.index + 1):
+                speed *= min(1.0, max((length - along) / self.slow_m, 0.15))
             omega = 2.0 * speed * math.sin(alpha) / self.lookahead_m
             return (speed if forward else -speed), min(max(omega, -self.max_turn_rad_s), self.max_turn_rad_s)
         return 0.0, 0.0
