@@ -96,7 +96,8 @@ def test_a_lone_robot_fails_on_a_heavy_prop_gives_up_and_returns():
 
 def test_a_state_timeout_is_a_failure_with_its_reason_then_the_robot_returns():
     scene, physics = scene_of(["hazard_light"], seed=4, robots=("robot",))
-    context = BehaviourContext(scene, physics, BehaviourParams(go_to_s=2.0))
+    # no re-parks: the first go_to timeout is final (test_repark.py covers the re-parks)
+    context = BehaviourContext(scene, physics, BehaviourParams(go_to_s=2.0, repark_attempts=0))
     behaviour = PickCarry(context, "robot", "cleanup")
     run(physics, [behaviour])
     assert behaviour.success is False
