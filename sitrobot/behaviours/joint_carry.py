@@ -266,7 +266,13 @@ class JointCarry(CarryBehaviour):
         if self._phase == "plan":
             self._drop = self.context.drop_point(self.zone, point, self._footprint())
             self._progress = (math.inf, now, self._pair_frame()[1])
-        if self.zone.contains(point, 0.5 * self._footprint() + params.arrive_margin_m):
+        inside = self.zone.contains(point, 0.5 * self._footprint() + params.arrive_margin_m)
+        if inside and self._lattice is not None:
+            # on a lattice path the pair drives on to the drop point (chosen clear of what lies in the
+            # zone already), not to the zone's edge, where a bump or a robot leaving pushes it out
+            inside = (self._lattice.done
+                      or float(np.hypot(*(self._drop - point))) < params.pair_goal_tolerance_m)
+        if inside:
             for c in self.carriers:
                 c.io.stop()
                 c.lower_from = c.io.site_matrix()
