@@ -269,8 +269,10 @@ class JointCarry(CarryBehaviour):
         inside = self.zone.contains(point, 0.5 * self._footprint() + params.arrive_margin_m)
         if inside and self._lattice is not None:
             # on a lattice path the pair drives on to the drop point (chosen clear of what lies in the
-            # zone already), not to the zone's edge, where a bump or a robot leaving pushes it out
-            inside = (self._lattice.done
+            # zone already), not to the zone's edge, where a bump or a robot leaving pushes it out; but
+            # a pair stuck inside the zone puts the prop down where it is
+            stuck = self._phase == "carry" and now - self._progress[1] > params.pair_stall_s
+            inside = (self._lattice.done or stuck
                       or float(np.hypot(*(self._drop - point))) < params.pair_goal_tolerance_m)
         if inside:
             for c in self.carriers:
