@@ -283,7 +283,8 @@ class CarryLeg(NavLeg):
         carried = parts[-1]
         planner = LatticePlanner(self.context.planner, LatticeCosts(
             turn=params.carry_lattice_turn_cost, max_expansions=params.pair_lattice_expansions))
-        return planner.plan(rects, discs, parts, (x, y, yaw), self.goal, (carried.x, carried.y),
+        goal = (float(self.goal[0]), float(self.goal[1]))
+        return planner.plan(rects, discs, parts, (x, y, yaw), goal, (carried.x, carried.y),
                             params.pair_goal_tolerance_m)
 
     def _follow(self, pose, point) -> tuple[float, float]:
