@@ -101,6 +101,12 @@ class NavLeg:
     def _replan_due(self, now: float, pose) -> bool:
         return now - self.planned_at > self.context.params.replan_s
 
+    def _has_plan(self) -> bool:
+        return self.follower is not None
+
+    def _forget_plan(self) -> None:
+        self.follower = None
+
     def _plan(self, now: float, pose) -> None:
         path = self._plan_path(pose[:2])
         if path is None:
@@ -158,14 +164,14 @@ class NavLeg:
             ranked = list(self.context.robots)
             self.backing_until = now + traffic.back_off_s(self.robot, ranked, self.rules)
             self.progress = (distance_left, self.backing_until)
-            self.follower = None
+            self._forget_plan()
             self.back_offs += 1
             if not self.rear_blocked(pose):
                 io.drive(-params.back_off_speed_m_s, 0.0, dt, self.accel)
                 return False
             self.backing_until = now
             self.progress = (distance_left, now)
-        if self.follower is None or self._replan_due(now, pose):
+        if not self._has_plan() or self._replan_due(now, pose):
             self._plan(now, pose)
         v, omega = self._obey_traffic(pose, *self._follow(pose, point))
         io.drive(v, omega, dt, self.accel)
@@ -232,6 +238,12 @@ class CarryLeg(NavLeg):
     def _left_m(self, pose, distance: float) -> float:
         # a lattice path may lead away from the goal to get round a prop: progress is along the path
         return distance if self.lattice is None else self.lattice.remaining_m(pose)
+
+    def _has_plan(self) -> bool:
+        return self.follower is not None or self.lattice is not None
+
+    def _forget_plan(self) -> None:
+        self.follower = self.lattice = None
 
     def _replan_due(self, now: float, pose) -> bool:
         params = self.context.params
