@@ -117,11 +117,6 @@ class BehaviourParams:
     pair_lattice_lookahead_m: float = 0.4  # pursuit distance along a lattice path's straight runs [m]
     pair_lattice_expansions: int = 40000  # a lattice search gives up after this many states
     pair_lattice_clearance_m: float = 0.1  # props grown by this for the lattice (the pair strays ~0.1 m)
-    carry_lattice_replan_s: float = 6.0  # a lone carrier on a lattice path plans again this often [s] ...
-    carry_off_path_m: float = 0.2  # ... or once this far off it [m]
-    carry_lattice_lookahead_m: float = 0.3  # pursuit distance along its lattice path's straight runs [m]
-    carry_lattice_clearance_m: float = 0.08  # props grown by this for a lone carrier's lattice [m]
-    carry_lattice_turn_cost: float = 2.0  # a lone robot turns fast (2 rad/s): a turn costs 0.2 m
     pair_lattice_turn_cost: float = 5.0  # a turn in place (~25 deg, ~1.5 s) costs as much as 0.5 m of travel
     pair_goal_tolerance_m: float = 0.2  # the prop's centre this near the drop point ends a pair's path [m]
     arm_half_width_m: float = 0.06  # [m] an arm's half width from above (links 0.06-0.07 m, palm 0.12 m)
