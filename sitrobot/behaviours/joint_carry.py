@@ -395,8 +395,9 @@ class JointCarry(CarryBehaviour):
         rects, _ = self.context.obstacles((self.prop.name,), tuple(self.context.robots),
                                           grow=params.pair_lattice_clearance_m)
         discs = keep_out_discs(self.context, self.robots[0], exclude=self.robots)
-        centre, heading, _, _ = self._pair_frame()
-        parts = self._footprint_parts(centre)
+        frame = self._pair_frame()
+        centre, heading, _, _ = frame
+        parts = self._footprint_parts(frame)
         carried = parts[-1]  # the prop, in the pair's frame
         planner = LatticePlanner(self.context.planner, LatticeCosts(
             turn=params.pair_lattice_turn_cost, max_expansions=params.pair_lattice_expansions))
@@ -412,12 +413,13 @@ class JointCarry(CarryBehaviour):
             return f"no way out with {self.prop.name} from this side"
         return ""
 
-    def _footprint_parts(self, origin) -> list[Rect]:
-        """The pair's shape as rectangles in its frame (origin `origin`, x along the pair's heading):
+    def _footprint_parts(self, frame) -> list[Rect]:
+        """The pair's shape as rectangles in its frame (`frame`, the pair's `_pair_frame` now: origin its
+        centre, x along its heading):
         both bases, both arms (base centre to its handle, a bar of the arm's width: where the arm is while
         carrying, and will be once it grasps) and the prop."""
         assert self.prop is not None
-        _, heading, _, poses = self._pair_frame()
+        origin, heading, _, poses = frame
         c, s = math.cos(heading), math.sin(heading)
 
         def local(x: float, y: float) -> tuple[float, float]:

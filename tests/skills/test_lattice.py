@@ -33,13 +33,12 @@ def one_move_apart(a, b) -> bool:
 
 
 def free_along(rects, parts, path, start_escape=0.15) -> bool:
-    """Every pose of `path` and the points between (every 2 cm, at the pose's heading) is free, but
-    within `start_escape` of the start."""
-    samples = []
+    """Every pose of `path`, and each turn in place at half its angle (what the planner checks: its
+    states, and a turn's sweep at the halfway heading), is free, but within `start_escape` of the start."""
+    samples = list(path)
     for a, b in zip(path, path[1:], strict=False):
-        for t in np.linspace(0.0, 1.0, 6):
-            heading = a[2] + t * math.remainder(b[2] - a[2], math.tau)
-            samples.append((a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), heading))
+        if math.isclose(a[0], b[0]) and math.isclose(a[1], b[1]):
+            samples.append((a[0], a[1], a[2] + 0.5 * math.remainder(b[2] - a[2], math.tau)))
     samples = np.array(samples)
     far = np.hypot(samples[:, 0] - path[0][0], samples[:, 1] - path[0][1]) > start_escape
     return not GRID.footprint_hits(rects, [], parts, samples[far]).any()

@@ -152,7 +152,9 @@ rect_args = st.tuples(st.floats(-1, 1), st.floats(-1, 1), st.floats(-4, 4), st.f
 @given(part=rect_args, obstacle=rect_args, heading=st.floats(-4, 4))
 def test_footprint_hits_agree_with_sampling_the_rectangles(part, obstacle, heading):
     part, obstacle = Rect(*part), Rect(*obstacle)
-    hit = bool(PLANNER.footprint_hits([obstacle], [], [part], np.array([[0.0, 0.0, heading]]))[0])
+    # on a grid whose bounds lie far away: footprint_hits also counts crossing the bounds as a hit
+    wide = GridPlanner((-10.0, 10.0, -10.0, 10.0), resolution=0.5)
+    hit = bool(wide.footprint_hits([obstacle], [], [part], np.array([[0.0, 0.0, heading]]))[0])
     c, s = math.cos(heading), math.sin(heading)
     placed = Rect(c * part.x - s * part.y, s * part.x + c * part.y, heading + part.yaw, part.half_x,
                   part.half_y)
