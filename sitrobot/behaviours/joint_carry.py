@@ -75,9 +75,9 @@ class JointCarry(CarryBehaviour):
             self._fail(now, f"locate: no {self.category} left to pick up")
             return
         self._tried = set()
-        prop = found[0]
-        self._park_at(prop, self._sides(prop)[0][2])
-        self._go("go_to", now, f"joint carry of {prop.name}: "
+        prop, sign, skipped = self._choose_park(found)
+        self._park_at(prop, sign)
+        self._go("go_to", now, f"joint carry of {prop.name}{skipped}: "
                  + ", ".join(f"{c.name} at handle_{c.handle}" for c in self.carriers))
 
     def _park_at(self, prop, sign: float) -> None:
@@ -87,22 +87,59 @@ class JointCarry(CarryBehaviour):
         self.prop = prop
         self._side = (prop.name, sign)
         self.context.claims[prop.name] = "+".join(self.robots)
-        parks = self._side_parks(sign)
-        poses = [c.io.base_pose() for c in self.carriers]
-        # each robot takes the handle whose park pose is nearer to it (the assignment of least travel)
-        straight = sum(np.hypot(*(np.array(parks[k][:2]) - poses[k][:2])) for k in (0, 1))
-        crossed = sum(np.hypot(*(np.array(parks[1 - k][:2]) - poses[k][:2])) for k in (0, 1))
-        order = (0, 1) if straight <= crossed else (1, 0)
-        for c, handle in zip(self.carriers, order, strict=True):
+        parks = self._side_parks(prop, sign)
+        for c, handle in zip(self.carriers, self._handle_order(parks), strict=True):
             c.handle = handle
             c.park = ParkManeuver(self.context, c.name, parks[handle])
 
-    def _side_parks(self, sign: float) -> list[tuple[float, float, float]]:
-        """Park poses for handle_0 and handle_1, side by side on the prop's side `sign`."""
-        assert self.prop is not None
-        handles = [self.prop.handle_matrix(k) for k in (0, 1)]
+    def _handle_order(self, parks) -> tuple[int, int]:
+        """The handle each carrier takes: the one whose park pose is nearer (the assignment of least
+        travel)."""
+        poses = [c.io.base_pose() for c in self.carriers]
+        straight = sum(np.hypot(*(np.array(parks[k][:2]) - poses[k][:2])) for k in (0, 1))
+        crossed = sum(np.hypot(*(np.array(parks[1 - k][:2]) - poses[k][:2])) for k in (0, 1))
+        return (0, 1) if straight <= crossed else (1, 0)
+
+    def _side_parks(self, prop, sign: float) -> list[tuple[float, float, float]]:
+        """Park poses for handle_0 and handle_1 of `prop`, side by side on its side `sign`."""
+        handles = [prop.handle_matrix(k) for k in (0, 1)]
         side = handles[0][:2, 1] / max(float(np.hypot(*handles[0][:2, 1])), 1e-9)  # the prop's y axis
         return [park_pose(h[:2, 3], sign * side, self.params.joint_reach_m) for h in handles]
+
+    def _choose_park(self, props) -> tuple[object, float, str]:
+        """The first (prop, side) of `props` (nearest first) and their `_sides` not tried yet where the
+        pair can leave once parked (`_park_problem`), checked before driving there: (prop, sign, a note
+        of what was passed over). At most `pair_park_checks` places are checked; where none passes,
+        the first untried one (the props may have moved by the time the pair gets there)."""
+        options = [(prop, sign) for prop in props for _, _, sign in self._sides(prop)
+                   if (prop.name, sign) not in self._tried]
+        passed = []
+        for prop, sign in options[:self.params.pair_park_checks]:
+            problem = self._park_problem(prop, sign)
+            if not problem:
+                note = f" (passed over: {'; '.join(passed)})" if passed else ""
+                return prop, sign, note
+            self._tried.add((prop.name, sign))
+            passed.append(f"{prop.name} side {sign:+.0f}: {problem}")
+        prop, sign = options[0] if options else (props[0], self._sides(props[0])[0][2])
+        return prop, sign, f" (no place passed the check: {'; '.join(passed)})" if passed else ""
+
+    def _park_problem(self, prop, sign: float) -> str:
+        """Why the pair, parked at `prop`'s side `sign`, could not carry it off ("" if it could), as the
+        scene stands now: no lattice path with the prop to the zone from the park poses (the check
+        `_no_way_out` makes again once parked). Whether each robot can get there is left to its park
+        leg: a park's approach often starts in a cell the planner counts as blocked, which the leg's
+        straight approach reaches all the same."""
+        parks = self._side_parks(prop, sign)
+        order = self._handle_order(parks)
+        poses = [parks[h] for h in order]
+        centre = np.mean([p[:2] for p in poses], axis=0)
+        heading = math.atan2(sum(math.sin(p[2]) for p in poses), sum(math.cos(p[2]) for p in poses))
+        frame = (centre, heading, [], poses)
+        drop = self.context.drop_point(self.zone, prop.position()[:2], math.hypot(prop.half_x, prop.half_y))
+        if self._lattice_path(drop, prop, frame, order) is None:
+            return "no way out with it from there"
+        return ""
 
     def _sides(self, prop) -> list[tuple[int, float, float]]:
         """The prop's two sides for the pair to park on, best first: (blocked cells, facing, sign). Best:
@@ -140,16 +177,15 @@ class JointCarry(CarryBehaviour):
         middle = np.mean([c.io.base_pose()[:2] for c in self.carriers], axis=0)
         others = [p for p in self.context.candidates(self.category, middle, heavy=self.prop.heavy)
                   if p.name != self.prop.name]
-        for prop in [self.prop, *others]:
-            for _, _, sign in self._sides(prop):
-                if (prop.name, sign) in self._tried:
-                    continue
-                which = "the other side of" if prop is self.prop else "the next-nearest"
-                self._park_at(prop, sign)
-                self._go("go_to", now, f"re-park after {why}: {which} {prop.name}, "
-                         + ", ".join(f"{c.name} at handle_{c.handle}" for c in self.carriers))
-                return True
-        return False
+        candidates = [self.prop, *others]
+        if not any((p.name, sign) not in self._tried for p in candidates for _, _, sign in self._sides(p)):
+            return False
+        prop, sign, skipped = self._choose_park(candidates)
+        which = "the other side of" if prop is self.prop else "the next-nearest"
+        self._park_at(prop, sign)
+        self._go("go_to", now, f"re-park after {why}: {which} {prop.name}{skipped}, "
+                 + ", ".join(f"{c.name} at handle_{c.handle}" for c in self.carriers))
+        return True
 
     def _footprint(self) -> float:
         assert self.prop is not None
@@ -386,23 +422,28 @@ class JointCarry(CarryBehaviour):
                                        lookahead_m=params.pair_lookahead_m,
                                        max_turn_rad_s=params.pair_turn_rad_s)
 
-    def _lattice_path(self, drop):
+    def _lattice_path(self, drop, prop=None, frame=None, handles=None):
         """The pair's path on the lattice (poses of its centre) until the prop lies on `drop` (x, y) [m],
-        or None."""
-        assert self.prop is not None
+        or None. By default from where the pair stands with its prop; or with `prop` from `frame` (as
+        `_pair_frame`'s, e.g. the poses it would park at), the carriers holding `handles`."""
+        prop = prop if prop is not None else self.prop
+        assert prop is not None
         params = self.params
         # props grown by what the pair strays from its path in a turn, not only the planner's margin
-        rects, _ = self.context.obstacles((self.prop.name,), tuple(self.context.robots),
+        rects, _ = self.context.obstacles((prop.name,), tuple(self.context.robots),
                                           grow=params.pair_lattice_clearance_m)
         discs = keep_out_discs(self.context, self.robots[0], exclude=self.robots)
-        frame = self._pair_frame()
+        frame = frame if frame is not None else self._pair_frame()
         centre, heading, _, _ = frame
-        parts = self._footprint_parts(frame)
+        parts = self._footprint_parts(frame, prop, handles)
         carried = parts[-1]  # the prop, in the pair's frame
         planner = LatticePlanner(self.context.planner, LatticeCosts(
             turn=params.pair_lattice_turn_cost, max_expansions=params.pair_lattice_expansions))
+        # near its start the pair may graze the margin (it parked within it), not the props themselves
+        bare, _ = self.context.obstacles((prop.name,), tuple(self.context.robots), grow=0.0)
         return planner.plan(rects, discs, parts, (float(centre[0]), float(centre[1]), heading), drop,
-                            (carried.x, carried.y), params.pair_goal_tolerance_m)
+                            (carried.x, carried.y), params.pair_goal_tolerance_m,
+                            escape_m=params.lattice_escape_m, near_start_rects=bare)
 
     def _no_way_out(self) -> str:
         """Why the parked pair could not carry its prop to the zone from here ("" if it can): checked
@@ -413,12 +454,15 @@ class JointCarry(CarryBehaviour):
             return f"no way out with {self.prop.name} from this side"
         return ""
 
-    def _footprint_parts(self, frame) -> list[Rect]:
-        """The pair's shape as rectangles in its frame (`frame`, the pair's `_pair_frame` now: origin its
+    def _footprint_parts(self, frame, prop=None, handles=None) -> list[Rect]:
+        """The pair's shape as rectangles in its frame (`frame`, as `_pair_frame`'s: origin its
         centre, x along its heading):
         both bases, both arms (base centre to its handle, a bar of the arm's width: where the arm is while
-        carrying, and will be once it grasps) and the prop."""
-        assert self.prop is not None
+        carrying, and will be once it grasps) and the prop (default: its own, each carrier at its handle;
+        or `prop`, the carriers at `handles`)."""
+        prop = prop if prop is not None else self.prop
+        assert prop is not None
+        handles = handles if handles is not None else tuple(c.handle for c in self.carriers)
         origin, heading, _, poses = frame
         c, s = math.cos(heading), math.sin(heading)
 
@@ -427,17 +471,17 @@ class JointCarry(CarryBehaviour):
             return c * dx + s * dy, -s * dx + c * dy
 
         parts = []
-        for carrier, pose in zip(self.carriers, poses, strict=True):
+        for carrier, handle, pose in zip(self.carriers, handles, poses, strict=True):
             half_length, half_width = carrier.io.footprint_half_m
             parts.append(Rect(*local(pose[0], pose[1]), float(pose[2]) - heading, half_length, half_width))
-            grip = self.prop.handle_matrix(carrier.handle)[:2, 3]
+            grip = prop.handle_matrix(handle)[:2, 3]
             base = np.array(pose[:2])
             arm = float(np.hypot(*(grip - base)))
             middle = 0.5 * (grip + base)
             parts.append(Rect(*local(*middle), math.atan2(*(grip - base)[::-1]) - heading,
                               0.5 * arm, self.params.arm_half_width_m))
-        prop = self.prop.rect()
-        parts.append(Rect(*local(prop.x, prop.y), prop.yaw - heading, prop.half_x, prop.half_y))
+        rect = prop.rect()
+        parts.append(Rect(*local(rect.x, rect.y), rect.yaw - heading, rect.half_x, rect.half_y))
         return parts
 
     def _return(self, now: float) -> None:

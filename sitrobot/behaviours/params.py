@@ -61,6 +61,7 @@ class BehaviourParams:
     # a pair that cannot park (or reach) tries the other side, then the next-nearest heavy prop: every
     # side of up to 6 props (the most of a kind a trial spawns) before it gives up
     pair_repark_attempts: int = 11
+    pair_park_checks: int = 6  # places (prop, side) a pair checks it can park at and leave, before it drives
     park_failed_plans: int = 4  # a park leg whose planner found no way this often cannot park ...
     park_path_s: float = 30.0  # ... nor one still short of its approach after this long ...
     park_approach_stall_s: float = 6.0  # ... nor one whose straight approach gains nothing this long
@@ -117,6 +118,12 @@ class BehaviourParams:
     pair_lattice_lookahead_m: float = 0.4  # pursuit distance along a lattice path's straight runs [m]
     pair_lattice_expansions: int = 40000  # a lattice search gives up after this many states
     pair_lattice_clearance_m: float = 0.1  # props grown by this for the lattice (the pair strays ~0.1 m)
+    lattice_escape_m: float = 0.5  # within this of its start a lattice path may graze that margin [m]
+    carry_lattice_replan_s: float = 6.0  # a lone carrier on a lattice path plans again this often [s] ...
+    carry_off_path_m: float = 0.2  # ... or once this far off it [m]
+    carry_lattice_lookahead_m: float = 0.3  # pursuit distance along its lattice path's straight runs [m]
+    carry_lattice_clearance_m: float = 0.08  # props grown by this for a lone carrier's lattice [m]
+    carry_lattice_turn_cost: float = 2.0  # a lone robot turns fast (2 rad/s): a turn costs 0.2 m
     pair_lattice_turn_cost: float = 5.0  # a turn in place (~25 deg, ~1.5 s) costs as much as 0.5 m of travel
     pair_goal_tolerance_m: float = 0.2  # the prop's centre this near the drop point ends a pair's path [m]
     arm_half_width_m: float = 0.06  # [m] an arm's half width from above (links 0.06-0.07 m, palm 0.12 m)

@@ -77,8 +77,15 @@ def run_in_processes(trial_fn: TrialFunction, todo: list[Trial], workers: int) -
             isolated = bool(alone)
             batch = [alone.popleft()] if isolated else [waiting.popleft()
                                                         for _ in range(min(workers, len(waiting)))]
-            in_flight.update({executor.submit(execute, trial_fn, trial): trial for trial in batch})
+            try:
+                in_flight.update({executor.submit(execute, trial_fn, trial): trial for trial in batch})
+            except BrokenProcessPool:  # a worker died with no trial of ours in it: take fresh workers
+                (alone if isolated else waiting).extendleft(reversed(batch))
+                executor.shutdown(wait=True)
+                executor = None
+                continue
             lost: list[tuple[Trial, BaseException]] = []
+            broken = False  # the pool refused a trial: a worker died, its trials report it
             while in_flight:
                 done, _ = wait(list(in_flight), return_when=FIRST_COMPLETED)
                 for future in done:
@@ -90,10 +97,13 @@ def run_in_processes(trial_fn: TrialFunction, todo: list[Trial], workers: int) -
                         continue
                     yield record
                     # keep `workers` trials in flight, unless a crash is being traced or one was seen
-                    if not isolated and not lost and waiting:
-                        nxt = waiting.popleft()
-                        in_flight[executor.submit(execute, trial_fn, nxt)] = nxt
-            if not lost:
+                    if not isolated and not lost and not broken and waiting:
+                        try:
+                            in_flight[executor.submit(execute, trial_fn, waiting[0])] = waiting[0]
+                            waiting.popleft()
+                        except BrokenProcessPool:
+                            broken = True  # a worker died since this trial finished
+            if not lost and not broken:
                 continue
             executor.shutdown(wait=True)  # broken: its workers are gone or going
             executor = None  # a broken pool takes no more work: the next trials get fresh workers

@@ -57,20 +57,22 @@ class LatticePlanner:
 
     def plan(self, rects: Sequence[Rect], discs: Sequence[Disc], parts: Sequence[Rect],
              start: Sequence[float], goal: Sequence[float], carried: Sequence[float],
-             tolerance_m: float, escape_m: float = 0.15) -> list[tuple[float, float, float]] | None:
+             tolerance_m: float, escape_m: float = 0.15, near_start_rects: Sequence[Rect] | None = None,
+             ) -> list[tuple[float, float, float]] | None:
         """Poses (x, y, heading) from `start` until the footprint's point `carried` (x, y in its own
         frame [m], e.g. the prop's centre) lies within `tolerance_m` of `goal` (x, y) [m]; or None.
 
         parts: the footprint, rectangles in its own frame (as for `GridPlanner.footprint_occupancy`).
-        escape_m: states within this distance of the start may touch what the footprint touches now
-            (it is pressed against something and must be able to move away).
+        escape_m: states within this distance of the start are checked against `near_start_rects`
+            (default `rects`; e.g. the props bare where `rects` are grown by a margin) and `discs`, and
+            may touch what the footprint touches at the start or on its way onto the lattice's first
+            state (it is pressed against something and must be able to move away).
         The path begins with the start's cell at its nearest lattice heading, and each next pose is one
         move on: a turn in place (same x, y) or a step along the heading (forward or back)."""
         grid = self.grid
         nx, ny = grid.nx, grid.ny
-        layers = [grid.footprint_occupancy(rects, discs, parts, a).ravel().tolist() for a in HEADINGS]
-        halfway = [grid.footprint_occupancy(rects, discs, parts, HEADINGS[k] + 0.5 * _turn(k)).ravel()
-                   .tolist() for k in range(K)]  # the turn from heading k to k + 1, half done
+        layers, escape = self._layers(rects, discs, parts, start,
+                                      rects if near_start_rects is None else near_start_rects, escape_m)
         si, sj = grid.cell(start)
         sk = nearest_heading(float(start[2]))
         reach = escape_m / grid.resolution
@@ -127,14 +129,16 @@ class LatticePlanner:
                     continue
                 # the move's end and its middle (a two-cell step passes a cell between)
                 ma, mb = i + sign * int(round(0.5 * di)), j + sign * int(round(0.5 * dj))
-                if ((layers[k][a * ny + b] and not near_start(a, b))
-                        or (layers[k][ma * ny + mb] and not near_start(ma, mb))):
+                end, middle = a * ny + b, ma * ny + mb
+                if ((escape if near_start(a, b) else layers)[k][end]
+                        or (escape if near_start(ma, mb) else layers)[k][middle]):
                     continue
                 moves.append((k * n + a * ny + b, factor * lengths[k]))
             for turn in (1, -1):
                 k2 = (k + turn) % K
-                mid = halfway[k] if turn == 1 else halfway[k2]
-                if (layers[k2][cell] or mid[cell]) and not near_start(i, j):
+                half = K + (k if turn == 1 else k2)  # the layer of the turn's halfway heading
+                checked = escape if near_start(i, j) else layers
+                if checked[k2][cell] or checked[half][cell]:
                     continue
                 moves.append((k2 * n + cell, self.costs.turn))
             for s2, step in moves:
@@ -145,6 +149,37 @@ class LatticePlanner:
                     c2 = s2 % n
                     push(frontier, (new + h(*divmod(c2, ny)), new, s2))
         return None
+
+    def _layers(self, rects: Sequence[Rect], discs: Sequence[Disc], parts: Sequence[Rect],
+                start: Sequence[float], near_rects: Sequence[Rect], escape_m: float,
+                ) -> tuple[list[list[bool]], list[list[bool]]]:
+        """Occupancy per lattice heading, then per turn's halfway heading (from heading k to k + 1), as
+        flat lists: what blocks the footprint (`rects`, `discs`, the bounds), and what blocks it near the
+        start (`near_rects` and `discs`, but what it touches at the start pose or on its way onto the
+        lattice; the bounds unless it crosses them there)."""
+        grid = self.grid
+        # the start, and the way from it onto the lattice: its cell's centre at the nearest heading
+        # (the snap moves a 2 m wide footprint's ends by up to 0.2 m)
+        x, y, yaw = (float(v) for v in start)
+        cx, cy = grid.centre(grid.cell((x, y)))
+        turn = math.remainder(HEADINGS[nearest_heading(yaw)] - yaw, math.tau)
+        fractions = np.linspace(0.0, 1.0, 5)
+        pose = np.stack([x + fractions * (cx - x), y + fractions * (cy - y), yaw + fractions * turn], axis=1)
+
+        def touched(r: Sequence[Rect], d: Sequence[Disc]) -> bool:
+            return bool(grid.footprint_hits(r, d, parts, pose, bounds=False).any())
+
+        # near the start only what lies within the footprint's reach of it matters
+        reach = max(math.hypot(abs(p.x) + p.half_x, abs(p.y) + p.half_y) for p in parts) + escape_m
+        near = ([r for r in near_rects if math.hypot(r.x - x, r.y - y) < reach + math.hypot(r.half_x, r.half_y)
+                 and not touched([r], [])],
+                [d for d in discs if math.hypot(d.x - x, d.y - y) < reach + d.radius and not touched([], [d])])
+        off_bounds_at_start = bool(grid.footprint_hits([], [], parts, pose).any())
+        angles = list(HEADINGS) + [HEADINGS[k] + 0.5 * _turn(k) for k in range(K)]
+        layers = [grid.footprint_occupancy(rects, discs, parts, a).ravel().tolist() for a in angles]
+        escape = [grid.footprint_occupancy(*near, parts, a, bounds=not off_bounds_at_start).ravel().tolist()
+                  for a in angles]
+        return layers, escape
 
     def _poses(self, s: int, parent: dict[int, int], n: int, ny: int) -> list[tuple[float, float, float]]:
         states = [s]

@@ -15,8 +15,9 @@ import numpy as np
 
 from sitrobot.adapters.prop_io import PropIO
 from sitrobot.skills import traffic
+from sitrobot.skills.lattice import LatticeCosts, LatticeFollower, LatticePlanner
 from sitrobot.skills.navigation import NavParams, Obstacle, PathFollower, PointFollower, UnicycleController
-from sitrobot.skills.planner import Disc
+from sitrobot.skills.planner import Disc, Rect
 from sitrobot.tasks.cleanup_rescue.domain import CONTROL_TIMESTEP_S
 
 if TYPE_CHECKING:
@@ -93,6 +94,19 @@ class NavLeg:
         """The point brought to the goal: the base (a CarryLeg: the carried prop)."""
         return np.asarray(pose[:2], dtype=float)
 
+    def _left_m(self, pose, distance: float) -> float:
+        """What is left to drive [m], the measure of progress: the point's `distance` to the goal."""
+        return distance
+
+    def _replan_due(self, now: float, pose) -> bool:
+        return now - self.planned_at > self.context.params.replan_s
+
+    def _has_plan(self) -> bool:
+        return self.follower is not None
+
+    def _forget_plan(self) -> None:
+        self.follower = None
+
     def _plan(self, now: float, pose) -> None:
         path = self._plan_path(pose[:2])
         if path is None:
@@ -137,26 +151,27 @@ class NavLeg:
         if distance < tolerance_m:
             io.stop()
             return True
-        if distance < self.progress[0] - params.progress_m:
-            self.progress = (distance, now)
+        distance_left = self._left_m(pose, distance)
+        if distance_left < self.progress[0] - params.progress_m:
+            self.progress = (distance_left, now)
         if now < self.backing_until:
             if not self.rear_blocked(pose):
                 io.drive(-params.back_off_speed_m_s, 0.0, dt, self.accel)
                 return False
             self.backing_until = now  # something behind: stop backing (it would be pushed) and replan
-            self.progress = (distance, now)
+            self.progress = (distance_left, now)
         if now - self.progress[1] > params.stall_s:
             ranked = list(self.context.robots)
             self.backing_until = now + traffic.back_off_s(self.robot, ranked, self.rules)
-            self.progress = (distance, self.backing_until)
-            self.follower = None
+            self.progress = (distance_left, self.backing_until)
+            self._forget_plan()
             self.back_offs += 1
             if not self.rear_blocked(pose):
                 io.drive(-params.back_off_speed_m_s, 0.0, dt, self.accel)
                 return False
             self.backing_until = now
-            self.progress = (distance, now)
-        if self.follower is None or now - self.planned_at > params.replan_s:
+            self.progress = (distance_left, now)
+        if not self._has_plan() or self._replan_due(now, pose):
             self._plan(now, pose)
         v, omega = self._obey_traffic(pose, *self._follow(pose, point))
         io.drive(v, omega, dt, self.accel)
@@ -206,28 +221,90 @@ class NavLeg:
 
 
 class CarryLeg(NavLeg):
-    """A drive that brings a carried prop's centre to a goal: the path is planned for the prop (grown by
-    its half-width) and followed by off-axle point control, so the prop, which rides ahead of the base,
-    is what keeps clear of the other props."""
+    """A drive that brings a carried prop's centre to a goal. It plans on the (x, y, heading) lattice by
+    the robot's true shape with the prop (`sitrobot.skills.lattice`: base, arm and prop, which rides
+    ahead of the base and swings wide in a turn) and follows that path; where the lattice finds none, it
+    plans the prop's centre on the grid (grown by `radius_m`) and follows it by off-axle point control."""
 
     def __init__(self, context: BehaviourContext, robot: str, prop: PropIO, goal, radius_m: float,
                  speed_m_s: float, turn_rad_s: float, accel: tuple[float, float]):
         super().__init__(context, robot, goal, radius_m, (prop.name,), speed_m_s, turn_rad_s, accel)
         self.prop = prop
+        self.lattice: LatticeFollower | None = None
 
     def _point(self, pose) -> np.ndarray:
         return self.prop.position()[:2]
 
+    def _left_m(self, pose, distance: float) -> float:
+        # a lattice path may lead away from the goal to get round a prop: progress is along the path
+        return distance if self.lattice is None else self.lattice.remaining_m(pose)
+
+    def _has_plan(self) -> bool:
+        return self.follower is not None or self.lattice is not None
+
+    def _forget_plan(self) -> None:
+        self.follower = self.lattice = None
+
+    def _replan_due(self, now: float, pose) -> bool:
+        params = self.context.params
+        if self.lattice is None:
+            return super()._replan_due(now, pose)
+        return (now - self.planned_at > params.carry_lattice_replan_s or self.lattice.done
+                or self.lattice.off_path_m(pose) > params.carry_off_path_m)
+
     def _plan(self, now: float, pose) -> None:
-        path = self._plan_path(self._point(pose))
-        if path is None:
-            self.failed_plans += 1
-            path = [tuple(self.goal)]
-        self.follower = PointFollower(path, self.speed_m_s, lookahead_m=self.context.params.carry_lookahead_m,
-                                      max_turn_rad_s=self.controller.params.max_turn_rad_s)
         self.planned_at = now
+        path = self._lattice_path(pose)
+        if path is not None and len(path) > 1:
+            self.lattice = LatticeFollower(path, self.speed_m_s,
+                                           lookahead_m=self.context.params.carry_lattice_lookahead_m,
+                                           max_turn_rad_s=self.controller.params.max_turn_rad_s)
+            self.follower = None
+            self.progress = (math.inf, now)  # progress is measured along the new path
+            return
+        self.lattice = None
+        disc_path = self._plan_path(self._point(pose))
+        if disc_path is None:
+            self.failed_plans += 1
+            disc_path = [tuple(self.goal)]
+        self.follower = PointFollower(disc_path, self.speed_m_s,
+                                      lookahead_m=self.context.params.carry_lookahead_m,
+                                      max_turn_rad_s=self.controller.params.max_turn_rad_s)
+
+    def _lattice_path(self, pose):
+        """The robot's path on the lattice (poses of its base) until the prop lies on the goal, or None."""
+        params = self.context.params
+        io = self.context.robots[self.robot]
+        rects, _ = self.context.obstacles(self.exclude_props, tuple(self.context.robots),
+                                          grow=params.carry_lattice_clearance_m)
+        discs = keep_out_discs(self.context, self.robot)
+        x, y, yaw = (float(v) for v in pose)
+        c, s = math.cos(yaw), math.sin(yaw)
+
+        def local(px: float, py: float) -> tuple[float, float]:
+            return c * (px - x) + s * (py - y), -s * (px - x) + c * (py - y)
+
+        half_length, half_width = io.footprint_half_m
+        grip = io.site_matrix()[:2, 3]
+        arm = float(np.hypot(grip[0] - x, grip[1] - y))
+        prop = self.prop.rect()
+        parts = [Rect(0.0, 0.0, 0.0, half_length, half_width),
+                 Rect(*local(0.5 * (grip[0] + x), 0.5 * (grip[1] + y)),
+                      math.atan2(grip[1] - y, grip[0] - x) - yaw, 0.5 * arm, params.arm_half_width_m),
+                 Rect(*local(prop.x, prop.y), prop.yaw - yaw, prop.half_x, prop.half_y)]
+        carried = parts[-1]
+        planner = LatticePlanner(self.context.planner, LatticeCosts(
+            turn=params.carry_lattice_turn_cost, max_expansions=params.pair_lattice_expansions))
+        goal = (float(self.goal[0]), float(self.goal[1]))
+        # near its start the robot may graze the margin (it parked within it), not the props themselves
+        bare, _ = self.context.obstacles(self.exclude_props, tuple(self.context.robots), grow=0.0)
+        return planner.plan(rects, discs, parts, (x, y, yaw), goal, (carried.x, carried.y),
+                            params.pair_goal_tolerance_m, escape_m=params.lattice_escape_m,
+                            near_start_rects=bare)
 
     def _follow(self, pose, point) -> tuple[float, float]:
+        if self.lattice is not None:
+            return self.lattice.step(pose)
         ahead = (point[0] - pose[0]) * math.cos(pose[2]) + (point[1] - pose[1]) * math.sin(pose[2])
         offset = max(self.context.params.carry_min_offset_m, ahead)
         assert isinstance(self.follower, PointFollower)  # planned before the first follow

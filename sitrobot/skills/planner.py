@@ -90,9 +90,9 @@ class GridPlanner:
         return occupied
 
     def footprint_occupancy(self, rects: Sequence[Rect], discs: Sequence[Disc], parts: Sequence[Rect],
-                            heading: float) -> np.ndarray:
+                            heading: float, bounds: bool = True) -> np.ndarray:
         """Boolean grid: True where a rigid footprint placed with its origin on the cell centre and its x
-        axis at `heading` [rad] would overlap an obstacle or cross the bounds.
+        axis at `heading` [rad] would overlap an obstacle or (with `bounds`) cross the bounds.
 
         parts: the footprint as rectangles in its own frame (x forward, y left, origin at the planned
         point) [m]; e.g. a pair of robots and the prop between them. Unlike `occupancy`'s disc, which
@@ -101,7 +101,8 @@ class GridPlanner:
         ch, sh = math.cos(heading), math.sin(heading)
         for part in parts:
             ox, oy = ch * part.x - sh * part.y, sh * part.x + ch * part.y  # the part's centre off the cell
-            occupied |= self._off_bounds(self._cx + ox, self._cy + oy, heading + part.yaw, part)
+            if bounds:
+                occupied |= self._off_bounds(self._cx + ox, self._cy + oy, heading + part.yaw, part)
             part_radius = math.hypot(part.half_x, part.half_y)
             for r in rects:
                 window = self._window(r.x - ox, r.y - oy, math.hypot(r.half_x, r.half_y) + part_radius)
@@ -116,9 +117,10 @@ class GridPlanner:
         return occupied
 
     def footprint_hits(self, rects: Sequence[Rect], discs: Sequence[Disc], parts: Sequence[Rect],
-                       poses: np.ndarray) -> np.ndarray:
+                       poses: np.ndarray, bounds: bool = True) -> np.ndarray:
         """For each pose (x [m], y [m], heading [rad]) of `poses` (shape (n, 3)), whether the footprint
-        `parts` (as for `footprint_occupancy`) placed there overlaps an obstacle or crosses the bounds."""
+        `parts` (as for `footprint_occupancy`) placed there overlaps an obstacle or (with `bounds`)
+        crosses the bounds."""
         poses = np.asarray(poses, dtype=float).reshape(-1, 3)
         x, y, heading = poses[:, 0], poses[:, 1], poses[:, 2]
         ch, sh = np.cos(heading), np.sin(heading)
@@ -126,7 +128,8 @@ class GridPlanner:
         for part in parts:
             px, py = x + ch * part.x - sh * part.y, y + sh * part.x + ch * part.y
             a = heading + part.yaw
-            hits |= self._off_bounds(px, py, a, part)
+            if bounds:
+                hits |= self._off_bounds(px, py, a, part)
             for r in rects:
                 hits |= _rects_overlap(px, py, a, part, r)
             for d in discs:

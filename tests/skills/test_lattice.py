@@ -32,16 +32,22 @@ def one_move_apart(a, b) -> bool:
     return math.isclose(abs(along), float(np.hypot(*step)), abs_tol=1e-6)  # straight along the heading
 
 
-def free_along(rects, parts, path, start_escape=0.15) -> bool:
+def free_along(rects, parts, path, start, start_escape=0.15) -> bool:
     """Every pose of `path`, and each turn in place at half its angle (what the planner checks: its
-    states, and a turn's sweep at the halfway heading), is free, but within `start_escape` of the start."""
+    states, and a turn's sweep at the halfway heading), is free; within `start_escape` of the start it
+    may touch only what the footprint touches at `start` or on its way to the path's first pose."""
     samples = list(path)
     for a, b in zip(path, path[1:], strict=False):
         if math.isclose(a[0], b[0]) and math.isclose(a[1], b[1]):
             samples.append((a[0], a[1], a[2] + 0.5 * math.remainder(b[2] - a[2], math.tau)))
     samples = np.array(samples)
     far = np.hypot(samples[:, 0] - path[0][0], samples[:, 1] - path[0][1]) > start_escape
-    return not GRID.footprint_hits(rects, [], parts, samples[far]).any()
+    turn = math.remainder(path[0][2] - start[2], math.tau)
+    at_start = np.array([(start[0] + f * (path[0][0] - start[0]), start[1] + f * (path[0][1] - start[1]),
+                          start[2] + f * turn) for f in np.linspace(0.0, 1.0, 5)])
+    untouched = [r for r in rects if not GRID.footprint_hits([r], [], parts, at_start, bounds=False).any()]
+    return not (GRID.footprint_hits(rects, [], parts, samples[far]).any()
+                or GRID.footprint_hits(untouched, [], parts, samples[~far]).any())
 
 
 def test_a_long_footprint_turns_to_pass_a_gap_no_disc_corridor_passes():
@@ -53,10 +59,22 @@ def test_a_long_footprint_turns_to_pass_a_gap_no_disc_corridor_passes():
                                      tolerance_m=0.15)
     assert path is not None
     assert all(one_move_apart(a, b) for a, b in zip(path, path[1:], strict=False))
-    assert free_along(rects, LONG, path)
+    assert free_along(rects, LONG, path, (-2.0, 0.0, math.pi / 2))
     assert math.hypot(path[-1][0] - 2.0, path[-1][1]) <= 0.15
     crossing = [p for p in path if abs(p[0]) < 0.15]
     assert crossing and all(abs(math.sin(p[2])) < 0.5 for p in crossing)  # end first through the gap
+
+
+def test_near_its_start_a_footprint_may_touch_only_what_it_touches_there():
+    # a robot carrying a prop ahead, its back against a wall: it may leave the wall, but a turn in place
+    # (the shortest way to a goal on its left) would swing the prop through the box beside it
+    parts = [Rect(0.0, 0.0, 0.0, 0.25, 0.25), Rect(0.7, 0.0, 0.0, 0.2, 0.3)]
+    wall, box = Rect(-0.3, 0.0, 0.0, 0.1, 1.0), Rect(0.0, 0.8, 0.0, 0.2, 0.2)
+    start = (0.0, 0.0, 0.0)
+    assert GRID.footprint_hits([wall], [], parts, np.array([start]))[0]
+    path = LatticePlanner(GRID).plan([wall, box], [], parts, start, (0.0, 1.7), (0.7, 0.0), tolerance_m=0.15)
+    assert path is not None
+    assert free_along([wall, box], parts, path, start)
 
 
 def test_no_path_where_the_gap_is_narrower_than_the_footprint():
@@ -77,7 +95,7 @@ def test_paths_are_single_free_moves_that_bring_the_carried_point_to_the_goal(pr
     if path is None:
         return
     assert all(one_move_apart(a, b) for a, b in zip(path, path[1:], strict=False))
-    assert free_along(rects, parts, path)
+    assert free_along(rects, parts, path, start)
     x, y, h = path[-1]
     assert math.hypot(x + carried * math.cos(h) - goal[0], y + carried * math.sin(h) - goal[1]) <= 0.2
 
