@@ -50,6 +50,7 @@ class JointCarry(CarryBehaviour):
         self._held_s = 0.0  # [s] when both grippers last touched their handles in transport
         self._follower: PointFollower | None = None  # the disc plan's, where the lattice found none
         self._lattice: LatticeFollower | None = None
+        self._lattice_planner: LatticePlanner | None = None
         self._planned_s = -math.inf
         self._drop = np.zeros(2)
         self._progress = (math.inf, 0.0, 0.0)  # (best distance, time it was reached, pair heading then)
@@ -437,8 +438,10 @@ class JointCarry(CarryBehaviour):
         centre, heading, _, _ = frame
         parts = self._footprint_parts(frame, prop, handles)
         carried = parts[-1]  # the prop, in the pair's frame
-        planner = LatticePlanner(self.context.planner, LatticeCosts(
-            turn=params.pair_lattice_turn_cost, max_expansions=params.pair_lattice_expansions))
+        if self._lattice_planner is None:  # one planner: it keeps the props' occupancy between plans
+            self._lattice_planner = LatticePlanner(self.context.planner, LatticeCosts(
+                turn=params.pair_lattice_turn_cost, max_expansions=params.pair_lattice_expansions))
+        planner = self._lattice_planner
         # near its start the pair may graze the margin (it parked within it), not the props themselves
         bare, _ = self.context.obstacles((prop.name,), tuple(self.context.robots), grow=0.0)
         return planner.plan(rects, discs, parts, (float(centre[0]), float(centre[1]), heading), drop,

@@ -124,6 +124,9 @@ class BehaviourParams:
     carry_lattice_lookahead_m: float = 0.3  # pursuit distance along its lattice path's straight runs [m]
     carry_lattice_clearance_m: float = 0.08  # props grown by this for a lone carrier's lattice [m]
     carry_lattice_turn_cost: float = 2.0  # a lone robot turns fast (2 rad/s): a turn costs 0.2 m
+    # ... and turns in place at every corner of its path: its prop rides 0.7-1.2 m ahead, so a heading
+    # blended 20 deg off the path swings the prop's far end 0.3 m wide of what the lattice checked
+    carry_lattice_blend_rad: float = 0.0
     pair_lattice_turn_cost: float = 5.0  # a turn in place (~25 deg, ~1.5 s) costs as much as 0.5 m of travel
     pair_goal_tolerance_m: float = 0.2  # the prop's centre this near the drop point ends a pair's path [m]
     arm_half_width_m: float = 0.06  # [m] an arm's half width from above (links 0.06-0.07 m, palm 0.12 m)

@@ -54,6 +54,9 @@ class LatticePlanner:
     def __init__(self, planner: GridPlanner, costs: LatticeCosts = LatticeCosts()):
         self.grid = planner
         self.costs = costs
+        # the props' occupancy per angle of the last plan, kept while the props and the footprint stay
+        # put (a carrier replans every few seconds through the same props with the same prop in hand)
+        self._kept: tuple[tuple[Rect, ...], tuple[Rect, ...], np.ndarray, list[list[bool]]] | None = None
 
     def plan(self, rects: Sequence[Rect], discs: Sequence[Disc], parts: Sequence[Rect],
              start: Sequence[float], goal: Sequence[float], carried: Sequence[float],
@@ -176,10 +179,41 @@ class LatticePlanner:
                 [d for d in discs if math.hypot(d.x - x, d.y - y) < reach + d.radius and not touched([], [d])])
         off_bounds_at_start = bool(grid.footprint_hits([], [], parts, pose).any())
         angles = list(HEADINGS) + [HEADINGS[k] + 0.5 * _turn(k) for k in range(K)]
-        layers = [grid.footprint_occupancy(rects, discs, parts, a).ravel().tolist() for a in angles]
-        escape = [grid.footprint_occupancy(*near, parts, a, bounds=not off_bounds_at_start).ravel().tolist()
-                  for a in angles]
+        props, props_lists = self._props_layers(rects, parts, angles)
+        if discs:
+            robots = np.stack([grid.footprint_occupancy([], discs, parts, a, bounds=False).ravel() for a in angles])
+            layers = (props | robots).tolist()
+        else:
+            layers = props_lists
+        # near the start, the few cells within `escape_m` at every angle at once (not the whole grid)
+        si, sj = grid.cell((x, y))
+        span = int(math.ceil(escape_m / grid.resolution))
+        cells = [(i, j) for i in range(max(si - span, 0), min(si + span + 1, grid.nx))
+                 for j in range(max(sj - span, 0), min(sj + span + 1, grid.ny))
+                 if math.hypot(i - si, j - sj) <= escape_m / grid.resolution]
+        centres = np.array([grid.centre(c) for c in cells])
+        poses = np.array([(cx_, cy_, a) for a in angles for cx_, cy_ in centres])
+        hits = grid.footprint_hits(*near, parts, poses, bounds=not off_bounds_at_start).reshape(len(angles), -1)
+        flat = [i * grid.ny + j for i, j in cells]
+        escape = []
+        for row in hits:
+            layer = [True] * (grid.nx * grid.ny)  # only the cells near the start are read
+            for index, hit in zip(flat, row.tolist(), strict=True):
+                layer[index] = hit
+            escape.append(layer)
         return layers, escape
+
+    def _props_layers(self, rects: Sequence[Rect], parts: Sequence[Rect], angles: list[float],
+                      ) -> tuple[np.ndarray, list[list[bool]]]:
+        """(angles, cells) occupancy of the footprint `parts` among `rects` and the bounds, as an array
+        and as lists (the search reads lists): the last one again where every rectangle of both lies
+        within `KEEP_M` and `KEEP_RAD` of the last's."""
+        kept = self._kept
+        if kept is not None and _alike(kept[0], rects) and _alike(kept[1], parts):
+            return kept[2], kept[3]
+        layers = np.stack([self.grid.footprint_occupancy(rects, [], parts, a).ravel() for a in angles])
+        self._kept = (tuple(rects), tuple(parts), layers, layers.tolist())
+        return layers, self._kept[3]
 
     def _poses(self, s: int, parent: dict[int, int], n: int, ny: int) -> list[tuple[float, float, float]]:
         states = [s]
@@ -191,6 +225,22 @@ class LatticePlanner:
             x, y = self.grid.centre(divmod(cell, ny))
             poses.append((x, y, HEADINGS[k]))
         return poses
+
+
+# Rectangles that moved or changed size less than KEEP_M [m] and turned less than KEEP_RAD [rad] keep
+# the occupancy computed for them: a carrier's formation and grip shift by 2-20 mm between plans, a fifth of the
+# clearance the props are grown by; the kept occupancy is the first one's, so the error never adds up.
+KEEP_M = 0.02
+KEEP_RAD = 0.02
+
+
+def _alike(a: Sequence[Rect], b: Sequence[Rect]) -> bool:
+    """Whether two lists of rectangles are the same but for moves and size changes within `KEEP_M` and
+    turns within `KEEP_RAD`."""
+    return len(a) == len(b) and all(
+        abs(p.x - q.x) < KEEP_M and abs(p.y - q.y) < KEEP_M and abs(math.remainder(p.yaw - q.yaw, math.tau)) < KEEP_RAD
+        and abs(p.half_x - q.half_x) < KEEP_M and abs(p.half_y - q.half_y) < KEEP_M
+        for p, q in zip(a, b, strict=True))
 
 
 def _turn(k: int) -> float:

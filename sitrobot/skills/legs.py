@@ -231,6 +231,7 @@ class CarryLeg(NavLeg):
         super().__init__(context, robot, goal, radius_m, (prop.name,), speed_m_s, turn_rad_s, accel)
         self.prop = prop
         self.lattice: LatticeFollower | None = None
+        self.lattice_planner: LatticePlanner | None = None
 
     def _point(self, pose) -> np.ndarray:
         return self.prop.position()[:2]
@@ -258,7 +259,8 @@ class CarryLeg(NavLeg):
         if path is not None and len(path) > 1:
             self.lattice = LatticeFollower(path, self.speed_m_s,
                                            lookahead_m=self.context.params.carry_lattice_lookahead_m,
-                                           max_turn_rad_s=self.controller.params.max_turn_rad_s)
+                                           max_turn_rad_s=self.controller.params.max_turn_rad_s,
+                                           blend_rad=self.context.params.carry_lattice_blend_rad)
             self.follower = None
             self.progress = (math.inf, now)  # progress is measured along the new path
             return
@@ -293,8 +295,10 @@ class CarryLeg(NavLeg):
                       math.atan2(grip[1] - y, grip[0] - x) - yaw, 0.5 * arm, params.arm_half_width_m),
                  Rect(*local(prop.x, prop.y), prop.yaw - yaw, prop.half_x, prop.half_y)]
         carried = parts[-1]
-        planner = LatticePlanner(self.context.planner, LatticeCosts(
-            turn=params.carry_lattice_turn_cost, max_expansions=params.pair_lattice_expansions))
+        if self.lattice_planner is None:  # one planner: it keeps the props' occupancy between plans
+            self.lattice_planner = LatticePlanner(self.context.planner, LatticeCosts(
+                turn=params.carry_lattice_turn_cost, max_expansions=params.pair_lattice_expansions))
+        planner = self.lattice_planner
         goal = (float(self.goal[0]), float(self.goal[1]))
         # near its start the robot may graze the margin (it parked within it), not the props themselves
         bare, _ = self.context.obstacles(self.exclude_props, tuple(self.context.robots), grow=0.0)
