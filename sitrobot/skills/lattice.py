@@ -69,7 +69,8 @@ class LatticePlanner:
         escape_m: states within this distance of the start are checked against `near_start_rects`
             (default `rects`; e.g. the props bare where `rects` are grown by a margin) and `discs`, and
             may touch what the footprint touches at the start or on its way onto the lattice's first
-            state (it is pressed against something and must be able to move away).
+            state, no deeper than it does there (it is pressed against something and must be able to
+            move away, not further in).
         The path begins with the start's cell at its nearest lattice heading, and each next pose is one
         move on: a turn in place (same x, y) or a step along the heading (forward or back)."""
         grid = self.grid
@@ -158,8 +159,9 @@ class LatticePlanner:
                 ) -> tuple[list[list[bool]], list[list[bool]]]:
         """Occupancy per lattice heading, then per turn's halfway heading (from heading k to k + 1), as
         flat lists: what blocks the footprint (`rects`, `discs`, the bounds), and what blocks it near the
-        start (`near_rects` and `discs`, but what it touches at the start pose or on its way onto the
-        lattice; the bounds unless it crosses them there)."""
+        start (`near_rects` and `discs`; those it touches at the start pose or on its way onto the
+        lattice shrunk about their centres until it does not (`SHRINK_SCALES`); the bounds unless it crosses them
+        there)."""
         grid = self.grid
         # the start, and the way from it onto the lattice: its cell's centre at the nearest heading
         # (the snap moves a 2 m wide footprint's ends by up to 0.2 m)
@@ -172,11 +174,26 @@ class LatticePlanner:
         def touched(r: Sequence[Rect], d: Sequence[Disc]) -> bool:
             return bool(grid.footprint_hits(r, d, parts, pose, bounds=False).any())
 
-        # near the start only what lies within the footprint's reach of it matters
+        # near the start only what lies within the footprint's reach of it matters; what the footprint
+        # touches there it may touch, but no deeper: it is shrunk until the start no longer touches it
         reach = max(math.hypot(abs(p.x) + p.half_x, abs(p.y) + p.half_y) for p in parts) + escape_m
-        near = ([r for r in near_rects if math.hypot(r.x - x, r.y - y) < reach + math.hypot(r.half_x, r.half_y)
-                 and not touched([r], [])],
-                [d for d in discs if math.hypot(d.x - x, d.y - y) < reach + d.radius and not touched([], [d])])
+        near_r: list[Rect] = []
+        for r in near_rects:
+            if math.hypot(r.x - x, r.y - y) < reach + math.hypot(r.half_x, r.half_y):
+                for scale in SHRINK_SCALES:
+                    smaller = Rect(r.x, r.y, r.yaw, scale * r.half_x, scale * r.half_y)
+                    if not touched([smaller], []):
+                        near_r.append(smaller)
+                        break
+        near_d: list[Disc] = []
+        for d in discs:
+            if math.hypot(d.x - x, d.y - y) < reach + d.radius:
+                for scale in SHRINK_SCALES:
+                    smaller_disc = Disc(d.x, d.y, scale * d.radius)
+                    if not touched([], [smaller_disc]):
+                        near_d.append(smaller_disc)
+                        break
+        near = (near_r, near_d)
         off_bounds_at_start = bool(grid.footprint_hits([], [], parts, pose).any())
         angles = list(HEADINGS) + [HEADINGS[k] + 0.5 * _turn(k) for k in range(K)]
         props, props_lists = self._props_layers(rects, parts, angles)
@@ -226,6 +243,9 @@ class LatticePlanner:
             poses.append((x, y, HEADINGS[k]))
         return poses
 
+
+# what the footprint touches at its start is shrunk about its centre by these factors, until it does not
+SHRINK_SCALES = tuple(1.0 - 0.05 * k for k in range(20))
 
 # Rectangles that moved or changed size less than KEEP_M [m] and turned less than KEEP_RAD [rad] keep
 # the occupancy computed for them: a carrier's formation and grip shift by 2-20 mm between plans, a fifth of the

@@ -197,6 +197,57 @@ def test_a_trial_that_kills_its_worker_twice_is_an_error_and_the_run_goes_on(tmp
     assert len(read_results(tmp_path / "parallel" / RESULTS_FILE)) == len(trials)
 
 
+class _PoolThatBreaks:
+    """A stand-in for loky's executor that runs trials at once in this process, except the trial named
+    `dies`: its future stays pending, and the next submit finds the pool broken (its worker died after
+    another trial finished and before the next was handed over), the race a real pool has."""
+
+    dies: tuple[str, int] | None = None
+    pools = 0
+
+    def __init__(self, max_workers, initializer=None, initargs=()):
+        type(self).pools += 1
+        self.pending = None
+
+    def submit(self, fn, trial_fn, trial):
+        from concurrent.futures import Future
+
+        from joblib.externals.loky.process_executor import BrokenProcessPool, TerminatedWorkerError
+
+        if self.pending is not None:  # the worker of the dying trial is gone: the pool is broken
+            self.pending.set_exception(TerminatedWorkerError("A worker process was terminated abruptly"))
+            self.pending = None
+            raise BrokenProcessPool("the pool is broken")
+        future = Future()
+        if trial.key == self.dies:
+            type(self).dies = None  # it dies once
+            self.pending = future
+        else:
+            future.set_result(fn(trial_fn, trial))
+        return future
+
+    def shutdown(self, wait=True, kill_workers=False):
+        pass
+
+
+def test_a_pool_that_breaks_between_two_trials_loses_none(tmp_path, monkeypatch):
+    from joblib.externals import loky
+
+    from sitrobot.experiments.pool import run_in_processes
+    from sitrobot.experiments.trials import Trial
+
+    trials = plan(CONDITIONS, 3, seed=7)
+    assert all(isinstance(t, Trial) for t in trials)
+    monkeypatch.setattr(loky, "ProcessPoolExecutor", _PoolThatBreaks)
+    _PoolThatBreaks.dies, _PoolThatBreaks.pools = trials[0].key, 0
+    records = list(run_in_processes(draw_trial, trials, workers=2))
+    serial = run_trials(draw_trial, trials, tmp_path / "serial", progress=False)
+    key = lambda r: (r["condition_name"], r["trial"])  # noqa: E731
+    assert sorted(map(key, records)) == sorted(map(key, serial))  # every trial once, none lost
+    assert _strip(sorted(records, key=key)) == _strip(sorted(serial, key=key))
+    assert _PoolThatBreaks.pools >= 2  # the broken pool was replaced
+
+
 def test_a_trial_that_kills_its_dask_worker_twice_is_an_error_and_the_run_goes_on(tmp_path):
     distributed = pytest.importorskip("distributed")
     import dask
