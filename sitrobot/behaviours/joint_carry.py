@@ -18,6 +18,7 @@ import math
 
 import numpy as np
 
+from sitrobot.adapters.prop_io import PropIO
 from sitrobot.behaviours.carry import CarryBehaviour
 from sitrobot.behaviours.context import BehaviourContext
 from sitrobot.errors import SitrobotError
@@ -107,14 +108,14 @@ class JointCarry(CarryBehaviour):
         side = handles[0][:2, 1] / max(float(np.hypot(*handles[0][:2, 1])), 1e-9)  # the prop's y axis
         return [park_pose(h[:2, 3], sign * side, self.params.joint_reach_m) for h in handles]
 
-    def _choose_park(self, props) -> tuple[object, float, str]:
+    def _choose_park(self, props: list[PropIO]) -> tuple[PropIO, float, str]:
         """The first (prop, side) of `props` (nearest first) and their `_sides` not tried yet where the
         pair can leave once parked (`_park_problem`), checked before driving there: (prop, sign, a note
         of what was passed over). At most `pair_park_checks` places are checked; where none passes,
         the first untried one (the props may have moved by the time the pair gets there)."""
         options = [(prop, sign) for prop in props for _, _, sign in self._sides(prop)
                    if (prop.name, sign) not in self._tried]
-        passed = []
+        passed: list[str] = []
         for prop, sign in options[:self.params.pair_park_checks]:
             problem = self._park_problem(prop, sign)
             if not problem:
@@ -125,7 +126,7 @@ class JointCarry(CarryBehaviour):
         prop, sign = options[0] if options else (props[0], self._sides(props[0])[0][2])
         return prop, sign, f" (no place passed the check: {'; '.join(passed)})" if passed else ""
 
-    def _park_problem(self, prop, sign: float) -> str:
+    def _park_problem(self, prop: PropIO, sign: float) -> str:
         """Why the pair, parked at `prop`'s side `sign`, could not carry it off ("" if it could), as the
         scene stands now: no lattice path with the prop to the zone from the park poses (the check
         `_no_way_out` makes again once parked). Whether each robot can get there is left to its park
@@ -136,7 +137,7 @@ class JointCarry(CarryBehaviour):
         poses = [parks[h] for h in order]
         centre = np.mean([p[:2] for p in poses], axis=0)
         heading = math.atan2(sum(math.sin(p[2]) for p in poses), sum(math.cos(p[2]) for p in poses))
-        frame = (centre, heading, [], poses)
+        frame: tuple = (centre, heading, [], poses)
         drop = self.context.drop_point(self.zone, prop.position()[:2], math.hypot(prop.half_x, prop.half_y))
         if self._lattice_path(drop, prop, frame, order) is None:
             return "no way out with it from there"

@@ -160,8 +160,8 @@ class LatticePlanner:
         """Occupancy per lattice heading, then per turn's halfway heading (from heading k to k + 1), as
         flat lists: what blocks the footprint (`rects`, `discs`, the bounds), and what blocks it near the
         start (`near_rects` and `discs`; those it touches at the start pose or on its way onto the
-        lattice shrunk about their centres until it does not (`SHRINK_SCALES`); the bounds unless it crosses them
-        there)."""
+        lattice shrunk about their centres until it does not (`SHRINK_SCALES`); the bounds unless it
+        crosses them there)."""
         grid = self.grid
         # the start, and the way from it onto the lattice: its cell's centre at the nearest heading
         # (the snap moves a 2 m wide footprint's ends by up to 0.2 m)
@@ -198,7 +198,8 @@ class LatticePlanner:
         angles = list(HEADINGS) + [HEADINGS[k] + 0.5 * _turn(k) for k in range(K)]
         props, props_lists = self._props_layers(rects, parts, angles)
         if discs:
-            robots = np.stack([grid.footprint_occupancy([], discs, parts, a, bounds=False).ravel() for a in angles])
+            robots = np.stack([grid.footprint_occupancy([], discs, parts, a, bounds=False).ravel()
+                               for a in angles])
             layers = (props | robots).tolist()
         else:
             layers = props_lists
@@ -210,7 +211,8 @@ class LatticePlanner:
                  if math.hypot(i - si, j - sj) <= escape_m / grid.resolution]
         centres = np.array([grid.centre(c) for c in cells])
         poses = np.array([(cx_, cy_, a) for a in angles for cx_, cy_ in centres])
-        hits = grid.footprint_hits(*near, parts, poses, bounds=not off_bounds_at_start).reshape(len(angles), -1)
+        hits = grid.footprint_hits(*near, parts, poses, bounds=not off_bounds_at_start)
+        hits = hits.reshape(len(angles), -1)
         flat = [i * grid.ny + j for i, j in cells]
         escape = []
         for row in hits:
@@ -248,8 +250,9 @@ class LatticePlanner:
 SHRINK_SCALES = tuple(1.0 - 0.05 * k for k in range(20))
 
 # Rectangles that moved or changed size less than KEEP_M [m] and turned less than KEEP_RAD [rad] keep
-# the occupancy computed for them: a carrier's formation and grip shift by 2-20 mm between plans, a fifth of the
-# clearance the props are grown by; the kept occupancy is the first one's, so the error never adds up.
+# the occupancy computed for them: a carrier's formation and grip shift by 2-20 mm between plans, a
+# fifth of the clearance the props are grown by; the kept occupancy is the first one's, so the error
+# never adds up.
 KEEP_M = 0.02
 KEEP_RAD = 0.02
 
@@ -258,7 +261,8 @@ def _alike(a: Sequence[Rect], b: Sequence[Rect]) -> bool:
     """Whether two lists of rectangles are the same but for moves and size changes within `KEEP_M` and
     turns within `KEEP_RAD`."""
     return len(a) == len(b) and all(
-        abs(p.x - q.x) < KEEP_M and abs(p.y - q.y) < KEEP_M and abs(math.remainder(p.yaw - q.yaw, math.tau)) < KEEP_RAD
+        abs(p.x - q.x) < KEEP_M and abs(p.y - q.y) < KEEP_M
+        and abs(math.remainder(p.yaw - q.yaw, math.tau)) < KEEP_RAD
         and abs(p.half_x - q.half_x) < KEEP_M and abs(p.half_y - q.half_y) < KEEP_M
         for p, q in zip(a, b, strict=True))
 

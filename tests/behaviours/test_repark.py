@@ -1,11 +1,14 @@
 """Re-parking instead of giving up: a robot that cannot park, or whose arm cannot reach the pre-grasp pose,
 parks again (another approach, then the next-nearest prop of the kind, bounded), and a pair that cannot
 park at its prop tries the other side and then the next-nearest heavy prop of the kind, both robots
-together. The failures are provoked by short limits, not scripted."""
+together, passing over a prop it could not carry out once parked. The failures are provoked by short
+limits or a scene placed by hand, not scripted."""
 
+import numpy as np
 from behaviours.test_behaviours import run, scene_of
 
 from sitrobot.behaviours import BehaviourContext, BehaviourParams, JointCarry, PickCarry
+from sitrobot.world.scene import build_scene
 
 
 def reasons(behaviour) -> list[str]:
@@ -63,3 +66,29 @@ def test_a_pair_that_cannot_park_tries_the_other_side_then_the_next_nearest_prop
     # one claim for the pair, moved with it; given up once every side was tried
     assert carry.failure_reason == f"go_to: could not reach the object ({other})"
     assert nearest not in context.claims and other not in context.claims
+
+
+def test_a_pair_passes_over_a_prop_it_could_not_carry_out_before_driving_there():
+    # the nearer heavy victim stands in a ring of heavy hazards with gaps far narrower than the pair
+    # (2 m wide with the prop): parked at either side it could not leave, so the pair goes to the other
+    kinds = ["victim_heavy", "victim_heavy"] + ["hazard_heavy"] * 12
+    scene = build_scene(kinds)
+    physics = scene.physics()
+    scene.reset(physics, np.random.default_rng(0), clearance=0.0)  # placed by hand below
+    boxed, open_ = scene.props[0], scene.props[1]
+    boxed.set_pose(physics, position=(-1.2, 0.8, 0.0), quaternion=(1.0, 0.0, 0.0, 0.0))
+    open_.set_pose(physics, position=(1.2, 3.0, 0.0), quaternion=(1.0, 0.0, 0.0, 0.0))
+    for k, hazard in enumerate(scene.props[2:]):
+        angle = 2 * np.pi * k / 12
+        hazard.set_pose(physics, position=(-1.2 + 1.6 * np.cos(angle), 0.8 + 1.6 * np.sin(angle), 0.0),
+                        quaternion=(np.cos(angle / 2), 0.0, 0.0, np.sin(angle / 2)))
+    physics.forward()
+    context = BehaviourContext(scene, physics, BehaviourParams())
+    names = {p.name for p in context.props}
+    boxed_name, open_name = (n for n in sorted(names) if n.startswith("victim_heavy"))
+    carry = JointCarry(context, ("robot", "operator"), "rescue")
+    carry.step(physics)  # the first step locates the prop and chooses where to park
+    first = reasons(carry)[0]
+    assert carry.prop is not None and carry.prop.name == open_name, first
+    assert f"passed over: {boxed_name} side" in first and "no way out with it from there" in first
+    assert context.claims == {open_name: "robot+operator"}
