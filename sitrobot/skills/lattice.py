@@ -140,9 +140,14 @@ class LatticePlanner:
                 moves.append((k * n + a * ny + b, factor * lengths[k]))
             for turn in (1, -1):
                 k2 = (k + turn) % K
-                half = K + (k if turn == 1 else k2)  # the layer of the turn's halfway heading
-                checked = escape if near_start(i, j) else layers
-                if checked[k2][cell] or checked[half][cell]:
+                t = k if turn == 1 else k2  # the turn from heading t to t + 1, either way
+                if near_start(i, j):
+                    # near the start the props are bare (no margin for the sweep between two checks):
+                    # the turn is checked at a quarter, half and three quarters of the way
+                    if (escape[k2][cell] or escape[K + t][cell] or escape[2 * K + t][cell]
+                            or escape[3 * K + t][cell]):
+                        continue
+                elif layers[k2][cell] or layers[K + t][cell]:
                     continue
                 moves.append((k2 * n + cell, self.costs.turn))
             for s2, step in moves:
@@ -158,10 +163,10 @@ class LatticePlanner:
                 start: Sequence[float], near_rects: Sequence[Rect], escape_m: float,
                 ) -> tuple[list[list[bool]], list[list[bool]]]:
         """Occupancy per lattice heading, then per turn's halfway heading (from heading k to k + 1), as
-        flat lists: what blocks the footprint (`rects`, `discs`, the bounds), and what blocks it near the
-        start (`near_rects` and `discs`; those it touches at the start pose or on its way onto the
-        lattice shrunk about their centres until it does not (`SHRINK_SCALES`); the bounds unless it
-        crosses them there)."""
+        flat lists: what blocks the footprint (`rects`, `discs`, the bounds), and (with the turns at a
+        quarter and three quarters of the way too) what blocks it near the start: `near_rects` and
+        `discs`, those it touches at the start pose or on its way onto the lattice shrunk about their
+        centres until it does not (`SHRINK_SCALES`), and the bounds unless it crosses them there."""
         grid = self.grid
         # the start, and the way from it onto the lattice: its cell's centre at the nearest heading
         # (the snap moves a 2 m wide footprint's ends by up to 0.2 m)
@@ -210,9 +215,10 @@ class LatticePlanner:
                  for j in range(max(sj - span, 0), min(sj + span + 1, grid.ny))
                  if math.hypot(i - si, j - sj) <= escape_m / grid.resolution]
         centres = np.array([grid.centre(c) for c in cells])
-        poses = np.array([(cx_, cy_, a) for a in angles for cx_, cy_ in centres])
+        near_angles = angles + [HEADINGS[k] + f * _turn(k) for f in (0.25, 0.75) for k in range(K)]
+        poses = np.array([(cx_, cy_, a) for a in near_angles for cx_, cy_ in centres])
         hits = grid.footprint_hits(*near, parts, poses, bounds=not off_bounds_at_start)
-        hits = hits.reshape(len(angles), -1)
+        hits = hits.reshape(len(near_angles), -1)
         flat = [i * grid.ny + j for i, j in cells]
         escape = []
         for row in hits:
@@ -274,15 +280,28 @@ def _turn(k: int) -> float:
 
 def simplify(poses: Sequence[tuple[float, float, float]]) -> list[tuple[float, float, float]]:
     """The path's corners: the poses where it turns in place or changes heading or direction; the
-    straight runs between them are kept as their two ends."""
+    straight runs between them are kept as their two ends. A turn in place is kept in pieces of at most
+    `MAX_TURN_PIECE_RAD`, so that turning each piece the shorter way round is the way the path turns
+    (a path may turn 270 deg one way to keep a prop clear of what lies the other way)."""
     if len(poses) <= 2:
         return list(poses)
     out = [poses[0]]
+    sweep = 0.0  # [rad] turned in place since the last corner kept
     for before, here, after in zip(poses, poses[1:], poses[2:], strict=False):
-        if _move(before, here) != _move(here, after):
+        move = _move(before, here)
+        if move != _move(here, after):
             out.append(here)
+            sweep = 0.0
+        elif move[0] == "turn":
+            sweep += math.remainder(here[2] - before[2], math.tau)
+            if abs(sweep + math.remainder(after[2] - here[2], math.tau)) > MAX_TURN_PIECE_RAD:
+                out.append(here)
+                sweep = 0.0
     out.append(poses[-1])
     return out
+
+
+MAX_TURN_PIECE_RAD = 0.5 * math.pi  # [rad] the longest turn in place between two corners of a path
 
 
 def _move(a, b) -> tuple:

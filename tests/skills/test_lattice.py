@@ -118,3 +118,25 @@ def test_the_follower_drives_a_unicycle_along_the_path_to_its_end():
     assert math.hypot(x - path[-1][0], y - path[-1][1]) < 0.1
     assert worst < 0.12  # the footprint stays within the grown obstacles' margin of its path
     assert len(simplify(path)) < len(path)
+
+
+def test_a_long_turn_in_place_is_followed_the_way_the_path_turns():
+    # 270 deg clockwise in place (the way round that keeps a prop clear of what lies the other way),
+    # then a step: turning the shorter way from the first heading to the last would go anticlockwise
+    k0 = HEADINGS.index(0.0)
+    turn = [(0.0, 0.0, HEADINGS[(k0 - n) % len(HEADINGS)]) for n in range(13)]  # 12 lattice headings: 270 deg
+    end = turn[-1]
+    path = [*turn, (end[0] + 0.1 * math.cos(end[2]), end[1] + 0.1 * math.sin(end[2]), end[2])]
+    corners = simplify(path)
+    pieces = [math.remainder(b[2] - a[2], math.tau) for a, b in zip(corners, corners[1:-1], strict=False)]
+    assert all(-math.pi / 2 - 1e-9 <= p < 0 for p in pieces)  # each piece the short way, clockwise
+    assert math.isclose(sum(pieces), -1.5 * math.pi, abs_tol=1e-9)
+    follower = LatticeFollower(path, speed_m_s=0.3, max_turn_rad_s=1.0)
+    h, turned = 0.0, 0.0
+    for _ in range(2000):
+        v, omega = follower.step((0.0, 0.0, h))
+        if v != 0.0 or follower.index >= len(follower.corners) - 2:
+            break
+        assert omega <= 0.0  # never anticlockwise
+        h, turned = h + omega * 0.02, turned + omega * 0.02
+    assert turned < -1.4 * math.pi
