@@ -6,7 +6,8 @@ them at the right heading. So the pair plans over the grid's cells and 16 headin
 lattice step forward or back along its heading, or turns in place to the next heading; a state is free
 where the footprint's true shape at that heading touches nothing (`GridPlanner.footprint_occupancy`,
 one grid per heading and one per half-step of turning). Weighted A*, pure Python over flat lists, as
-`GridPlanner`'s.
+`GridPlanner`'s. A lone robot with a prop, which rides 0.7-1.2 m ahead of its base and swings wide in
+a turn, plans on it too.
 """
 
 from __future__ import annotations
@@ -25,6 +26,15 @@ STEPS = ((1, 0), (2, 1), (1, 1), (1, 2), (0, 1), (-1, 2), (-1, 1), (-2, 1),
          (-1, 0), (-2, -1), (-1, -1), (-1, -2), (0, -1), (1, -2), (1, -1), (2, -1))
 HEADINGS = tuple(math.atan2(dj, di) for di, dj in STEPS)  # [rad]
 K = len(STEPS)
+MAX_TURN_PIECE_RAD = 0.5 * math.pi  # [rad] the longest turn in place between two corners of a path
+# what the footprint touches at its start is shrunk about its centre by these factors, until it does not
+SHRINK_SCALES = tuple(1.0 - 0.05 * k for k in range(20))
+# Rectangles that moved or changed size less than KEEP_M [m] and turned less than KEEP_RAD [rad] keep
+# the occupancy computed for them: a carrier's formation and grip shift by 2-20 mm between plans, a
+# fifth of the clearance the props are grown by; the kept occupancy is the first one's, so the error
+# never adds up.
+KEEP_M = 0.02
+KEEP_RAD = 0.02
 
 
 @dataclass(frozen=True)
@@ -252,16 +262,6 @@ class LatticePlanner:
         return poses
 
 
-# what the footprint touches at its start is shrunk about its centre by these factors, until it does not
-SHRINK_SCALES = tuple(1.0 - 0.05 * k for k in range(20))
-
-# Rectangles that moved or changed size less than KEEP_M [m] and turned less than KEEP_RAD [rad] keep
-# the occupancy computed for them: a carrier's formation and grip shift by 2-20 mm between plans, a
-# fifth of the clearance the props are grown by; the kept occupancy is the first one's, so the error
-# never adds up.
-KEEP_M = 0.02
-KEEP_RAD = 0.02
-
 
 def _alike(a: Sequence[Rect], b: Sequence[Rect]) -> bool:
     """Whether two lists of rectangles are the same but for moves and size changes within `KEEP_M` and
@@ -300,8 +300,6 @@ def simplify(poses: Sequence[tuple[float, float, float]]) -> list[tuple[float, f
     out.append(poses[-1])
     return out
 
-
-MAX_TURN_PIECE_RAD = 0.5 * math.pi  # [rad] the longest turn in place between two corners of a path
 
 
 def _move(a, b) -> tuple:
