@@ -134,10 +134,7 @@ class JointCarry(CarryBehaviour):
         straight approach reaches all the same."""
         parks = self._side_parks(prop, sign)
         order = self._handle_order(parks)
-        poses = [parks[h] for h in order]
-        centre = np.mean([p[:2] for p in poses], axis=0)
-        heading = math.atan2(sum(math.sin(p[2]) for p in poses), sum(math.cos(p[2]) for p in poses))
-        frame: tuple = (centre, heading, [], poses)
+        frame = self._frame_of([parks[h] for h in order])
         drop = self.context.drop_point(self.zone, prop.position()[:2], math.hypot(prop.half_x, prop.half_y))
         if self._lattice_path(drop, prop, frame, order) is None:
             return "no way out with it from there"
@@ -275,9 +272,14 @@ class JointCarry(CarryBehaviour):
 
     # the pair as one vehicle -------------------------------------------------------------------
     def _pair_frame(self):
-        """(centre (2,), heading [rad], lateral offsets y_i [m]) of the pair: heading is the robots'
-        common facing, the centre the midpoint of their bases."""
-        poses = [c.io.base_pose() for c in self.carriers]
+        """(centre (2,), heading [rad], lateral offsets y_i [m], poses) of the pair as it stands."""
+        return self._frame_of([c.io.base_pose() for c in self.carriers])
+
+    @staticmethod
+    def _frame_of(poses):
+        """(centre (2,), heading [rad], lateral offsets y_i [m], poses) of a pair whose bases stand at
+        `poses` (x, y, yaw): heading is the robots' common facing, the centre the midpoint of their
+        bases."""
         centre = np.mean([p[:2] for p in poses], axis=0)
         heading = math.atan2(sum(math.sin(p[2]) for p in poses), sum(math.cos(p[2]) for p in poses))
         left = np.array([-math.sin(heading), math.cos(heading)])
