@@ -181,8 +181,7 @@ class NavLeg:
         """(v [m/s], omega [rad/s]) after the traffic rules (`sitrobot.skills.traffic`), all read from one
         snapshot of the robots this control step: a robot that must wait backs away instead where it
         stands in the swing of a carrier it waits for (`must_give_way`, when nothing is right behind),
-        else stops (`must_wait`); a carrier also stops while its prop's swing is blocked, or backs away
-        where it stands in the swing of a carrier ranked above it."""
+        else stops (`must_wait`); a carrier also stops while its prop's swing is blocked."""
         ranked = traffic.right_of_way([mover(self.context, name) for name in self.context.robots])
         me = next(m for m in ranked if m.name == self.robot)
         if v > 0 and traffic.must_wait(me, ranked, self.rules):
@@ -192,9 +191,6 @@ class NavLeg:
         if me.carrying:
             others = [m for m in ranked if m.name != self.robot]
             if traffic.sweep_blocked(me, me.footprint[1], v, omega, others, self.rules):
-                if (traffic.must_give_way(me, ranked, self.rules, swing_blocked=True)
-                        and not self.rear_blocked(pose)):
-                    return -self.context.params.back_off_speed_m_s, 0.0  # out of a higher carrier's swing
                 return 0.0, 0.0
         return v, omega
 

@@ -149,20 +149,15 @@ def right_of_way(movers: Sequence[Mover]) -> list[Mover]:
     return [m for _, m in sorted(enumerate(movers), key=lambda im: (not im[1].carrying, im[0]))]
 
 
-def must_give_way(me: Mover, ranked: Sequence[Mover], rules: TrafficRules = TrafficRules(),
-                  swing_blocked: bool = False) -> bool:
-    """Whether `me`, waiting (`must_wait`, or a carrier whose own prop's swing is blocked:
-    `swing_blocked`), should back away rather than stand: it stands within the disc that the prop of a
-    carrier ranked above it sweeps round that carrier's base, where it may be what keeps the carrier
-    from turning while the carrier is what `me` waits for (each waiting on the other was a deadlock: a
-    free robot and a carrier, and two carriers each in the other's swing). A free robot gives way to
-    every carrier, a carrier only to one ranked above it, so two never back away from each other."""
-    if not (swing_blocked or must_wait(me, ranked, rules)):
+def must_give_way(me: Mover, ranked: Sequence[Mover], rules: TrafficRules = TrafficRules()) -> bool:
+    """Whether `me`, free and waiting, should back away rather than stand: it stands within the disc a
+    carrier's prop sweeps round that carrier's base, where it may be what keeps the carrier from turning
+    while the carrier is what `me` waits for (each waiting on the other was a deadlock)."""
+    if me.carrying or not must_wait(me, ranked, rules):
         return False
     x, y, _ = me.pose
-    rank = [m.name for m in ranked].index(me.name)
-    for other in ranked[:rank]:
-        if not other.carrying or len(other.footprint) < 2:
+    for other in ranked:
+        if other.name == me.name or not other.carrying or len(other.footprint) < 2:
             continue
         bx, by, _ = other.pose
         px, py, prop_radius = other.footprint[-1]
