@@ -355,6 +355,16 @@ class LatticeFollower:
         t = min(max(float(np.dot(p - a, seg)) / length**2, 0.0), 1.0)
         return float(np.hypot(*(p - (a + t * seg))))
 
+    def turn_left_rad(self, pose: Sequence[float]) -> float | None:
+        """What is left [rad] of the turn in place the base is making now at a corner of the path
+        (None while it drives a straight run, or once done)."""
+        if self.done:
+            return None
+        a, b = self.corners[self.index], self.corners[self.index + 1]
+        if _move(a, b)[0] != "turn":
+            return None
+        return abs(math.remainder(b[2] - float(pose[2]), math.tau))
+
     def remaining_m(self, pose: Sequence[float], turn_m_per_rad: float = 0.5) -> float:
         """What is left of the path from `pose` [m]: the straight runs' lengths, the turns in place
         counted at `turn_m_per_rad` [m/rad] (the measure of progress along a path that may lead away

@@ -190,9 +190,15 @@ class NavLeg:
             return 0.0, 0.0
         if me.carrying:
             others = [m for m in ranked if m.name != self.robot]
-            if traffic.sweep_blocked(me, me.footprint[1], v, omega, others, self.rules):
+            swing = self._swing_rad(pose)
+            if traffic.sweep_blocked(me, me.footprint[1], v, omega, others, self.rules, swing):
                 return 0.0, 0.0
         return v, omega
+
+    def _swing_rad(self, pose) -> float:
+        """How far [rad] a carried prop swings in the turn the base makes now: a quarter turn, unless
+        the leg knows better."""
+        return 0.5 * math.pi
 
     def rear_blocked(self, pose, props: bool = True) -> bool:
         """Whether a prop (other than the one carried; `props` False: none) or the other robot lies
@@ -220,6 +226,9 @@ class NavLeg:
         return False
 
 
+SWING_MARGIN_RAD = 0.2  # [rad] added to what is left of a turn in place, for the traffic rule's check
+
+
 class CarryLeg(NavLeg):
     """A drive that brings a carried prop's centre to a goal. It plans on the (x, y, heading) lattice by
     the robot's true shape with the prop (`sitrobot.skills.lattice`: base, arm and prop, which rides
@@ -242,6 +251,11 @@ class CarryLeg(NavLeg):
 
     def _has_plan(self) -> bool:
         return self.follower is not None or self.lattice is not None
+
+    def _swing_rad(self, pose) -> float:
+        # turning in place at a corner of its lattice path, the prop swings what is left of that turn
+        left = self.lattice.turn_left_rad(pose) if self.lattice is not None else None
+        return super()._swing_rad(pose) if left is None else left + SWING_MARGIN_RAD
 
     def _forget_plan(self) -> None:
         self.follower = self.lattice = None

@@ -25,10 +25,6 @@ SAFETY_GAP_M = 0.2  # [m] no robot drives closer than this to another one ahead 
 
 Disc = tuple[float, float, float]  # (x [m], y [m], radius [m])
 
-# the quarter turn a carried prop sweeps next, in 7 steps (for `sweep_blocked`)
-_SWEEP_ARC = tuple((math.cos(a), math.sin(a)) for a in np.linspace(0.0, math.pi / 2, 7).tolist())
-
-
 @dataclass(frozen=True)
 class Mover:
     """One robot (or a pair carrying together) as the traffic rules see it.
@@ -122,17 +118,19 @@ def keep_out(me: Mover, others: Sequence[Mover], margin_m: float,
 
 
 def sweep_blocked(me: Mover, prop: Disc, v: float, omega: float, others: Sequence[Mover],
-                  rules: TrafficRules = TrafficRules()) -> bool:
+                  rules: TrafficRules = TrafficRules(), arc_rad: float = 0.5 * math.pi) -> bool:
     """While `me` carries the prop `prop` and turns more than it drives (|omega| x sweep radius > |v|),
-    whether another mover lies in the arc the prop swings through next (a quarter turn in the direction
-    of the turn; a neighbour on the other side is no reason to wait, which once deadlocked two robots)."""
+    whether another mover lies in the arc the prop swings through next (`arc_rad` in the direction of
+    the turn, at most a quarter turn: what is left of a turn in place it knows the end of; a neighbour
+    on the other side is no reason to wait, which once deadlocked two robots)."""
     x0, y0, _ = me.pose
     arm_x, arm_y = prop[0] - x0, prop[1] - y0
     sweep = math.hypot(arm_x, arm_y) + prop[2]
     if abs(omega) * sweep <= abs(v):
         return False
     turn = 1.0 if omega >= 0 else -1.0
-    swung = [(x0 + c * arm_x - turn * s * arm_y, y0 + turn * s * arm_x + c * arm_y) for c, s in _SWEEP_ARC]
+    arc = [(math.cos(a), math.sin(a)) for a in np.linspace(0.0, min(arc_rad, 0.5 * math.pi), 7).tolist()]
+    swung = [(x0 + c * arm_x - turn * s * arm_y, y0 + turn * s * arm_x + c * arm_y) for c, s in arc]
     for other in others:
         if other.name == me.name or other.name in me.partners:
             continue
