@@ -132,6 +132,8 @@ def test_a_long_turn_in_place_is_followed_the_way_the_path_turns():
     assert all(-math.pi / 2 - 1e-9 <= p < 0 for p in pieces)  # each piece the short way, clockwise
     assert math.isclose(sum(pieces), -1.5 * math.pi, abs_tol=1e-9)
     follower = LatticeFollower(path, speed_m_s=0.3, max_turn_rad_s=1.0)
+    left = follower.turn_left_rad((0.0, 0.0, 0.0))  # what the traffic rule checks the prop's swing over
+    assert left is not None and math.isclose(left, abs(pieces[0]))
     h, turned = 0.0, 0.0
     for _ in range(2000):
         v, omega = follower.step((0.0, 0.0, h))

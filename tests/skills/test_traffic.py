@@ -67,6 +67,11 @@ def test_a_turning_carrier_waits_only_for_what_its_prop_swings_into():
     assert traffic.sweep_blocked(carrier, prop, 0.0, 0.5, [left], RULES)
     assert not traffic.sweep_blocked(carrier, prop, 0.0, 0.5, [right], RULES)
     assert not traffic.sweep_blocked(carrier, prop, 0.5, 0.1, [left], RULES)  # driving more than turning
+    # a turn in place with 0.3 rad left sweeps only that arc: a robot a quarter turn away is no reason to
+    # wait, one within the rest of the turn is
+    assert not traffic.sweep_blocked(carrier, prop, 0.0, 0.5, [left], RULES, arc_rad=0.3)
+    near = robot("c", 0.7, 0.45)
+    assert traffic.sweep_blocked(carrier, prop, 0.0, 0.5, [near], RULES, arc_rad=0.3)
 
 
 def test_back_off_times_differ_by_rank():
