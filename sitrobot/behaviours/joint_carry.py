@@ -77,7 +77,9 @@ class JointCarry(CarryBehaviour):
             self._fail(now, f"locate: no {self.category} left to pick up")
             return
         self._tried = set()
-        prop, sign, skipped = self._choose_park(found)
+        choice = self._choose_park(found)
+        assert choice is not None  # nothing is tried yet: every side of the first prop is open
+        prop, sign, skipped = choice
         self._park_at(prop, sign)
         self._go("go_to", now, f"joint carry of {prop.name}{skipped}: "
                  + ", ".join(f"{c.name} at handle_{c.handle}" for c in self.carriers))
@@ -108,13 +110,16 @@ class JointCarry(CarryBehaviour):
         side = handles[0][:2, 1] / max(float(np.hypot(*handles[0][:2, 1])), 1e-9)  # the prop's y axis
         return [park_pose(h[:2, 3], sign * side, self.params.joint_reach_m) for h in handles]
 
-    def _choose_park(self, props: list[PropIO]) -> tuple[PropIO, float, str]:
+    def _choose_park(self, props: list[PropIO]) -> tuple[PropIO, float, str] | None:
         """The first (prop, side) of `props` (nearest first) and their `_sides` not tried yet where the
         pair can leave once parked (`_park_problem`), checked before driving there: (prop, sign, a note
-        of what was passed over). At most `pair_park_checks` places are checked; where none passes,
-        the first untried one (the props may have moved by the time the pair gets there)."""
+        of what was passed over), or None when every place was tried. At most `pair_park_checks` places
+        are checked; where none passes, the first untried one (the props may have moved by the time the
+        pair gets there)."""
         options = [(prop, sign) for prop in props for _, _, sign in self._sides(prop)
                    if (prop.name, sign) not in self._tried]
+        if not options:
+            return None
         passed: list[str] = []
         for prop, sign in options[:self.params.pair_park_checks]:
             problem = self._park_problem(prop, sign)
@@ -123,7 +128,7 @@ class JointCarry(CarryBehaviour):
                 return prop, sign, note
             self._tried.add((prop.name, sign))
             passed.append(f"{prop.name} side {sign:+.0f}: {problem}")
-        prop, sign = options[0] if options else (props[0], self._sides(props[0])[0][2])
+        prop, sign = options[0]
         return prop, sign, f" (no place passed the check: {'; '.join(passed)})" if passed else ""
 
     def _park_problem(self, prop: PropIO, sign: float) -> str:
@@ -177,9 +182,10 @@ class JointCarry(CarryBehaviour):
         others = [p for p in self.context.candidates(self.category, middle, heavy=self.prop.heavy)
                   if p.name != self.prop.name]
         candidates = [self.prop, *others]
-        if not any((p.name, sign) not in self._tried for p in candidates for _, _, sign in self._sides(p)):
+        choice = self._choose_park(candidates)
+        if choice is None:
             return False
-        prop, sign, skipped = self._choose_park(candidates)
+        prop, sign, skipped = choice
         which = "the other side of" if prop is self.prop else "the next-nearest"
         self._park_at(prop, sign)
         self._go("go_to", now, f"re-park after {why}: {which} {prop.name}{skipped}, "
