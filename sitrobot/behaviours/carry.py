@@ -23,6 +23,7 @@ from sitrobot.behaviours.context import BehaviourContext
 from sitrobot.behaviours.params import BehaviourParams
 from sitrobot.skills.arm import move_joints, track_arm
 from sitrobot.skills.grasp import SlipMonitor, lifted
+from sitrobot.skills.lattice import LatticeFollower
 from sitrobot.skills.legs import NavLeg, ParkManeuver
 from sitrobot.skills.navigation import NavParams, UnicycleController
 from sitrobot.skills.state_machine import STATES, StateMachine, StateSpec
@@ -206,6 +207,15 @@ class CarryBehaviour:
         return self.params.joint_speed_rad_s * self.dt
 
     # --- failing, retrying, timing out ---------------------------------------------------------
+    def _allow_for_path(self, now: float, follower: LatticeFollower, pose) -> None:
+        """A new path was planned for the transport: let the transport last as long as following it from
+        `pose` takes (x `transport_path_slack`, + `transport_path_margin_s`), where that is longer than
+        its timeout, up to `transport_max_s` after the transport began. A long detour round clutter is
+        no failure; a carrier that plans again and again without getting anywhere is stopped by the cap."""
+        params = self.params
+        needed = params.transport_path_slack * follower.time_left_s(pose) + params.transport_path_margin_s
+        self.machine.allow_until(min(now + needed, self.machine.entered_s + params.transport_max_s))
+
     def _fail(self, now: float, reason: str) -> None:
         """Record the failure and let go / go home: release if handling the prop, else return."""
         self.machine.fail(reason)

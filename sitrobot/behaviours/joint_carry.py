@@ -409,6 +409,7 @@ class JointCarry(CarryBehaviour):
                                             lookahead_m=params.pair_lattice_lookahead_m,
                                             max_turn_rad_s=params.pair_turn_rad_s)
             self._progress = (math.inf, now, path[0][2])  # progress is measured along the new path
+            self._allow_for_path(now, self._lattice, path[0])
             return
         self._lattice = None
         rects, _ = self.context.obstacles((self.prop.name,), tuple(self.context.robots))

@@ -144,6 +144,13 @@ class BehaviourParams:
     grasp_s: float = 5.0
     lift_s: float = 4.0
     transport_s: float = 80.0
+    # a transport on a planned path may last longer, as long as that path takes (turns in place, a
+    # detour round clutter) x `transport_path_slack` + `transport_path_margin_s`, to `transport_max_s`;
+    # the slack covers the follower's slow-downs into every corner (a path with many corners takes
+    # ~1.5x its runs at cruise speed and its turns at the turn rate: tests/skills/test_lattice.py)
+    transport_path_slack: float = 2.0
+    transport_path_margin_s: float = 10.0  # [s]
+    transport_max_s: float = 150.0  # [s] after the transport began
     place_s: float = 5.0
     release_s: float = 2.0
     retreat_s: float = 5.0

@@ -270,8 +270,10 @@ class PickCarry(CarryBehaviour):
             self._fail(now, f"transport: dropped {prop.name} "
                        f"(pad contact lost {now - self._held_s:.1f} s, slip {arm.slip.last_slip_m:.3f} m)")
             return
-        assert arm.leg is not None
+        assert isinstance(arm.leg, CarryLeg)
         arm.leg.step(now, params.drop_tolerance_m, self.dt)
+        if arm.leg.lattice is not None and arm.leg.planned_at == now:  # planned just now
+            self._allow_for_path(now, arm.leg.lattice, arm.leg.lattice.corners[0])
 
     def _turning_room(self) -> float:
         """How far [m] to back up before turning with the prop: 0 if the disc the prop sweeps round the

@@ -365,6 +365,15 @@ class LatticeFollower:
             return None
         return abs(math.remainder(b[2] - float(pose[2]), math.tau))
 
+    def time_left_s(self, pose: Sequence[float]) -> float:
+        """How long [s] following the rest of the path from `pose` takes at full speed: its straight runs
+        at `speed_m_s`, its turns in place at `max_turn_rad_s` (the slow-downs into corners come on top;
+        small turns driven through save some)."""
+        if self.done:
+            return 0.0
+        turns = self.remaining_m(pose, turn_m_per_rad=1.0) - self.remaining_m(pose, turn_m_per_rad=0.0)
+        return self.remaining_m(pose, turn_m_per_rad=0.0) / self.speed_m_s + turns / self.max_turn_rad_s
+
     def remaining_m(self, pose: Sequence[float], turn_m_per_rad: float = 0.5) -> float:
         """What is left of the path from `pose` [m]: the straight runs' lengths, the turns in place
         counted at `turn_m_per_rad` [m/rad] (the measure of progress along a path that may lead away

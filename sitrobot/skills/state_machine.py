@@ -79,6 +79,7 @@ class StateMachine:
         self.name = name
         self.state = initial
         self.entered_s = start_time_s
+        self.allowed_until_s = -float("inf")  # a later deadline for the current state (`allow_until`)
         self.transitions: list[Transition] = []
         self.success: bool | None = None  # None while running
         self.failure_reason: str = ""
@@ -96,7 +97,15 @@ class StateMachine:
         """Whether the current state has lasted longer than its timeout (never true once done)."""
         if self.done:
             return False
+        if now_s <= self.allowed_until_s:
+            return False
         return self.time_in_state(now_s) > self.specs[self.state].timeout_s
+
+    def allow_until(self, until_s: float) -> None:
+        """Let the current state last until `until_s` [s] at least, past its timeout if need be (e.g. a
+        transport whose planned path takes longer than the timeout). A deadline is never moved earlier;
+        it ends with the state."""
+        self.allowed_until_s = max(self.allowed_until_s, until_s)
 
     def transition(self, target: str, now_s: float, reason: str = "") -> None:
         """Enter `target` (a known state or `DONE`) at time `now_s`, logging `reason`."""
@@ -109,6 +118,7 @@ class StateMachine:
         LOG.info("%s: %s -> %s at t=%.3f s (%s)", self.name, self.state, target, now_s, reason or "-")
         self.state = target
         self.entered_s = now_s
+        self.allowed_until_s = -float("inf")
 
     def fail(self, reason: str) -> None:
         """Record why the behaviour failed (the first reason wins; the machine may go on, e.g. to return)."""

@@ -5,9 +5,11 @@ follower drives a unicycle along the path."""
 import math
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from sitrobot.behaviours.params import BehaviourParams
 from sitrobot.skills.lattice import HEADINGS, LatticeFollower, LatticePlanner, simplify
 from sitrobot.skills.planner import GridPlanner, Rect
 
@@ -142,3 +144,33 @@ def test_a_long_turn_in_place_is_followed_the_way_the_path_turns():
         assert omega <= 0.0  # never anticlockwise
         h, turned = h + omega * 0.02, turned + omega * 0.02
     assert turned < -1.4 * math.pi
+
+
+@pytest.mark.parametrize("blend_rad", [0.0, 0.5])
+def test_time_left_is_about_what_following_the_path_takes_and_shrinks_along_it(blend_rad):
+    # the transport's deadline rests on it (`CarryBehaviour._allow_for_path`): following a path takes
+    # about what `time_left_s` says (less where small turns are driven through, more for the ramps and
+    # slow-downs), within the deadline's slack
+    rects = wall_with_gap(0.9)
+    start = (-2.0, 0.3, math.pi / 2)
+    path = LatticePlanner(GRID).plan(rects, [], LONG, start, (2.0, 0.0), (0.0, 0.0), tolerance_m=0.15)
+    assert path is not None
+    follower = LatticeFollower(path, speed_m_s=0.4, max_turn_rad_s=0.5, blend_rad=blend_rad)
+    corners = follower.corners
+    straight = sum(math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in zip(corners, corners[1:], strict=False))
+    turns = sum(abs(math.remainder(b[2] - a[2], math.tau)) for a, b in zip(corners, corners[1:], strict=False)
+                if math.isclose(a[0], b[0]) and math.isclose(a[1], b[1]))
+    estimate = follower.time_left_s(start)
+    assert math.isclose(estimate, straight / 0.4 + turns / 0.5, rel_tol=1e-9)
+    x, y, h = start
+    dt, t, previous = 0.02, 0.0, estimate
+    while not follower.done and t < 200.0:
+        v, omega = follower.step((x, y, h))
+        x, y, h = x + v * math.cos(h) * dt, y + v * math.sin(h) * dt, h + omega * dt
+        t += dt
+        left = follower.time_left_s((x, y, h))
+        assert left <= previous + 1e-6  # following the path only ever shortens what is left of it
+        previous = left
+    assert follower.done and follower.time_left_s((x, y, h)) == 0.0
+    params = BehaviourParams()
+    assert 0.8 * estimate <= t <= params.transport_path_slack * estimate + params.transport_path_margin_s

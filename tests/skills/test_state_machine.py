@@ -60,3 +60,17 @@ def test_bad_states_are_refused_with_names():
     m.finish(1.0)
     with pytest.raises(SitrobotError, match="done"):
         m.transition("locate", 2.0)
+
+
+def test_a_state_may_be_allowed_past_its_timeout_until_it_ends():
+    m = machine()
+    m.transition("transport", 0.0)  # transport's timeout is 6 s
+    m.allow_until(10.0)
+    m.allow_until(8.0)  # a deadline is never moved earlier
+    assert not m.timed_out(9.9)
+    assert m.timed_out(10.01)
+    m.transition("place", 10.0)  # the allowance ends with the state: place's own timeout (7 s) holds
+    assert m.timed_out(17.01) and not m.timed_out(16.9)
+    m.transition("release", 20.0)
+    m.allow_until(0.0)  # an allowance earlier than the timeout changes nothing
+    assert not m.timed_out(27.9) and m.timed_out(28.01)
