@@ -171,7 +171,7 @@ class LatticePlanner:
 
     def _layers(self, rects: Sequence[Rect], discs: Sequence[Disc], parts: Sequence[Rect],
                 start: Sequence[float], near_rects: Sequence[Rect], escape_m: float,
-                ) -> tuple[list[list[bool]], list[list[bool]]]:
+                ) -> tuple[list[list[bool]], list[dict[int, bool]]]:
         """Occupancy per lattice heading, then per turn's halfway heading (from heading k to k + 1), as
         flat lists: what blocks the footprint (`rects`, `discs`, the bounds), and (with the turns at a
         quarter and three quarters of the way too) what blocks it near the start: `near_rects` and
@@ -213,8 +213,7 @@ class LatticePlanner:
         angles = list(HEADINGS) + [HEADINGS[k] + 0.5 * _turn(k) for k in range(K)]
         props, props_lists = self._props_layers(rects, parts, angles)
         if discs:
-            robots = np.stack([grid.footprint_occupancy([], discs, parts, a, bounds=False).ravel()
-                               for a in angles])
+            robots = grid.footprint_layers([], discs, parts, angles, bounds=False).reshape(len(angles), -1)
             layers = (props | robots).tolist()
         else:
             layers = props_lists
@@ -226,16 +225,14 @@ class LatticePlanner:
                  if math.hypot(i - si, j - sj) <= escape_m / grid.resolution]
         centres = np.array([grid.centre(c) for c in cells])
         near_angles = angles + [HEADINGS[k] + f * _turn(k) for f in (0.25, 0.75) for k in range(K)]
-        poses = np.array([(cx_, cy_, a) for a in near_angles for cx_, cy_ in centres])
+        n_angles = len(near_angles)
+        poses = np.column_stack([np.tile(centres[:, 0], n_angles), np.tile(centres[:, 1], n_angles),
+                                 np.repeat(np.array(near_angles), len(centres))])
         hits = grid.footprint_hits(*near, parts, poses, bounds=not off_bounds_at_start)
         hits = hits.reshape(len(near_angles), -1)
         flat = [i * grid.ny + j for i, j in cells]
-        escape = []
-        for row in hits:
-            layer = [True] * (grid.nx * grid.ny)  # only the cells near the start are read
-            for index, hit in zip(flat, row.tolist(), strict=True):
-                layer[index] = hit
-            escape.append(layer)
+        # only the cells near the start are read (`plan`'s near_start is the same test as `cells`')
+        escape = [dict(zip(flat, row, strict=True)) for row in hits.tolist()]
         return layers, escape
 
     def _props_layers(self, rects: Sequence[Rect], parts: Sequence[Rect], angles: list[float],
@@ -246,7 +243,7 @@ class LatticePlanner:
         kept = self._kept
         if kept is not None and _alike(kept[0], rects) and _alike(kept[1], parts):
             return kept[2], kept[3]
-        layers = np.stack([self.grid.footprint_occupancy(rects, [], parts, a).ravel() for a in angles])
+        layers = self.grid.footprint_layers(rects, [], parts, angles).reshape(len(angles), -1)
         self._kept = (tuple(rects), tuple(parts), layers, layers.tolist())
         return layers, self._kept[3]
 

@@ -116,6 +116,46 @@ class GridPlanner:
                                                        heading + part.yaw, part, d)
         return occupied
 
+    def footprint_layers(self, rects: Sequence[Rect], discs: Sequence[Disc], parts: Sequence[Rect],
+                         headings: Sequence[float], bounds: bool = True) -> np.ndarray:
+        """`footprint_occupancy` at each of `headings` [rad] at once: a boolean array of shape
+        (len(headings), nx, ny), cell for cell the same. One array operation per part and obstacle over
+        every heading (the lattice wants 32 angles per plan), not one per heading as well."""
+        occupied = np.zeros((len(headings), self.nx, self.ny), dtype=bool)
+        # the same scalar trigonometry as `footprint_occupancy` (math.cos, np.cos of each float), so
+        # the cells on a boundary come out the same
+        ch = np.array([math.cos(h) for h in headings])
+        sh = np.array([math.sin(h) for h in headings])
+        for part in parts:
+            ox, oy = ch * part.x - sh * part.y, sh * part.x + ch * part.y
+            yaws = [h + part.yaw for h in headings]
+            ca = np.array([np.cos(a) for a in yaws])[:, None, None]
+            sa = np.array([np.sin(a) for a in yaws])[:, None, None]
+            oxb, oyb = ox[:, None, None], oy[:, None, None]
+            if bounds:
+                occupied |= self._off_bounds_cs(self._cx + oxb, self._cy + oyb, ca, sa, part)
+            part_radius = math.hypot(part.half_x, part.half_y)
+            for r in rects:
+                window = self._union_window(r.x - ox, r.y - oy, math.hypot(r.half_x, r.half_y) + part_radius)
+                if window is not None:
+                    occupied[(slice(None), *window)] |= _rects_overlap_cs(
+                        self._cx[window] + oxb, self._cy[window] + oyb, ca, sa, part, r)
+            for d in discs:
+                window = self._union_window(d.x - ox, d.y - oy, d.radius + part_radius)
+                if window is not None:
+                    occupied[(slice(None), *window)] |= _disc_overlaps_cs(
+                        self._cx[window] + oxb, self._cy[window] + oyb, ca, sa, part, d)
+        return occupied
+
+    def _union_window(self, xs: np.ndarray, ys: np.ndarray, radius: float) -> tuple[slice, slice] | None:
+        """The smallest index slices that hold `_window` of every point (xs[k], ys[k]); None when all miss."""
+        windows = [w for w in (self._window(float(x), float(y), radius) for x, y in zip(xs, ys, strict=True))
+                   if w is not None]
+        if not windows:
+            return None
+        return (slice(min(w[0].start for w in windows), max(w[0].stop for w in windows)),
+                slice(min(w[1].start for w in windows), max(w[1].stop for w in windows)))
+
     def footprint_hits(self, rects: Sequence[Rect], discs: Sequence[Disc], parts: Sequence[Rect],
                        poses: np.ndarray, bounds: bool = True) -> np.ndarray:
         """For each pose (x [m], y [m], heading [rad]) of `poses` (shape (n, 3)), whether the footprint
@@ -138,7 +178,11 @@ class GridPlanner:
 
     def _off_bounds(self, px, py, yaw, part: Rect) -> np.ndarray:
         """Whether the rectangle `part`'s half extents, centred at (px, py) at `yaw`, cross the bounds."""
-        ca, sa = np.abs(np.cos(yaw)), np.abs(np.sin(yaw))
+        return self._off_bounds_cs(px, py, np.cos(yaw), np.sin(yaw), part)
+
+    def _off_bounds_cs(self, px, py, cos_yaw, sin_yaw, part: Rect) -> np.ndarray:
+        """`_off_bounds` given the cosine and sine of the part's yaw."""
+        ca, sa = np.abs(cos_yaw), np.abs(sin_yaw)
         reach_x = part.half_x * ca + part.half_y * sa
         reach_y = part.half_x * sa + part.half_y * ca
         x_min, x_max, y_min, y_max = self.bounds
@@ -297,7 +341,11 @@ class GridPlanner:
 def _rects_overlap(px, py, yaw, part: Rect, rect: Rect) -> np.ndarray:
     """Whether `part`'s half extents centred at (px, py) [m] at `yaw` [rad] (arrays or scalars) overlap
     `rect`: the separating axis test, projections overlapping on each of the four edge normals."""
-    ca, sa = np.cos(yaw), np.sin(yaw)
+    return _rects_overlap_cs(px, py, np.cos(yaw), np.sin(yaw), part, rect)
+
+
+def _rects_overlap_cs(px, py, ca, sa, part: Rect, rect: Rect) -> np.ndarray:
+    """`_rects_overlap` given the cosine `ca` and sine `sa` of the part's yaw."""
     cb, sb = math.cos(rect.yaw), math.sin(rect.yaw)
     dx, dy = px - rect.x, py - rect.y
     overlap = np.ones(np.broadcast(dx, ca).shape, dtype=bool)
@@ -311,7 +359,11 @@ def _rects_overlap(px, py, yaw, part: Rect, rect: Rect) -> np.ndarray:
 def _disc_overlaps(px, py, yaw, part: Rect, disc: Disc) -> np.ndarray:
     """Whether `part`'s half extents centred at (px, py) [m] at `yaw` [rad] overlap `disc`: its centre
     within its radius of the rectangle."""
-    ca, sa = np.cos(yaw), np.sin(yaw)
+    return _disc_overlaps_cs(px, py, np.cos(yaw), np.sin(yaw), part, disc)
+
+
+def _disc_overlaps_cs(px, py, ca, sa, part: Rect, disc: Disc) -> np.ndarray:
+    """`_disc_overlaps` given the cosine `ca` and sine `sa` of the part's yaw."""
     dx, dy = disc.x - px, disc.y - py
     lx = np.maximum(np.abs(ca * dx + sa * dy) - part.half_x, 0.0)
     ly = np.maximum(np.abs(-sa * dx + ca * dy) - part.half_y, 0.0)

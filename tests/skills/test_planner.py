@@ -178,3 +178,22 @@ def test_footprint_occupancy_is_footprint_hits_on_every_cell(rects, discs, parts
     poses = np.column_stack([PLANNER._cx.ravel(), PLANNER._cy.ravel(), np.full(PLANNER._cx.size, heading)])
     expected = PLANNER.footprint_hits(rects, discs, parts, poses).reshape(PLANNER._cx.shape)
     np.testing.assert_array_equal(PLANNER.footprint_occupancy(rects, discs, parts, heading), expected)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    rects=st.lists(st.tuples(st.floats(-7, 7), st.floats(-6, 6), st.floats(-4, 4), st.floats(0.05, 1.0),
+                             st.floats(0.05, 1.0)), max_size=5),
+    discs=st.lists(st.tuples(st.floats(-7, 7), st.floats(-6, 6), st.floats(0.05, 0.6)), max_size=2),
+    parts=st.lists(rect_args, min_size=1, max_size=3),
+    headings=st.lists(st.floats(-4, 4), min_size=1, max_size=6),
+    bounds=st.booleans(),
+)
+def test_footprint_layers_are_footprint_occupancy_at_each_heading(rects, discs, parts, headings, bounds):
+    # cell for cell the same (the lattice's plans, and so the trials, must not change with it)
+    rects, discs, parts = [Rect(*r) for r in rects], [Disc(*d) for d in discs], [Rect(*p) for p in parts]
+    layers = PLANNER.footprint_layers(rects, discs, parts, headings, bounds=bounds)
+    assert layers.shape == (len(headings), *PLANNER._cx.shape)
+    for heading, layer in zip(headings, layers, strict=True):
+        np.testing.assert_array_equal(layer, PLANNER.footprint_occupancy(rects, discs, parts, heading,
+                                                                         bounds=bounds))
