@@ -42,7 +42,7 @@ def mover(context: BehaviourContext, robot: str) -> traffic.Mover:
         px, py, _ = prop.views.xpos[prop.body_id]
         discs.append((float(px), float(py), math.hypot(prop.half_x, prop.half_y)))
     return traffic.Mover(robot, (float(x), float(y), float(yaw)), float(io.twist[0]), tuple(discs),
-                         prop is not None, context.partners.get(robot, frozenset()))
+                         prop is not None, context.partners.get(robot, frozenset()), float(io.twist[1]))
 
 
 def keep_out_discs(context: BehaviourContext, robot: str, exclude=(), gap: bool = True) -> list[Disc]:

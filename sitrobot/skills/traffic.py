@@ -31,7 +31,8 @@ class Mover:
 
     name: the robot's name; pose: its base pose; speed_m_s: its forward speed now [m/s];
     footprint: discs covering it and what it carries (base first); carrying: whether it holds a prop
-    aloft; partners: robots it carries with (they keep clear of touching, not of the gap).
+    aloft; partners: robots it carries with (they keep clear of touching, not of the gap);
+    turn_rad_s: its turn rate now [rad/s] (a carrier turning in place swings its prop round its base).
     """
 
     name: str
@@ -40,6 +41,7 @@ class Mover:
     footprint: tuple[Disc, ...] = ()
     carrying: bool = False
     partners: frozenset[str] = field(default_factory=frozenset)
+    turn_rad_s: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -78,12 +80,49 @@ def gap(me: Mover, other: Mover) -> float:
                 for x, y, r in me.footprint for ox, oy, o_r in other.footprint), default=math.inf)
 
 
+def swing_radius(carrier: Mover) -> float:
+    """[m] how far from its base a carrier's prop reaches as it swings round (0 without a prop)."""
+    if not carrier.carrying or len(carrier.footprint) < 2:
+        return 0.0
+    bx, by, _ = carrier.pose
+    px, py, prop_radius = carrier.footprint[-1]
+    return math.hypot(px - bx, py - by) + prop_radius
+
+
+def swinging(carrier: Mover, rules: TrafficRules = TrafficRules()) -> bool:
+    """Whether a carrier turns more than it drives (its prop swings faster than it advances, and faster
+    than a standing robot moves): its prop may sweep anywhere within `swing_radius` of its base."""
+    sweep = swing_radius(carrier)
+    return sweep > 0 and abs(carrier.turn_rad_s) * sweep >= max(abs(carrier.speed_m_s),
+                                                                rules.standing_speed_m_s)
+
+
+def swing_ahead(me: Mover, other: Mover, rules: TrafficRules = TrafficRules()) -> bool:
+    """Whether `me` would drive into the swing of `other`: `other` is a carrier turning (`swinging`) and
+    a disc of `me` that driving forward brings nearer its base is closer than the carry yield gap to
+    the disc its prop sweeps round that base (room to stop from cruise speed). (A carrier with the
+    right of way once drove its prop into the prop of a lower-ranked carrier turning in place beside
+    its path: the turner's own swing check saw the other prop where it was, not where it came to;
+    both props were knocked over.)"""
+    if other.name in me.partners or me.name in other.partners or not swinging(other, rules):
+        return False
+    bx, by, _ = other.pose
+    sweep = swing_radius(other)
+    cos, sin = math.cos(me.pose[2]), math.sin(me.pose[2])
+    for x, y, radius in me.footprint:
+        dx, dy = bx - x, by - y
+        if dx * cos + dy * sin > 0.0 and math.hypot(dx, dy) - radius - sweep < rules.yield_carry_gap_m:
+            return True
+    return False
+
+
 def must_wait(me: Mover, ranked: Sequence[Mover], rules: TrafficRules = TrafficRules()) -> bool:
     """Whether `me` must not drive forward now. `ranked`: every mover in order of right of way (`me`
     among them; the first goes first).
 
-    Anyone waits while another robot (what it carries included) is closer ahead than the required gap;
-    a robot also waits while a higher-ranked robot that is moving is within the yield gap ahead (the
+    Anyone waits while another robot (what it carries included) is closer ahead than the required gap,
+    or while driving on would take it into the swing of a carrier turning (`swing_ahead`); a robot
+    also waits while a higher-ranked robot that is moving is within the yield gap ahead (the
     carry yield gap when either carries). A standing robot is not waited for: it is an obstacle that
     `keep_out` makes the planner go around, so a waiting robot never makes the other one wait
     (no deadlock), and only the lower-ranked one of two moving robots yields (no livelock)."""
@@ -93,7 +132,7 @@ def must_wait(me: Mover, ranked: Sequence[Mover], rules: TrafficRules = TrafficR
         if other.name == me.name:
             continue
         ahead = gap_ahead(me, other)
-        if ahead < required_gap(me, other, rules):
+        if ahead < required_gap(me, other, rules) or swing_ahead(me, other, rules):
             return True
         if k < rank and abs(other.speed_m_s) >= rules.standing_speed_m_s:
             limit = rules.yield_carry_gap_m if (me.carrying or other.carrying) else rules.yield_gap_m

@@ -74,6 +74,29 @@ def test_a_turning_carrier_waits_only_for_what_its_prop_swings_into():
     assert traffic.sweep_blocked(carrier, prop, 0.0, 0.5, [near], RULES, arc_rad=0.3)
 
 
+def test_no_one_drives_into_the_swing_of_a_carrier_turning_in_place():
+    # Figure 8 seed 13, independent trial 26: the carrier with the right of way drove its drum toward
+    # a lower-ranked carrier turning in place beside its path; the turner's prop swung into it and
+    # both drums toppled. Whoever drives on into a turning carrier's swing waits, whatever its rank.
+    turner = dataclasses.replace(robot("b", 0.0, 0.0, yaw=math.pi / 2, carry_m=0.3), turn_rad_s=0.6)
+    reach = traffic.swing_radius(turner)
+    assert reach == pytest.approx(0.9)
+    ahead = robot("a", -(reach + 0.3 + 0.6 + 0.4), 0.0, speed=0.6, carry_m=0.3)  # its prop 0.4 m short
+    ranked = traffic.right_of_way([ahead, turner])
+    assert ranked[0] is ahead  # the driver has the right of way ...
+    assert traffic.must_wait(ahead, ranked, RULES)  # ... and still waits
+    assert not traffic.must_wait(dataclasses.replace(ahead, pose=(ahead.pose[0], ahead.pose[1], math.pi)),
+                                 ranked, RULES)  # driving away from the swing
+    still = dataclasses.replace(turner, turn_rad_s=0.0)
+    assert not traffic.must_wait(ahead, traffic.right_of_way([ahead, still]), RULES)  # not turning
+    driving = dataclasses.replace(turner, speed_m_s=0.6, turn_rad_s=0.1)  # a gentle curve, not a swing
+    assert not traffic.must_wait(ahead, traffic.right_of_way([ahead, driving]), RULES)
+    far = robot("a", -(reach + 0.3 + 0.6 + RULES.yield_carry_gap_m + 0.05), 0.0, speed=0.6, carry_m=0.3)
+    assert not traffic.must_wait(far, traffic.right_of_way([far, turner]), RULES)
+    partner = dataclasses.replace(ahead, partners=frozenset({"b"}))
+    assert not traffic.must_wait(partner, traffic.right_of_way([partner, turner]), RULES)
+
+
 def test_back_off_times_differ_by_rank():
     first = traffic.back_off_s("a", ["a", "b"], RULES)
     assert traffic.back_off_s("b", ["a", "b"], RULES) == pytest.approx(2 * first)
@@ -99,12 +122,13 @@ class Driver:
     best: tuple[float, float] = (math.inf, 0.0)  # (best distance to the goal, time reached)
     backing_until: float = -math.inf
     waited_s: float = 0.0
+    turn: float = 0.0  # [rad/s] the last step's turn rate
 
     def mover(self) -> Mover:
         x, y, yaw = self.pose
         c, s = math.cos(yaw), math.sin(yaw)
         discs = tuple((x + a * c - b * s, y + a * s + b * c, r) for a, b, r in self.offsets)
-        return Mover(self.name, (x, y, yaw), self.speed, discs, self.carrying)
+        return Mover(self.name, (x, y, yaw), self.speed, discs, self.carrying, turn_rad_s=self.turn)
 
     @property
     def radius(self) -> float:
@@ -163,7 +187,7 @@ def drive(drivers: list[Driver], rects=(), seconds: float = 90.0,
                         me.carrying and traffic.sweep_blocked(me, me.footprint[-1], v, omega, others, RULES)):
                     v, omega = 0.0, 0.0
                     d.waited_s += DT
-            d.speed = v
+            d.speed, d.turn = v, omega
             d.pose[0] += v * math.cos(d.pose[2]) * DT
             d.pose[1] += v * math.sin(d.pose[2]) * DT
             d.pose[2] += omega * DT
