@@ -121,6 +121,9 @@ class BehaviourParams:
     lattice_escape_m: float = 0.5  # within this of its start a lattice path may graze that margin [m]
     carry_lattice_replan_s: float = 6.0  # a lone carrier on a lattice path plans again this often [s] ...
     carry_off_path_m: float = 0.2  # ... or once this far off it [m]
+    # a free robot's leg where the grid finds no way for its bounding disc plans its true shape on the
+    # lattice (replanned as a lone carrier's); it has arrived at that path's end this near its goal [m]
+    leg_lattice_tolerance_m: float = 0.1
     carry_lattice_lookahead_m: float = 0.3  # pursuit distance along its lattice path's straight runs [m]
     carry_lattice_clearance_m: float = 0.08  # props grown by this for a lone carrier's lattice [m]
     carry_lattice_turn_cost: float = 2.0  # a lone robot turns fast (2 rad/s): a turn costs 0.2 m

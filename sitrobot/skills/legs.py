@@ -83,6 +83,10 @@ class NavLeg:
             NavParams(max_speed_m_s=speed_m_s, max_turn_rad_s=turn_rad_s), robot_radius_m=radius_m
         )
         self.follower: PathFollower | PointFollower | None = None  # a CarryLeg's is a PointFollower
+        # where the grid finds no way for the robot's bounding disc, a path on the (x, y, heading)
+        # lattice for its true shape (`_plan`)
+        self.lattice: LatticeFollower | None = None
+        self.lattice_planner: LatticePlanner | None = None
         self.planned_at = -math.inf
         self.progress = (math.inf, math.inf)  # (best distance so far, time it was reached)
         self.failed_plans = 0
@@ -95,25 +99,80 @@ class NavLeg:
         return np.asarray(pose[:2], dtype=float)
 
     def _left_m(self, pose, distance: float) -> float:
-        """What is left to drive [m], the measure of progress: the point's `distance` to the goal."""
-        return distance
+        """What is left to drive [m], the measure of progress: the point's `distance` to the goal (along
+        the path on a lattice path, which may lead away from the goal to get round a prop)."""
+        return distance if self.lattice is None else self.lattice.remaining_m(pose)
 
     def _replan_due(self, now: float, pose) -> bool:
-        return now - self.planned_at > self.context.params.replan_s
+        params = self.context.params
+        if self.lattice is None:
+            return now - self.planned_at > params.replan_s
+        return (now - self.planned_at > params.carry_lattice_replan_s or self.lattice.done
+                or self.lattice.off_path_m(pose) > params.carry_off_path_m)
 
     def _has_plan(self) -> bool:
-        return self.follower is not None
+        return self.follower is not None or self.lattice is not None
 
     def _forget_plan(self) -> None:
-        self.follower = None
+        self.follower = self.lattice = None
+
+    def _arrived(self, distance: float) -> bool:
+        """At the end of a lattice path and within the lattice's goal tolerance of the goal: arrived
+        (the lattice's cells are coarser than a leg's tolerance)."""
+        return (self.lattice is not None and self.lattice.done
+                and distance <= self.context.params.leg_lattice_tolerance_m)
 
     def _plan(self, now: float, pose) -> None:
+        self.planned_at = now
         path = self._plan_path(pose[:2])
         if path is None:
+            # the robot's bounding disc finds no way through (props a little closer than its diagonal
+            # on either side of a passage its 0.38 m wide base fits through): plan its true shape
+            lattice = self._lattice_path(pose)
+            if lattice is not None and len(lattice) > 1:
+                self.lattice = LatticeFollower(lattice, self.speed_m_s,
+                                               lookahead_m=self.context.params.carry_lattice_lookahead_m,
+                                               max_turn_rad_s=self.controller.params.max_turn_rad_s,
+                                               blend_rad=self.context.params.carry_lattice_blend_rad)
+                self.follower = None
+                self.progress = (math.inf, now)  # progress is measured along the new path
+                return
             self.failed_plans += 1
             path = [tuple(self.goal)]  # no free path: head straight for it and let physics decide
+        self.lattice = None
         self.follower = PathFollower(self.controller, path, lookahead_m=self.context.params.leg_lookahead_m)
-        self.planned_at = now
+
+    def _lattice_parts(self, pose) -> tuple[list[Rect], tuple[float, float]]:
+        """The robot's shape as rectangles in its base frame (`pose`: its base now), and the point of
+        that frame brought to the goal: its base and its arm as it is now; the base's origin."""
+        return _base_and_arm(self.context, self.robot, pose), (0.0, 0.0)
+
+    def _lattice_path(self, pose):
+        """The robot's path on the lattice (poses of its base) until the point of `_lattice_parts` lies
+        on the goal, or None; around the props (grown by the planner's margin) and the other robots
+        kept out by the traffic gap."""
+        params = self.context.params
+        grow, tolerance = self._lattice_margins()
+        robots = tuple(self.context.robots)
+        rects, _ = (self.context.obstacles(self.exclude_props, robots) if grow is None
+                    else self.context.obstacles(self.exclude_props, robots, grow=grow))
+        discs = keep_out_discs(self.context, self.robot)
+        x, y, yaw = (float(v) for v in pose)
+        parts, carried = self._lattice_parts((x, y, yaw))
+        if self.lattice_planner is None:  # one planner: it keeps the props' occupancy between plans
+            self.lattice_planner = LatticePlanner(self.context.planner, LatticeCosts(
+                turn=params.carry_lattice_turn_cost, max_expansions=params.pair_lattice_expansions))
+        planner = self.lattice_planner
+        goal = (float(self.goal[0]), float(self.goal[1]))
+        # near its start the robot may graze the margin (it parked within it), not the props themselves
+        bare, _ = self.context.obstacles(self.exclude_props, tuple(self.context.robots), grow=0.0)
+        return planner.plan(rects, discs, parts, (x, y, yaw), goal, carried, tolerance,
+                            escape_m=params.lattice_escape_m, near_start_rects=bare)
+
+    def _lattice_margins(self) -> tuple[float | None, float]:
+        """(what the props are grown by on the lattice [m], None: the planner's usual margin; how near
+        the goal its path ends [m])."""
+        return None, self.context.params.leg_lattice_tolerance_m
 
     def _plan_path(self, start) -> list[tuple[float, float]] | None:
         """A path from `start` to the goal around the props and the other robots kept out by the traffic
@@ -131,6 +190,8 @@ class NavLeg:
         return path
 
     def _follow(self, pose, point) -> tuple[float, float]:
+        if self.lattice is not None:
+            return self.lattice.step(pose)
         others = [Obstacle(*io.base_pose()[:2], io.radius_m)
                   for n, io in self.context.robots.items() if n != self.robot]
         assert isinstance(self.follower, PathFollower)  # planned before the first follow
@@ -148,7 +209,7 @@ class NavLeg:
         pose = io.base_pose()
         point = self._point(pose)
         distance = math.hypot(self.goal[0] - point[0], self.goal[1] - point[1])
-        if distance < tolerance_m:
+        if distance < tolerance_m or self._arrived(distance):
             io.stop()
             return True
         distance_left = self._left_m(pose, distance)
@@ -239,33 +300,17 @@ class CarryLeg(NavLeg):
                  speed_m_s: float, turn_rad_s: float, accel: tuple[float, float]):
         super().__init__(context, robot, goal, radius_m, (prop.name,), speed_m_s, turn_rad_s, accel)
         self.prop = prop
-        self.lattice: LatticeFollower | None = None
-        self.lattice_planner: LatticePlanner | None = None
 
     def _point(self, pose) -> np.ndarray:
         return self.prop.position()[:2]
 
-    def _left_m(self, pose, distance: float) -> float:
-        # a lattice path may lead away from the goal to get round a prop: progress is along the path
-        return distance if self.lattice is None else self.lattice.remaining_m(pose)
-
-    def _has_plan(self) -> bool:
-        return self.follower is not None or self.lattice is not None
+    def _arrived(self, distance: float) -> bool:
+        return False  # the prop's centre, not the base, is brought to the goal: within `tolerance_m`
 
     def _swing_rad(self, pose) -> float:
         # turning in place at a corner of its lattice path, the prop swings what is left of that turn
         left = self.lattice.turn_left_rad(pose) if self.lattice is not None else None
         return super()._swing_rad(pose) if left is None else left + SWING_MARGIN_RAD
-
-    def _forget_plan(self) -> None:
-        self.follower = self.lattice = None
-
-    def _replan_due(self, now: float, pose) -> bool:
-        params = self.context.params
-        if self.lattice is None:
-            return super()._replan_due(now, pose)
-        return (now - self.planned_at > params.carry_lattice_replan_s or self.lattice.done
-                or self.lattice.off_path_m(pose) > params.carry_off_path_m)
 
     def _plan(self, now: float, pose) -> None:
         self.planned_at = now
@@ -287,38 +332,19 @@ class CarryLeg(NavLeg):
                                       lookahead_m=self.context.params.carry_lookahead_m,
                                       max_turn_rad_s=self.controller.params.max_turn_rad_s)
 
-    def _lattice_path(self, pose):
-        """The robot's path on the lattice (poses of its base) until the prop lies on the goal, or None."""
-        params = self.context.params
-        io = self.context.robots[self.robot]
-        rects, _ = self.context.obstacles(self.exclude_props, tuple(self.context.robots),
-                                          grow=params.carry_lattice_clearance_m)
-        discs = keep_out_discs(self.context, self.robot)
-        x, y, yaw = (float(v) for v in pose)
+    def _lattice_parts(self, pose) -> tuple[list[Rect], tuple[float, float]]:
+        """The base, the arm and the prop in hand (its centre is brought to the goal)."""
+        x, y, yaw = pose
         c, s = math.cos(yaw), math.sin(yaw)
-
-        def local(px: float, py: float) -> tuple[float, float]:
-            return c * (px - x) + s * (py - y), -s * (px - x) + c * (py - y)
-
-        half_length, half_width = io.footprint_half_m
-        grip = io.site_matrix()[:2, 3]
-        arm = float(np.hypot(grip[0] - x, grip[1] - y))
         prop = self.prop.rect()
-        parts = [Rect(0.0, 0.0, 0.0, half_length, half_width),
-                 Rect(*local(0.5 * (grip[0] + x), 0.5 * (grip[1] + y)),
-                      math.atan2(grip[1] - y, grip[0] - x) - yaw, 0.5 * arm, params.arm_half_width_m),
-                 Rect(*local(prop.x, prop.y), prop.yaw - yaw, prop.half_x, prop.half_y)]
-        carried = parts[-1]
-        if self.lattice_planner is None:  # one planner: it keeps the props' occupancy between plans
-            self.lattice_planner = LatticePlanner(self.context.planner, LatticeCosts(
-                turn=params.carry_lattice_turn_cost, max_expansions=params.pair_lattice_expansions))
-        planner = self.lattice_planner
-        goal = (float(self.goal[0]), float(self.goal[1]))
-        # near its start the robot may graze the margin (it parked within it), not the props themselves
-        bare, _ = self.context.obstacles(self.exclude_props, tuple(self.context.robots), grow=0.0)
-        return planner.plan(rects, discs, parts, (x, y, yaw), goal, (carried.x, carried.y),
-                            params.pair_goal_tolerance_m, escape_m=params.lattice_escape_m,
-                            near_start_rects=bare)
+        carried = Rect(c * (prop.x - x) + s * (prop.y - y), -s * (prop.x - x) + c * (prop.y - y),
+                       prop.yaw - yaw, prop.half_x, prop.half_y)
+        return [*_base_and_arm(self.context, self.robot, pose), carried], (carried.x, carried.y)
+
+    def _lattice_margins(self) -> tuple[float | None, float]:
+        # props grown by what the prop strays from the path in a turn; the prop's centre near the goal
+        params = self.context.params
+        return params.carry_lattice_clearance_m, params.pair_goal_tolerance_m
 
     def _follow(self, pose, point) -> tuple[float, float]:
         if self.lattice is not None:
@@ -328,6 +354,24 @@ class CarryLeg(NavLeg):
         assert isinstance(self.follower, PointFollower)  # planned before the first follow
         v, omega, _ = self.follower.step(pose, point, offset)
         return v, omega
+
+
+def _base_and_arm(context: BehaviourContext, robot: str, pose) -> list[Rect]:
+    """A robot's base and its arm as it is now (a bar from the base's centre to the grasp site), as
+    rectangles in the frame of its base at `pose` (x [m], y [m], yaw [rad])."""
+    io = context.robots[robot]
+    x, y, yaw = pose
+    c, s = math.cos(yaw), math.sin(yaw)
+
+    def local(px: float, py: float) -> tuple[float, float]:
+        return c * (px - x) + s * (py - y), -s * (px - x) + c * (py - y)
+
+    half_length, half_width = io.footprint_half_m
+    grip = io.site_matrix()[:2, 3]
+    arm = float(np.hypot(grip[0] - x, grip[1] - y))
+    return [Rect(0.0, 0.0, 0.0, half_length, half_width),
+            Rect(*local(0.5 * (grip[0] + x), 0.5 * (grip[1] + y)),
+                 math.atan2(grip[1] - y, grip[0] - x) - yaw, 0.5 * arm, context.params.arm_half_width_m)]
 
 
 class ParkManeuver:
