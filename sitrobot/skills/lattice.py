@@ -89,7 +89,6 @@ class LatticePlanner:
                                       rects if near_start_rects is None else near_start_rects, escape_m)
         si, sj = grid.cell(start)
         sk = nearest_heading(float(start[2]))
-        reach = escape_m / grid.resolution
         res = grid.resolution
         # goal cells per heading: where the carried point lands within the tolerance of the goal
         goal_cells: list[set[int]] = []
@@ -113,8 +112,7 @@ class LatticePlanner:
         def h(i: int, j: int) -> float:
             return weight * max(0.0, hypot(i - gx0, j - gy0) - carried_reach - tolerance_m / res)
 
-        def near_start(i: int, j: int) -> bool:
-            return hypot(i - si, j - sj) <= reach
+        near = escape[0]  # keyed by the cells within `escape_m` of the start (`_layers`)
 
         n = nx * ny
         start_s = sk * n + si * ny + sj
@@ -144,14 +142,14 @@ class LatticePlanner:
                 # the move's end and its middle (a two-cell step passes a cell between)
                 ma, mb = i + sign * int(round(0.5 * di)), j + sign * int(round(0.5 * dj))
                 end, middle = a * ny + b, ma * ny + mb
-                if ((escape if near_start(a, b) else layers)[k][end]
-                        or (escape if near_start(ma, mb) else layers)[k][middle]):
+                if ((escape if end in near else layers)[k][end]
+                        or (escape if middle in near else layers)[k][middle]):
                     continue
                 moves.append((k * n + a * ny + b, factor * lengths[k]))
             for turn in (1, -1):
                 k2 = (k + turn) % K
                 t = k if turn == 1 else k2  # the turn from heading t to t + 1, either way
-                if near_start(i, j):
+                if cell in near:
                     # near the start the props are bare (no margin for the sweep between two checks):
                     # the turn is checked at a quarter, half and three quarters of the way
                     if (escape[k2][cell] or escape[K + t][cell] or escape[2 * K + t][cell]
