@@ -64,9 +64,13 @@ class LatticePlanner:
     def __init__(self, planner: GridPlanner, costs: LatticeCosts = LatticeCosts()):
         self.grid = planner
         self.costs = costs
-        # the props' occupancy per angle of the last plan, kept while the props and the footprint stay
-        # put (a carrier replans every few seconds through the same props with the same prop in hand)
-        self._kept: tuple[tuple[Rect, ...], tuple[Rect, ...], np.ndarray, list[list[bool]]] | None = None
+        # the occupancy per angle of the last plan, kept while the footprint stays put (a carrier
+        # replans every few seconds with the same prop in hand): the bounds', and each prop's, kept for
+        # as long as that prop stays put (another robot's carried prop moves; the rest lie still)
+        self._kept_parts: tuple[Rect, ...] | None = None
+        self._kept_bounds: np.ndarray | None = None
+        self._kept_rects: list[tuple[Rect, list[tuple[tuple[slice, slice], np.ndarray]]]] = []
+        self._kept_lists: tuple[tuple[Rect, ...], list[list[bool]]] | None = None
 
     def plan(self, rects: Sequence[Rect], discs: Sequence[Disc], parts: Sequence[Rect],
              start: Sequence[float], goal: Sequence[float], carried: Sequence[float],
@@ -236,14 +240,31 @@ class LatticePlanner:
     def _props_layers(self, rects: Sequence[Rect], parts: Sequence[Rect], angles: list[float],
                       ) -> tuple[np.ndarray, list[list[bool]]]:
         """(angles, cells) occupancy of the footprint `parts` among `rects` and the bounds, as an array
-        and as lists (the search reads lists): the last one again where every rectangle of both lies
-        within `KEEP_M` and `KEEP_RAD` of the last's."""
-        kept = self._kept
-        if kept is not None and _alike(kept[0], rects) and _alike(kept[1], parts):
-            return kept[2], kept[3]
-        layers = self.grid.footprint_layers(rects, [], parts, angles).reshape(len(angles), -1)
-        self._kept = (tuple(rects), tuple(parts), layers, layers.tolist())
-        return layers, self._kept[3]
+        and as lists (the search reads lists). What was computed for a prop last time is used again
+        while it lies within `KEEP_M` and `KEEP_RAD` of where it was then and the footprint's parts
+        within the same of theirs."""
+        grid = self.grid
+        if self._kept_parts is None or not _alike(self._kept_parts, parts):
+            self._kept_parts = tuple(parts)
+            self._kept_bounds = grid.bounds_layers(parts, angles)
+            self._kept_rects, self._kept_lists = [], None
+        assert self._kept_bounds is not None
+        kept, used = self._kept_rects, []
+        for rect in rects:
+            entry = next((e for e in kept if _alike((e[0],), (rect,))), None)
+            if entry is None:
+                entry = (rect, grid.obstacle_blocks(rect, parts, angles))
+            used.append(entry)
+        self._kept_rects = used
+        layers = self._kept_bounds.copy()
+        for _, blocks in used:
+            for window, block in blocks:
+                layers[(slice(None), *window)] |= block
+        layers = layers.reshape(len(angles), -1)
+        key = tuple(e[0] for e in used)
+        if self._kept_lists is None or self._kept_lists[0] != key:  # the lists cost more than the OR
+            self._kept_lists = (key, layers.tolist())
+        return layers, self._kept_lists[1]
 
     def _poses(self, s: int, parent: dict[int, int], n: int, ny: int) -> list[tuple[float, float, float]]:
         states = [s]

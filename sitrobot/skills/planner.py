@@ -121,9 +121,50 @@ class GridPlanner:
         """`footprint_occupancy` at each of `headings` [rad] at once: a boolean array of shape
         (len(headings), nx, ny), cell for cell the same. One array operation per part and obstacle over
         every heading (the lattice wants 32 angles per plan), not one per heading as well."""
+        occupied = self.bounds_layers(parts, headings) if bounds else np.zeros(
+            (len(headings), self.nx, self.ny), dtype=bool)
+        obstacles: list[Rect | Disc] = [*rects, *discs]
+        for obstacle in obstacles:
+            for window, block in self.obstacle_blocks(obstacle, parts, headings):
+                occupied[(slice(None), *window)] |= block
+        return occupied
+
+    def bounds_layers(self, parts: Sequence[Rect], headings: Sequence[float]) -> np.ndarray:
+        """Where the footprint `parts` crosses the bounds at each of `headings`: (len(headings), nx, ny)."""
         occupied = np.zeros((len(headings), self.nx, self.ny), dtype=bool)
-        # the same scalar trigonometry as `footprint_occupancy` (math.cos, np.cos of each float), so
-        # the cells on a boundary come out the same
+        for part, ox, oy, ca, sa in self._placed(parts, headings):
+            occupied |= self._off_bounds_cs(self._cx + ox, self._cy + oy, ca, sa, part)
+        return occupied
+
+    def obstacle_blocks(self, obstacle: Rect | Disc, parts: Sequence[Rect], headings: Sequence[float],
+                        ) -> list[tuple[tuple[slice, slice], np.ndarray]]:
+        """Where the footprint `parts` overlaps one obstacle at each of `headings`, as (window, block)
+        per part: `block` (len(headings), window's cells) is True where it overlaps. OR-ed into a
+        (len(headings), nx, ny) array at their windows they make `footprint_layers`."""
+        blocks = []
+        for part, ox, oy, ca, sa in self._placed(parts, headings):
+            part_radius = math.hypot(part.half_x, part.half_y)
+            flat_x, flat_y = ox[:, 0, 0], oy[:, 0, 0]
+            if isinstance(obstacle, Rect):
+                reach = math.hypot(obstacle.half_x, obstacle.half_y) + part_radius
+                window = self._union_window(obstacle.x - flat_x, obstacle.y - flat_y, reach)
+                if window is not None:
+                    blocks.append((window, _rects_overlap_cs(self._cx[window] + ox, self._cy[window] + oy,
+                                                             ca, sa, part, obstacle)))
+            else:
+                window = self._union_window(obstacle.x - flat_x, obstacle.y - flat_y,
+                                            obstacle.radius + part_radius)
+                if window is not None:
+                    blocks.append((window, _disc_overlaps_cs(self._cx[window] + ox, self._cy[window] + oy,
+                                                             ca, sa, part, obstacle)))
+        return blocks
+
+    @staticmethod
+    def _placed(parts: Sequence[Rect], headings: Sequence[float]):
+        """Per part: the part, its centre's offset from the cell centre (x, y) and the cosine and sine of
+        its yaw at each heading, as (len(headings), 1, 1) arrays. The same scalar trigonometry as
+        `footprint_occupancy` (math.cos, np.cos of each float), so the cells on a boundary come out
+        the same."""
         ch = np.array([math.cos(h) for h in headings])
         sh = np.array([math.sin(h) for h in headings])
         for part in parts:
@@ -131,21 +172,7 @@ class GridPlanner:
             yaws = [h + part.yaw for h in headings]
             ca = np.array([np.cos(a) for a in yaws])[:, None, None]
             sa = np.array([np.sin(a) for a in yaws])[:, None, None]
-            oxb, oyb = ox[:, None, None], oy[:, None, None]
-            if bounds:
-                occupied |= self._off_bounds_cs(self._cx + oxb, self._cy + oyb, ca, sa, part)
-            part_radius = math.hypot(part.half_x, part.half_y)
-            for r in rects:
-                window = self._union_window(r.x - ox, r.y - oy, math.hypot(r.half_x, r.half_y) + part_radius)
-                if window is not None:
-                    occupied[(slice(None), *window)] |= _rects_overlap_cs(
-                        self._cx[window] + oxb, self._cy[window] + oyb, ca, sa, part, r)
-            for d in discs:
-                window = self._union_window(d.x - ox, d.y - oy, d.radius + part_radius)
-                if window is not None:
-                    occupied[(slice(None), *window)] |= _disc_overlaps_cs(
-                        self._cx[window] + oxb, self._cy[window] + oyb, ca, sa, part, d)
-        return occupied
+            yield part, ox[:, None, None], oy[:, None, None], ca, sa
 
     def _union_window(self, xs: np.ndarray, ys: np.ndarray, radius: float) -> tuple[slice, slice] | None:
         """The smallest index slices that hold `_window` of every point (xs[k], ys[k]); None when all miss."""
