@@ -117,6 +117,12 @@ class LatticePlanner:
             return weight * max(0.0, hypot(i - gx0, j - gy0) - carried_reach - tolerance_m / res)
 
         near = escape[0]  # keyed by the cells within `escape_m` of the start (`_layers`)
+        start_cell = si * ny + sj
+        # a search only ever steps onto free states: where every goal state is blocked (and the start is
+        # not one), none can end there, and the search would spend its whole budget finding that out
+        if start_cell not in goal_cells[sk] and all(
+                (escape if c in near else layers)[k][c] for k in range(K) for c in goal_cells[k]):
+            return None
 
         n = nx * ny
         start_s = sk * n + si * ny + sj
