@@ -126,21 +126,25 @@ class NavLeg:
         self.planned_at = now
         path = self._plan_path(pose[:2])
         if path is None:
-            # the robot's bounding disc finds no way through (props a little closer than its diagonal
-            # on either side of a passage its 0.38 m wide base fits through): plan its true shape
+            # the robot's bounding disc finds no way through (props a little closer than its 0.68 m
+            # diameter on either side of a passage its 0.5 m wide base fits through): plan its shape
             lattice = self._lattice_path(pose)
             if lattice is not None and len(lattice) > 1:
-                self.lattice = LatticeFollower(lattice, self.speed_m_s,
-                                               lookahead_m=self.context.params.carry_lattice_lookahead_m,
-                                               max_turn_rad_s=self.controller.params.max_turn_rad_s,
-                                               blend_rad=self.context.params.carry_lattice_blend_rad)
-                self.follower = None
-                self.progress = (math.inf, now)  # progress is measured along the new path
+                self._follow_lattice(lattice, now)
                 return
             self.failed_plans += 1
             path = [tuple(self.goal)]  # no free path: head straight for it and let physics decide
         self.lattice = None
         self.follower = PathFollower(self.controller, path, lookahead_m=self.context.params.leg_lookahead_m)
+
+    def _follow_lattice(self, path, now: float) -> None:
+        """Follow the lattice path `path` from now on (turning in place at its corners)."""
+        params = self.context.params
+        self.lattice = LatticeFollower(path, self.speed_m_s, lookahead_m=params.carry_lattice_lookahead_m,
+                                       max_turn_rad_s=self.controller.params.max_turn_rad_s,
+                                       blend_rad=params.carry_lattice_blend_rad)
+        self.follower = None
+        self.progress = (math.inf, now)  # progress is measured along the new path
 
     def _lattice_parts(self, pose) -> tuple[list[Rect], tuple[float, float]]:
         """The robot's shape as rectangles in its base frame (`pose`: its base now), and the point of
@@ -165,7 +169,7 @@ class NavLeg:
         planner = self.lattice_planner
         goal = (float(self.goal[0]), float(self.goal[1]))
         # near its start the robot may graze the margin (it parked within it), not the props themselves
-        bare, _ = self.context.obstacles(self.exclude_props, tuple(self.context.robots), grow=0.0)
+        bare, _ = self.context.obstacles(self.exclude_props, robots, grow=0.0)
         return planner.plan(rects, discs, parts, (x, y, yaw), goal, carried, tolerance,
                             escape_m=params.lattice_escape_m, near_start_rects=bare)
 
@@ -316,12 +320,7 @@ class CarryLeg(NavLeg):
         self.planned_at = now
         path = self._lattice_path(pose)
         if path is not None and len(path) > 1:
-            self.lattice = LatticeFollower(path, self.speed_m_s,
-                                           lookahead_m=self.context.params.carry_lattice_lookahead_m,
-                                           max_turn_rad_s=self.controller.params.max_turn_rad_s,
-                                           blend_rad=self.context.params.carry_lattice_blend_rad)
-            self.follower = None
-            self.progress = (math.inf, now)  # progress is measured along the new path
+            self._follow_lattice(path, now)
             return
         self.lattice = None
         disc_path = self._plan_path(self._point(pose))
