@@ -146,6 +146,11 @@ def _sampled_overlap(a: Rect, b: Rect, eps: float) -> bool:
 
 rect_args = st.tuples(st.floats(-1, 1), st.floats(-1, 1), st.floats(-4, 4), st.floats(0.05, 0.8),
                       st.floats(0.05, 0.8))
+# a scene's props and robots, and a footprint of up to three parts, as constructor arguments
+scene_rects = st.lists(st.tuples(st.floats(-7, 7), st.floats(-6, 6), st.floats(-4, 4), st.floats(0.05, 1.0),
+                                 st.floats(0.05, 1.0)), max_size=5)
+scene_discs = st.lists(st.tuples(st.floats(-7, 7), st.floats(-6, 6), st.floats(0.05, 0.6)), max_size=2)
+footprints = st.lists(rect_args, min_size=1, max_size=3)
 
 
 @settings(max_examples=150, deadline=None)
@@ -167,10 +172,7 @@ def test_footprint_hits_agree_with_sampling_the_rectangles(part, obstacle, headi
 
 @settings(max_examples=30, deadline=None)
 @given(
-    rects=st.lists(st.tuples(st.floats(-7, 7), st.floats(-6, 6), st.floats(-4, 4), st.floats(0.05, 1.0),
-                             st.floats(0.05, 1.0)), max_size=5),
-    discs=st.lists(st.tuples(st.floats(-7, 7), st.floats(-6, 6), st.floats(0.05, 0.6)), max_size=2),
-    parts=st.lists(rect_args, min_size=1, max_size=3),
+    rects=scene_rects, discs=scene_discs, parts=footprints,
     heading=st.floats(-4, 4),
 )
 def test_footprint_occupancy_is_footprint_hits_on_every_cell(rects, discs, parts, heading):
@@ -182,10 +184,7 @@ def test_footprint_occupancy_is_footprint_hits_on_every_cell(rects, discs, parts
 
 @settings(max_examples=60, deadline=None)
 @given(
-    rects=st.lists(st.tuples(st.floats(-7, 7), st.floats(-6, 6), st.floats(-4, 4), st.floats(0.05, 1.0),
-                             st.floats(0.05, 1.0)), max_size=5),
-    discs=st.lists(st.tuples(st.floats(-7, 7), st.floats(-6, 6), st.floats(0.05, 0.6)), max_size=2),
-    parts=st.lists(rect_args, min_size=1, max_size=3),
+    rects=scene_rects, discs=scene_discs, parts=footprints,
     headings=st.lists(st.floats(-4, 4), min_size=1, max_size=6),
     bounds=st.booleans(),
 )
