@@ -239,7 +239,7 @@ class LatticePlanner:
         hits = grid.footprint_hits(*near, parts, poses, bounds=not off_bounds_at_start)
         hits = hits.reshape(len(near_angles), -1)
         flat = [i * grid.ny + j for i, j in cells]
-        # only the cells near the start are read (`plan`'s near_start is the same test as `cells`')
+        # only the cells near the start are read: `plan` tells them by these keys
         escape = [dict(zip(flat, row, strict=True)) for row in hits.tolist()]
         return layers, escape
 
