@@ -29,6 +29,8 @@ from sitrobot.skills.legs import NavLeg, ParkManeuver, keep_out_discs
 from sitrobot.skills.navigation import PointFollower, park_pose, wrap_angle
 from sitrobot.skills.planner import Rect
 
+UNPLANNED_DRIVE = 3.0  # a drive the grid finds no path for counts as this many times the straight line
+
 
 class JointCarry(CarryBehaviour):
     """A joint carry of one (heavy) prop of the action's category by two robots.
@@ -97,12 +99,32 @@ class JointCarry(CarryBehaviour):
             c.park = ParkManeuver(self.context, c.name, parks[handle])
 
     def _handle_order(self, parks) -> tuple[int, int]:
-        """The handle each carrier takes: the one whose park pose is nearer (the assignment of least
-        travel)."""
-        poses = [c.io.base_pose() for c in self.carriers]
-        straight = sum(np.hypot(*(np.array(parks[k][:2]) - poses[k][:2])) for k in (0, 1))
-        crossed = sum(np.hypot(*(np.array(parks[1 - k][:2]) - poses[k][:2])) for k in (0, 1))
+        """The handle each carrier takes: the assignment whose longer drive to its approach is the
+        shorter (the pair is parked when the later robot is), drives measured along the grid's paths
+        round the props (ties: the shorter total). Along a corridor this sends the robot ahead to the
+        far handle, so the one behind need not pass it where it parks."""
+        drives = [[self._drive_m(c, park) for park in parks] for c in self.carriers]
+        straight = (max(drives[0][0], drives[1][1]), drives[0][0] + drives[1][1])
+        crossed = (max(drives[0][1], drives[1][0]), drives[0][1] + drives[1][0])
         return (0, 1) if straight <= crossed else (1, 0)
+
+    def _drive_m(self, carrier, park: tuple[float, float, float]) -> float:
+        """How far [m] `carrier` drives to the start of the approach to `park`: along the grid's path
+        round the props (the other robot moves: not counted), or a straight line x `UNPLANNED_DRIVE`
+        where the grid finds none."""
+        x, y, yaw = park
+        back_m = self.params.approach_back_m
+        goal = np.array([x - back_m * math.cos(yaw), y - back_m * math.sin(yaw)])
+        pose = carrier.io.base_pose()
+        start = np.asarray(pose[:2], dtype=float)
+        rects, _ = self.context.obstacles(exclude_robots=tuple(self.context.robots))
+        planner = self.context.planner
+        occupied = planner.occupancy(rects, [], carrier.io.radius_m)
+        path = planner.plan(start, goal, occupied, start_clearance_m=carrier.io.radius_m)
+        if path is None:
+            return UNPLANNED_DRIVE * float(np.hypot(*(goal - start)))
+        steps = np.diff(np.vstack([start, np.asarray(path, dtype=float)]), axis=0)
+        return float(np.hypot(steps[:, 0], steps[:, 1]).sum())
 
     def _side_parks(self, prop, sign: float) -> list[tuple[float, float, float]]:
         """Park poses for handle_0 and handle_1 of `prop`, side by side on its side `sign`."""
