@@ -86,22 +86,29 @@ class BehaviourContext:
 
     def drop_point(self, zone: Zone, start: np.ndarray, footprint_m: float) -> np.ndarray:
         """A point in `zone` where a prop of radius `footprint_m` fits, clear of props already lying in
-        the zone, nearest to `start` [m]."""
+        the zone, nearest to `start` [m]; where none is clear, the one farthest from them.
+
+        The points keep the footprint `zone_margin_m` inside the zone; on an axis where the zone is too
+        narrow for that (a heavy victim, 1.8 m across, in the 2.2 m wide triage area) they lie on the
+        zone's centre line."""
         margin = footprint_m + self.params.zone_margin_m
-        xs = np.arange(zone.x_min + margin, zone.x_max - margin + 1e-9, 0.2)
-        ys = np.arange(zone.y_min + margin, zone.y_max - margin + 1e-9, 0.2)
-        if len(xs) == 0 or len(ys) == 0:
-            return np.array(zone.center)
-        gx, gy = np.meshgrid(xs, ys, indexing="ij")
+
+        def along(low: float, high: float) -> np.ndarray:
+            if high - low < 2 * margin:
+                return np.array([0.5 * (low + high)])
+            return np.arange(low + margin, high - margin + 1e-9, 0.2)
+
+        gx, gy = np.meshgrid(along(zone.x_min, zone.x_max), along(zone.y_min, zone.y_max), indexing="ij")
         points = np.stack([gx.ravel(), gy.ravel()], axis=1)
-        ok = np.ones(len(points), dtype=bool)
+        gap = np.full(len(points), np.inf)  # [m] to the nearest prop lying in the zone
         for prop in self.props:
             position = prop.position()[:2]
             if zone.contains(position, -1.0):
                 radius = math.hypot(prop.half_x, prop.half_y)
-                gap = np.hypot(*(points - position).T) - radius - footprint_m
-                ok &= gap > self.params.drop_spacing_m
-        if ok.any():
-            points = points[ok]
+                gap = np.minimum(gap, np.hypot(*(points - position).T) - radius - footprint_m)
+        ok = gap > self.params.drop_spacing_m
+        if not ok.any():
+            return points[int(np.argmax(gap))]
+        points = points[ok]
         distance = np.hypot(*(points - start[:2]).T)
         return points[int(np.argmin(distance))]
