@@ -16,7 +16,7 @@ from sitrobot.adapters.robot_io import RobotIO
 from sitrobot.adapters.views import DataViews
 from sitrobot.behaviours.params import BehaviourParams
 from sitrobot.errors import SitrobotError
-from sitrobot.skills.planner import Disc, GridPlanner
+from sitrobot.skills.planner import Disc, GridPlanner, Rect
 from sitrobot.tasks.cleanup_rescue.domain import ACTION_CATEGORY, GOAL_ZONE, destination
 from sitrobot.world.arena import FLOOR_HALF_EXTENTS, ZONES, Zone
 
@@ -84,31 +84,72 @@ class BehaviourContext:
                 discs.append(Disc(x, y, io.radius_m))
         return rects, discs
 
-    def drop_point(self, zone: Zone, start: np.ndarray, footprint_m: float) -> np.ndarray:
+    def drop_point(self, zone: Zone, start: np.ndarray, footprint_m: float,
+                   half_extents: tuple[float, float] | None = None) -> np.ndarray:
         """A point in `zone` where a prop of radius `footprint_m` fits, clear of props already lying in
         the zone, nearest to `start` [m]; where none is clear, the one farthest from them.
 
-        The points keep the footprint `zone_margin_m` inside the zone; on an axis where the zone is too
-        narrow for that (a heavy victim, 1.8 m across, in the 2.2 m wide triage area) they lie on the
-        zone's centre line."""
+        The points keep the footprint `zone_margin_m` inside the zone. A prop whose disc with that
+        margin is wider than the zone (a heavy victim, 1.8 m across, in the 2.2 m wide triage area) and
+        whose `half_extents` (along its handles, across them [m]) are given is placed by its rectangle
+        instead (`_slot`), lying along the zone."""
         margin = footprint_m + self.params.zone_margin_m
+        width, height = zone.size
+        if half_extents is not None and min(width, height) < 2 * margin:
+            slot = self._slot(zone, start, half_extents)
+            if slot is not None:
+                return slot
 
         def along(low: float, high: float) -> np.ndarray:
             if high - low < 2 * margin:
-                return np.array([0.5 * (low + high)])
+                return np.array([0.5 * (low + high)])  # too narrow: on the centre line
             return np.arange(low + margin, high - margin + 1e-9, 0.2)
 
         gx, gy = np.meshgrid(along(zone.x_min, zone.x_max), along(zone.y_min, zone.y_max), indexing="ij")
         points = np.stack([gx.ravel(), gy.ravel()], axis=1)
         gap = np.full(len(points), np.inf)  # [m] to the nearest prop lying in the zone
-        for prop in self.props:
-            position = prop.position()[:2]
-            if zone.contains(position, -1.0):
-                radius = math.hypot(prop.half_x, prop.half_y)
-                gap = np.minimum(gap, np.hypot(*(points - position).T) - radius - footprint_m)
+        for prop in self._lying_in(zone):
+            radius = math.hypot(prop.half_x, prop.half_y)
+            gap = np.minimum(gap, np.hypot(*(points - prop.position()[:2]).T) - radius - footprint_m)
         ok = gap > self.params.drop_spacing_m
         if not ok.any():
             return points[int(np.argmax(gap))]
         points = points[ok]
         distance = np.hypot(*(points - start[:2]).T)
         return points[int(np.argmin(distance))]
+
+    def _lying_in(self, zone: Zone) -> list[PropIO]:
+        return [p for p in self.props if zone.contains(p.position(), -1.0)]
+
+    def _slot(self, zone: Zone, start: np.ndarray, half_extents: tuple[float, float]) -> np.ndarray | None:
+        """Where a long prop goes in a narrow zone, or None where no place is clear: its handles' axis
+        along the zone's long side (as a pair carrying it in from the side holds it), its rectangle
+        `zone_margin_m` inside the zone and `drop_spacing_m` clear of the props lying there; the place
+        deepest in the zone seen from `start` first (the next is then put down in front of it, not
+        carried past it), the nearest to `start` among those as deep."""
+        params = self.params
+        half_along, half_across = half_extents
+        yaw = 0.5 * math.pi if zone.size[1] >= zone.size[0] else 0.0
+        half_x, half_y = (half_across, half_along) if yaw else (half_along, half_across)  # world axes
+
+        def along(low: float, high: float, half: float) -> np.ndarray:
+            inset = half + params.zone_margin_m
+            return np.arange(low + inset, high - inset + 1e-9, 0.1)
+
+        gx, gy = np.meshgrid(along(zone.x_min, zone.x_max, half_x), along(zone.y_min, zone.y_max, half_y),
+                             indexing="ij")
+        points = np.stack([gx.ravel(), gy.ravel()], axis=1)
+        if len(points) == 0:
+            return None
+        grow = 0.5 * params.slot_spacing_m
+        lying = [p.rect(grow) for p in self._lying_in(zone)]
+        shape = [Rect(0.0, 0.0, 0.0, half_along + grow, half_across + grow)]
+        poses = np.column_stack([points, np.full(len(points), yaw)])
+        points = points[~self.planner.footprint_hits(lying, [], shape, poses, bounds=False)]
+        if len(points) == 0:
+            return None
+        inward = np.asarray(zone.center) - np.asarray(start[:2], dtype=float)
+        inward /= max(float(np.hypot(*inward)), 1e-9)
+        depth = np.round((points - np.asarray(zone.center)) @ inward, 1)  # [m], to 0.1 m: a row is one
+        deepest = points[depth >= depth.max()]
+        return deepest[int(np.argmin(np.hypot(*(deepest - start[:2]).T)))]

@@ -162,7 +162,7 @@ class JointCarry(CarryBehaviour):
         parks = self._side_parks(prop, sign)
         order = self._handle_order(parks)
         frame = self._frame_of([parks[h] for h in order])
-        drop = self.context.drop_point(self.zone, prop.position()[:2], math.hypot(prop.half_x, prop.half_y))
+        drop = self._drop_for(prop, prop.position()[:2])
         if self._lattice_path(drop, prop, frame, order) is None:
             return "no way out with it from there"
         return ""
@@ -172,7 +172,7 @@ class JointCarry(CarryBehaviour):
         the park poses and the points the final straight approaches start from free, on the side that
         faces away from the destination (the pair then drives forward, prop first, into the zone)."""
         centre = prop.position()[:2]
-        drop = self.context.drop_point(self.zone, centre, math.hypot(prop.half_x, prop.half_y))
+        drop = self._drop_for(prop, centre)
         to_zone = (drop - centre) / max(float(np.hypot(*(drop - centre))), 1e-9)
         handles = [prop.handle_matrix(k) for k in (0, 1)]
         side = handles[0][:2, 1] / max(float(np.hypot(*handles[0][:2, 1])), 1e-9)  # the prop's y axis
@@ -213,6 +213,11 @@ class JointCarry(CarryBehaviour):
         self._go("go_to", now, f"re-park after {why}: {which} {prop.name}{skipped}, "
                  + ", ".join(f"{c.name} at handle_{c.handle}" for c in self.carriers))
         return True
+
+    def _drop_for(self, prop: PropIO, start) -> np.ndarray:
+        """Where `prop`, carried from `start` (x, y [m]), is to be put down in the zone."""
+        return self.context.drop_point(self.zone, np.asarray(start, dtype=float),
+                                       math.hypot(prop.half_x, prop.half_y), (prop.half_x, prop.half_y))
 
     def _footprint(self) -> float:
         assert self.prop is not None
@@ -332,7 +337,7 @@ class JointCarry(CarryBehaviour):
         params = self.params
         point = self.prop.position()[:2]
         if self._phase == "plan":
-            self._drop = self.context.drop_point(self.zone, point, self._footprint())
+            self._drop = self._drop_for(self.prop, point)
             self._progress = (math.inf, now, self._pair_frame()[1])
         inside = self.zone.contains(point, 0.5 * self._footprint() + params.arrive_margin_m)
         if inside and self._lattice is not None:
@@ -484,7 +489,7 @@ class JointCarry(CarryBehaviour):
         """Why the parked pair could not carry its prop to the zone from here ("" if it can): checked
         before the grasp, so that a pair boxed in by the props around it parks elsewhere."""
         assert self.prop is not None
-        drop = self.context.drop_point(self.zone, self.prop.position()[:2], self._footprint())
+        drop = self._drop_for(self.prop, self.prop.position()[:2])
         if self._lattice_path(drop) is None:
             return f"no way out with {self.prop.name} from this side"
         return ""

@@ -93,6 +93,8 @@ class BehaviourParams:
     arrive_margin_m: float = 0.1  # a prop counts as inside its zone half its radius plus this inside
     zone_margin_m: float = 0.35  # a dropped prop's footprint stays this far inside the zone
     drop_spacing_m: float = 0.5  # free space kept between a drop point and props already there
+    # a long prop in a narrow zone lies this clear of the props there (no robot passes between them) [m]
+    slot_spacing_m: float = 0.3
     # --- putting down, letting go, backing away, going home --------------------------------------
     place_extra_m: float = 0.02  # the hand lowers `lift_m` plus this (the prop surely touches down)
     place_speed_m_s: float = 0.15  # a lone robot's lowering

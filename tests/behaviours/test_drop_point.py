@@ -1,10 +1,11 @@
 """Where a carried prop is put down in its zone: clear of what lies there already, inside the zone.
 
 A heavy victim (1.8 m across its bounding disc) is wider, with the zone margin, than the 2.2 m triage
-area: the drop points lie on the area's centre line there. They used to collapse to the area's centre
-whatever lay there, so in a trial of several rounds every heavy victim after the first had its drop
-point on top of the one delivered before, and no pair could find a way out with it (partners
-experiment, seed 31, trial 29: one victim rescued in six rounds; four now)."""
+area. Its drop point used to collapse to the area's centre whatever lay there, so in a trial of several
+rounds every heavy victim after the first had its drop point on top of the one delivered before, and no
+pair could find a way out with it (partners experiment, seed 31, trial 29: one victim rescued in six
+rounds). By its rectangle, lying along the area, triage holds four, the deepest places first; by its
+disc alone (no extents given), two on the area's centre line."""
 
 import math
 
@@ -30,7 +31,44 @@ def lay(physics, prop, x, y, yaw=0.5 * math.pi):
     prop.set_pose(physics, position=(x, y, 0.0), quaternion=(math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)))
 
 
-def test_drop_points_of_heavy_victims_stay_clear_of_those_delivered_before(scene_and_physics):
+def rectangle_gap(a: np.ndarray, b: np.ndarray, half: tuple[float, float]) -> float:
+    """[m] between two axis-aligned rectangles of half extents `half` (x, y) centred at `a` and `b`."""
+    dx, dy = (abs(a[k] - b[k]) - 2 * half[k] for k in (0, 1))
+    return max(dx, dy) if min(dx, dy) < 0 else math.hypot(dx, dy)
+
+
+def test_triage_holds_four_heavy_victims_each_put_down_clear_of_those_before():
+    scene = build_scene(["victim_heavy"] * 4, robots=("robot",))
+    physics = scene.physics()
+    scene.reset(physics, np.random.default_rng(1))
+    for k, prop in enumerate(scene.props):  # in the disaster area, to be carried one after another
+        lay(physics, prop, -2.5 + 1.5 * k, 3.0)
+    physics.forward()
+    context = BehaviourContext(scene, physics, BehaviourParams())
+    params = context.params
+    victim = context.props[0]
+    extents = (victim.half_x, victim.half_y)
+    footprint = math.hypot(*extents)
+    inside = 0.5 * footprint + params.arrive_margin_m  # a prop's centre this far inside is delivered
+    delivered: list[np.ndarray] = []
+    for prop in scene.props:
+        point = context.drop_point(TRIAGE, np.array([-1.0, 3.0]), footprint, extents)
+        assert TRIAGE.contains(point, inside)
+        for other in delivered:  # lying along y: x extent the victim's half width, y its half length
+            assert rectangle_gap(point, other, (extents[1], extents[0])) >= params.slot_spacing_m - 1e-9
+        if not delivered:
+            assert point[0] == pytest.approx(TRIAGE.x_max - extents[1] - params.zone_margin_m)  # deepest
+        lay(physics, prop, *point)  # put down there, lying along the area
+        physics.forward()
+        delivered.append(point)
+    assert len({tuple(np.round(p, 2)) for p in delivered}) == 4
+    # the deeper places first: the two far from the side the victims come from, then the two in front
+    xs = [float(p[0]) for p in delivered]
+    assert xs[0] == xs[1] > xs[2] == xs[3]
+
+
+def test_by_its_disc_alone_a_heavy_victim_goes_on_the_centre_line_clear_of_those_before(
+        scene_and_physics):
     scene, physics = scene_and_physics
     first, second, third = scene.props
     for k, prop in enumerate(scene.props):  # in the disaster area, to be carried one after another
