@@ -94,8 +94,7 @@ class BehaviourContext:
         whose `half_extents` (along its handles, across them [m]) are given is placed by its rectangle
         instead (`_slot`), lying along the zone."""
         margin = footprint_m + self.params.zone_margin_m
-        width, height = zone.size
-        if half_extents is not None and min(width, height) < 2 * margin:
+        if half_extents is not None and self.slot_yaw(zone, footprint_m) is not None:
             slot = self._slot(zone, start, half_extents)
             if slot is not None:
                 return slot
@@ -118,6 +117,15 @@ class BehaviourContext:
         distance = np.hypot(*(points - start[:2]).T)
         return points[int(np.argmin(distance))]
 
+    def slot_yaw(self, zone: Zone, footprint_m: float) -> float | None:
+        """The yaw [rad] of its handles' axis at which a prop of radius `footprint_m` is put down in
+        `zone` (along the zone's long side), where its disc with `zone_margin_m` is wider than the
+        zone; None where the disc fits (the prop may lie at any yaw)."""
+        width, height = zone.size
+        if min(width, height) >= 2 * (footprint_m + self.params.zone_margin_m):
+            return None
+        return 0.5 * math.pi if height >= width else 0.0
+
     def _lying_in(self, zone: Zone) -> list[PropIO]:
         return [p for p in self.props if zone.contains(p.position(), -1.0)]
 
@@ -129,7 +137,7 @@ class BehaviourContext:
         carried past it), the nearest to `start` among those as deep."""
         params = self.params
         half_along, half_across = half_extents
-        yaw = 0.5 * math.pi if zone.size[1] >= zone.size[0] else 0.0
+        yaw = 0.5 * math.pi if zone.size[1] >= zone.size[0] else 0.0  # as `slot_yaw`
         half_x, half_y = (half_across, half_along) if yaw else (half_along, half_across)  # world axes
 
         def along(low: float, high: float, half: float) -> np.ndarray:

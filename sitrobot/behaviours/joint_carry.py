@@ -24,7 +24,7 @@ from sitrobot.behaviours.context import BehaviourContext
 from sitrobot.errors import SitrobotError
 from sitrobot.skills.arm import move_joints, track_arm
 from sitrobot.skills.grasp import grasp_target, lifted
-from sitrobot.skills.lattice import LatticeCosts, LatticeFollower, LatticePlanner
+from sitrobot.skills.lattice import HEADINGS, LatticeCosts, LatticeFollower, LatticePlanner
 from sitrobot.skills.legs import NavLeg, ParkManeuver, keep_out_discs
 from sitrobot.skills.navigation import PointFollower, park_pose, wrap_angle
 from sitrobot.skills.planner import Rect
@@ -483,7 +483,19 @@ class JointCarry(CarryBehaviour):
         bare, _ = self.context.obstacles((prop.name,), tuple(self.context.robots), grow=0.0)
         return planner.plan(rects, discs, parts, (float(centre[0]), float(centre[1]), heading), drop,
                             (carried.x, carried.y), params.pair_goal_tolerance_m,
-                            escape_m=params.lattice_escape_m, near_start_rects=bare)
+                            escape_m=params.lattice_escape_m, near_start_rects=bare,
+                            goal_headings=self._slot_headings(prop, carried))
+
+    def _slot_headings(self, prop: PropIO, carried: Rect) -> list[int] | None:
+        """The pair's lattice headings that put `prop` (`carried`: its rectangle in the pair's frame)
+        down lying along its slot, within `slot_yaw_tolerance_rad` (the nearest one if none is), or None
+        where it may lie at any yaw (`BehaviourContext.slot_yaw`)."""
+        yaw = self.context.slot_yaw(self.zone, math.hypot(prop.half_x, prop.half_y))
+        if yaw is None:
+            return None
+        off = [abs(math.remainder(h + carried.yaw - yaw, math.pi)) for h in HEADINGS]
+        within = [k for k, a in enumerate(off) if a <= self.params.slot_yaw_tolerance_rad]
+        return within or [int(np.argmin(off))]
 
     def _no_way_out(self) -> str:
         """Why the parked pair could not carry its prop to the zone from here ("" if it can): checked

@@ -75,7 +75,7 @@ class LatticePlanner:
     def plan(self, rects: Sequence[Rect], discs: Sequence[Disc], parts: Sequence[Rect],
              start: Sequence[float], goal: Sequence[float], carried: Sequence[float],
              tolerance_m: float, escape_m: float = 0.15, near_start_rects: Sequence[Rect] | None = None,
-             ) -> list[tuple[float, float, float]] | None:
+             goal_headings: Sequence[int] | None = None) -> list[tuple[float, float, float]] | None:
         """Poses (x, y, heading) from `start` until the footprint's point `carried` (x, y in its own
         frame [m], e.g. the prop's centre) lies within `tolerance_m` of `goal` (x, y) [m]; or None.
 
@@ -85,6 +85,8 @@ class LatticePlanner:
             may touch what the footprint touches at the start or on its way onto the lattice's first
             state, no deeper than it does there (it is pressed against something and must be able to
             move away, not further in).
+        goal_headings: the lattice headings (indices into `HEADINGS`) the path may end at (default:
+            any), e.g. those that put a long prop down lying along its slot.
         The path begins with the start's cell at its nearest lattice heading, and each next pose is one
         move on: a turn in place (same x, y) or a step along the heading (forward or back)."""
         grid = self.grid
@@ -96,7 +98,10 @@ class LatticePlanner:
         res = grid.resolution
         # goal cells per heading: where the carried point lands within the tolerance of the goal
         goal_cells: list[set[int]] = []
-        for a in HEADINGS:
+        for k, a in enumerate(HEADINGS):
+            if goal_headings is not None and k not in goal_headings:
+                goal_cells.append(set())
+                continue
             c, s = math.cos(a), math.sin(a)
             gx = goal[0] - (c * carried[0] - s * carried[1])
             gy = goal[1] - (s * carried[0] + c * carried[1])

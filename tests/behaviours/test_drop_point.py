@@ -11,8 +11,9 @@ import math
 
 import numpy as np
 import pytest
+from behaviours.test_behaviours import run
 
-from sitrobot.behaviours import BehaviourContext, BehaviourParams
+from sitrobot.behaviours import BehaviourContext, BehaviourParams, JointCarry
 from sitrobot.world.arena import ZONES
 from sitrobot.world.scene import build_scene
 
@@ -110,3 +111,30 @@ def test_in_an_empty_zone_the_drop_point_is_the_nearest_inside_the_margin(scene_
     assert TRIAGE.contains(point, margin - 1e-9)
     assert point[0] == pytest.approx(TRIAGE.x_min + margin)  # the side facing the start ...
     assert point[1] == pytest.approx(TRIAGE.y_max - margin, abs=0.2)  # ... at the start's end of it
+
+
+def test_a_pair_puts_a_heavy_victim_down_beside_one_there_lying_along_triage():
+    scene = build_scene(["victim_heavy", "victim_heavy"])
+    physics = scene.physics()
+    scene.reset(physics, np.random.default_rng(5))
+    there, carried = scene.props
+    lay(physics, carried, 0.0, 1.5, yaw=0.3)  # in the disaster area
+    physics.forward()
+    context = BehaviourContext(scene, physics, BehaviourParams())
+    params = context.params
+    names = {p.name: p for p in context.props}
+    victim = names[carried.mjcf_model.model]
+    extents = (victim.half_x, victim.half_y)
+    # the first victim lies in the deepest place (as a pair put it down before)
+    first = context.drop_point(TRIAGE, victim.position()[:2], math.hypot(*extents), extents)
+    lay(physics, there, *first)
+    physics.forward()
+    carry = JointCarry(context, ("robot", "operator"), "rescue", target=victim.name)
+    run(physics, [carry], limit_s=150.0)
+    assert carry.success, carry.summary()["transitions"]
+    placed = victim.position()[:2]
+    assert TRIAGE.contains(placed, 0.5 * math.hypot(*extents))
+    assert abs(math.remainder(victim.yaw() - 0.5 * math.pi, math.pi)) < params.slot_yaw_tolerance_rad + 0.05
+    # beside it, both lying along y, clear of each other, and the first one not pushed
+    assert rectangle_gap(placed, first, (extents[1], extents[0])) > 0.1
+    assert float(np.hypot(*(names[there.mjcf_model.model].position()[:2] - first))) < 0.05

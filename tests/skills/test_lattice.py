@@ -102,6 +102,20 @@ def test_paths_are_single_free_moves_that_bring_the_carried_point_to_the_goal(pr
     assert math.hypot(x + carried * math.cos(h) - goal[0], y + carried * math.sin(h) - goal[1]) <= 0.2
 
 
+@settings(max_examples=15, deadline=None)
+@given(heading=st.floats(-3.2, 3.2),
+       allowed=st.sets(st.integers(0, len(HEADINGS) - 1), min_size=1, max_size=3))
+def test_a_path_ends_at_a_heading_it_is_allowed_to_end_at(heading, allowed):
+    start, goal = (-2.0, -1.0, heading), (1.5, 0.8)
+    path = LatticePlanner(GRID).plan([], [], LONG, start, goal, (0.0, 0.0), tolerance_m=0.15,
+                                     goal_headings=sorted(allowed))
+    assert path is not None  # an empty floor: some way ends at every heading
+    assert all(one_move_apart(a, b) for a, b in zip(path, path[1:], strict=False))
+    x, y, h = path[-1]
+    assert HEADINGS.index(h) in allowed
+    assert math.hypot(x - goal[0], y - goal[1]) <= 0.15
+
+
 def test_the_follower_drives_a_unicycle_along_the_path_to_its_end():
     rects = wall_with_gap(0.9)
     start = (-2.0, 0.3, math.pi / 2)
