@@ -481,10 +481,17 @@ class JointCarry(CarryBehaviour):
         planner = self._lattice_planner
         # near its start the pair may graze the margin (it parked within it), not the props themselves
         bare, _ = self.context.obstacles((prop.name,), tuple(self.context.robots), grow=0.0)
-        return planner.plan(rects, discs, parts, (float(centre[0]), float(centre[1]), heading), drop,
-                            (carried.x, carried.y), params.pair_goal_tolerance_m,
-                            escape_m=params.lattice_escape_m, near_start_rects=bare,
-                            goal_headings=self._slot_headings(prop, carried))
+        start = (float(centre[0]), float(centre[1]), heading)
+        # laid along its slot where the pair can get it there so (the room of the props to come), else
+        # at whatever heading it can (a prop delivered askew is better than none)
+        headings = self._slot_headings(prop, carried)
+        for goal_headings in ([headings, None] if headings is not None else [None]):
+            path = planner.plan(rects, discs, parts, start, drop, (carried.x, carried.y),
+                                params.pair_goal_tolerance_m, escape_m=params.lattice_escape_m,
+                                near_start_rects=bare, goal_headings=goal_headings)
+            if path is not None:
+                return path
+        return None
 
     def _slot_headings(self, prop: PropIO, carried: Rect) -> list[int] | None:
         """The pair's lattice headings that put `prop` (`carried`: its rectangle in the pair's frame)

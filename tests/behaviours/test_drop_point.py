@@ -138,3 +138,17 @@ def test_a_pair_puts_a_heavy_victim_down_beside_one_there_lying_along_triage():
     # beside it, both lying along y, clear of each other, and the first one not pushed
     assert rectangle_gap(placed, first, (extents[1], extents[0])) > 0.1
     assert float(np.hypot(*(names[there.mjcf_model.model].position()[:2] - first))) < 0.05
+
+
+def test_where_no_path_lays_the_victim_along_its_slot_the_pair_may_put_it_down_askew(monkeypatch):
+    scene = build_scene(["victim_heavy"])
+    physics = scene.physics()
+    scene.reset(physics, np.random.default_rng(5))
+    lay(physics, scene.props[0], 0.0, 1.5, yaw=0.3)
+    physics.forward()
+    context = BehaviourContext(scene, physics, BehaviourParams())
+    carry = JointCarry(context, ("robot", "operator"), "rescue")
+    victim = context.props[0]
+    assert carry._park_problem(victim, 1.0) == ""
+    monkeypatch.setattr(JointCarry, "_slot_headings", lambda self, prop, carried: [])  # no heading may end
+    assert carry._park_problem(victim, 1.0) == ""  # the way out at any heading still counts
