@@ -94,8 +94,9 @@ class BehaviourContext:
         whose `half_extents` (along its handles, across them [m]) are given is placed by its rectangle
         instead (`_slot`), lying along the zone."""
         margin = footprint_m + self.params.zone_margin_m
-        if half_extents is not None and self.slot_yaw(zone, footprint_m) is not None:
-            slot = self._slot(zone, start, half_extents)
+        yaw = self.slot_yaw(zone, footprint_m)
+        if half_extents is not None and yaw is not None:
+            slot = self._slot(zone, start, half_extents, yaw)
             if slot is not None:
                 return slot
 
@@ -129,15 +130,15 @@ class BehaviourContext:
     def _lying_in(self, zone: Zone) -> list[PropIO]:
         return [p for p in self.props if zone.contains(p.position(), -1.0)]
 
-    def _slot(self, zone: Zone, start: np.ndarray, half_extents: tuple[float, float]) -> np.ndarray | None:
+    def _slot(self, zone: Zone, start: np.ndarray, half_extents: tuple[float, float],
+              yaw: float) -> np.ndarray | None:
         """Where a long prop goes in a narrow zone, or None where no place is clear: its handles' axis
-        along the zone's long side (as a pair carrying it in from the side holds it), its rectangle
-        `zone_margin_m` inside the zone and `drop_spacing_m` clear of the props lying there; the place
-        deepest in the zone seen from `start` first (the next is then put down in front of it, not
-        carried past it), the nearest to `start` among those as deep."""
+        at `yaw` (`slot_yaw`: along the zone's long side, as a pair carrying it in from the side holds
+        it), its rectangle `zone_margin_m` inside the zone and `slot_spacing_m` clear of the props lying
+        there; the place deepest in the zone seen from `start` first (the next is then put down in
+        front of it, not carried past it), the nearest to `start` among those as deep."""
         params = self.params
         half_along, half_across = half_extents
-        yaw = 0.5 * math.pi if zone.size[1] >= zone.size[0] else 0.0  # as `slot_yaw`
         half_x, half_y = (half_across, half_along) if yaw else (half_along, half_across)  # world axes
 
         def along(low: float, high: float, half: float) -> np.ndarray:

@@ -103,24 +103,25 @@ class JointCarry(CarryBehaviour):
         shorter (the pair is parked when the later robot is), drives measured along the grid's paths
         round the props (ties: the shorter total). Along a corridor this sends the robot ahead to the
         far handle, so the one behind need not pass it where it parks."""
-        drives = [[self._drive_m(c, park) for park in parks] for c in self.carriers]
+        rects, _ = self.context.obstacles(exclude_robots=tuple(self.context.robots))
+        drives = []
+        for c in self.carriers:
+            occupied = self.context.planner.occupancy(rects, [], c.io.radius_m)
+            drives.append([self._drive_m(c, park, occupied) for park in parks])
         straight = (max(drives[0][0], drives[1][1]), drives[0][0] + drives[1][1])
         crossed = (max(drives[0][1], drives[1][0]), drives[0][1] + drives[1][0])
         return (0, 1) if straight <= crossed else (1, 0)
 
-    def _drive_m(self, carrier, park: tuple[float, float, float]) -> float:
+    def _drive_m(self, carrier, park: tuple[float, float, float], occupied: np.ndarray) -> float:
         """How far [m] `carrier` drives to the start of the approach to `park`: along the grid's path
-        round the props (the other robot moves: not counted), or a straight line x `UNPLANNED_DRIVE`
-        where the grid finds none."""
+        through the free cells of `occupied` (the props grown by its radius; the other robot moves and
+        is not counted), or a straight line x `UNPLANNED_DRIVE` where the grid finds none."""
         x, y, yaw = park
         back_m = self.params.approach_back_m
         goal = np.array([x - back_m * math.cos(yaw), y - back_m * math.sin(yaw)])
         pose = carrier.io.base_pose()
         start = np.asarray(pose[:2], dtype=float)
-        rects, _ = self.context.obstacles(exclude_robots=tuple(self.context.robots))
-        planner = self.context.planner
-        occupied = planner.occupancy(rects, [], carrier.io.radius_m)
-        path = planner.plan(start, goal, occupied, start_clearance_m=carrier.io.radius_m)
+        path = self.context.planner.plan(start, goal, occupied, start_clearance_m=carrier.io.radius_m)
         if path is None:
             return UNPLANNED_DRIVE * float(np.hypot(*(goal - start)))
         steps = np.diff(np.vstack([start, np.asarray(path, dtype=float)]), axis=0)

@@ -63,7 +63,8 @@ def test_a_drive_is_measured_along_the_path_round_the_props():
         x, y, yaw = far
         back = np.array([x - back_m * math.cos(yaw), y - back_m * math.sin(yaw)])
         straight = float(np.hypot(*(back - np.array(AHEAD))))
-        drive = carry._drive_m(robot, far)
+        rects, _ = context.obstacles(exclude_robots=tuple(context.robots))
+        drive = carry._drive_m(robot, far, context.planner.occupancy(rects, [], robot.io.radius_m))
         if detour:
             assert drive > straight + 0.15  # round the victim's end, not through it
         else:
