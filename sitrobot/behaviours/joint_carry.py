@@ -345,9 +345,14 @@ class JointCarry(CarryBehaviour):
             # on a lattice path the pair drives on to the drop point (chosen clear of what lies in the
             # zone already), not to the zone's edge, where a bump or a robot leaving pushes it out; but
             # a pair stuck inside the zone puts the prop down where it is
+            # (near the drop point, a heavy victim is put down only once it lies along its slot: a
+            # path that ends with a turn in place brings it near before the turn)
             stuck = self._phase == "carry" and now - self._progress[1] > params.pair_stall_s
-            inside = (self._lattice.done or stuck
-                      or float(np.hypot(*(self._drop - point))) < params.pair_goal_tolerance_m)
+            yaw = self.context.slot_yaw(self.zone, self._footprint())
+            aligned = yaw is None or (abs(math.remainder(self.prop.yaw() - yaw, math.pi))
+                                      <= params.slot_put_down_rad)
+            near = float(np.hypot(*(self._drop - point))) < params.pair_goal_tolerance_m
+            inside = self._lattice.done or stuck or (near and aligned)
         if inside:
             for c in self.carriers:
                 c.io.stop()

@@ -95,7 +95,8 @@ class BehaviourParams:
     drop_spacing_m: float = 0.5  # free space kept between a drop point and props already there
     # a long prop in a narrow zone lies this clear of the props there (no robot passes between them) [m]
     slot_spacing_m: float = 0.3
-    slot_yaw_tolerance_rad: float = 0.26  # (15 deg) ... and the pair puts it down this near its slot's yaw
+    slot_yaw_tolerance_rad: float = 0.26  # (15 deg) ... its path ends at headings this near its slot's yaw
+    slot_put_down_rad: float = 0.1  # ... near the drop point put down once this near (or at the end)
     # --- putting down, letting go, backing away, going home --------------------------------------
     place_extra_m: float = 0.02  # the hand lowers `lift_m` plus this (the prop surely touches down)
     place_speed_m_s: float = 0.15  # a lone robot's lowering
