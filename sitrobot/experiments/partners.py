@@ -143,8 +143,10 @@ def format_summary(summary: dict[str, Any]) -> str:
             if ident:
                 known = ident["rounds_to_know"]
                 p = ", ".join("-" if v is None else f"{v:.2f}" for v in ident["p_actual_action"])
-                lines.append(f"  knows {condition} {operator} from round {known or 'never'}: "
-                             f"P(actual action) by round {p}")
+                median, share = ident.get("predicted_from_median"), ident.get("predicted_from_share")
+                predicts = "never" if median is None else f"round {median:g} (median; {share:.0%} of trials)"
+                lines.append(f"  {condition} {operator}: predicted from {predicts}, known from round "
+                             f"{known or 'never'}; P(actual action) by round {p}")
     cost = summary.get("cost", {})
     if cost.get("cpu_s_per_trial_round") is not None:
         lines.append(f"{cost['trial_rounds']} trial-rounds, {cost['cpu_time_s']:.0f} s of CPU: "

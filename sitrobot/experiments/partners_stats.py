@@ -9,8 +9,11 @@ t-test and the Wilcoxon signed-rank test.
 
 Identification: before each round the partner-modelling robot predicts the operator's action
 distribution; the probability it gave the operator's actual action says how well it knew the operator
-by then (types that act alike on every matrix seen cannot be told apart, but need not be). The posterior
-of the operator's true type is reported too, where the operator has one.
+by then (types that act alike on every matrix seen cannot be told apart, but need not be). Per trial,
+the robot "predicts the operator from round k" when from round k on, in every round the trial played,
+the action it thought more likely was the one the operator took; the cell gives the median k and the
+share of trials that reached one. The posterior of the operator's true type is reported too, where the
+operator has one.
 """
 
 from __future__ import annotations
@@ -26,6 +29,7 @@ from sitrobot.interaction.record import totals, trial_rounds
 
 METRICS = ("victims", "hazards", "net_robot", "net_operator", "net")
 KNOWN = 0.9  # a round's prediction "knows" the operator when it gives the actual action this probability
+PREDICTED = 0.5  # ... and "predicts" it when it gives the actual action more than this
 
 
 def trial_metrics(record: dict[str, Any]) -> dict[str, float]:
@@ -46,28 +50,52 @@ def _stat(values: list[float]) -> dict[str, float | int | None]:
     return {"mean": mean, "ci95": None if np.isnan(ci) else ci, "n": n}
 
 
-def identification(records: list[dict[str, Any]], rounds: int) -> dict[str, list[float | None]]:
-    """Per round (1..rounds): the mean predicted probability of the operator's actual action, the share
-    of trials in which it was at least KNOWN, and the mean posterior of the true type after the round."""
+def predicted_from(p_actual: list[float]) -> int | None:
+    """The first round (1-based) from which on every probability of the operator's actual action in
+    p_actual (one per round played) is above PREDICTED; None when the last round's is not."""
+    first = None
+    for k, p in enumerate(p_actual):
+        if p > PREDICTED:
+            first = k + 1 if first is None else first
+        else:
+            first = None
+    return first
+
+
+def identification(records: list[dict[str, Any]], rounds: int) -> dict[str, Any]:
+    """Per round (1..rounds): the mean predicted probability of the operator's actual action, the shares
+    of trials in which it was at least KNOWN and above PREDICTED, and the mean posterior of the true type
+    after the round; per trial the round it predicted the operator from (`predicted_from`): its median
+    over the trials that reached one and their share."""
     predicted: list[list[float]] = [[] for _ in range(rounds)]
     true_type: list[list[float]] = [[] for _ in range(rounds)]
+    firsts: list[int | None] = []
     for record in records:
+        trial_p: list[float] = []
         for r in trial_rounds(record):
             belief, k = r.get("belief"), int(r["round"]) - 1
             if not belief or k >= rounds:
                 continue
-            predicted[k].append(float(belief["predicted_operator"][r["operator_action"]]))
+            p = float(belief["predicted_operator"][r["operator_action"]])
+            predicted[k].append(p)
+            trial_p.append(p)
             if r.get("operator_type") in belief["posterior"]:
                 true_type[k].append(float(belief["posterior"][r["operator_type"]]))
+        if trial_p:
+            firsts.append(predicted_from(trial_p))
+    reached = [k for k in firsts if k is not None]
     return {
         "p_actual_action": [float(np.mean(p)) if p else None for p in predicted],
         "share_known": [float(np.mean(np.asarray(p) >= KNOWN)) if p else None for p in predicted],
+        "share_predicted": [float(np.mean(np.asarray(p) > PREDICTED)) if p else None for p in predicted],
         "posterior_true_type": [float(np.mean(t)) if t else None for t in true_type],
         "trials": [len(p) for p in predicted],
+        "predicted_from_median": float(np.median(reached)) if reached else None,
+        "predicted_from_share": len(reached) / len(firsts) if firsts else None,
     }
 
 
-def rounds_to_know(ident: dict[str, list[float | None]]) -> int | None:
+def rounds_to_know(ident: dict[str, Any]) -> int | None:
     """The first round from which on at least 90% of the trials predicted the operator's action with
     probability KNOWN or more (None when no such round)."""
     shares = ident["share_known"]

@@ -12,7 +12,7 @@ import pytest
 from sitrobot.errors import UsageError
 from sitrobot.experiments.partners import format_summary, partners_cells, run_experiment, run_job
 from sitrobot.experiments.partners_plot import plot_identification, plot_partners
-from sitrobot.experiments.partners_stats import rounds_to_know, summarise, trial_metrics
+from sitrobot.experiments.partners_stats import predicted_from, rounds_to_know, summarise, trial_metrics
 from sitrobot.specs import RunOptions, load_spec
 
 ROOT = Path(__file__).parents[2]
@@ -80,6 +80,8 @@ def test_statistics_sum_the_rounds_and_pair_the_trials():
     # the operator rescued in every round: P(rescue) was 0.3 before round 1, 0.95 before round 2
     assert ident["p_actual_action"] == pytest.approx([0.3, 0.95])
     assert ident["share_known"] == [0.0, 1.0] and ident["rounds_to_know"] == 2
+    assert ident["share_predicted"] == [0.0, 1.0]
+    assert ident["predicted_from_median"] == 2 and ident["predicted_from_share"] == 1.0
     assert ident["posterior_true_type"] == pytest.approx([0.3, 0.6])
     comparison = summary["paired"]["dependent-max_own"]
     assert comparison["pairs"] == 2  # trial 2 of partner_model failed
@@ -94,6 +96,14 @@ def test_rounds_to_know_ignores_rounds_no_trial_reached():
     assert rounds_to_know({"share_known": [0.2, 0.95, 1.0, None]}) == 2
     assert rounds_to_know({"share_known": [0.95, 0.5, 1.0]}) == 3
     assert rounds_to_know({"share_known": [0.2, 0.5]}) is None
+
+
+def test_predicted_from_is_the_round_after_the_last_wrong_prediction():
+    assert predicted_from([0.3, 0.95, 0.6]) == 2
+    assert predicted_from([0.7, 0.2, 0.8, 0.9]) == 3  # right in round 1, wrong in round 2
+    assert predicted_from([0.9, 0.9]) == 1
+    assert predicted_from([0.9, 0.5]) is None  # a coin-flip prediction is not a prediction
+    assert predicted_from([]) is None
 
 
 def test_the_job_refuses_unknown_parameters_and_the_spec_loads(tmp_path):
