@@ -2,8 +2,9 @@
 
 partners.png: one row per condition, one column per metric (victims rescued, hazards cleaned, net outcome
 of both robots, per trial); bars grouped by operator type, one per robot strategy, with 95% intervals.
-partners_identification.png: for the partner-modelling robot, the probability it gave the operator's
-actual action before each round, one line per operator type, one panel per condition.
+partners_identification.png: for the partner-modelling robot, one line per operator type, one column per
+condition: the probability it gave the operator's actual action before each round (top) and the share of
+trials in which that action was the one it thought more likely (bottom).
 """
 
 from __future__ import annotations
@@ -58,31 +59,35 @@ def plot_partners(summary: dict[str, Any], path: Path) -> None:
     plt.close(figure)
 
 
+IDENTIFICATION_ROWS = (("p_actual_action", "P(operator's actual action)", 0.9),
+                       ("share_predicted", "share of trials predicted", 0.5))
+
+
 def plot_identification(summary: dict[str, Any], path: Path) -> None:
-    """P(operator's actual action) predicted before each round by partner_model, per operator type."""
+    """What partner_model predicted of the operator before each round, per operator type (see the module)."""
     plt = _pyplot()
     conditions, operators = summary["conditions"], summary["operators"]
-    figure, axes = plt.subplots(1, len(conditions), figsize=(5.5 * len(conditions), 3.8), dpi=100,
-                                squeeze=False)
-    for column, condition in enumerate(conditions):
-        axis = axes[0][column]
-        for k, operator in enumerate(operators):
-            cell = summary["cells"].get(f"{condition}-partner_model-{operator}", {})
-            ident = cell.get("identification")
-            if not ident:
-                continue
-            points = [(r + 1, p) for r, p in enumerate(ident["p_actual_action"]) if p is not None]
-            if points:
-                axis.plot(*zip(*points, strict=True), marker="o", color=COLOURS[k % len(COLOURS)],
-                          label=operator)
-        axis.set_ylim(0, 1.05)
-        axis.set_xticks(range(1, int(summary["rounds"]) + 1))
-        axis.set_xlabel("round")
-        axis.set_ylabel("P(operator's actual action) before the round")
-        axis.set_title(f"{condition}: partner_model learning the operator", fontsize=9)
-        axis.axhline(0.9, color="grey", linewidth=0.6, linestyle="--")
-        if axis.get_legend_handles_labels()[0]:
-            axis.legend(fontsize=7)
+    figure, axes = plt.subplots(len(IDENTIFICATION_ROWS), len(conditions),
+                                figsize=(5.5 * len(conditions), 6.6), dpi=100, squeeze=False)
+    for row, (key, label, line) in enumerate(IDENTIFICATION_ROWS):
+        for column, condition in enumerate(conditions):
+            axis = axes[row][column]
+            for k, operator in enumerate(operators):
+                cell = summary["cells"].get(f"{condition}-partner_model-{operator}", {})
+                values = (cell.get("identification") or {}).get(key) or []
+                points = [(r + 1, p) for r, p in enumerate(values) if p is not None]
+                if points:
+                    axis.plot(*zip(*points, strict=True), marker="o", color=COLOURS[k % len(COLOURS)],
+                              label=operator)
+            axis.set_ylim(0, 1.05)
+            axis.set_xticks(range(1, int(summary["rounds"]) + 1))
+            axis.set_xlabel("round")
+            axis.set_ylabel(label, fontsize=8)
+            if row == 0:
+                axis.set_title(f"{condition}: partner_model learning the operator", fontsize=9)
+            axis.axhline(line, color="grey", linewidth=0.6, linestyle="--")
+            if row == 0 and axis.get_legend_handles_labels()[0]:
+                axis.legend(fontsize=7)
     figure.tight_layout()
     figure.savefig(path)
     plt.close(figure)
