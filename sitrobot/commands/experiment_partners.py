@@ -29,6 +29,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="independent and/or dependent (default both)")
     add_scene_arguments(parser, per="round")
     add_progress_argument(parser)
+    parser.add_argument("--carry-belief", action="store_true",
+                        help="partner_model carries its belief about the operator from trial to trial of a "
+                             "cell (trials then run in waves of one index)")
     parser.add_argument("--json", action="store_true", help="print the summary as JSON")
 
 
@@ -40,7 +43,8 @@ def run(args: argparse.Namespace) -> int:
     summary = run_experiment(
         Path(args.out), trials=args.trials, rounds=args.rounds, seed=args.seed, jobs=args.jobs,
         scheduler=args.scheduler, progress=args.progress, strategies=tuple(args.strategies),
-        operators=tuple(args.operators), conditions=tuple(args.conditions), **scene_config(args),
+        operators=tuple(args.operators), conditions=tuple(args.conditions), carry_belief=args.carry_belief,
+        **scene_config(args),
     )
     print_summary(summary, args.json, format_summary)
     return 0

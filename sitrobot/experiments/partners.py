@@ -8,19 +8,27 @@ dependent). Every trial is a repeated interaction of up to ``rounds`` rounds in 
 (`sitrobot.tasks.cleanup_rescue.trial.run_trial`), run, seeded, streamed and resumed by
 `sitrobot.experiments.runner` as Figure 8's trials are; `partners_stats` sums and tests them and
 `partners_plot` draws partners.png and partners_identification.png.
+
+With ``carry_belief`` partner_model remembers an operator from one trial to the next: trial k of a cell
+starts from the posterior that trial k - 1 of the same cell ended with. The trials then run in waves of
+one index (trial k of every cell in parallel, after every trial k - 1 is done), so the results are the
+same with any number of jobs, and a resumed run reads the beliefs to carry from results.jsonl.
 """
 
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 from sitrobot.errors import UsageError
 from sitrobot.experiments.partners_plot import plot_identification, plot_partners
 from sitrobot.experiments.partners_stats import summarise
-from sitrobot.experiments.runner import plan, run_trials
+from sitrobot.experiments.runner import KEY, plan, run_trials
+from sitrobot.experiments.trials import Trial
 from sitrobot.files import saved, write_text
+from sitrobot.interaction.record import trial_rounds
 from sitrobot.tasks.cleanup_rescue.trial_config import CONDITIONS, TrialConfig, check_rounds
 
 STRATEGIES = ("max_own", "situation", "partner_model")
@@ -71,17 +79,51 @@ def timed_trial(config: TrialConfig, seed) -> dict[str, Any]:
     return result
 
 
+def final_belief(record: dict[str, Any]) -> dict[str, float] | None:
+    """The posterior over operator types that a partner_model trial's record ended with (None: the trial
+    failed or holds no belief)."""
+    if record.get("status") != "ok":
+        return None
+    beliefs = [r["belief"]["posterior"] for r in trial_rounds(record) if r.get("belief")]
+    return beliefs[-1] if beliefs else None
+
+
+def _carrying_belief(trials: list[Trial], out: Path, **run: Any) -> list[dict[str, Any]]:
+    """Run `trials` in waves of one index, each partner_model trial starting from the belief its cell's
+    previous trial ended with (a failed trial passes on the belief it was given)."""
+    records: list[dict[str, Any]] = []
+    carried: dict[str, dict[str, float] | None] = {}
+    for k in sorted({t.index for t in trials}):
+        wave = [t if t.config.strategy != "partner_model" or carried.get(t.condition) is None
+                else replace(t, config=replace(t.config, partner_prior=carried[t.condition]))
+                for t in trials if t.index == k]
+        done = run_trials(timed_trial, wave, out, description=f"partner trials, index {k + 1}", **run)
+        for record in done:
+            carried[record[KEY]] = final_belief(record) or carried.get(record[KEY])
+        records += done
+    return records
+
+
 def run_experiment(out: Path, *, trials: int = DEFAULT_TRIALS, rounds: int = DEFAULT_ROUNDS,
                    seed: int = DEFAULT_SEED, jobs: int = 1, scheduler: str | None = None,
                    progress: bool | None = None, strategies=STRATEGIES, operators=OPERATORS,
-                   conditions=CONDITIONS, **config: Any) -> dict[str, Any]:
-    """Run (or resume) the experiment into ``out``; write summary.json and the figures; return the summary."""
+                   conditions=CONDITIONS, carry_belief: bool = False, **config: Any) -> dict[str, Any]:
+    """Run (or resume) the experiment into ``out``; write summary.json and the figures; return the summary.
+    carry_belief: partner_model carries its posterior over the operator's type from trial to trial of a
+    cell (see the module)."""
+    if not isinstance(carry_belief, bool):
+        raise UsageError(f"carry_belief must be true or false, got {carry_belief!r}")
     cells = partners_cells(strategies, operators, conditions, rounds, **config)
     manifest = {"experiment": "partners", "seed": seed,
                 "conditions": {name: cfg.to_dict() for name, cfg in cells.items()}}
-    records = run_trials(timed_trial, plan(cells, trials, seed), out, manifest=manifest, jobs=jobs,
-                         scheduler=scheduler, progress=progress, description="partner trials")
-    summary = {"seed": seed, "trials_per_cell": trials, "rounds": rounds,
+    if carry_belief:  # a folder of independent trials cannot be resumed with carried beliefs, nor back
+        manifest["carry_belief"] = True
+    run: dict[str, Any] = dict(manifest=manifest, jobs=jobs, scheduler=scheduler, progress=progress)
+    if carry_belief:
+        records = _carrying_belief(plan(cells, trials, seed), out, **run)
+    else:
+        records = run_trials(timed_trial, plan(cells, trials, seed), out, description="partner trials", **run)
+    summary = {"seed": seed, "trials_per_cell": trials, "rounds": rounds, "carry_belief": carry_belief,
                "strategies": list(strategies), "operators": list(operators), "conditions": list(conditions),
                **summarise(records, cells, rounds)}
     note = (f"all {len(records)} trials are kept in {out / 'results.jsonl'}; "
@@ -157,7 +199,7 @@ def format_summary(summary: dict[str, Any]) -> str:
 
 
 JOB_PARAMS = {"trials", "rounds", "seed", "strategies", "operators", "conditions", "victims", "hazards",
-              "perception", "time_limit_s", "scheduler"}
+              "perception", "time_limit_s", "scheduler", "carry_belief"}
 
 
 def check_job(params: dict[str, Any]) -> dict[str, Any]:
@@ -173,7 +215,10 @@ def check_job(params: dict[str, Any]) -> dict[str, Any]:
         "rounds": check_rounds(config.pop("rounds", DEFAULT_ROUNDS), "rounds"),
         "seed": check_seed(config.pop("seed", DEFAULT_SEED), "seed"),
         "scheduler": config.pop("scheduler", None),
+        "carry_belief": config.pop("carry_belief", False),
     }
+    if not isinstance(checked["carry_belief"], bool):
+        raise UsageError(f"carry_belief must be true or false, got {checked['carry_belief']!r}")
     if checked["scheduler"] is not None and not isinstance(checked["scheduler"], str):
         raise UsageError(f"scheduler must be an address string, got {checked['scheduler']!r}")
     for what in ("strategies", "operators", "conditions"):

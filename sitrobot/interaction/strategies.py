@@ -30,6 +30,7 @@ A strategy object lives for one trial (its rounds); `observe` returns what it le
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import replace
 from typing import Any, Protocol, runtime_checkable
 
@@ -121,8 +122,9 @@ class PartnerModelStrategy:
 
     name = "partner_model"
 
-    def __init__(self, epsilon: float = DEFAULT_EPSILON, convention: str = "kelley"):
-        self.belief = PartnerBelief(epsilon=epsilon, convention=convention)
+    def __init__(self, epsilon: float = DEFAULT_EPSILON, convention: str = "kelley",
+                 prior: Mapping[str, float] | None = None):
+        self.belief = PartnerBelief(epsilon=epsilon, convention=convention, prior=prior)
         self._prior: dict[str, float] = {}
         self._predicted: dict[str, float] = {}
 
@@ -148,16 +150,21 @@ def check_strategy(name: object) -> str:
     return str(name)
 
 
-def make_strategy(name: str, convention: str = "kelley", learned: Any = None) -> Strategy:
+def make_strategy(name: str, convention: str = "kelley", learned: Any = None,
+                  prior: Mapping[str, float] | None = None) -> Strategy:
     """A fresh strategy object for one trial; `learned` (a `learned_choice.LearnedSituation`) makes it
-    decide from that learned matrix."""
+    decide from that learned matrix; `prior` is partner_model's belief about the operator to start from
+    (None: uniform), and only partner_model takes one."""
     check_strategy(name)
+    if prior is not None and name != "partner_model":
+        raise UsageError(f"only strategy 'partner_model' starts from a prior over operator types, "
+                         f"not {name!r}")
     if learned is not None:
         return LearnedStrategy(name, learned)
     if name in ACTIONS:
         return ScriptedStrategy(name)
     if name == "partner_model":
-        return PartnerModelStrategy(convention=convention)
+        return PartnerModelStrategy(convention=convention, prior=prior)
     return TransformationStrategy(name)
 
 

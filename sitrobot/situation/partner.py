@@ -27,6 +27,8 @@ robot's belief carried across the interactions of a repeated interaction.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import numpy as np
 
 from sitrobot.situation.batch import partner_actions
@@ -74,21 +76,51 @@ def best_rows(values: np.ndarray, p_col: np.ndarray) -> np.ndarray:
     return np.argmax(np.einsum("bij,bj->bi", values, p_col), axis=1)
 
 
+def check_prior(prior: Mapping[str, float], types: tuple[str, ...] = PARTNER_TYPES) -> dict[str, float]:
+    """`prior` normalised, in `types` order, if it gives every type a finite probability >= 0 (and some
+    type more than 0); else ValueError naming what is wrong."""
+    if not isinstance(prior, Mapping):
+        raise ValueError(f"a prior must map partner types to probabilities, got {prior!r}")
+    unknown, missing = sorted(set(prior) - set(types)), [t for t in types if t not in prior]
+    if unknown or missing:
+        raise ValueError(f"a prior needs exactly the partner types {', '.join(types)}"
+                         + (f"; unknown: {', '.join(map(str, unknown))}" if unknown else "")
+                         + (f"; missing: {', '.join(missing)}" if missing else ""))
+    values = []
+    for t in types:
+        v = prior[t]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v) or v < 0:
+            raise ValueError(f"the prior of type {t} must be a finite probability >= 0, got {v!r}")
+        values.append(float(v))
+    total = sum(values)
+    if total <= 0:
+        raise ValueError("a prior must give some partner type a probability above 0")
+    return {t: v / total for t, v in zip(types, values, strict=True)}
+
+
 class PartnerBelief:
     """One robot's posterior over its partner's type, carried from one interaction to the next.
 
     epsilon: the probability that the partner acts against its type in one interaction.
     convention: the situation module's convention (how max_diff is read for a max_diff partner).
+    prior: {type: probability} to start from (a posterior carried over from earlier interactions with the
+        same partner; see `check_prior`); None: uniform.
     """
 
     def __init__(self, epsilon: float = DEFAULT_EPSILON, convention: str = "kelley",
-                 types: tuple[str, ...] = PARTNER_TYPES):
+                 types: tuple[str, ...] = PARTNER_TYPES, prior: Mapping[str, float] | None = None):
         if not 0.0 < epsilon < 1.0:
             raise ValueError(f"epsilon must lie strictly between 0 and 1, got {epsilon!r}")
         self.epsilon = float(epsilon)
         self.convention = convention
         self.types = tuple(types)
-        self.log_post = uniform_log_prior(1, len(self.types))
+        if prior is None:
+            self.log_post = uniform_log_prior(1, len(self.types))
+        else:
+            p = np.array([check_prior(prior, self.types)[t] for t in self.types])
+            # a type whose probability underflowed to 0 over many interactions keeps the smallest weight
+            # a float holds, so that a partner who changes can still be recognised
+            self.log_post = np.log(np.maximum(p, np.finfo(np.float64).tiny))[None]
 
     def predictions(self, matrix: OutcomeMatrix) -> np.ndarray:
         """(T,) the partner's action under each type in this situation."""

@@ -10,7 +10,13 @@ import numpy as np
 import pytest
 
 from sitrobot.errors import UsageError
-from sitrobot.experiments.partners import format_summary, partners_cells, run_experiment, run_job
+from sitrobot.experiments.partners import (
+    final_belief,
+    format_summary,
+    partners_cells,
+    run_experiment,
+    run_job,
+)
 from sitrobot.experiments.partners_plot import plot_identification, plot_partners
 from sitrobot.experiments.partners_stats import predicted_from, rounds_to_know, summarise, trial_metrics
 from sitrobot.specs import RunOptions, load_spec
@@ -111,6 +117,8 @@ def test_the_job_refuses_unknown_parameters_and_the_spec_loads(tmp_path):
         run_job({"trails": 3}, tmp_path, RunOptions())
     with pytest.raises(UsageError, match="operators must be a list of names"):
         run_job({"operators": "max_own"}, tmp_path, RunOptions())
+    with pytest.raises(UsageError, match="carry_belief must be true or false"):
+        run_job({"carry_belief": "yes"}, tmp_path, RunOptions())
     (job,) = load_spec(ROOT / "tasks" / "partners.toml")
     assert job.kind == "partners" and job.params["rounds"] == 6 and len(job.params["operators"]) == 6
 
@@ -135,6 +143,26 @@ def test_a_tiny_run_writes_its_files_and_resumes(tmp_path):
     assert again["cells"] == summary["cells"]
     with pytest.raises(UsageError, match="holds a run with different conditions"):
         run_experiment(tmp_path, **{**options, "rounds": 3})
+
+
+def test_carried_beliefs_start_each_trial_where_the_last_one_ended(tmp_path):
+    # two physical trials of one round against a max_joint operator: the second starts from the first's
+    # posterior; the folder then refuses a run without carried beliefs
+    options = dict(trials=2, rounds=1, strategies=("partner_model",), operators=("max_joint",),
+                   conditions=("independent",), victims=(1, 1), hazards=(1, 1), progress=False)
+    summary = run_experiment(tmp_path, carry_belief=True, **options)
+    assert summary["carry_belief"] is True
+    first, second = [json.loads(line) for line in (tmp_path / "results.jsonl").read_text().splitlines()]
+    assert (first["trial"], second["trial"]) == (0, 1)
+    uniform = pytest.approx(dict.fromkeys(first["rounds"][0]["belief"]["prior"], 1 / 9))
+    assert first["rounds"][0]["belief"]["prior"] == uniform
+    ended = final_belief(first)
+    assert ended != uniform and max(ended.values()) > 1 / 9
+    assert second["rounds"][0]["belief"]["prior"] == pytest.approx(ended)
+    again = run_experiment(tmp_path, carry_belief=True, **options)  # resumed: nothing to run
+    assert again["cells"] == summary["cells"]
+    with pytest.raises(UsageError, match="holds a run with different carry_belief"):
+        run_experiment(tmp_path, **options)
 
 
 def test_the_figures_draw_cells_without_trials(tmp_path):

@@ -82,3 +82,43 @@ def test_epsilon_must_be_a_probability():
     for bad in (0.0, 1.0, -0.1):
         with pytest.raises(ValueError, match="epsilon must lie strictly between 0 and 1"):
             PartnerBelief(epsilon=bad)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.floats(0.0, 10.0), min_size=len(PARTNER_TYPES), max_size=len(PARTNER_TYPES))
+       .filter(lambda w: sum(w) > 1e-6),
+       st.lists(st.tuples(st.integers(1, 6), st.integers(1, 6), st.integers(0, 1)), max_size=4))
+def test_a_carried_posterior_continues_where_it_stopped(weights, history):
+    # a belief started from another's posterior is that belief: splitting a history in two gives the
+    # posterior of the whole (up to the floor a type at 0 keeps)
+    whole, first = PartnerBelief(prior=dict(zip(PARTNER_TYPES, weights, strict=True))), None
+    for k, (v, h, action) in enumerate(history):
+        if k == len(history) // 2:
+            first = PartnerBelief(prior=whole.posterior())
+        m = figure1("dependent", victims=v, hazards=h)
+        whole.observe(m, action)
+        if first is not None:
+            first.observe(m, action)
+    start = PartnerBelief(prior=dict(zip(PARTNER_TYPES, weights, strict=True))).posterior()
+    assert np.allclose(list(start.values()), np.asarray(weights) / sum(weights))
+    if first is not None:
+        assert np.allclose(list(first.posterior().values()), list(whole.posterior().values()), atol=1e-12)
+
+
+def test_a_prior_names_every_type_with_a_probability():
+    import pytest
+
+    uniform = {t: 1.0 for t in PARTNER_TYPES}
+    assert np.allclose(list(PartnerBelief(prior=uniform).posterior().values()),
+                       list(PartnerBelief().posterior().values()))
+    for bad, words in (({**uniform, "max_mine": 1.0}, "unknown: max_mine"),
+                       ({t: 1.0 for t in PARTNER_TYPES[1:]}, f"missing: {PARTNER_TYPES[0]}"),
+                       ({**uniform, "max_own": -1.0}, "type max_own must be a finite probability"),
+                       ({**uniform, "max_own": float("nan")}, "type max_own must be a finite probability"),
+                       ({t: 0.0 for t in PARTNER_TYPES}, "some partner type")):
+        with pytest.raises(ValueError, match=words):
+            PartnerBelief(prior=bad)
+    sure = PartnerBelief(prior={**{t: 0.0 for t in PARTNER_TYPES}, "max_own": 1.0})
+    m = figure1("dependent", victims=5, hazards=2)
+    actual = int(partner_actions(m.robot[None], m.human[None], "max_own")[0])
+    assert sure.action_distribution(m)[actual] > 0.999

@@ -229,6 +229,7 @@ class CleanupRescue(composer.Task):
         self.chooser = self._chooser_given or make_chooser(
             self.config.strategy, self.config.operator, self.config.convention, seed=self._operator_seed,
             stdin=self._stdin, stdout=self._stdout, ask=ask, learned=self.learned,
+            prior=self.config.prior_dict(),
         )
         self._step_reward = 0.0
         self._begin_round(physics)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 from typing import Any
 
@@ -17,7 +18,7 @@ MAX_SAMPLES = 100_000  # posterior samples of a learned decision: more only cost
 # fields written into to_dict() only when they differ from these defaults, so that the manifest of a run
 # made before they existed still matches (and the run resumes)
 _OPTIONAL = {"situation": "figure1", "posterior": None, "decision_rule": "expected_outcome", "samples": 1000,
-             "rounds": 1}
+             "rounds": 1, "partner_prior": None}
 
 
 def count_range(value: int | tuple[int, int] | list[int], what: str) -> tuple[int, int]:
@@ -103,6 +104,9 @@ class TrialConfig:
         what it learns is which action pairs deliver.
     rounds: the most rounds of the repeated interaction (1: the paper's single interaction); fewer are
         played when the disaster area is empty earlier or the time limit comes first.
+    partner_prior: strategy partner_model's belief about the operator's type to start from, as
+        ((type, probability), ...) over the nine types (a mapping is accepted and normalised; None:
+        uniform), e.g. the posterior an earlier trial with the same operator ended with.
     """
 
     condition: str = "independent"
@@ -118,6 +122,7 @@ class TrialConfig:
     decision_rule: str = "expected_outcome"
     samples: int = 1000
     rounds: int = 1
+    partner_prior: tuple[tuple[str, float], ...] | None = None
 
     def __post_init__(self) -> None:
         from sitrobot.interaction.operators import check_operator
@@ -144,19 +149,43 @@ class TrialConfig:
         samples = self.samples
         if isinstance(samples, bool) or not isinstance(samples, int) or not 1 <= samples <= MAX_SAMPLES:
             raise UsageError(f"samples must be a whole number within 1..{MAX_SAMPLES}, got {samples!r}")
+        if self.partner_prior is not None:
+            object.__setattr__(self, "partner_prior", _check_partner_prior(self.partner_prior, self.strategy))
 
     @property
     def trial_time_limit_s(self) -> float:
         """[s] simulated time after which the trial ends: time_limit_s per round."""
         return self.time_limit_s * self.rounds
 
+    def prior_dict(self) -> dict[str, float] | None:
+        """partner_prior as {type: probability} (None: uniform)."""
+        return None if self.partner_prior is None else dict(self.partner_prior)
+
     def to_dict(self) -> dict[str, Any]:
         data = asdict(self)
         data["victims"], data["hazards"] = list(self.victims), list(self.hazards)
+        data["partner_prior"] = self.prior_dict()
         for key, default in _OPTIONAL.items():
             if data[key] == default:
                 del data[key]
         return data
+
+
+def _check_partner_prior(prior: Any, strategy: str) -> tuple[tuple[str, float], ...]:
+    from sitrobot.situation.partner import check_prior
+
+    if strategy != "partner_model":
+        raise UsageError(f"partner_prior is a belief of strategy 'partner_model', not of {strategy!r}")
+    if not isinstance(prior, Mapping):
+        try:
+            prior = dict(prior)
+        except (TypeError, ValueError):
+            raise UsageError(f"partner_prior must map operator types to probabilities, "
+                             f"got {prior!r}") from None
+    try:
+        return tuple(check_prior(prior).items())
+    except ValueError as error:
+        raise UsageError(f"partner_prior: {error}") from None
 
 
 def _one_of(what: str, value: str, known: tuple[str, ...]) -> None:

@@ -67,3 +67,21 @@ def test_drawn_counts_lie_in_the_ranges(low, width, seed):
     victims, hazards = draw_counts(config, np.random.SeedSequence(seed))
     assert low <= victims <= high and low <= hazards <= high
     assert (victims, hazards) == draw_counts(config, np.random.SeedSequence(seed))
+
+
+def test_a_partner_prior_is_partner_models_normalised_and_left_out_when_uniform():
+    from sitrobot.situation import PARTNER_TYPES
+
+    config = TrialConfig(strategy="partner_model", partner_prior={t: 2.0 for t in PARTNER_TYPES})
+    assert config.prior_dict() == pytest.approx({t: 1 / 9 for t in PARTNER_TYPES})
+    assert config.to_dict()["partner_prior"] == config.prior_dict()
+    again = TrialConfig(**config.to_dict())  # a record's config gives the trial back
+    assert again.prior_dict() == pytest.approx(config.prior_dict())
+    assert again.to_dict() | {"partner_prior": None} == config.to_dict() | {"partner_prior": None}
+    assert "partner_prior" not in TrialConfig(strategy="partner_model").to_dict()
+    with pytest.raises(UsageError, match="belief of strategy 'partner_model', not of 'situation'"):
+        TrialConfig(strategy="situation", partner_prior=config.partner_prior)
+    with pytest.raises(UsageError, match="partner_prior: .*missing: max_own"):
+        TrialConfig(strategy="partner_model", partner_prior={t: 1.0 for t in PARTNER_TYPES[1:]})
+    with pytest.raises(UsageError, match="partner_prior must map operator types"):
+        TrialConfig(strategy="partner_model", partner_prior=0.5)
