@@ -117,7 +117,7 @@ class PartnerBelief:
         if prior is None:
             self.log_post = uniform_log_prior(1, len(self.types))
         else:
-            p = np.array([check_prior(prior, self.types)[t] for t in self.types])
+            p = np.array(list(check_prior(prior, self.types).values()))  # in self.types order
             # a type whose probability underflowed to 0 over many interactions keeps the smallest weight
             # a float holds, so that a partner who changes can still be recognised
             self.log_post = np.log(np.maximum(p, np.finfo(np.float64).tiny))[None]
