@@ -43,6 +43,8 @@ EXPERIMENTS: dict[str, tuple[str, str]] = {
     "table3": ("sitrobot.commands.experiment_table3", "Table 3: mean outcome per transformation and area"),
     "space": ("sitrobot.commands.experiment_space", "Figure 9: situation analysis vs controls, whole space"),
     "mapping": ("sitrobot.commands.experiment_mapping", "beyond the paper: finer f, partner-aware robot"),
+    "symmetry": ("sitrobot.commands.experiment_symmetry",
+                 "beyond the paper: Table 3 with a symmetry axis, f_delta against f"),
     "learn": ("sitrobot.commands.experiment_learn", "beyond the paper: outcome matrices learned (physics)"),
     "partners": ("sitrobot.commands.experiment_partners",
                  "beyond the paper: repeated physical interaction with operator types"),

@@ -50,6 +50,7 @@ JOB_KINDS: dict[str, str] = {
     "table3": "sitrobot.experiments.table3:run_job",
     "interdependence_space": "sitrobot.experiments.space:run_job",
     "mapping": "sitrobot.experiments.mapping:run_job",
+    "symmetry": "sitrobot.experiments.symmetry:run_job",
     "cleanup": "sitrobot.experiments.cleanup:run_job",
     "learn": "sitrobot.experiments.learn:run_job",
     "partners": "sitrobot.experiments.partners:run_job",

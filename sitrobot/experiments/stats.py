@@ -39,3 +39,15 @@ def paired_p(a: np.ndarray, b: np.ndarray) -> float:
 def stat_dict(values: np.ndarray) -> dict[str, float | int]:
     mean, ci, n = mean_ci95(values)
     return {"mean": mean, "ci95": ci, "n": n}
+
+
+def means_ci95(values: np.ndarray, axis: int = -1) -> tuple[np.ndarray, np.ndarray]:
+    """(means, 95% Student-t half-widths) of many samples at once, each along `axis` (n >= 2 there)."""
+    from scipy.special import stdtrit
+
+    values = np.asarray(values, dtype=np.float64)
+    n = values.shape[axis]
+    if n < 2:
+        raise ValueError(f"a confidence interval of a sample needs at least two values, got {n}")
+    sem = values.std(axis=axis, ddof=1) / np.sqrt(n)
+    return values.mean(axis=axis), stdtrit(n - 1, 0.975) * sem

@@ -26,6 +26,7 @@ from sitrobot.situation.decomposition import (
     moments_from_components,
     moments_general,
 )
+from sitrobot.situation.delta_mapping import DeltaMapping
 from sitrobot.situation.figure1 import ACTIONS, CONDITIONS, OBJECT_CLASSES, TARGET_CLASS, VALUES, figure1
 from sitrobot.situation.learned import Deliveries, DeliveryPosterior
 from sitrobot.situation.location import LOCATION_FIELDS, Location, LocationArrays, location_arrays
@@ -54,10 +55,10 @@ from sitrobot.situation.uncertainty import (
 __all__ = [
     "ACTIONS", "AREA_NAMES", "CONDITIONS", "CONVENTIONS", "DEFAULT_MAPPING", "DIMENSIONS", "LOCATION_FIELDS",
     "OBJECT_CLASSES", "PARTNER_TYPES", "TARGET_CLASS", "TIE_RULES", "TRANSFORMATION_NAMES", "UNCERTAIN_RULES",
-    "VALUES", "BatchAnalysis", "BatchDecision", "Components2x2", "Convention", "Decision", "Deliveries",
-    "DeliveryPosterior", "Location", "LocationArrays", "LocationDistribution", "Mapping", "Moments",
-    "OutcomeMatrix", "PartnerBelief", "PersonDecomposition", "UncertainDecision", "analyze", "analyze_batch",
-    "components_2x2", "decide", "decide_batch", "decide_uncertain", "decompose", "figure1",
+    "VALUES", "BatchAnalysis", "BatchDecision", "Components2x2", "Convention", "Decision", "DeltaMapping",
+    "Deliveries", "DeliveryPosterior", "Location", "LocationArrays", "LocationDistribution", "Mapping",
+    "Moments", "OutcomeMatrix", "PartnerBelief", "PersonDecomposition", "UncertainDecision", "analyze",
+    "analyze_batch", "components_2x2", "decide", "decide_batch", "decide_uncertain", "decompose", "figure1",
     "get_convention", "get_transformation", "known_transformations", "location_arrays",
     "location_distribution", "moments_from_components", "moments_general", "partner_actions",
     "register_transformation", "select_action", "select_actions", "transform",

@@ -14,6 +14,7 @@ import numpy as np
 
 from sitrobot.situation.conventions import Convention, get_convention
 from sitrobot.situation.decomposition import components_2x2, moments_from_components, moments_general
+from sitrobot.situation.delta_mapping import DeltaMapping
 from sitrobot.situation.formulas import LARGEST_OUTCOME
 from sitrobot.situation.location import LOCATION_FIELDS, Location, LocationArrays, location_arrays
 from sitrobot.situation.mapping import DEFAULT_MAPPING, Mapping
@@ -94,14 +95,15 @@ def analyze_batch(
     robot: np.ndarray,
     human: np.ndarray,
     convention: str | Convention = "kelley",
-    mapping: Mapping = DEFAULT_MAPPING,
+    mapping: Mapping | DeltaMapping = DEFAULT_MAPPING,
     backend: str = "auto",
     chunk: int = CHUNK,
 ) -> BatchAnalysis:
     """Location and area of N matrices: robot and human outcomes arrays (N, n, m), robot = rows.
 
-    `mapping` must be a sitrobot.situation.Mapping for the compiled kernel (its thresholds are read);
-    any other object with `areas(location)` and `area_names` takes the numpy route for the areas.
+    `mapping` must be a sitrobot.situation.Mapping (or a DeltaMapping, whose base's thresholds the kernel
+    reads before its delta bins refine the areas) for the compiled kernel; any other object with
+    `areas(location)` and `area_names` takes the numpy route for the areas.
     """
     conv = get_convention(convention)
     robot, human = _check_batch(robot, human)
@@ -113,14 +115,17 @@ def analyze_batch(
         location = location_arrays(moments_general(robot, human))
         return BatchAnalysis(location, mapping.areas(location), mapping.area_names)
     backend = _backend(backend)
-    if backend == "numba" and isinstance(mapping, Mapping):
+    base = mapping.base if isinstance(mapping, DeltaMapping) else mapping
+    if backend == "numba" and isinstance(base, Mapping):
         from sitrobot.situation import kernel
 
         out = np.empty((len(LOCATION_FIELDS), n_total))
         areas = np.empty(n_total, dtype=np.int8)
-        bad = kernel.analyze_2x2(robot, human, mapping.alpha_threshold, mapping.beta_threshold, out, areas)
+        bad = kernel.analyze_2x2(robot, human, base.alpha_threshold, base.beta_threshold, out, areas)
         if bad >= 0:
             _refuse_bad_cells(robot[bad:bad + 1], human[bad:bad + 1], bad)
+        if isinstance(mapping, DeltaMapping):  # the base area of each matrix, cut by its delta
+            areas = mapping.refine(areas, out[LOCATION_FIELDS.index("delta")])
         return BatchAnalysis(LocationArrays(*out), areas, mapping.area_names)
     out = np.empty((len(LOCATION_FIELDS), n_total))
     areas = np.empty(n_total, dtype=np.int8)
@@ -149,7 +154,7 @@ def decide_batch(
     robot: np.ndarray,
     human: np.ndarray,
     convention: str | Convention = "kelley",
-    mapping: Mapping = DEFAULT_MAPPING,
+    mapping: Mapping | DeltaMapping = DEFAULT_MAPPING,
     transformation: str | None = None,
     rng: np.random.Generator | None = None,
     tie: str = "first",

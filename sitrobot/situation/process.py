@@ -20,6 +20,7 @@ from sitrobot.situation.decomposition import (
     moments_from_components,
     moments_general,
 )
+from sitrobot.situation.delta_mapping import DeltaMapping
 from sitrobot.situation.location import Location, location_arrays
 from sitrobot.situation.mapping import DEFAULT_MAPPING, Mapping
 from sitrobot.situation.matrix import OutcomeMatrix
@@ -82,7 +83,7 @@ def transform(name: str, matrix: OutcomeMatrix, convention: str | Convention = "
 def decide(
     matrix: OutcomeMatrix,
     convention: str | Convention = "kelley",
-    mapping: Mapping = DEFAULT_MAPPING,
+    mapping: Mapping | DeltaMapping = DEFAULT_MAPPING,
     transformation: str | None = None,
     rng: np.random.Generator | None = None,
     tie: str = "first",
