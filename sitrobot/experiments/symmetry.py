@@ -186,7 +186,8 @@ def text_report(summary: dict[str, Any]) -> str:
                  f"(cell, partner) pairs; the gain holds on held-out matrices in {n_confirmed}")
     t = summary["test"]
     lines.append(f"Held-out test (Figure 9 protocol, {t['trials']} trials x {t['matrices']} matrices, seed "
-                 f"{summary['test_seed']}): net outcome per trial and paired differences (± 95% CI, p)")
+                 f"{summary['test_seed']}): net outcome per trial and paired differences (± 95% CI, p, share "
+                 "of the second strategy's gap to max_possible closed)")
     lines.append(f"  {'partner':10s} {'paper_f':>9s} {'f_delta':>9s} {'max_poss':>9s}  "
                  + "  ".join(f"{comparison_name(a, b):>34s}" for a, b in COMPARISONS))
     for partner, r in t["partners"].items():
@@ -194,7 +195,8 @@ def text_report(summary: dict[str, Any]) -> str:
         diffs = []
         for a, b in COMPARISONS:
             d = r["comparisons"][comparison_name(a, b)]
-            diffs.append(f"{d['mean']:+8.1f} ± {d['ci95']:5.1f} (p {d['p']:.1e})".rjust(34))
+            closed = "" if d["gap_closed"] is None else f" {100 * d['gap_closed']:+.0f}%"
+            diffs.append(f"{d['mean']:+7.1f} ± {d['ci95']:4.1f} (p {d['p']:.0e}{closed})".rjust(34))
         lines.append(f"  {partner:10s} {s['paper_f']['mean']:9.1f} {s['f_delta']['mean']:9.1f} "
                      f"{s['max_possible']['mean']:9.1f}  " + "  ".join(diffs))
     return "\n".join(lines)

@@ -12,7 +12,8 @@ a partner of each of the nine types the robot plays:
 
 Compared per trial (paired): f_delta - paper_f (symmetry, partner-blind), f_delta_partner - paper_f
 (symmetry and knowing the partner), f_delta_partner - f_area_partner (what delta adds once the partner
-is known): mean, 95% interval and paired t-test p-value of the per-trial differences.
+is known): mean, 95% interval and paired t-test p-value of the per-trial differences, and the share
+of the gap between the second strategy and max_possible that the first closes.
 
 `held_out_gains` measures the table's claim cell by cell on the same held-out matrices: in each
 (area, delta bin) cell, per partner type, the mean gain per matrix of the cell's best transformation
@@ -100,8 +101,10 @@ def held_out_test(f_delta: dict[str, DeltaMapping], f_area: dict[str, Mapping], 
         comparisons = {}
         for a, b in COMPARISONS:
             mean, ci, n = mean_ci95(nets[a] - nets[b])
+            gap = nets["max_possible"].mean() - nets[b].mean()  # what b leaves to the best response
             comparisons[comparison_name(a, b)] = {
                 "mean": mean, "ci95": ci, "p": paired_p(nets[a], nets[b]),
+                "gap_closed": float(mean / gap) if gap > 0 else None,
                 "trials_better": int((nets[a] > nets[b]).sum()),
                 "trials_worse": int((nets[a] < nets[b]).sum())}
         report[partner] = {"strategies": strategies, "comparisons": comparisons,
