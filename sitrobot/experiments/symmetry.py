@@ -46,7 +46,8 @@ from sitrobot.situation.delta_mapping import MAX_BINS, equal_bins
 
 DEFAULTS: dict[str, Any] = {"per_cell": 5000, "bins": 8, "trials": 100, "matrices": 1000, "seed": 2008,
                             "convention": "kelley"}
-# the stratified table holds 81 outcomes per matrix: this many matrices in all keep it near 1 GB
+# the stratified sample, with 9 outcomes and 9 actions per matrix (~180 bytes each) while a partner
+# type is tabulated, and its paired differences: this many matrices keep the table near 1 GB
 MAX_TABLE_MATRICES = 3_000_000
 
 
@@ -92,7 +93,8 @@ def _cells_report(cells: DeltaMapping, strata_natural: np.ndarray, drawn: int, t
                 "area_best": TRANSFORMATION_NAMES[int(tab["area_best"][p, c])],
                 "gain": _gain(tab["gain"][p, c]), "held_out_gain": _gain(held_out[p, c])}
         out.append({"cell": fine, "area": area, "bin": k, "delta": [lo, hi], "label": cell_label(cells, c),
-                    "natural_share": float(strata_natural[c] / drawn), "partners": partners})
+                    "drawn_here": int(strata_natural[c]), "natural_share": float(strata_natural[c] / drawn),
+                    "partners": partners})
     return out
 
 

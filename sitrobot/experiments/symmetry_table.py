@@ -37,19 +37,24 @@ from sitrobot.situation import (
 PARTNER_TYPES = TRANSFORMATION_NAMES  # a partner of type t acts by transformation t
 
 
-def pair_outcomes(robot: np.ndarray, human: np.ndarray, convention: str) -> np.ndarray:
-    """(partner types, robot transformations, N) the robot's outcome of each pair, matrices (N, 2, 2).
-
-    Ties go to the first action on both sides (as Table 3's), so no random draw is made.
-    """
-    mine = np.stack([decide_batch(robot, human, convention, transformation=t).actions
+def robot_actions(robot: np.ndarray, human: np.ndarray, convention: str) -> np.ndarray:
+    """(robot transformations, N) the robot's action under each transformation, matrices (N, 2, 2);
+    ties to the first action (as Table 3's), so no random draw is made."""
+    return np.stack([decide_batch(robot, human, convention, transformation=t).actions
                      for t in TRANSFORMATION_NAMES])
-    theirs = np.stack([partner_actions(robot, human, p, convention=convention) for p in PARTNER_TYPES])
-    values = np.empty((len(PARTNER_TYPES), len(TRANSFORMATION_NAMES), len(robot)), dtype=np.float32)
-    for p in range(len(PARTNER_TYPES)):
-        for t in range(len(TRANSFORMATION_NAMES)):
-            values[p, t] = outcome(robot, mine[t], theirs[p])  # integers 0..23: float32 is exact
-    return values
+
+
+def outcomes_against(robot: np.ndarray, mine: np.ndarray, theirs: np.ndarray) -> np.ndarray:
+    """(robot transformations, N) the robot's outcome of its actions `mine` (as robot_actions gives)
+    against the partner's actions `theirs` (N,); float32 holds the integer outcomes exactly."""
+    return np.stack([outcome(robot, actions, theirs) for actions in mine]).astype(np.float32)
+
+
+def pair_outcomes(robot: np.ndarray, human: np.ndarray, convention: str) -> np.ndarray:
+    """(partner types, robot transformations, N) the robot's outcome of each of the 81 pairs."""
+    mine = robot_actions(robot, human, convention)
+    return np.stack([outcomes_against(robot, mine, partner_actions(robot, human, p, convention=convention))
+                     for p in PARTNER_TYPES])
 
 
 def _first_best(means: np.ndarray) -> np.ndarray:
@@ -59,27 +64,32 @@ def _first_best(means: np.ndarray) -> np.ndarray:
 
 def table(strata: Strata, convention: str) -> dict[str, Any]:
     """The table as arrays: means, ci95 (partners, transformations, cells), best, area_best (partners,
-    cells) as transformation indices, and the paired gain of best over area_best per (partner, cell)."""
+    cells) as transformation indices, and the paired gain of best over area_best (partners, cells, 3:
+    mean, ci95, p). One partner type at a time, so memory holds 9 outcomes per matrix, not 81."""
     cells = strata.cells
     n_cells, per_cell = strata.robot.shape[:2]
-    values = pair_outcomes(strata.robot.reshape(-1, 2, 2), strata.human.reshape(-1, 2, 2), convention)
-    values = values.reshape(len(PARTNER_TYPES), len(TRANSFORMATION_NAMES), n_cells, per_cell)
-    means, ci95 = means_ci95(values, axis=-1)
-    best = _first_best(np.moveaxis(means, 1, -1))  # (partners, cells)
-    # pooled over an area's bins, each weighed by its share of random matrices within the area
+    robot, human = strata.robot.reshape(-1, 2, 2), strata.human.reshape(-1, 2, 2)
+    mine = robot_actions(robot, human, convention)
+    # an area's bins pooled, each weighed by its share of random matrices within the area
     share = strata.share().reshape(len(cells.base.area_names), cells.bins)
     weights = share / share.sum(axis=1, keepdims=True)
-    by_area = means.reshape(len(PARTNER_TYPES), len(TRANSFORMATION_NAMES), -1, cells.bins)
-    pooled = (by_area * weights).sum(axis=-1)  # (partners, transformations, areas)
-    area_best = np.repeat(_first_best(np.moveaxis(pooled, 1, -1)), cells.bins, axis=1)  # (partners, cells)
-    gain = np.zeros((len(PARTNER_TYPES), n_cells, 3))  # mean, ci95, p
-    for p in range(len(PARTNER_TYPES)):
+    shape = (len(PARTNER_TYPES), len(TRANSFORMATION_NAMES), n_cells)
+    means, ci95 = np.empty(shape), np.empty(shape)
+    best = np.empty((len(PARTNER_TYPES), n_cells), dtype=np.int64)
+    area_best = np.empty_like(best)
+    gain = np.zeros((len(PARTNER_TYPES), n_cells, 3))
+    for p, partner in enumerate(PARTNER_TYPES):
+        theirs = partner_actions(robot, human, partner, convention=convention)
+        values = outcomes_against(robot, mine, theirs).reshape(len(TRANSFORMATION_NAMES), n_cells, per_cell)
+        means[p], ci95[p] = means_ci95(values, axis=-1)
+        best[p] = _first_best(means[p].T)
+        pooled = (means[p].reshape(len(TRANSFORMATION_NAMES), -1, cells.bins) * weights).sum(axis=-1)
+        area_best[p] = np.repeat(_first_best(pooled.T), cells.bins)
         for c in range(n_cells):
-            a, b = values[p, best[p, c], c], values[p, area_best[p, c], c]
+            a, b = values[best[p, c], c], values[area_best[p, c], c]
             mean, ci, _ = mean_ci95(a - b)
             gain[p, c] = (mean, 0.0 if best[p, c] == area_best[p, c] else ci, paired_p(a, b))
-    return {"means": means, "ci95": ci95, "best": best, "area_best": area_best, "pooled": pooled,
-            "gain": gain}
+    return {"means": means, "ci95": ci95, "best": best, "area_best": area_best, "gain": gain}
 
 
 def fit_mappings(cells: DeltaMapping, best: np.ndarray, area_best: np.ndarray

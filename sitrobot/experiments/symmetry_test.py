@@ -29,7 +29,7 @@ import numpy as np
 from sitrobot.experiments.numerical import best_response, outcome
 from sitrobot.experiments.space import trial_matrices
 from sitrobot.experiments.stats import mean_ci95, paired_p
-from sitrobot.experiments.symmetry_table import PARTNER_TYPES, pair_outcomes
+from sitrobot.experiments.symmetry_table import PARTNER_TYPES, outcomes_against, robot_actions
 from sitrobot.situation import (
     DEFAULT_MAPPING,
     DeltaMapping,
@@ -58,16 +58,17 @@ def held_out_gains(robot: np.ndarray, human: np.ndarray, cells: DeltaMapping, be
     """(partners, cells, 4): mean, 95% CI half-width, p-value and count of the per-matrix gain of the
     cell's best over the area's best (transformation indices (partners, cells)) on held-out matrices.
     A cell holding fewer than 2 of them gets NaN; where best and area_best agree the gain is 0."""
-    values = pair_outcomes(robot, human, convention)
+    mine = robot_actions(robot, human, convention)
     codes = analyze_batch(robot, human, convention, mapping=cells).areas
+    in_cell = [np.flatnonzero(codes == c) for c in range(len(cells.area_names))]
     gains = np.full((len(PARTNER_TYPES), len(cells.area_names), 4), np.nan)
-    for c in range(len(cells.area_names)):
-        here = np.flatnonzero(codes == c)
-        for p in range(len(PARTNER_TYPES)):
+    for p, partner in enumerate(PARTNER_TYPES):  # one partner type at a time: 9 outcomes per matrix
+        values = outcomes_against(robot, mine, partner_actions(robot, human, partner, convention=convention))
+        for c, here in enumerate(in_cell):
             if best[p, c] == area_best[p, c]:
                 gains[p, c] = (0.0, 0.0, 1.0, len(here))
             elif len(here) >= 2:
-                a, b = values[p, best[p, c], here], values[p, area_best[p, c], here]
+                a, b = values[best[p, c], here], values[area_best[p, c], here]
                 mean, ci, n = mean_ci95(a - b)
                 gains[p, c] = (mean, ci, paired_p(a, b), n)
     return gains

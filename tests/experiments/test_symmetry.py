@@ -56,17 +56,20 @@ def test_a_cell_random_matrices_almost_never_reach_is_refused_naming_it():
     assert "l_hh delta [-1.00, -1.00)" in message and "ask fewer per cell or fewer bins" in message
 
 
-def test_the_table_agrees_with_table3_and_f_delta_applies_its_argmax():
-    cells = cells_of(4)
-    strata = draw_stratified(np.random.default_rng(5), 150, cells, "kelley")
-    tab = table(strata, "kelley")
+@settings(max_examples=8, deadline=None)
+@given(st.integers(1, 4), st.integers(0, 2**32 - 1), st.sampled_from(["kelley", "paper"]))
+def test_the_table_agrees_with_table3_and_f_delta_applies_its_argmax(bins, seed, convention):
+    cells = cells_of(bins)
+    strata = draw_stratified(np.random.default_rng(seed), 40, cells, convention)
+    tab = table(strata, convention)
     # against a max_own partner, the outcomes are Table 3's own
-    r, h = strata.robot[2], strata.human[2]
-    ours = pair_outcomes(r, h, "kelley")[PARTNER_TYPES.index("max_own")]
-    theirs = robot_outcomes(r, h, "kelley")
+    c = int(seed % len(cells.area_names))
+    r, h = strata.robot[c], strata.human[c]
+    ours = pair_outcomes(r, h, convention)[PARTNER_TYPES.index("max_own")]
+    theirs = robot_outcomes(r, h, convention)
     for t, name in enumerate(TRANSFORMATION_NAMES):
         np.testing.assert_array_equal(ours[t], theirs[name])
-        assert tab["means"][0, t, 2] == pytest.approx(theirs[name].mean())
+        assert tab["means"][0, t, c] == pytest.approx(theirs[name].mean())
     f_delta, f_area = fit_mappings(cells, tab["best"], tab["area_best"])
     for p, partner in enumerate(PARTNER_TYPES):
         for c, fine in enumerate(cells.area_names):
@@ -78,8 +81,8 @@ def test_the_table_agrees_with_table3_and_f_delta_applies_its_argmax():
         c = p % len(cells.area_names)
         chosen = TRANSFORMATION_NAMES[int(tab["best"][p, c])]
         np.testing.assert_array_equal(
-            decide_batch(strata.robot[c], strata.human[c], mapping=f_delta[partner]).actions,
-            decide_batch(strata.robot[c], strata.human[c], transformation=chosen).actions)
+            decide_batch(strata.robot[c], strata.human[c], convention, mapping=f_delta[partner]).actions,
+            decide_batch(strata.robot[c], strata.human[c], convention, transformation=chosen).actions)
     # where a cell's best is the area's best, its gain is exactly 0
     same = tab["best"] == tab["area_best"]
     assert same.any() and np.all(tab["gain"][same][:, 0] == 0)

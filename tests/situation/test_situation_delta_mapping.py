@@ -99,3 +99,6 @@ def test_bad_mappings_are_refused_naming_what_is_wrong(kwargs, message):
         DeltaMapping().transformation("l_hh")
     with pytest.raises(ValueError, match="bins must be an integer 1..42"):
         equal_bins(0)
+    for bad in ({"base": 3}, {"delta_edges": 0.5}, []):
+        with pytest.raises(ValueError, match="not a DeltaMapping dict|delta_edges must be"):
+            DeltaMapping.from_dict(bad)
