@@ -54,11 +54,12 @@ lint: install
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/mypy
 
-# Regenerate the lock from pyproject.toml's lower bounds: the newest versions they allow today, for
+# Regenerate the lock from pyproject.toml's lower bounds: the newest versions they allow today (--upgrade:
+# uv would otherwise keep the versions already in the output file), for
 # every platform and Python >= 3.11, with hashes. Run `make test-latest` first (see README).
 lock: | $(UV)
 	$(UV) pip compile pyproject.toml --all-extras --universal --python-version 3.11 \
-	    --generate-hashes --no-header -o requirements.lock
+	    --generate-hashes --no-header --upgrade -o requirements.lock
 
 # The newest versions the lower bounds allow, in a venv of their own, against the whole test suite:
 # upstream drift shows here before a refreshed lock passes it on to users.

@@ -13,7 +13,14 @@ the stored fingerprints also prove that parking changes nothing of the physics i
 run on one environment per condition reused from trial to trial, as a worker of an experiment runs
 them; `test_a_new_environment_gives_the_same_trajectory` runs one on a new environment.
 
-Only a change meant to alter the robots' motion may rewrite the stored file, and its commit says why:
+Bit-exact hashes belong to the numerics that produced them: the MuJoCo and numpy versions and the CPU
+kernels that MuJoCo's SIMD paths and OpenBLAS pick (`OPENBLAS_CORETYPE` changes the kernel, and so the
+last bits of the IK's linear algebra). The store keys each set of fingerprints by `numerics_key()`; where
+no stored set matches (another MuJoCo, as `make test-latest` may install, or another CPU), the tests say
+so and check determinism only: the same trial twice, and a reused environment against a new one.
+
+Only a change meant to alter the robots' motion may rewrite the stored sets, and its commit says why;
+`--write` replaces every stored set by this machine's (`--add` keeps the others, for a new lock or CPU):
 
     .venv/bin/python tests/test_trajectory_fingerprints.py --write
 """
@@ -23,6 +30,8 @@ from __future__ import annotations
 import hashlib
 import io
 import json
+import os
+import platform
 import re
 import sys
 from pathlib import Path
@@ -56,6 +65,24 @@ TRIALS: dict[str, tuple[dict[str, Any], tuple[int, tuple[int, ...]], str | None]
     "dependent-situation-figure8-6": (
         {"condition": "dependent", "strategy": "situation"}, (2008, (6,)), None),
 }
+
+
+def numerics_key() -> str:
+    """What decides a trajectory's last bits here: library versions, CPU features and BLAS kernel."""
+    import mujoco
+
+    try:  # numpy's runtime CPU dispatch table (private, so read defensively)
+        from numpy._core._multiarray_umath import __cpu_features__ as cpu
+    except ImportError:
+        cpu = {}
+    simd = [name for name in ("AVX2", "FMA3", "AVX512F", "AVX512_SKX", "AVX512_ICL") if cpu.get(name)]
+    return (f"mujoco {mujoco.__version__}, numpy {np.__version__}, {platform.machine()} "
+            f"{'+'.join(simd) or 'no-avx'}, openblas {os.environ.get('OPENBLAS_CORETYPE', 'auto')}")
+
+
+def stored() -> dict[str, Any] | None:
+    """The stored fingerprints of this machine's numerics, or None where none were recorded."""
+    return json.loads(STORE.read_text()).get(numerics_key())
 
 
 class _Recorder:
@@ -127,27 +154,48 @@ def _assert_matches(now: dict[str, Any], stored: dict[str, Any]) -> None:
     assert now["final"] == stored["final"]
 
 
+def _reference(name: str) -> dict[str, Any]:
+    """The stored fingerprint of `name` for these numerics, or (where none is stored) the same trial run
+    again on a new environment: then the test checks determinism only, and says so."""
+    store = stored()
+    if store is not None:
+        return store[name]
+    print(f"no stored fingerprints for {numerics_key()}: checking determinism only")
+    return fingerprint(name, reuse=False)
+
+
 @pytest.mark.parametrize("name", sorted(TRIALS))
 def test_trajectory_matches_the_stored_fingerprint(name):
-    _assert_matches(fingerprint(name), json.loads(STORE.read_text())[name])
+    _assert_matches(fingerprint(name), _reference(name))
 
 
 def test_a_reused_environment_gives_the_same_trajectories():
     """Two trials of one condition, with different counts and strategies, back to back on one
     environment (whatever ran before in this process), then the first again."""
-    stored = json.loads(STORE.read_text())
-    for name in ("dependent-situation-v2-h4", "dependent-max_own-v3-h4", "dependent-situation-v2-h4"):
-        _assert_matches(fingerprint(name), stored[name])
+    first, second = "dependent-situation-v2-h4", "dependent-max_own-v3-h4"
+    reference = {name: _reference(name) for name in (first, second)}
+    for name in (first, second, first):
+        _assert_matches(fingerprint(name), reference[name])
 
 
 def test_a_new_environment_gives_the_same_trajectory():
     name = "independent-max_own-v3-h2"
-    _assert_matches(fingerprint(name, reuse=False), json.loads(STORE.read_text())[name])
+    reference = stored()[name] if stored() is not None else fingerprint(name)  # reused, as below is not
+    _assert_matches(fingerprint(name, reuse=False), reference)
+
+
+def test_the_store_names_the_numerics_of_each_set():
+    store = json.loads(STORE.read_text())
+    assert store and all(key.startswith("mujoco ") for key in store)
+    assert all(set(fingerprints) == set(TRIALS) for fingerprints in store.values())
 
 
 if __name__ == "__main__":
-    if sys.argv[1:] != ["--write"]:
-        sys.exit(f"usage: {sys.argv[0]} --write  (rewrites {STORE.name} from the code as it is now)")
+    if sys.argv[1:] not in (["--write"], ["--add"]):
+        sys.exit(f"usage: {sys.argv[0]} --write | --add  (this machine's fingerprints into {STORE.name}: "
+                 "--write replaces every stored set, --add keeps the other numerics' sets)")
     STORE.parent.mkdir(exist_ok=True)
-    STORE.write_text(json.dumps({name: fingerprint(name) for name in sorted(TRIALS)}, indent=1) + "\n")
-    print(f"wrote {STORE}")
+    kept = json.loads(STORE.read_text()) if sys.argv[1] == "--add" and STORE.exists() else {}
+    kept[numerics_key()] = {name: fingerprint(name) for name in sorted(TRIALS)}
+    STORE.write_text(json.dumps(kept, indent=1, sort_keys=True) + "\n")
+    print(f"wrote {STORE} for {numerics_key()}")
