@@ -18,6 +18,9 @@ Figures, each from one function in FIGURES (a new figure is one more function ap
   the result) over raw mj_step replaying their trajectories, and `build_s`, getting a trial's
   environment ready (median), `first_build_s` what a worker pays once per condition
   (sitrobot.bench.trial_overhead).
+- stage_figures: the stage split of raw mj_step in sampled states of the first 4 Figure 8 trials
+  (`stage_collision_share`, `stage_constraint_solve_share`, `stage_rest_share` of a step, with the
+  median contacts, constraint rows and awake dofs; sitrobot.bench.stage_split).
 """
 
 from __future__ import annotations
@@ -144,9 +147,17 @@ def trial_figures(args: argparse.Namespace) -> dict:
     return figures(args)
 
 
+def stage_figures(args: argparse.Namespace) -> dict:
+    """Shares of raw mj_step's stages in sampled Figure 8 states (sitrobot.bench.stage_split)."""
+    from sitrobot.bench.stage_split import stage_split
+    from sitrobot.experiments.cleanup import DEFAULT_SEED
+
+    return stage_split(4, DEFAULT_SEED, time_limit_s=args.trial_time_limit)
+
+
 # Each returns a dict of figures; `sitrobot bench physics` prints their union in this order.
 FIGURES: list[Callable[[argparse.Namespace], dict]] = [
-    scene_figures, drive_figures, lift_figures, task_figures, trial_figures,
+    scene_figures, drive_figures, lift_figures, task_figures, trial_figures, stage_figures,
 ]
 
 

@@ -25,6 +25,12 @@ def test_bench_physics_prints_its_figures(capsys):
     assert figures["trials"] == 3 and 1.0 < figures["trial_over_raw"] < 10.0
     assert figures["trial_replay_exact"] and figures["trial_same_result"]
     assert 0.0 <= figures["build_s"] < figures["first_build_s"]
+    # raw mj_step's stage split in sampled trial states: shares of a step that add up to one
+    shares = [figures[f"stage_{part}_share"] for part in ("collision", "constraint_solve", "rest")]
+    assert all(0.0 < share < 1.0 for share in shares) and sum(shares) == pytest.approx(1.0)
+    assert figures["stage_broad_phase_share"] + figures["stage_narrow_phase_share"] <= shares[0] + 1e-9
+    assert figures["stage_samples"] >= 4 and figures["stage_contacts_median"] >= 4  # 4 wheels on the floor
+    assert figures["stage_dofs"] == 102 and 0 < figures["stage_awake_dofs_median"] <= 102
 
 
 @pytest.mark.parametrize(
