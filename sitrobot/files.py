@@ -4,6 +4,7 @@
     write_bytes(path, data, note)  the same for bytes
     saved(path, note)              a context manager for writers that take a path (matplotlib's savefig):
                                    yields the temporary path, renames it over `path` when the block ends
+    temporary_path(path)           the temporary name beside `path` that these write before the rename
     cannot_write(path, error, note) the OutputError "cannot write PATH: CAUSE (NOTE)"
 
 A rename is atomic on POSIX, so a full disk or a killed process leaves the previous file or none, never
@@ -31,9 +32,11 @@ def cannot_write(path: str | Path, error: OSError, note: str = "") -> OutputErro
     return OutputError(f"cannot write {path}: {cause(error)}" + (f" ({note})" if note else ""))
 
 
-def _temporary(path: Path) -> Path:
-    # beside the target (a rename never crosses file systems), hidden, with the target's suffix so a
-    # writer that infers the format from the name (savefig) still does
+def temporary_path(path: str | Path) -> Path:
+    """`.STEM.PID.tmpSUFFIX` beside `path`: in the same folder (a rename never crosses file systems),
+    hidden, one per process, with the target's suffix so a writer that infers the format from the name
+    (savefig, ffmpeg) still does."""
+    path = Path(path)
     return path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")
 
 
@@ -41,7 +44,7 @@ def _temporary(path: Path) -> Path:
 def saved(path: str | Path, note: str = "") -> Iterator[Path]:
     """Yield a temporary path to write; on success it replaces `path`, on an OSError it is removed."""
     path = Path(path)
-    temporary = _temporary(path)
+    temporary = temporary_path(path)
     try:
         yield temporary
         os.replace(temporary, path)

@@ -68,4 +68,11 @@ def run(args: argparse.Namespace) -> int:
     with console if console is not None else contextlib.nullcontext():
         summary = run_experiment(Path(args.out), console=console, **params)
     print_summary(summary, args.json, format_summary)
+    if summary.get("video_errors"):
+        import sys
+
+        from sitrobot.render.trial_videos import videos_failed
+
+        sys.stdout.flush()  # the summary first, then the one line on stderr
+        raise videos_failed(summary["video_errors"], summary["files"]["results.jsonl"])
     return 0

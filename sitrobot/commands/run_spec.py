@@ -42,4 +42,13 @@ def run(args: argparse.Namespace) -> int:
             summary.pop("text", None)
         json.dump(summaries if len(summaries) > 1 else summaries[0], sys.stdout, indent=2, default=str)
         print()
+    # a --video that could not be written: every job ran and is kept, then one line and exit status 2
+    lost = [(job, summary["video_error"]) for job, summary in zip(jobs, summaries, strict=True)
+            if summary.get("video_error")]
+    if lost:
+        from sitrobot.errors import OutputError
+
+        sys.stdout.flush()
+        job, error = lost[0]
+        raise OutputError(f"{error}; every job ran and its results are kept (the video's job: {job.out})")
     return 0

@@ -9,6 +9,7 @@ from typing import Any
 
 from sitrobot.commands.experiment_options import add_scene_arguments, scene_config
 from sitrobot.commands.formatting import location_text, plural
+from sitrobot.errors import OutputError
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -87,6 +88,7 @@ def run(args: argparse.Namespace) -> int:
 
     from sitrobot.console.cli_options import console_from_args
     from sitrobot.render.cli_options import recorder_from_args
+    from sitrobot.render.video import finish_video
     from sitrobot.tasks.cleanup_rescue.trial import run_trial
 
     config = config_from_args(args)
@@ -101,10 +103,10 @@ def run(args: argparse.Namespace) -> int:
             label = f"{config.condition}-{config.strategy}, seed {args.seed}"
             operator = console.operator(config.operator, label)
         result = run_trial(config, np.random.SeedSequence(args.seed), recorder, operator=operator)
+        # a video that could not be written costs the video, never the trial: "video_error" in the result
+        video_error = finish_video(recorder, result)
         if console is not None:
             console.show_result(result, final=True)
-    if recorder is not None:
-        result["video"] = recorder.summary()
     if args.json:
         json.dump(result, sys.stdout, indent=2)
         print()
@@ -113,6 +115,9 @@ def run(args: argparse.Namespace) -> int:
         if "video" in result:
             video = result["video"]
             print(f"wrote {video['path']} ({video['frames']} frames at {video['fps']:g} fps)")
+    if video_error is not None:
+        sys.stdout.flush()  # the result first, then the one line on stderr
+        raise OutputError(f"{video_error}; the trial's result is printed, with video_error")
     return 0
 
 

@@ -67,7 +67,8 @@ def run_experiment(
     scheduler, scheduler_timeout_s, progress: see `sitrobot.experiments.runner.run_trials`.
     videos: record the first ``videos`` trials of each condition as
     ``out/{condition}-{strategy}-trial-{k}.mp4`` (sitrobot.render.trial_videos), with VideoRecorder
-    keywords ``video_settings``.
+    keywords ``video_settings``. A video that could not be written leaves its trial's record with a
+    "video_error"; those of the trials run now are listed in the summary's "video_errors".
     console: the started `sitrobot.console.session.Console` when ``operator`` is "web" or "web-drive"
         (one person: the trials run one at a time in this process).
     """
@@ -85,10 +86,13 @@ def run_experiment(
                              "--scheduler")
         left = len(pending(trials_planned, out))
         trial_fn = ConsoleTrial(console, total=len(trials_planned), first=len(trials_planned) - left + 1)
+    running_now: set[tuple[str, int]] = set()
     if videos:
+        from sitrobot.experiments.runner import pending
         from sitrobot.render.trial_videos import RecordingTrial
 
         trial_fn = RecordingTrial(trial_fn, str(out), videos, dict(video_settings or {}))
+        running_now = {trial.key for trial in pending(trials_planned, out)}
 
     manifest = {
         "experiment": "cleanup",
@@ -115,6 +119,10 @@ def run_experiment(
     with saved(out / "figure8.png", note) as path:
         plot_figure8(summary["conditions"], path)
     summary["files"] = {name: str(out / name) for name in ("results.jsonl", "summary.json", "figure8.png")}
+    video_errors = [r["video_error"] for r in records
+                    if "video_error" in r and (r[KEY], r["trial"]) in running_now]
+    if video_errors:  # the videos asked for now (a resumed run's earlier ones are in results.jsonl)
+        summary["video_errors"] = video_errors
     return summary
 
 

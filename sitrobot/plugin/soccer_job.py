@@ -10,6 +10,7 @@ of `SeedSequence(seed)`) and builds its own environment; one JSON line per episo
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import time
@@ -191,6 +192,8 @@ def run_job(params: dict[str, Any], out: Path, options: RunOptions) -> dict[str,
     _check({**DEFAULTS, **params})  # the spec's own values, before --quick replaces some of them
     p = {**DEFAULTS, **params, **(QUICK if options.quick else {})}
     import sitrobot  # noqa: F401  (MUJOCO_GL before dm_control loads)
+    from sitrobot.render.video import finish_video
+
     tally = _Tally()
     seeds = np.random.SeedSequence(int(p["seed"])).spawn(p["episodes"])
     games = [(k, seed, swapped) for k, seed in enumerate(seeds) for swapped in ((False, True) if p["mirror"]
@@ -210,15 +213,12 @@ def run_job(params: dict[str, Any], out: Path, options: RunOptions) -> dict[str,
                 from sitrobot.render.video import VideoRecorder
 
                 recorder = VideoRecorder(options.video, camera=str(p["camera"]))
-            try:
+            with recorder if recorder is not None else contextlib.nullcontext():
                 result = {"episode": k, "mirrored": swapped,
                           "strategies": {"home": game["home_strategy"], "away": game["away_strategy"]},
                           **run_episode(game, seed, tally, recorder)}
-            finally:
-                if recorder is not None:
-                    recorder.close()
-            if recorder is not None:
-                result["video"] = recorder.summary()
+                # "video", or "video_error" when it could not be written: the episode is kept either way
+                finish_video(recorder, result)
             episodes.append(result)
             goals.update(result["goals"])
             territory.append(result["home_territory"] * result["steps"])
@@ -259,6 +259,8 @@ def run_job(params: dict[str, Any], out: Path, options: RunOptions) -> dict[str,
     summary["home_territory"] = round(sum(territory) / max(steps, 1), 4)
     if options.video:
         summary["video"] = episodes[0].get("video")
+        if "video_error" in episodes[0]:
+            summary["video_error"] = episodes[0]["video_error"]
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     summary["text"] = _text(summary)
     return summary

@@ -4,8 +4,10 @@
 trial function, `(config, seed) -> result`, in whatever worker process holds the trial. Trial k of a
 condition is the k of its seed (the runner seeds trial k with `SeedSequence(seed).spawn(n)[k]`, whose
 spawn key ends in k); for k < videos it writes `{condition}-{strategy}-trial-{k}.mp4` into `folder` and
-adds the video's summary to the result under "video". The recorder is made inside the worker, so nothing
-unpicklable crosses processes.
+adds the video's summary to the result under "video", or, when the video could not be written (a full
+disk, an encoder that died), its one-line reason under "video_error": the trial's result is kept either
+way. The recorder is made inside the worker, so nothing unpicklable crosses processes.
+`videos_failed(errors, results)` is the one line a run that lost videos ends with.
 """
 
 from __future__ import annotations
@@ -17,8 +19,8 @@ from typing import Any
 
 import numpy as np
 
-from sitrobot.errors import UsageError
-from sitrobot.render.video import VideoRecorder, trial_video_name
+from sitrobot.errors import OutputError, UsageError
+from sitrobot.render.video import VideoRecorder, finish_video, trial_video_name
 
 
 def trial_index(seed: np.random.SeedSequence) -> int:
@@ -55,5 +57,13 @@ class RecordingTrial:
             return self.trial_fn(config, seed)
         with VideoRecorder(self.path(config, k), **self.settings) as recorder:
             result = self.trial_fn(config, seed, recorder)
-        result["video"] = recorder.summary()
+            finish_video(recorder, result)  # "video", or "video_error" when it could not be written
         return result
+
+
+def videos_failed(errors: list[str], results: str | Path) -> OutputError:
+    """The one-line error of a run whose trials are all kept in `results` but whose videos (`errors`,
+    their "video_error" messages) were not all written."""
+    more = f"; {len(errors) - 1} more video(s) not written" if len(errors) > 1 else ""
+    return OutputError(f"{errors[0]}{more}; every trial is kept in {results}, each lost video under "
+                       "video_error")

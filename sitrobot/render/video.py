@@ -4,9 +4,16 @@
 1/fps of SIMULATED time: frame k shows the state at the first capture whose simulated time is at least
 t0 + k/fps (t0: the first capture's time), so a capture that covers several frame periods repeats its
 frame and a video of an episode that lasted T seconds has floor(T * fps) + 1 frames whatever the
-control rate. Frames go to ffmpeg (imageio-ffmpeg's bundled binary) through a pipe as they are rendered:
-H.264 (libx264), yuv420p (plays in browsers), CRF 23, `+faststart`. A feeder thread writes to the
-pipe while the next frame renders; at most FEED_DEPTH frames wait for it, never the episode.
+control rate. Frames go to ffmpeg (imageio-ffmpeg's bundled binary, `sitrobot.render.encoder`) through
+a pipe as they are rendered: H.264 (libx264), yuv420p (plays in browsers), CRF 23, `+faststart`. A
+feeder thread writes to the pipe while the next frame renders; at most FEED_DEPTH frames wait for it,
+never the episode.
+
+A video that cannot be written (a full disk, a read-only folder, a path that is a folder, an encoder that
+dies) never stops the episode: the recorder stops rendering, removes its temporary file and keeps the
+`VideoError` ("cannot write PATH: CAUSE"), which `close` raises once the episode is over;
+`finish_video(recorder, result)` puts it in the episode's result as "video_error" instead. No file is ever
+left under the video's name unless it is complete (see sitrobot.render.encoder).
 """
 
 from __future__ import annotations
@@ -22,10 +29,12 @@ import numpy as np
 
 from sitrobot.errors import SitrobotError, UsageError
 from sitrobot.render.cameras import check_size, quality_preset
+from sitrobot.render.encoder import CRF, PRESET, Encoder, VideoError, encoder_executable
 from sitrobot.render.gl import rendering_errors, require_rendering
 
-CRF = 23  # x264 constant rate factor: clean pictures at ~10-15 kB per second of 640x480 trial video
-PRESET = "veryfast"  # x264 speed preset: keeps encoding well behind rendering on 2 cores
+__all__ = ["CRF", "FEED_DEPTH", "PRESET", "FrameClock", "VideoError", "VideoRecorder", "episode_video_path",
+           "finish_video", "trial_video_name"]
+
 FEED_DEPTH = 3  # frames queued for ffmpeg at most (memory bound: 3 x 0.9 MB at 640x480)
 _EPS = 1e-9  # slack for float simulated times that land exactly on a frame boundary [s]
 
@@ -41,19 +50,20 @@ def trial_video_name(condition: str, strategy: str, k: int) -> str:
 
 
 class _FeedThread:
-    """Feeds frames to ffmpeg's pipe from a thread, so rendering frame k+1 overlaps writing frame k.
+    """Feeds frames to the encoder from a thread, so rendering frame k+1 overlaps writing frame k.
 
     A fixed pool of `depth` frame buffers bounds memory: `put` waits for a free buffer when ffmpeg is
-    `depth` frames behind. An error in the thread (ffmpeg died) is raised by the next `put` or `close`.
+    `depth` frames behind. A VideoError in the thread (ffmpeg failed) is raised by the next `put` or by
+    `close`; the frames still queued are then dropped.
     """
 
-    def __init__(self, writer: Any, shape: tuple[int, ...], depth: int = FEED_DEPTH) -> None:
-        self._writer = writer
+    def __init__(self, encoder: Encoder, shape: tuple[int, ...], depth: int = FEED_DEPTH) -> None:
+        self.encoder = encoder
         self._free: queue.Queue[np.ndarray] = queue.Queue()
         for _ in range(depth):
             self._free.put(np.empty(shape, np.uint8))
         self._todo: queue.Queue[tuple[np.ndarray, int] | None] = queue.Queue()
-        self._error: BaseException | None = None
+        self._error: VideoError | None = None
         self._thread = threading.Thread(target=self._run, name="sitrobot-video-feed", daemon=True)
         self._thread.start()
 
@@ -63,16 +73,15 @@ class _FeedThread:
             try:
                 if self._error is None:
                     for _ in range(copies):
-                        self._writer.send(buffer)
-            except BaseException as error:  # handed to the recording thread
+                        self.encoder.send(buffer)
+            except VideoError as error:  # handed to the recording thread
                 self._error = error
             finally:
                 self._free.put(buffer)
 
     def _raise(self) -> None:
         if self._error is not None:
-            first_line = (str(self._error).strip().splitlines() or [type(self._error).__name__])[0]
-            raise SitrobotError(f"the video encoder (ffmpeg) failed: {first_line}") from self._error
+            raise self._error
 
     def put(self, frame: np.ndarray, copies: int) -> None:
         """Queue `frame` (copied) to be written `copies` times."""
@@ -81,15 +90,25 @@ class _FeedThread:
         np.copyto(buffer, frame)
         self._todo.put((buffer, copies))
 
-    def close(self) -> None:
-        """Write what is queued, then let ffmpeg finish the file."""
+    def _join(self) -> None:
         self._todo.put(None)
         self._thread.join()
-        try:
-            self._writer.close()
-        except Exception as error:  # ffmpeg died: report the first failure
-            self._error = self._error or error
+
+    def close(self) -> None:
+        """Write what is queued, then let ffmpeg finish the file and give it its name."""
+        self._join()
         self._raise()
+        self.encoder.finish()
+
+    def stop(self) -> None:
+        """End the thread after a failure (the encoder has already cleaned up)."""
+        self._join()
+
+    def abort(self) -> None:
+        """Kill ffmpeg first (a write blocked on its pipe fails at once), then end the thread."""
+        self.encoder.kill()
+        self._join()
+        self.encoder.abort()
 
 
 class FrameClock:
@@ -124,6 +143,8 @@ class VideoRecorder:
     path: the .mp4 file to write (folders are created). fps: frames per second of simulated time.
     width, height: frame size [pixels], even. camera: see sitrobot.render.cameras ("overhead",
     "follow", "follow:BODY" or a model camera name). quality: "fast" or "pretty".
+    Bad settings and a missing encoder are refused here, before any episode runs. `error`: the
+    VideoError of a video that could not be written (None while all is well).
     """
 
     def __init__(self, path: str | Path, fps: float = 30, width: int = 640, height: int = 480,
@@ -139,27 +160,32 @@ class VideoRecorder:
         self.camera = camera
         self.quality = quality_preset(quality).name
         self.frames = 0  # frames written so far
+        self.error: VideoError | None = None
         self._clock = FrameClock(self.fps)
         self._view: Any = None
         self._physics: Any = None
         self._overlay: Any = None
-        self._writer: Any = None
+        self._writer: _FeedThread | None = None
         self._frame = np.empty((self.height, self.width, 3), np.uint8)
         self._closed = False
         require_rendering()
+        self._executable = encoder_executable(self.path)
 
     # -- context manager ---------------------------------------------------------------------------
     def __enter__(self) -> VideoRecorder:
         return self
 
-    def __exit__(self, exc_type: object, *exc_info: object) -> None:
+    def __exit__(self, exc_type: type[BaseException] | None, *exc_info: object) -> None:
         if exc_type is None:
             self.close()
-            return
-        try:
-            self.close()
-        except Exception:  # noqa: S110 - the error already on its way out is the one to report
-            pass
+        elif issubclass(exc_type, Exception):
+            # the episode failed: its video so far is still a whole file worth keeping
+            try:
+                self.close()
+            except SitrobotError:  # noqa: S110 - the error already on its way out is the one to report
+                pass
+        else:  # interrupted (Ctrl-C, SIGTERM): stop at once, leave no file
+            self.abort()
 
     # -- recording ----------------------------------------------------------------------------------
     def capture(self, physics: Any, overlay: Mapping[str, object] | None = None) -> int:
@@ -167,17 +193,18 @@ class VideoRecorder:
 
         physics: a dm_control Physics. overlay: heads-up text, key -> value (see
         sitrobot.render.overlay.format_lines); the simulated time is appended unless a key is "t" or
-        contains "time".
+        contains "time". Once the video has failed (`error`), captures render nothing and return 0.
         """
         if self._closed:
             raise UsageError(f"video {self.path} is already closed")
+        if self.error is not None:
+            return 0
         time = float(physics.data.time)
         count = self._clock.advance(time)
         if count == 0:
             return 0
         frame = self._render(physics, overlay, time)
-        self._write(frame, count)
-        return count
+        return self._write(frame, count)
 
     def _render(self, physics: Any, overlay: Mapping[str, object] | None, time: float) -> np.ndarray:
         from sitrobot.render.cameras import CameraView
@@ -199,37 +226,60 @@ class VideoRecorder:
             self._overlay.draw(self._frame, fields)
         return self._frame
 
-    def _write(self, frame: np.ndarray, copies: int = 1) -> None:
-        if self._writer is None:
-            self._writer = _FeedThread(self._open(), frame.shape)
-        self._writer.put(frame, copies)
+    def _write(self, frame: np.ndarray, copies: int = 1) -> int:
+        try:
+            if self._writer is None:
+                encoder = Encoder(self.path, self.width, self.height, self.fps, self._executable)
+                self._writer = _FeedThread(encoder, frame.shape)
+            self._writer.put(frame, copies)
+        except VideoError as error:
+            self._fail(error)
+            return 0
         self.frames += copies
+        return copies
 
-    def _open(self):
-        import imageio_ffmpeg
-
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        writer = imageio_ffmpeg.write_frames(
-            str(self.path), (self.width, self.height), fps=self.fps, codec="libx264",
-            pix_fmt_out="yuv420p", quality=None, macro_block_size=2, ffmpeg_log_level="error",
-            output_params=["-crf", str(CRF), "-preset", PRESET, "-movflags", "+faststart"],
-        )
-        writer.send(None)  # start ffmpeg
-        return writer
+    def _fail(self, error: VideoError) -> None:
+        """Keep `error` and stop: the encoder has already stopped ffmpeg and removed its file."""
+        self.error = error
+        if self._writer is not None:
+            writer, self._writer = self._writer, None
+            writer.stop()
+        self._close_view()
 
     def close(self) -> None:
-        """Finish the file (waits for ffmpeg). A recorder that captured nothing writes no file."""
+        """Finish the file (waits for ffmpeg) and give it its name; a recorder that captured nothing
+        writes no file. Raises the VideoError of a video that could not be written."""
         if self._closed:
             return
         self._closed = True
         try:
             if self._writer is not None:
                 writer, self._writer = self._writer, None
-                writer.close()
+                try:
+                    writer.close()
+                except VideoError as error:
+                    self.error = error
         finally:
-            if self._view is not None:
-                self._view.close()
-            self._view = self._physics = None
+            self._close_view()
+        if self.error is not None:
+            raise self.error
+
+    def abort(self) -> None:
+        """Stop now and write nothing: ffmpeg is killed and its temporary file removed."""
+        if self._closed:
+            return
+        self._closed = True
+        try:
+            if self._writer is not None:
+                writer, self._writer = self._writer, None
+                writer.abort()
+        finally:
+            self._close_view()
+
+    def _close_view(self) -> None:
+        if self._view is not None:
+            self._view.close()
+        self._view = self._physics = None
 
     @property
     def duration_s(self) -> float:
@@ -240,3 +290,20 @@ class VideoRecorder:
         """What a result file records about this video."""
         return {"path": str(self.path), "frames": self.frames, "fps": self.fps, "width": self.width,
                 "height": self.height, "camera": self.camera, "quality": self.quality}
+
+
+def finish_video(recorder: VideoRecorder | None, result: dict[str, Any]) -> VideoError | None:
+    """Close `recorder` (None: nothing to do) and note its video in the episode's `result`.
+
+    A written video adds "video" (its `summary`); one that could not be written adds "video_error" (its
+    one-line message) and is returned, so the caller can report it after keeping the result.
+    """
+    if recorder is None:
+        return None
+    try:
+        recorder.close()
+    except VideoError as error:
+        result["video_error"] = str(error)
+        return error
+    result["video"] = recorder.summary()
+    return None

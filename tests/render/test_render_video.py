@@ -1,13 +1,11 @@
-"""VideoRecorder writes real, decodable H.264 MP4s: one frame per 1/fps of simulated time, streamed."""
+"""VideoRecorder writes real, decodable H.264 MP4s: one frame per 1/fps of simulated time, streamed.
+(Its faults: test_render_video_faults.py.)"""
 
 from __future__ import annotations
 
 import math
-import os
 import re
-import signal
 import tracemalloc
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,7 +13,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from render_scene import decoded_frames, ffmpeg_report, make_physics, red_centroid_x
 
-from sitrobot.errors import SitrobotError, UsageError
+from sitrobot.errors import UsageError
 from sitrobot.render.video import FrameClock, VideoRecorder, episode_video_path, trial_video_name
 
 
@@ -103,22 +101,6 @@ def test_a_reset_starts_a_new_segment_that_continues_the_file(tmp_path):
                 physics.step()
                 recorder.capture(physics)
     assert recorder.frames == 2 * 6 == len(decoded_frames(path)[1])
-
-
-def test_an_encoder_that_dies_is_reported_in_one_line(tmp_path):
-    physics = make_physics()
-    recorder = VideoRecorder(tmp_path / "dies.mp4", fps=50, width=160, height=120)
-    recorder.capture(physics)
-    me = os.getpid()
-    for child in Path(f"/proc/{me}/task/{me}/children").read_text().split():
-        command = Path(f"/proc/{child}/cmdline").read_bytes()
-        if b"ffmpeg" in command and str(tmp_path / "dies.mp4").encode() in command:
-            os.kill(int(child), signal.SIGKILL)  # only the ffmpeg this recorder started
-    with pytest.raises(SitrobotError, match=r"^the video encoder \(ffmpeg\) failed: .*Broken pipe"):
-        for _ in range(100):
-            physics.step()
-            recorder.capture(physics)
-        recorder.close()
 
 
 def test_a_recorder_that_captured_nothing_writes_no_file(tmp_path):
