@@ -17,7 +17,8 @@ read-only folder, a path that is a folder or a missing folder are found there), 
 ffmpeg's log when ffmpeg met it (ffmpeg reports errno values through strerror: a full disk is "No space
 left on device"); failing those, how ffmpeg ended (killed by a signal, or its last log line). ffmpeg's
 log is read through a pipe and never reaches the user's terminal: when ffmpeg said anything it is saved
-beside the video as NAME.ffmpeg.log, and the error names that file.
+beside the video as NAME.ffmpeg.log, and the error names that file; not on a full disk, where its words
+are the cause the error already gives and the space is the run's results' (results.jsonl).
 """
 
 from __future__ import annotations
@@ -207,7 +208,10 @@ class Encoder:
         self._ended = True
         status = self._stop(EXIT_WAIT_S)
         self._remove()
-        return VideoError(self.path, self._cause(status, error), self._save_log())
+        reason = self._cause(status, error)
+        # on a full disk the log's words are the cause itself, and the run's results need the space
+        full = reason in (os.strerror(errno.ENOSPC), os.strerror(errno.EDQUOT))
+        return VideoError(self.path, reason, None if full else self._save_log())
 
     def _cause(self, status: int, error: OSError | None) -> str:
         if status < 0:

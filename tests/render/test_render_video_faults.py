@@ -38,11 +38,10 @@ def test_a_full_disk_names_the_file_and_the_cause_and_leaves_no_file(tmpfs, capf
     folder = tmpfs.mount("full", size="4k")  # one page; this 320x240 video of 2 s needs 7 kB
     path = folder / "x.mp4"
     error = fails(VideoRecorder(path, fps=30, width=320, height=240), seconds=2.0)
-    assert error.cause == "No space left on device"
-    assert str(error) == f"cannot write {path}: No space left on device (ffmpeg's log: {log_path(path)})"
-    assert leftovers(folder) == ["x.ffmpeg.log"]  # no video, no temporary file: the space is back
-    assert "No space left on device" in log_path(path).read_text()  # ffmpeg's own words, kept
-    assert capfd.readouterr().err == ""  # ... and never on the terminal
+    assert str(error) == f"cannot write {path}: No space left on device"
+    # no video, no temporary file: the space is back for the run's results; ffmpeg's log, whose words
+    # are the cause, would only take it again, and it never reaches the terminal
+    assert leftovers(folder) == [] and capfd.readouterr().err == ""
 
 
 def test_a_read_only_folder_is_found_at_the_first_frame_and_stops_the_rendering(tmp_path, tmpfs, capfd):
@@ -139,3 +138,19 @@ def test_a_stale_log_of_a_failed_attempt_goes_when_the_video_is_written(tmp_path
         episode(recorder)
     assert os.listdir(tmp_path) == ["x.mp4"]
     assert Path(path).stat().st_size > 1000
+
+
+def test_what_ffmpeg_says_goes_to_a_log_beside_the_video_and_its_last_line_to_the_error(
+        tmp_path, monkeypatch, capfd):
+    # an ffmpeg built without x264, as some systems' are: a real process that reads a little and fails
+    ffmpeg = tmp_path / "bin" / "ffmpeg"
+    ffmpeg.parent.mkdir()
+    ffmpeg.write_text("#!/bin/sh\nhead -c 1000 >/dev/null\necho 'Unknown encoder libx264' >&2\nexit 1\n")
+    ffmpeg.chmod(0o755)
+    monkeypatch.setenv("IMAGEIO_FFMPEG_EXE", str(ffmpeg))
+    path = tmp_path / "out" / "x.mp4"
+    error = fails(VideoRecorder(path, fps=50, width=160, height=120))
+    assert str(error) == (f"cannot write {path}: the video encoder (ffmpeg) failed: Unknown encoder libx264 "
+                          f"(ffmpeg's log: {log_path(path)})")
+    assert log_path(path).read_text() == "Unknown encoder libx264\n"
+    assert leftovers(path.parent) == ["x.ffmpeg.log"] and capfd.readouterr().err == ""

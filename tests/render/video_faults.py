@@ -20,8 +20,9 @@ def read_only_folder(tmp_path: Path, tmpfs) -> Path:
     return folder
 
 
-def encoders_of(folder: Path) -> list[int]:
-    """The ffmpeg processes that this process started to write into `folder` (their pids)."""
+def encoders_of(folder: Path, name: str = "") -> list[int]:
+    """The ffmpeg processes that this process started to write into `folder` (their pids); with `name`,
+    only those whose file's path contains it."""
     me, found = os.getpid(), []
     for entry in Path("/proc").iterdir():
         if not entry.name.isdigit():
@@ -31,32 +32,40 @@ def encoders_of(folder: Path) -> list[int]:
             command = (entry / "cmdline").read_bytes()
         except OSError:  # it ended meanwhile
             continue
-        parent = int(stat.rsplit(")", 1)[1].split()[1])
-        if parent == me and b"ffmpeg" in command and str(folder).encode() in command:
+        state, parent = stat.rsplit(")", 1)[1].split()[:2]
+        if state == "Z":  # ended, not yet reaped
+            continue
+        target = command.rstrip(b"\0").rsplit(b"\0", 1)[-1]  # ffmpeg's last argument: the file
+        if (int(parent) == me and b"ffmpeg" in command and target.startswith(str(folder).encode())
+                and name.encode() in target):
             found.append(int(entry.name))
     return found
 
 
-def kill_encoders(folder: Path) -> int:
-    """SIGKILL the ffmpeg processes writing into `folder`; how many there were."""
-    pids = encoders_of(folder)
-    for pid in pids:
-        os.kill(pid, signal.SIGKILL)
-    return len(pids)
+def kill_encoders(folder: Path, name: str = "") -> int:
+    """SIGKILL the ffmpeg processes writing into `folder` (a file whose path contains `name`); how many."""
+    killed = 0
+    for pid in encoders_of(folder, name):
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except ProcessLookupError:  # it ended meanwhile
+            continue
+        killed += 1
+    return killed
 
 
 class EncoderKiller:
-    """A thread that kills each ffmpeg writing into `folder` as soon as it starts (while a command runs
-    in this process), mid-encode: the episode keeps running for seconds after its first frame."""
+    """A thread that kills each ffmpeg writing into `folder` (a file whose path contains `name`) as soon
+    as it starts while a command runs in this process: mid-encode, as the episode runs on for seconds."""
 
-    def __init__(self, folder: Path) -> None:
-        self.folder, self.killed = folder, 0
+    def __init__(self, folder: Path, name: str = "") -> None:
+        self.folder, self.name, self.killed = folder, name, 0
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._run, daemon=True)
 
     def _run(self) -> None:
         while not self._stop.is_set():
-            self.killed += kill_encoders(self.folder)
+            self.killed += kill_encoders(self.folder, self.name)
             time.sleep(0.01)
 
     def __enter__(self) -> EncoderKiller:
