@@ -76,6 +76,10 @@ class _FeedThread:
                         self.encoder.send(buffer)
             except VideoError as error:  # handed to the recording thread
                 self._error = error
+            except Exception as error:  # not ffmpeg's fault: still one line, and nothing left behind
+                self.encoder.abort()
+                self._error = VideoError(self.encoder.path, f"the video feed failed: {type(error).__name__}: "
+                                                            f"{error}")
             finally:
                 self._free.put(buffer)
 
@@ -259,6 +263,9 @@ class VideoRecorder:
                     writer.close()
                 except VideoError as error:
                     self.error = error
+                except BaseException:  # interrupted while ffmpeg finished: leave no file
+                    writer.abort()
+                    raise
         finally:
             self._close_view()
         if self.error is not None:
