@@ -12,13 +12,13 @@ interrupted run never leaves a truncated MP4 under the video's name; a failed vi
 removed at once, which also gives a full disk its space back for the run's other files.
 
 Every fault is one `VideoError`, "cannot write PATH: CAUSE". The cause is the operating system's words:
-Python's own when Python met the fault (Python creates the temporary file and checks the folder, so a
-read-only folder, a path that is a folder or a missing folder are found there), or the same words in
-ffmpeg's log when ffmpeg met it (ffmpeg reports errno values through strerror: a full disk is "No space
-left on device"); failing those, how ffmpeg ended (killed by a signal, or its last log line). ffmpeg's
-log is read through a pipe and never reaches the user's terminal: when ffmpeg said anything it is saved
-beside the video as NAME.ffmpeg.log, and the error names that file; not on a full disk, where its words
-are the cause the error already gives and the space is the run's results' (results.jsonl).
+Python's own when Python met the fault (Python makes the folder and the temporary file, so a read-only
+folder, a path that is a folder or one inside a file are found at the first frame), or the same words
+in ffmpeg's log when ffmpeg met it (ffmpeg reports errno values through strerror: a full disk is "No
+space left on device"); failing those, how ffmpeg ended (killed by a signal, or its last log line).
+ffmpeg's log is read through a pipe and never reaches the user's terminal: when ffmpeg said anything it
+is saved beside the video as NAME.ffmpeg.log, and the error names that file; not on a full disk, where
+its words are the cause the error already gives and the space is the run's results' (results.jsonl).
 """
 
 from __future__ import annotations
