@@ -9,7 +9,7 @@ UV_VERSION := 0.13.15
 JOBS       ?= $(shell nproc 2>/dev/null || echo 1)
 LATEST     ?= .venv-latest
 
-.PHONY: run test install lint typecheck lock test-latest clean browser
+.PHONY: run test install lint typecheck lock test-latest clean browser dist
 # A bare `make` installs (the README says so); without this the first rule, the uv bootstrap, would run.
 .DEFAULT_GOAL := install
 
@@ -34,6 +34,14 @@ run: install
 
 test: lint browser
 	$(PY) -m pytest -q -n 2
+
+# An sdist and a wheel in dist/, by uv's build front end (PEP 517, through setuptools): the wheel holds the
+# MJCF models, the specs and the console's assets (sitrobot/_data links to models/ and tasks/), so
+# `pip install dist/sitrobot-*.whl` runs everything from any folder. twine checks the metadata PyPI reads.
+dist: install
+	rm -rf dist
+	$(UV) build --python $(PY) --out-dir dist
+	$(PY) -m twine check --strict dist/*
 
 # Headless Chromium for the console's browser tests (Debian's chromium + chromium-driver): installed when
 # missing and this is root with apt-get, else nothing (the browser tests then skip, or fail under CI=true).
@@ -71,4 +79,4 @@ test-latest:
 	$(LATEST)/bin/python -m pytest -q -n 2
 
 clean:
-	rm -rf $(VENV) $(LATEST) results .pytest_cache .hypothesis .mypy_cache
+	rm -rf $(VENV) $(LATEST) results dist build .pytest_cache .hypothesis .mypy_cache

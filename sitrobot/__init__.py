@@ -21,4 +21,18 @@ from sitrobot.render import backend as _backend
 # MUJOCO_GL wins. See sitrobot/render/backend.py.
 _backend.install()
 
-__version__ = "0.1.0"
+
+
+def __getattr__(name: str) -> str:
+    """`sitrobot.__version__`: the installed distribution's version, whose one source is pyproject.toml
+    (read when first asked, so that importing sitrobot does not scan the installed distributions)."""
+    if name != "__version__":
+        raise AttributeError(f"module 'sitrobot' has no attribute {name!r}")
+    from importlib import metadata
+
+    try:
+        version = metadata.version("sitrobot")
+    except metadata.PackageNotFoundError:  # the package folder on sys.path, never installed
+        version = "0+unknown"
+    globals()["__version__"] = version
+    return version

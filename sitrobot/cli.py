@@ -82,7 +82,10 @@ def _load(module: str):
 
 
 def build_parser() -> argparse.ArgumentParser:
+    import sitrobot
+
     parser = _OneLineParser(prog="sitrobot", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"sitrobot {sitrobot.__version__}")
     sub = parser.add_subparsers(dest="verb", metavar="VERB", parser_class=_OneLineParser)
     sub.required = True
     for verb, (module, help_text) in COMMANDS.items():
@@ -128,11 +131,13 @@ def _report_line() -> str:
     """Where to report a bug: the package's issue tracker URL if its metadata names one."""
     from importlib import metadata
 
+    import sitrobot
+
     try:
         urls = metadata.metadata("sitrobot").get_all("Project-URL") or []
-        version = metadata.version("sitrobot")
     except metadata.PackageNotFoundError:
-        urls, version = [], "(not installed)"
+        urls = []
+    version = sitrobot.__version__
     tracker = next((url.split(",", 1)[1].strip() for url in urls
                     if url.split(",", 1)[0].strip().lower() in ("issues", "bug tracker", "tracker")), None)
     where = f"please report it at {tracker}" if tracker else "please report it"

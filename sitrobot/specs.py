@@ -1,4 +1,4 @@
-"""Experiment specs: the TOML files in tasks/ that `sitrobot run FILE` executes.
+"""Experiment specs: the TOML files in tasks/ that `sitrobot run SPEC` executes.
 
 A spec is declarative; a user changes an experiment by editing it, not code::
 
@@ -15,7 +15,9 @@ A spec is declarative; a user changes an experiment by editing it, not code::
 Paths. A relative ``out`` is relative to the working directory `sitrobot run` is started in, not to the
 spec file (so ``sitrobot run tasks/paper.toml`` writes ``./results/...``); an absolute one is used as
 it is; without ``out`` a job writes ``results/KIND``. A spec may list other specs to run first,
-``include = ["table3.toml", "mapping.toml"]``, whose paths are relative to the including file.
+``include = ["table3.toml", "mapping.toml"]``, whose paths are relative to the including file. The specs
+in the repository's tasks/ ship inside the package: `sitrobot run paper` runs tasks/paper.toml by its name
+(sitrobot.resources.find_spec), from any folder.
 
 Names. A setting has one name: a parameter of a spec's job is the command line's option without its
 dashes, in snake_case, units included (``per_area`` is ``--per-area``, ``time_limit_s`` is
@@ -210,6 +212,15 @@ def check_jobs(jobs: Iterable[Job]) -> None:
             raise UsageError(f"{job.where}: out {str(job.out)!r} is also the folder of {first.where}; "
                              "give each job its own")
         folders[folder] = job
+
+
+def spec_description(path: str | Path) -> str:
+    """A spec's description (its first line), "" if it has none or cannot be read."""
+    try:
+        description = tomllib.loads(Path(path).read_text(encoding="utf-8")).get("description", "")
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
+        return ""
+    return description.strip().splitlines()[0] if isinstance(description, str) and description.strip() else ""
 
 
 def load_spec(path: str | Path) -> list[Job]:

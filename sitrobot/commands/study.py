@@ -11,7 +11,7 @@ from sitrobot.commands.formatting import print_summary
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("spec", metavar="SPEC",
-                        help="the study spec (TOML, e.g. tasks/studies/operator_console.toml)")
+                        help="the study spec: a TOML file, or a bundled study's name (operator_console)")
     parser.add_argument("--participant", required=True, metavar="ID",
                         help="the participant's ID (a folder name, e.g. P07); the results go to OUT/ID/")
     parser.add_argument("--index", type=int, default=None, metavar="N",
@@ -36,8 +36,9 @@ def run(args: argparse.Namespace) -> int:
         run_study,
     )
     from sitrobot.experiments.runner import pending
+    from sitrobot.resources import find_spec
 
-    spec = load_study(args.spec)
+    spec = load_study(find_spec(args.spec, "study"))
     check_participant(args.participant)
     index = participant_index(args.participant, args.index)
     out = Path(args.out) if args.out is not None else spec.out

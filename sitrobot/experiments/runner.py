@@ -47,35 +47,56 @@ MANIFEST_FILE = "manifest.json"
 SCHEDULER_TIMEOUT_S = 60.0  # default wait for a Dask scheduler to answer and a worker to join, in [s]
 
 
+VERSION_KEY = "sitrobot_version"  # every manifest names the sitrobot that ran its trials
+
+
 def _manifest_text(manifest: dict[str, Any]) -> str:
     return json.dumps(manifest, indent=2, sort_keys=True, default=str) + "\n"
 
 
-def compare_manifest(out: Path, manifest: dict[str, Any]) -> bool:
-    """Whether `out` already holds this experiment's manifest; UsageError if it holds another's."""
-    path = out / MANIFEST_FILE
-    if not path.exists():
-        return False
+def _stamped(manifest: dict[str, Any]) -> dict[str, Any]:
+    import sitrobot
+
+    return {**manifest, VERSION_KEY: sitrobot.__version__}
+
+
+def _read_manifest(path: Path) -> dict[str, Any]:
     try:
         old = json.loads(path.read_text())
     except (json.JSONDecodeError, UnicodeDecodeError):
         old = None
     if not isinstance(old, dict):
         raise UsageError(f"{path} is not a run's manifest (not a JSON object); remove the folder")
-    new = json.loads(_manifest_text(manifest))
+    return old
+
+
+def compare_manifest(out: Path, manifest: dict[str, Any]) -> bool:
+    """Whether `out` already holds this experiment's manifest; UsageError if it holds another's, or one
+    written by another version of sitrobot (its trials and the new ones would not be one experiment).
+    A manifest written before manifests named the version matches on the other keys."""
+    path = out / MANIFEST_FILE
+    if not path.exists():
+        return False
+    old = _read_manifest(path)
+    new = json.loads(_manifest_text(_stamped(manifest)))
+    if VERSION_KEY not in old:
+        new.pop(VERSION_KEY)
     differing = sorted(key for key in set(old) | set(new) if old.get(key) != new.get(key))
     if differing:
+        versions = (f" (sitrobot {old.get(VERSION_KEY)} there, {new.get(VERSION_KEY)} here)"
+                    if VERSION_KEY in differing else "")
         raise UsageError(
-            f"{out} holds a run with different {', '.join(differing)}; "
+            f"{out} holds a run with different {', '.join(differing)}{versions}; "
             "choose another --out folder or remove it"
         )
     return True
 
 
 def check_manifest(out: Path, manifest: dict[str, Any]) -> None:
-    """Write the run's manifest, or refuse to resume a folder that holds a different experiment."""
+    """Write the run's manifest (with the version of sitrobot), or refuse to resume a folder that holds a
+    different experiment."""
     if not compare_manifest(out, manifest):
-        write_text(out / MANIFEST_FILE, _manifest_text(manifest), "no trial has run")
+        write_text(out / MANIFEST_FILE, _manifest_text(_stamped(manifest)), "no trial has run")
 
 
 def worker_count(jobs: int) -> int:

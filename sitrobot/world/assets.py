@@ -1,17 +1,9 @@
-"""Where the MJCF models live: the repository's `models/` folder (see models/*/README.md)."""
+"""Where the world's MJCF models live: sitrobot's package data (see sitrobot.resources, models/*/README.md).
 
-from __future__ import annotations
+The world's entities take their files from here; sitrobot.resources finds them the same way in a checkout
+and in an installed wheel.
+"""
 
-from pathlib import Path
+from sitrobot.resources import model_path, models_dir
 
-from sitrobot.errors import SitrobotError
-
-MODELS_DIR = Path(__file__).resolve().parents[2] / "models"
-
-
-def model_path(folder: str, file: str) -> Path:
-    """The path of `models/<folder>/<file>`; SitrobotError if it is missing (e.g. a non-editable install)."""
-    path = MODELS_DIR / folder / file
-    if not path.is_file():
-        raise SitrobotError(f"MJCF model not found: {path} (sitrobot needs its repository's models/ folder)")
-    return path
+__all__ = ["model_path", "models_dir"]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 from pathlib import Path
 
 import numpy as np
@@ -99,6 +100,26 @@ def test_a_folder_of_another_experiment_is_refused(tmp_path: Path):
     run_trials(draw_trial, trials, tmp_path, manifest={"seed": 1}, progress=False)
     with pytest.raises(UsageError, match="different seed"):
         run_trials(draw_trial, trials, tmp_path, manifest={"seed": 2}, progress=False)
+
+
+def test_the_manifest_names_the_sitrobot_that_ran_it_and_another_version_is_refused(tmp_path: Path,
+                                                                                  monkeypatch):
+    import sitrobot
+
+    trials = plan(CONDITIONS, 2, seed=1)
+    run_trials(draw_trial, trials[:1], tmp_path, manifest={"seed": 1}, progress=False)
+    manifest = json.loads((tmp_path / "manifest.json").read_text())
+    assert manifest == {"seed": 1, "sitrobot_version": sitrobot.__version__}
+    written = sitrobot.__version__
+    monkeypatch.setattr(sitrobot, "__version__", "99.0", raising=False)
+    with pytest.raises(UsageError, match=rf"different sitrobot_version \(sitrobot {re.escape(written)} "
+                                         r"there, 99.0 here\)"):
+        run_trials(draw_trial, trials, tmp_path, manifest={"seed": 1}, progress=False)
+    assert len(read_results(tmp_path / RESULTS_FILE)) == 1  # nothing ran
+    # a manifest written before manifests named the version resumes (and is left as it was)
+    (tmp_path / "manifest.json").write_text(json.dumps({"seed": 1}))
+    assert len(run_trials(draw_trial, trials, tmp_path, manifest={"seed": 1}, progress=False)) == len(trials)
+    assert json.loads((tmp_path / "manifest.json").read_text()) == {"seed": 1}
 
 
 def test_joblib_processes_give_the_same_results(tmp_path: Path):

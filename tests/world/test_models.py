@@ -8,9 +8,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from sitrobot.world.assets import MODELS_DIR
+from sitrobot.world.assets import models_dir
 from sitrobot.world.scene import build_scene, warning_count
 
+MODELS_DIR = models_dir()
 MODEL_FILES = sorted(str(p.relative_to(MODELS_DIR)) for p in MODELS_DIR.glob("*/*.xml"))
 
 
