@@ -6,7 +6,10 @@
 
     >>> import gymnasium as gym
     >>> import sitrobot.envs
+    >>> gym.register_envs(sitrobot.envs)  # Gymnasium's way to say the import registers the ids
     >>> env = gym.make("sitrobot/CleanupRescue-v0", operator="max_joint")
+    >>> env = gym.make("sitrobot.envs:sitrobot/CleanupRescue-v0")  # "module:id": imports the module first
+    >>> from sitrobot.envs import CleanupRescueParallelEnv  # PettingZoo
 """
 
 from __future__ import annotations
