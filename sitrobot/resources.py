@@ -19,6 +19,7 @@ from __future__ import annotations
 import atexit
 import difflib
 import functools
+import os
 import shutil
 import tempfile
 from importlib import resources
@@ -42,9 +43,14 @@ def _data_root() -> Path:
 
 def _extracted(root: Traversable) -> Path:
     folder = Path(tempfile.mkdtemp(prefix="sitrobot-data-"))
-    atexit.register(shutil.rmtree, folder, ignore_errors=True)
+    atexit.register(_remove, folder, os.getpid())
     _copy_tree(root, folder)
     return folder
+
+
+def _remove(folder: Path, owner: int) -> None:
+    if os.getpid() == owner:  # not a forked child that inherited the handler while the parent still reads
+        shutil.rmtree(folder, ignore_errors=True)
 
 
 def _copy_tree(source: Traversable, target: Path) -> None:

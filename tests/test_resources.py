@@ -100,3 +100,18 @@ def test_version_is_the_installed_distributions(capsys):
     assert exited.value.code == 0
     assert capsys.readouterr().out.strip() == f"sitrobot {metadata.version('sitrobot')}"
     assert sitrobot.__version__ == metadata.version("sitrobot")
+
+
+def test_package_data_in_a_zip_is_copied_out_whole(tmp_path):
+    """A zip import has no folder on disk for MuJoCo to read: the data is extracted once, file for file."""
+    import zipfile
+
+    archive = tmp_path / "data.zip"
+    with zipfile.ZipFile(archive, "w") as packed:
+        for path in (REPO / "models").rglob("*"):
+            if path.is_file():
+                packed.write(path, f"_data/models/{path.relative_to(REPO / 'models')}")
+    folder = resources._extracted(zipfile.Path(archive, "_data/"))
+    assert folder.is_dir() and not folder.is_relative_to(tmp_path)
+    assert _files(folder / "models") == _files(REPO / "models")
+    assert (folder / "models/arena/arena.xml").read_bytes() == (REPO / "models/arena/arena.xml").read_bytes()
