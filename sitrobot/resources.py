@@ -102,10 +102,13 @@ def find_spec(spec: str | Path, kind: str = "run") -> Path:
     file wins over a bundled spec of the same name. UsageError, naming the bundled specs, if neither is.
     """
     path = Path(spec)
+    names, name = spec_names(kind), path.stem
+    if not path.exists() and path.name != str(spec) and path.suffix == ".toml" and name in names:
+        # e.g. tasks/paper.toml typed outside the checkout
+        raise UsageError(f"spec file not found: {spec} (the bundled spec of that name runs as "
+                         f"`sitrobot {kind} {name}`)")
     if path.exists() or path.name != str(spec) or path.suffix not in ("", ".toml"):
         return path  # a path (its errors are the spec loader's: not a file, not TOML...)
-    names = spec_names(kind)
-    name = path.stem
     if name in names:
         return specs_dir() / SPEC_FOLDERS[kind] / f"{name}.toml"
     close = difflib.get_close_matches(name, names, n=1)

@@ -50,7 +50,7 @@ def test_a_name_finds_the_bundled_spec_and_an_existing_file_wins(tmp_path, monke
     monkeypatch.chdir(tmp_path)
     (tmp_path / "paper").write_text("")
     assert resources.find_spec("paper") == Path("paper")  # a file of that name, here
-    assert resources.find_spec("sub/table3.toml") == Path("sub/table3.toml")  # a path: the loader's to judge
+    assert resources.find_spec("sub/mine.toml") == Path("sub/mine.toml")  # a path: the loader's to judge
 
 
 def test_an_unknown_name_is_refused_with_the_nearest_and_all_bundled_specs(tmp_path, monkeypatch):
@@ -83,6 +83,10 @@ def test_run_list_names_and_describes_every_bundled_spec(capsys):
     (["run"], "give a spec file or a bundled spec's name (`sitrobot run --list` lists them)"),
     (["run", "--list", "paper"], "--list takes no spec (got 'paper')"),
     (["run", "nosuchspec"], "spec not found: nosuchspec is neither a file nor a bundled spec"),
+    (["run", "tasks/paper.toml"], "spec file not found: tasks/paper.toml (the bundled spec of that name runs "
+                                  "as `sitrobot run paper`)"),
+    (["study", "tasks/studies/operator_console.toml", "--participant", "P01"],
+     "(the bundled spec of that name runs as `sitrobot study operator_console`)"),
     (["study", "nosuchstudy", "--participant", "P01"], "bundled: operator_console"),
 ])
 def test_bad_run_arguments_are_one_line(argv, message, capsys, tmp_path, monkeypatch):
