@@ -22,7 +22,6 @@ from sitrobot.render import backend as _backend
 _backend.install()
 
 
-
 def __getattr__(name: str) -> str:
     """`sitrobot.__version__`: the installed distribution's version, whose one source is pyproject.toml
     (read when first asked, so that importing sitrobot does not scan the installed distributions)."""

@@ -44,10 +44,8 @@ __all__ = ["KEY", "MANIFEST_FILE", "RESULTS_FILE", "Trial", "execute", "plan", "
            "run_trials", "seed_record", "worker_count"]
 
 MANIFEST_FILE = "manifest.json"
+VERSION_KEY = "sitrobot_version"  # every manifest names the version of sitrobot that ran its trials
 SCHEDULER_TIMEOUT_S = 60.0  # default wait for a Dask scheduler to answer and a worker to join, in [s]
-
-
-VERSION_KEY = "sitrobot_version"  # every manifest names the sitrobot that ran its trials
 
 
 def _manifest_text(manifest: dict[str, Any]) -> str:
