@@ -5,20 +5,24 @@ is wider than most gaps between the props of the disaster area, while the footpr
 them at the right heading. So the pair plans over the grid's cells and 16 headings: a state moves one
 lattice step forward or back along its heading, or turns in place to the next heading; a state is free
 where the footprint's true shape at that heading touches nothing (`GridPlanner.footprint_occupancy`,
-one grid per heading and one per half-step of turning). Weighted A*, pure Python over flat lists, as
-`GridPlanner`'s. A lone robot with a prop, which rides 0.7-1.2 m ahead of its base and swings wide in
-a turn, plans on it too.
+one grid per heading and one per half-step of turning). Weighted A*, compiled by numba
+(`sitrobot.skills.lattice_search`); the same search in pure Python is kept as the reference it must
+match path for path (`LatticePlanner(search="reference")`). A lone robot with a prop, which rides
+0.7-1.2 m ahead of its base and swings wide in a turn, plans on it too.
 """
 
 from __future__ import annotations
 
 import heapq
 import math
+import time
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
+from sitrobot.errors import SitrobotError
 from sitrobot.skills.planner import Disc, GridPlanner, Rect
 
 # one step of each of the 16 headings, in cells: every move ends on a cell centre
@@ -26,6 +30,13 @@ STEPS = ((1, 0), (2, 1), (1, 1), (1, 2), (0, 1), (-1, 2), (-1, 1), (-2, 1),
          (-1, 0), (-2, -1), (-1, -1), (-1, -2), (0, -1), (1, -2), (1, -1), (2, -1))
 HEADINGS = tuple(math.atan2(dj, di) for di, dj in STEPS)  # [rad]
 K = len(STEPS)
+# the step's middle cell (a two-cell step passes one between), and the step arrays of the compiled search
+MIDDLES = tuple((int(round(0.5 * di)), int(round(0.5 * dj))) for di, dj in STEPS)
+_STEPS_ARRAY = np.array(STEPS, dtype=np.int64)
+_MIDDLES_ARRAY = np.array(MIDDLES, dtype=np.int64)
+_LENGTHS_ARRAY = np.array([math.hypot(*step) for step in STEPS])
+# "compiled": numba (`sitrobot.skills.lattice_search`); "reference": the same search in pure Python
+SEARCHES = ("compiled", "reference")
 MAX_TURN_PIECE_RAD = 0.5 * math.pi  # [rad] the longest turn in place between two corners of a path
 # what the footprint touches at its start is shrunk about its centre by these factors, until it does not
 SHRINK_SCALES = tuple(1.0 - 0.05 * k for k in range(20))
@@ -48,6 +59,20 @@ class LatticeCosts:
     max_expansions: int = 40000
 
 
+@dataclass
+class PlanClock:
+    """What every `LatticePlanner` of this process has planned: plans, and their CPU time [s] (the
+    process's, `time.process_time`); `sitrobot bench physics` reports them per trial."""
+
+    plans: int = 0
+    cpu_s: float = 0.0
+
+
+CLOCK = PlanClock()
+# the lists `sitrobot.skills.lattice_queries.recording` gathers each plan's query into (empty: none)
+RECORDERS: list[list[dict[str, Any]]] = []
+
+
 def nearest_heading(angle: float) -> int:
     """The index of the lattice heading nearest `angle` [rad]."""
     return min(range(K), key=lambda k: abs(math.remainder(angle - HEADINGS[k], math.tau)))
@@ -61,16 +86,21 @@ class LatticePlanner:
         costs: move costs and search limits.
     """
 
-    def __init__(self, planner: GridPlanner, costs: LatticeCosts = LatticeCosts()):
+    def __init__(self, planner: GridPlanner, costs: LatticeCosts = LatticeCosts(), search: str = "compiled"):
+        if search not in SEARCHES:
+            raise SitrobotError(f"lattice search must be one of {', '.join(SEARCHES)}, got {search!r}")
         self.grid = planner
         self.costs = costs
+        self.search = search
         # the occupancy per angle of the last plan, kept while the footprint stays put (a carrier
         # replans every few seconds with the same prop in hand): the bounds', and each prop's, kept for
         # as long as that prop stays put (another robot's carried prop moves; the rest lie still)
         self._kept_parts: tuple[Rect, ...] | None = None
         self._kept_bounds: np.ndarray | None = None
         self._kept_rects: list[tuple[Rect, list[tuple[tuple[slice, slice], np.ndarray]]]] = []
-        self._kept_lists: tuple[tuple[Rect, ...], list[list[bool]]] | None = None
+        # the distance of every cell to the last goal, in cells (a carrier replans to the same goal)
+        self._kept_distances: tuple[tuple[float, float], np.ndarray] | None = None
+        self._workspace: Any = None  # the compiled search's arrays (`lattice_search.Workspace`)
 
     def plan(self, rects: Sequence[Rect], discs: Sequence[Disc], parts: Sequence[Rect],
              start: Sequence[float], goal: Sequence[float], carried: Sequence[float],
@@ -89,10 +119,29 @@ class LatticePlanner:
             any), e.g. those that put a long prop down lying along its slot.
         The path begins with the start's cell at its nearest lattice heading, and each next pose is one
         move on: a turn in place (same x, y) or a step along the heading (forward or back)."""
+        cpu = time.process_time()
+        try:
+            if RECORDERS:  # `lattice_queries.recording`: the queries of a trial, for the benchmark
+                from sitrobot.skills.lattice_queries import query_record
+
+                record = query_record(self, rects, discs, parts, start, goal, carried, tolerance_m, escape_m,
+                                      near_start_rects, goal_headings)
+                for recorder in RECORDERS:
+                    recorder.append(record)
+            return self._plan(rects, discs, parts, start, goal, carried, tolerance_m, escape_m,
+                              near_start_rects, goal_headings)
+        finally:
+            CLOCK.plans += 1
+            CLOCK.cpu_s += time.process_time() - cpu
+
+    def _plan(self, rects: Sequence[Rect], discs: Sequence[Disc], parts: Sequence[Rect],
+              start: Sequence[float], goal: Sequence[float], carried: Sequence[float], tolerance_m: float,
+              escape_m: float, near_start_rects: Sequence[Rect] | None, goal_headings: Sequence[int] | None,
+              ) -> list[tuple[float, float, float]] | None:
         grid = self.grid
         nx, ny = grid.nx, grid.ny
-        layers, escape = self._layers(rects, discs, parts, start,
-                                      rects if near_start_rects is None else near_start_rects, escape_m)
+        layers, near_cells, near_hits = self._layers(
+            rects, discs, parts, start, rects if near_start_rects is None else near_start_rects, escape_m)
         si, sj = grid.cell(start)
         sk = nearest_heading(float(start[2]))
         res = grid.resolution
@@ -116,23 +165,41 @@ class LatticePlanner:
             goal_cells.append(cells)
         carried_reach = math.hypot(*carried[:2]) / res
         gx0, gy0 = (goal[0] - grid.bounds[0]) / res - 0.5, (goal[1] - grid.bounds[2]) / res - 0.5
-        weight, hypot = self.costs.weight, math.hypot
+        heuristic = (self.costs.weight, gx0, gy0, carried_reach, tolerance_m / res)
+        if self.search == "reference":
+            found, parent = self._search_reference(layers, near_cells, near_hits, goal_cells, heuristic,
+                                                   si, sj, sk)
+            return None if found is None else self._poses(found, parent, nx * ny, ny)
+        return self._search_compiled(layers, near_cells, near_hits, goal_cells, heuristic, si, sj, sk)
+
+    def _search_reference(self, layers_array: np.ndarray, near_cells: list[int], near_hits: np.ndarray,
+                          goal_cells: list[set[int]], heuristic: tuple[float, ...], si: int, sj: int,
+                          sk: int) -> tuple[int | None, dict[int, int]]:
+        """The search in pure Python over flat lists and dicts (the reference `lattice_search` must
+        match): (the goal state reached or None, each reached state's predecessor)."""
+        grid = self.grid
+        nx, ny = grid.nx, grid.ny
+        layers = layers_array.tolist()
+        # only the cells near the start are read: the search tells them by these keys
+        escape = [dict(zip(near_cells, row, strict=True)) for row in near_hits.tolist()]
+        weight, gx0, gy0, carried_reach, tolerance_cells = heuristic
+        hypot = math.hypot
 
         def h(i: int, j: int) -> float:
-            return weight * max(0.0, hypot(i - gx0, j - gy0) - carried_reach - tolerance_m / res)
+            return weight * max(0.0, hypot(i - gx0, j - gy0) - carried_reach - tolerance_cells)
 
         near = escape[0]  # keyed by the cells within `escape_m` of the start (`_layers`)
         start_cell = si * ny + sj
+        parent: dict[int, int] = {}
         # a search only ever steps onto free states: where every goal state is blocked (and the start is
         # not one), none can end there, and the search would spend its whole budget finding that out
         if start_cell not in goal_cells[sk] and all(
                 (escape if c in near else layers)[k][c] for k in range(K) for c in goal_cells[k]):
-            return None
+            return None, parent
 
         n = nx * ny
         start_s = sk * n + si * ny + sj
         best = {start_s: 0.0}
-        parent: dict[int, int] = {}
         frontier = [(h(si, sj), 0.0, start_s)]
         pop, push = heapq.heappop, heapq.heappush
         expansions = 0
@@ -144,10 +211,10 @@ class LatticePlanner:
             k, cell = divmod(s, n)
             i, j = divmod(cell, ny)
             if cell in goal_cells[k]:
-                return self._poses(s, parent, n, ny)
+                return s, parent
             expansions += 1
             if expansions > self.costs.max_expansions:
-                return None
+                return None, parent
             moves = []
             di, dj = STEPS[k]
             for sign, factor in ((1, 1.0), (-1, self.costs.reverse)):
@@ -180,17 +247,69 @@ class LatticePlanner:
                     parent[s2] = s
                     c2 = s2 % n
                     push(frontier, (new + h(*divmod(c2, ny)), new, s2))
-        return None
+        return None, parent
+
+    def _search_compiled(self, layers: np.ndarray, near_cells: list[int], near_hits: np.ndarray,
+                         goal_cells: list[set[int]], heuristic: tuple[float, ...], si: int, sj: int,
+                         sk: int) -> list[tuple[float, float, float]] | None:
+        """`_search_reference` compiled (`sitrobot.skills.lattice_search`), on arrays: the same path."""
+        from sitrobot.skills import lattice_search
+
+        if self._workspace is None:
+            self._workspace = lattice_search.Workspace()
+        grid = self.grid
+        nx, ny = grid.nx, grid.ny
+        n = nx * ny
+        # near the start the escape occupancy replaces the usual one (as the reference reads its dicts)
+        occupied = layers.copy()
+        occupied[:, near_cells] = near_hits[:2 * K]
+        turn_quarters = np.zeros_like(layers)
+        turn_quarters[:, near_cells] = near_hits[2 * K:]
+        near = np.zeros(n, dtype=bool)
+        near[near_cells] = True
+        goal = np.zeros((K, n), dtype=bool)
+        for k, cells in enumerate(goal_cells):
+            goal[k, list(cells)] = True
+        start_cell = si * ny + sj
+        if not goal[sk, start_cell] and bool(occupied[:K][goal].all()):
+            return None  # every goal state is blocked (see `_search_reference`)
+        found, parent = lattice_search.search(
+            occupied, turn_quarters, near, goal, self._heuristic_table(heuristic), _STEPS_ARRAY,
+            _MIDDLES_ARRAY, _LENGTHS_ARRAY, nx, ny, sk * n + start_cell, self.costs.turn, self.costs.reverse,
+            self.costs.max_expansions, self._workspace)
+        if found < 0:
+            return None
+        states = [found]
+        while parent[states[-1]] >= 0:
+            states.append(int(parent[states[-1]]))
+        return self._poses(states[0], dict(zip(states, states[1:], strict=False)), n, ny)
+
+    def _heuristic_table(self, heuristic: tuple[float, ...]) -> np.ndarray:
+        """The reference's heuristic at every cell (i * ny + j). The distances to the goal are CPython's
+        `math.hypot` (numpy's and numba's may round differently in the last bit), kept while the goal
+        stays (a carrier replans to the same goal); the rest is elementwise IEEE arithmetic in the
+        reference's order, so numpy computes it bit for bit the same."""
+        weight, gx0, gy0, carried_reach, tolerance_cells = heuristic
+        if self._kept_distances is None or self._kept_distances[0] != (gx0, gy0):
+            nx, ny = self.grid.nx, self.grid.ny
+            dx = np.repeat(np.arange(nx) - gx0, ny).tolist()
+            dy = np.tile(np.arange(ny) - gy0, nx).tolist()
+            self._kept_distances = ((gx0, gy0), np.array(list(map(math.hypot, dx, dy))))
+        return weight * np.maximum(0.0, self._kept_distances[1] - carried_reach - tolerance_cells)
 
     def _layers(self, rects: Sequence[Rect], discs: Sequence[Disc], parts: Sequence[Rect],
                 start: Sequence[float], near_rects: Sequence[Rect], escape_m: float,
-                ) -> tuple[list[list[bool]], list[dict[int, bool]]]:
+                ) -> tuple[np.ndarray, list[int], np.ndarray]:
         """Occupancy per lattice heading, then per turn's halfway heading (from heading k to k + 1), as
-        flat lists: what blocks the footprint (`rects`, `discs`, the bounds), and (with the turns at a
-        quarter and three quarters of the way too) what blocks it near the start: `near_rects` and
+        a (2K, nx * ny) array over the flat cells i * ny + j: what blocks the footprint (`rects`,
+        `discs`, the bounds); then the flat cells near the start and (4K, those cells) what blocks it
+        there (with the turns at a quarter, then three quarters of the way, too): `near_rects` and
         `discs`, those it touches at the start pose or on its way onto the lattice shrunk about their
-        centres until it does not (`SHRINK_SCALES`), and the bounds unless it crosses them there."""
+        centres until it does not (`SHRINK_SCALES`), and the bounds unless it crosses them there.
+        The footprint's overlap tests are compiled, or numpy's for the reference search (as before
+        the compiled search: the reference is the planner as it was)."""
         grid = self.grid
+        compiled = self.search == "compiled"
         # the start, and the way from it onto the lattice: its cell's centre at the nearest heading
         # (the snap moves a 2 m wide footprint's ends by up to 0.2 m)
         x, y, yaw = (float(v) for v in start)
@@ -200,7 +319,7 @@ class LatticePlanner:
         pose = np.stack([x + fractions * (cx - x), y + fractions * (cy - y), yaw + fractions * turn], axis=1)
 
         def touched(r: Sequence[Rect], d: Sequence[Disc]) -> bool:
-            return bool(grid.footprint_hits(r, d, parts, pose, bounds=False).any())
+            return bool(grid.footprint_hits(r, d, parts, pose, bounds=False, compiled=compiled).any())
 
         # near the start only what lies within the footprint's reach of it matters; what the footprint
         # touches there it may touch, but no deeper: it is shrunk until the start no longer touches it
@@ -224,12 +343,11 @@ class LatticePlanner:
         near = (near_r, near_d)
         off_bounds_at_start = bool(grid.footprint_hits([], [], parts, pose).any())
         angles = list(HEADINGS) + [HEADINGS[k] + 0.5 * _turn(k) for k in range(K)]
-        props, props_lists = self._props_layers(rects, parts, angles)
+        layers = self._props_layers(rects, parts, angles)
         if discs:
-            robots = grid.footprint_layers([], discs, parts, angles, bounds=False).reshape(len(angles), -1)
-            layers = (props | robots).tolist()
-        else:
-            layers = props_lists
+            robots = grid.footprint_layers([], discs, parts, angles, bounds=False, compiled=compiled)
+            layers |= robots.reshape(
+                len(angles), -1)
         # near the start, the few cells within `escape_m` at every angle at once (not the whole grid)
         si, sj = grid.cell((x, y))
         span = int(math.ceil(escape_m / grid.resolution))
@@ -241,41 +359,33 @@ class LatticePlanner:
         n_angles = len(near_angles)
         poses = np.column_stack([np.tile(centres[:, 0], n_angles), np.tile(centres[:, 1], n_angles),
                                  np.repeat(np.array(near_angles), len(centres))])
-        hits = grid.footprint_hits(*near, parts, poses, bounds=not off_bounds_at_start)
+        hits = grid.footprint_hits(*near, parts, poses, bounds=not off_bounds_at_start, compiled=compiled)
         hits = hits.reshape(len(near_angles), -1)
         flat = [i * grid.ny + j for i, j in cells]
-        # only the cells near the start are read: `plan` tells them by these keys
-        escape = [dict(zip(flat, row, strict=True)) for row in hits.tolist()]
-        return layers, escape
+        return layers, flat, hits
 
-    def _props_layers(self, rects: Sequence[Rect], parts: Sequence[Rect], angles: list[float],
-                      ) -> tuple[np.ndarray, list[list[bool]]]:
-        """(angles, cells) occupancy of the footprint `parts` among `rects` and the bounds, as an array
-        and as lists (the search reads lists). What was computed for a prop last time is used again
-        while it lies within `KEEP_M` and `KEEP_RAD` of where it was then and the footprint's parts
-        within the same of theirs."""
+    def _props_layers(self, rects: Sequence[Rect], parts: Sequence[Rect], angles: list[float]) -> np.ndarray:
+        """(angles, cells) occupancy of the footprint `parts` among `rects` and the bounds (a new
+        array). What was computed for a prop last time is used again while it lies within `KEEP_M` and
+        `KEEP_RAD` of where it was then and the footprint's parts within the same of theirs."""
         grid = self.grid
         if self._kept_parts is None or not _alike(self._kept_parts, parts):
             self._kept_parts = tuple(parts)
             self._kept_bounds = grid.bounds_layers(parts, angles)
-            self._kept_rects, self._kept_lists = [], None
+            self._kept_rects = []
         assert self._kept_bounds is not None
         kept, used = self._kept_rects, []
         for rect in rects:
             entry = next((e for e in kept if _alike((e[0],), (rect,))), None)
             if entry is None:
-                entry = (rect, grid.obstacle_blocks(rect, parts, angles))
+                entry = (rect, grid.obstacle_blocks(rect, parts, angles, compiled=self.search == "compiled"))
             used.append(entry)
         self._kept_rects = used
         layers = self._kept_bounds.copy()
         for _, blocks in used:
             for window, block in blocks:
                 layers[(slice(None), *window)] |= block
-        layers = layers.reshape(len(angles), -1)
-        key = tuple(e[0] for e in used)
-        if self._kept_lists is None or self._kept_lists[0] != key:  # the lists cost more than the OR
-            self._kept_lists = (key, layers.tolist())
-        return layers, self._kept_lists[1]
+        return layers.reshape(len(angles), -1)
 
     def _poses(self, s: int, parent: dict[int, int], n: int, ny: int) -> list[tuple[float, float, float]]:
         states = [s]

@@ -53,7 +53,9 @@ class GridPlanner:
         xs = x_min + (np.arange(self.nx) + 0.5) * resolution
         ys = y_min + (np.arange(self.ny) + 0.5) * resolution
         self._cx, self._cy = np.meshgrid(xs, ys, indexing="ij")  # cell centres, shape (nx, ny)
+        self._xs, self._ys = xs, ys  # the same centres per row and per column: _cx[i, j] is xs[i]
         self._wall_cache: dict[float, np.ndarray] = {}
+        self._placed_cache: tuple[tuple, list] | None = None  # `_placed`'s last answer
 
     def cell(self, point: Sequence[float] | np.ndarray) -> tuple[int, int]:
         """The grid cell (i, j) holding `point`, clipped into the grid."""
@@ -117,7 +119,7 @@ class GridPlanner:
         return occupied
 
     def footprint_layers(self, rects: Sequence[Rect], discs: Sequence[Disc], parts: Sequence[Rect],
-                         headings: Sequence[float], bounds: bool = True) -> np.ndarray:
+                         headings: Sequence[float], bounds: bool = True, compiled: bool = True) -> np.ndarray:
         """`footprint_occupancy` at each of `headings` [rad] at once: a boolean array of shape
         (len(headings), nx, ny), cell for cell the same. One array operation per part and obstacle over
         every heading (the lattice wants 32 angles per plan), not one per heading as well."""
@@ -125,7 +127,7 @@ class GridPlanner:
             (len(headings), self.nx, self.ny), dtype=bool)
         obstacles: list[Rect | Disc] = [*rects, *discs]
         for obstacle in obstacles:
-            for window, block in self.obstacle_blocks(obstacle, parts, headings):
+            for window, block in self.obstacle_blocks(obstacle, parts, headings, compiled):
                 occupied[(slice(None), *window)] |= block
         return occupied
 
@@ -133,68 +135,119 @@ class GridPlanner:
         """Where the footprint `parts` crosses the bounds at each of `headings`: (len(headings), nx, ny)."""
         occupied = np.zeros((len(headings), self.nx, self.ny), dtype=bool)
         for part, ox, oy, ca, sa in self._placed(parts, headings):
-            occupied |= self._off_bounds_cs(self._cx + ox, self._cy + oy, ca, sa, part)
+            occupied |= self._off_bounds_grid(ox, oy, ca, sa, part)
         return occupied
 
+    def _off_bounds_grid(self, ox, oy, cos_yaw, sin_yaw, part: Rect) -> np.ndarray:
+        """`_off_bounds_cs` on every cell centre offset by (ox, oy) (arrays (headings, 1, 1)): a cell's
+        x decides the x bounds and its y the y bounds, so they are tested per row (headings, nx, 1)
+        and per column (headings, 1, ny), the same numbers as cell by cell, and OR-ed."""
+        ca, sa = np.abs(cos_yaw), np.abs(sin_yaw)
+        reach_x = part.half_x * ca + part.half_y * sa
+        reach_y = part.half_x * sa + part.half_y * ca
+        x_min, x_max, y_min, y_max = self.bounds
+        px, py = self._xs[:, None] + ox, self._ys[None, :] + oy
+        return (((px - reach_x < x_min) | (px + reach_x > x_max))
+                | ((py - reach_y < y_min) | (py + reach_y > y_max)))
+
     def obstacle_blocks(self, obstacle: Rect | Disc, parts: Sequence[Rect], headings: Sequence[float],
-                        ) -> list[tuple[tuple[slice, slice], np.ndarray]]:
+                        compiled: bool = True) -> list[tuple[tuple[slice, slice], np.ndarray]]:
         """Where the footprint `parts` overlaps one obstacle at each of `headings`, as (window, block)
         per part: `block` (len(headings), window's cells) is True where it overlaps. OR-ed into a
-        (len(headings), nx, ny) array at their windows they make `footprint_layers`."""
+        (len(headings), nx, ny) array at their windows they make `footprint_layers`.
+
+        Compiled (`sitrobot.skills.footprint_kernels`: the numpy tests' arithmetic cell by cell, the
+        same numbers); `compiled` False: the numpy tests (`_rects_overlap_cs`, `_disc_overlaps_cs`)."""
+        from sitrobot.skills import footprint_kernels as kernels
+
         blocks = []
+        if isinstance(obstacle, Rect):
+            row = kernels.rects_array([obstacle])[0]
+        else:
+            row = kernels.discs_array([obstacle])[0]
         for part, ox, oy, ca, sa in self._placed(parts, headings):
             part_radius = math.hypot(part.half_x, part.half_y)
             flat_x, flat_y = ox[:, 0, 0], oy[:, 0, 0]
             if isinstance(obstacle, Rect):
                 reach = math.hypot(obstacle.half_x, obstacle.half_y) + part_radius
-                window = self._union_window(obstacle.x - flat_x, obstacle.y - flat_y, reach)
-                if window is not None:
-                    blocks.append((window, _rects_overlap_cs(self._cx[window] + ox, self._cy[window] + oy,
-                                                             ca, sa, part, obstacle)))
             else:
-                window = self._union_window(obstacle.x - flat_x, obstacle.y - flat_y,
-                                            obstacle.radius + part_radius)
-                if window is not None:
-                    blocks.append((window, _disc_overlaps_cs(self._cx[window] + ox, self._cy[window] + oy,
-                                                             ca, sa, part, obstacle)))
+                reach = obstacle.radius + part_radius
+            window = self._union_window(obstacle.x - flat_x, obstacle.y - flat_y, reach)
+            if window is None:
+                continue
+            if not compiled:
+                px, py = self._cx[window] + ox, self._cy[window] + oy
+                blocks.append((window, _rects_overlap_cs(px, py, ca, sa, part, obstacle) if isinstance(
+                    obstacle, Rect) else _disc_overlaps_cs(px, py, ca, sa, part, obstacle)))
+                continue
+            xs, ys = self._xs[window[0]], self._ys[window[1]]
+            block = np.empty((len(headings), len(xs), len(ys)), dtype=bool)
+            kernel = kernels.rect_block if isinstance(obstacle, Rect) else kernels.disc_block
+            kernel(xs, ys, np.ascontiguousarray(flat_x), np.ascontiguousarray(flat_y), ca.ravel(), sa.ravel(),
+                   part.half_x, part.half_y, row, block)
+            blocks.append((window, block))
         return blocks
 
-    @staticmethod
-    def _placed(parts: Sequence[Rect], headings: Sequence[float]):
+    def _placed(self, parts: Sequence[Rect], headings: Sequence[float]):
         """Per part: the part, its centre's offset from the cell centre (x, y) and the cosine and sine of
-        its yaw at each heading, as (len(headings), 1, 1) arrays. The same scalar trigonometry as
-        `footprint_occupancy` (math.cos, np.cos of each float), so the cells on a boundary come out
-        the same."""
+        its yaw at each heading, as (len(headings), 1, 1) arrays (read-only). The same scalar
+        trigonometry as `footprint_occupancy` (math.cos, np.cos of each float), so the cells on a
+        boundary come out the same. Kept for the last parts and headings asked (a plan asks for
+        them once per obstacle)."""
+        key = (tuple(parts), tuple(headings))
+        if self._placed_cache is not None and self._placed_cache[0] == key:
+            return self._placed_cache[1]
         ch = np.array([math.cos(h) for h in headings])
         sh = np.array([math.sin(h) for h in headings])
+        placed = []
         for part in parts:
             ox, oy = ch * part.x - sh * part.y, sh * part.x + ch * part.y
             yaws = [h + part.yaw for h in headings]
             ca = np.array([np.cos(a) for a in yaws])[:, None, None]
             sa = np.array([np.sin(a) for a in yaws])[:, None, None]
-            yield part, ox[:, None, None], oy[:, None, None], ca, sa
+            arrays = (ox[:, None, None], oy[:, None, None], ca, sa)
+            for array in arrays:
+                array.flags.writeable = False
+            placed.append((part, *arrays))
+        self._placed_cache = (key, placed)
+        return placed
 
     def _union_window(self, xs: np.ndarray, ys: np.ndarray, radius: float) -> tuple[slice, slice] | None:
-        """The smallest index slices that hold `_window` of every point (xs[k], ys[k]); None when all miss."""
-        windows = [w for w in (self._window(float(x), float(y), radius) for x, y in zip(xs, ys, strict=True))
-                   if w is not None]
-        if not windows:
+        """The smallest index slices that hold `_window` of every point (xs[k], ys[k]); None when all miss.
+        (`_window`'s arithmetic on the arrays at once: the same floats, floors and ceilings.)"""
+        x_min, _, y_min, _ = self.bounds
+        res = self.resolution
+        i0 = np.maximum(np.floor((xs - radius - x_min) / res).astype(int) - 1, 0)
+        i1 = np.minimum(np.ceil((xs + radius - x_min) / res).astype(int) + 1, self.nx)
+        j0 = np.maximum(np.floor((ys - radius - y_min) / res).astype(int) - 1, 0)
+        j1 = np.minimum(np.ceil((ys + radius - y_min) / res).astype(int) + 1, self.ny)
+        hit = (i0 < i1) & (j0 < j1)
+        if not hit.any():
             return None
-        return (slice(min(w[0].start for w in windows), max(w[0].stop for w in windows)),
-                slice(min(w[1].start for w in windows), max(w[1].stop for w in windows)))
+        return (slice(int(i0[hit].min()), int(i1[hit].max())), slice(int(j0[hit].min()), int(j1[hit].max())))
 
     def footprint_hits(self, rects: Sequence[Rect], discs: Sequence[Disc], parts: Sequence[Rect],
-                       poses: np.ndarray, bounds: bool = True) -> np.ndarray:
+                       poses: np.ndarray, bounds: bool = True, compiled: bool = True) -> np.ndarray:
         """For each pose (x [m], y [m], heading [rad]) of `poses` (shape (n, 3)), whether the footprint
         `parts` (as for `footprint_occupancy`) placed there overlaps an obstacle or (with `bounds`)
-        crosses the bounds."""
+        crosses the bounds. The overlaps compiled (`sitrobot.skills.footprint_kernels`, the same
+        numbers), or with `compiled` False by the numpy tests."""
         poses = np.asarray(poses, dtype=float).reshape(-1, 3)
         x, y, heading = poses[:, 0], poses[:, 1], poses[:, 2]
         ch, sh = np.cos(heading), np.sin(heading)
         hits = np.zeros(len(poses), dtype=bool)
+        if compiled:
+            from sitrobot.skills import footprint_kernels as kernels
+
+            rect_rows, disc_rows = kernels.rects_array(rects), kernels.discs_array(discs)
+            box = np.array(self.bounds if bounds else (), dtype=float)
         for part in parts:
             px, py = x + ch * part.x - sh * part.y, y + sh * part.x + ch * part.y
             a = heading + part.yaw
+            if compiled:
+                kernels.pose_hits(px, py, np.cos(a), np.sin(a), part.half_x, part.half_y, rect_rows,
+                                  disc_rows, box, hits)
+                continue
             if bounds:
                 hits |= self._off_bounds(px, py, a, part)
             for r in rects:
@@ -375,7 +428,7 @@ def _rects_overlap_cs(px, py, ca, sa, part: Rect, rect: Rect) -> np.ndarray:
     """`_rects_overlap` given the cosine `ca` and sine `sa` of the part's yaw."""
     cb, sb = math.cos(rect.yaw), math.sin(rect.yaw)
     dx, dy = px - rect.x, py - rect.y
-    overlap = np.ones(np.broadcast(dx, ca).shape, dtype=bool)
+    overlap = np.ones(np.broadcast(dx, dy, ca).shape, dtype=bool)
     for ux, uy in ((ca, sa), (-sa, ca), (cb, sb), (-sb, cb)):
         reach = (part.half_x * np.abs(ca * ux + sa * uy) + part.half_y * np.abs(-sa * ux + ca * uy)
                  + rect.half_x * np.abs(cb * ux + sb * uy) + rect.half_y * np.abs(-sb * ux + cb * uy))

@@ -1,0 +1,136 @@
+"""The footprint's overlap tests of `sitrobot.skills.planner`, compiled by numba: the same arithmetic in
+the same order as its numpy functions `_rects_overlap_cs` and `_disc_overlaps_cs`, one cell or pose
+at a time, so each test is decided on the same rounded numbers (IEEE double, no fastmath, no fused
+multiply-add); the cosines and sines come in computed by numpy and `math` as the numpy path computes
+them (numba's may round differently). The lattice planner calls them some 10^5 times per plan (every
+cell near a start at 64 angles, every prop's window at 32 headings), where numpy's per-call cost and
+its temporary arrays cost more than the tests. tests/skills/test_footprint_kernels.py checks them
+against the numpy functions cell for cell.
+
+Imported lazily by the planner (numba's import costs ~0.3 s); compiled once and cached on disk.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+_jit = numba.njit(cache=True, error_model="numpy", nogil=True)
+
+
+@_jit
+def _reach(ca, sa, cb, sb, phx, phy, rhx, rhy, ux, uy):  # pragma: no cover (compiled)
+    """Half the extent of the part (cos ca, sin sa, half extents phx, phy) and the rectangle (cb, sb,
+    rhx, rhy) together along the axis (ux, uy): `_rects_overlap_cs`'s `reach`, term by term."""
+    return (phx * abs(ca * ux + sa * uy) + phy * abs(-sa * ux + ca * uy)
+            + rhx * abs(cb * ux + sb * uy) + rhy * abs(-sb * ux + cb * uy))
+
+
+@_jit
+def _rect_overlaps(dx, dy, ca, sa, cb, sb, phx, phy, rhx, rhy):  # pragma: no cover (compiled)
+    """The separating axis test of `_rects_overlap_cs` for one offset (dx, dy) of the part's centre
+    from the rectangle's: overlapping along each of the four edge normals, in its order."""
+    if not abs(dx * ca + dy * sa) <= _reach(ca, sa, cb, sb, phx, phy, rhx, rhy, ca, sa):
+        return False
+    if not abs(dx * -sa + dy * ca) <= _reach(ca, sa, cb, sb, phx, phy, rhx, rhy, -sa, ca):
+        return False
+    if not abs(dx * cb + dy * sb) <= _reach(ca, sa, cb, sb, phx, phy, rhx, rhy, cb, sb):
+        return False
+    return abs(dx * -sb + dy * cb) <= _reach(ca, sa, cb, sb, phx, phy, rhx, rhy, -sb, cb)
+
+
+@_jit
+def _disc_overlaps(dx, dy, ca, sa, phx, phy, radius_sq):  # pragma: no cover (compiled)
+    """`_disc_overlaps_cs` for the disc's centre offset (dx, dy) from the part's."""
+    lx = max(abs(ca * dx + sa * dy) - phx, 0.0)
+    ly = max(abs(-sa * dx + ca * dy) - phy, 0.0)
+    return lx * lx + ly * ly < radius_sq
+
+
+@_jit
+def pose_hits(px, py, ca, sa, phx, phy, rects, discs, bounds, hits):  # pragma: no cover (compiled)
+    """OR into hits (n,) whether the part (half extents phx, phy) centred at (px, py) (n,) with the
+    cosine and sine ca, sa (n,) of its yaw overlaps one of `rects` (R, 6: x, y, cos and sin of the
+    yaw, half extents) or `discs` (D, 3: x, y, radius squared), or crosses `bounds` (x_min, x_max,
+    y_min, y_max; none if empty) as `GridPlanner._off_bounds_cs` tests it."""
+    for m in range(px.shape[0]):
+        if hits[m]:
+            continue
+        x, y, c, s = px[m], py[m], ca[m], sa[m]
+        if bounds.shape[0]:
+            ac, as_ = abs(c), abs(s)
+            reach_x = phx * ac + phy * as_
+            reach_y = phx * as_ + phy * ac
+            if (x - reach_x < bounds[0] or x + reach_x > bounds[1] or y - reach_y < bounds[2]
+                    or y + reach_y > bounds[3]):
+                hits[m] = True
+                continue
+        for r in range(rects.shape[0]):
+            if _rect_overlaps(x - rects[r, 0], y - rects[r, 1], c, s, rects[r, 2], rects[r, 3], phx, phy,
+                              rects[r, 4], rects[r, 5]):
+                hits[m] = True
+                break
+        if hits[m]:
+            continue
+        for d in range(discs.shape[0]):
+            if _disc_overlaps(discs[d, 0] - x, discs[d, 1] - y, c, s, phx, phy, discs[d, 2]):
+                hits[m] = True
+                break
+
+
+@_jit
+def rect_block(xs, ys, ox, oy, ca, sa, phx, phy, rect, out):  # pragma: no cover (compiled)
+    """out (A, len(xs), len(ys)): whether the part (half extents phx, phy; at heading a its centre
+    off the cell's by (ox[a], oy[a]), its yaw's cosine and sine ca[a], sa[a]) overlaps the rectangle
+    `rect` (6: as for `pose_hits`) with its centre on the cell centre (xs[i], ys[j]). The reaches
+    per heading and the products dx * ux per row and dy * uy per column are the numbers
+    `_rect_overlaps` computes at each cell, computed once."""
+    rx, ry, cb, sb, rhx, rhy = rect[0], rect[1], rect[2], rect[3], rect[4], rect[5]
+    ux = np.empty(4)
+    uy = np.empty(4)
+    reach = np.empty(4)
+    along_x = np.empty((out.shape[1], 4))
+    along_y = np.empty((out.shape[2], 4))
+    for a in range(out.shape[0]):
+        c, s = ca[a], sa[a]
+        ux[0], uy[0], ux[1], uy[1], ux[2], uy[2], ux[3], uy[3] = c, s, -s, c, cb, sb, -sb, cb
+        for e in range(4):
+            reach[e] = _reach(c, s, cb, sb, phx, phy, rhx, rhy, ux[e], uy[e])
+        for i in range(out.shape[1]):
+            dx = (xs[i] + ox[a]) - rx
+            for e in range(4):
+                along_x[i, e] = dx * ux[e]
+        for j in range(out.shape[2]):
+            dy = (ys[j] + oy[a]) - ry
+            for e in range(4):
+                along_y[j, e] = dy * uy[e]
+        for i in range(out.shape[1]):
+            for j in range(out.shape[2]):
+                out[a, i, j] = (abs(along_x[i, 0] + along_y[j, 0]) <= reach[0]
+                                and abs(along_x[i, 1] + along_y[j, 1]) <= reach[1]
+                                and abs(along_x[i, 2] + along_y[j, 2]) <= reach[2]
+                                and abs(along_x[i, 3] + along_y[j, 3]) <= reach[3])
+
+
+@_jit
+def disc_block(xs, ys, ox, oy, ca, sa, phx, phy, disc, out):  # pragma: no cover (compiled)
+    """`rect_block` for the disc `disc` (3: x, y, radius squared)."""
+    for a in range(out.shape[0]):
+        for i in range(out.shape[1]):
+            dx = disc[0] - (xs[i] + ox[a])
+            for j in range(out.shape[2]):
+                dy = disc[1] - (ys[j] + oy[a])
+                out[a, i, j] = _disc_overlaps(dx, dy, ca[a], sa[a], phx, phy, disc[2])
+
+
+def rects_array(rects) -> np.ndarray:
+    """(R, 6) rows of x, y, the cosine and sine of the yaw (`math`'s, as the numpy path's), half extents."""
+    import math
+
+    return np.array([(r.x, r.y, math.cos(r.yaw), math.sin(r.yaw), r.half_x, r.half_y) for r in rects],
+                    dtype=float).reshape(-1, 6)
+
+
+def discs_array(discs) -> np.ndarray:
+    """(D, 3) rows of x, y and the radius squared (as the numpy path squares it)."""
+    return np.array([(d.x, d.y, d.radius * d.radius) for d in discs], dtype=float).reshape(-1, 3)
