@@ -57,6 +57,7 @@ BENCHMARKS: dict[str, tuple[str, str]] = {
     "grasp": ("sitrobot.commands.bench_grasp", "success, slip and sim time of pickups and joint carries"),
     "console": ("sitrobot.commands.bench_console", "frames/s of the operator's console stream (640x480)"),
     "figure8": ("sitrobot.commands.bench_figure8", "Figure 8's wall time, CPU/sim s, speed-up per backend"),
+    "planner": ("sitrobot.commands.bench_planner", "lattice planner: compiled search vs Python reference"),
 }
 
 

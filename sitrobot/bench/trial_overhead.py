@@ -14,7 +14,9 @@ per condition). Each trial runs twice:
    replay reached the trial's state bit for bit at every step (so the raw time is that of the same
    physics), `same_result` that the second run ended as the first.
 
-``trial_over_raw`` is the ratio of the summed CPU times (summed over the K trials). Times are CPU
+``trial_over_raw`` is the ratio of the summed CPU times (summed over the K trials). Of the timed
+whole runs, the lattice planner's part (`sitrobot.skills.lattice.CLOCK`): ``planner_cpu_s_per_trial``
+and ``lattice_plans_per_trial``, and ``planner_share`` of the trials' CPU time. Times are CPU
 time of this process (`time.process_time`), which other load on a shared machine tilts much less than
 wall time; the two runs of a trial are back to back, in alternating order. Before the timed trials,
 each condition's environment is built once (`first_build_s`: what a worker pays once per condition)
@@ -79,6 +81,7 @@ def planned_trials(k: int, seed: int, time_limit_s: float | None = None):
 def trial_over_raw(k: int = 8, seed: int = 2008, time_limit_s: float | None = None) -> dict[str, Any]:
     """Time `k` whole trials and their raw replays; the figures as a dict (see the module doc).
     Both conditions need to be among them: k >= 3."""
+    from sitrobot.skills.lattice import CLOCK
     from sitrobot.tasks.cleanup_rescue.environments import forget
     from sitrobot.tasks.cleanup_rescue.trial import make_environment, run_trial
 
@@ -94,14 +97,16 @@ def trial_over_raw(k: int = 8, seed: int = 2008, time_limit_s: float | None = No
         run_trial(trial.config, trial.seed)
     per: dict[str, dict[str, float]] = {}
     builds, exact, same = [], True, True
+    plans, planner_cpu = 0, 0.0
     for index, trial in enumerate(trials):
         timings: dict[str, float] = {}
         replay = RawReplay()
         if index % 2:  # alternate which run comes first: neither gains from the other's warm caches
             again = run_trial(trial.config, trial.seed, replay)
-            result = run_trial(trial.config, trial.seed, timings=timings)
-        else:
-            result = run_trial(trial.config, trial.seed, timings=timings)
+        clock = (CLOCK.plans, CLOCK.cpu_s)
+        result = run_trial(trial.config, trial.seed, timings=timings)
+        plans, planner_cpu = plans + CLOCK.plans - clock[0], planner_cpu + CLOCK.cpu_s - clock[1]
+        if not index % 2:
             again = run_trial(trial.config, trial.seed, replay)
         exact &= replay.exact
         same &= {**result, "wall_time_s": 0} == {**again, "wall_time_s": 0}
@@ -126,6 +131,9 @@ def trial_over_raw(k: int = 8, seed: int = 2008, time_limit_s: float | None = No
         "trials": len(trials),
         "trial_replay_exact": bool(exact),
         "trial_same_result": bool(same),
+        "planner_cpu_s_per_trial": planner_cpu / len(trials),
+        "lattice_plans_per_trial": plans / len(trials),
+        "planner_share": planner_cpu / total["trial_cpu"],
     }
     for condition, sums in per.items():
         figures[f"trial_over_raw_{condition}"] = sums["trial_cpu"] / sums["raw_cpu"]
