@@ -465,6 +465,12 @@ class LatticeFollower:
                  max_turn_rad_s: float = 0.3, heading_tolerance_rad: float = 0.06, slow_m: float = 0.4,
                  turn_gain: float = 1.5, reach_m: float = 0.05, blend_rad: float = 0.5):
         self.corners = simplify(path)
+        # per run between two corners, computed once (a leg asks for them every control step): the kind
+        # of move (`_move`), the turn's angle [rad] and the run's length [m]
+        runs = list(zip(self.corners, self.corners[1:], strict=False))
+        self._moves = [_move(a, b) for a, b in runs]
+        self._turns = [abs(math.remainder(b[2] - a[2], math.tau)) for a, b in runs]
+        self._lengths = [math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in runs]
         self.speed_m_s = speed_m_s
         self.lookahead_m = lookahead_m
         self.max_turn_rad_s = max_turn_rad_s
@@ -497,10 +503,9 @@ class LatticeFollower:
         (None while it drives a straight run, or once done)."""
         if self.done:
             return None
-        a, b = self.corners[self.index], self.corners[self.index + 1]
-        if _move(a, b)[0] != "turn":
+        if self._moves[self.index][0] != "turn":
             return None
-        return abs(math.remainder(b[2] - float(pose[2]), math.tau))
+        return abs(math.remainder(self.corners[self.index + 1][2] - float(pose[2]), math.tau))
 
     def time_left_s(self, pose: Sequence[float]) -> float:
         """How long [s] following the rest of the path from `pose` takes at full speed: its straight runs
@@ -517,13 +522,15 @@ class LatticeFollower:
         from its goal to get round something)."""
         left = 0.0
         for k in range(self.index, len(self.corners) - 1):
-            a, b = self.corners[k], self.corners[k + 1]
-            if _move(a, b)[0] == "turn":
-                start = pose[2] if k == self.index else a[2]
-                left += turn_m_per_rad * abs(math.remainder(b[2] - start, math.tau))
+            if self._moves[k][0] == "turn":
+                if k == self.index:
+                    left += turn_m_per_rad * abs(math.remainder(self.corners[k + 1][2] - pose[2], math.tau))
+                else:
+                    left += turn_m_per_rad * self._turns[k]
                 continue
-            length = math.hypot(b[0] - a[0], b[1] - a[1])
+            length = self._lengths[k]
             if k == self.index:
+                a, b = self.corners[k], self.corners[k + 1]
                 u = ((b[0] - a[0]) / length, (b[1] - a[1]) / length)
                 along = (pose[0] - a[0]) * u[0] + (pose[1] - a[1]) * u[1]
                 length -= min(max(along, 0.0), length)
@@ -534,14 +541,12 @@ class LatticeFollower:
         """Whether the base stops at corner k: the end, a reversal, or a turn too large to drive through."""
         if k + 1 >= len(self.corners):
             return True
-        a, b = self.corners[k], self.corners[k + 1]
-        move = _move(a, b)
+        move = self._moves[k]
         if move[0] == "turn":
-            if abs(math.remainder(b[2] - a[2], math.tau)) >= self.blend_rad or k + 2 >= len(self.corners):
+            if self._turns[k] >= self.blend_rad or k + 2 >= len(self.corners):
                 return True
-            a, b = b, self.corners[k + 2]
-            move = _move(a, b)
-        before = _move(self.corners[k - 1], self.corners[k]) if k > 0 else move
+            move = self._moves[k + 1]
+        before = self._moves[k - 1] if k > 0 else move
         return move[0] == "step" and before[0] == "step" and move[2] != before[2]
 
     def _turn(self, error: float) -> float:
@@ -552,9 +557,9 @@ class LatticeFollower:
         x, y, heading = (float(v) for v in pose)
         while not self.done:
             a, b = self.corners[self.index], self.corners[self.index + 1]
-            move = _move(a, b)
+            move = self._moves[self.index]
             if move[0] == "turn":
-                if (abs(math.remainder(b[2] - a[2], math.tau)) < self.blend_rad and 0 < self.index
+                if (self._turns[self.index] < self.blend_rad and 0 < self.index
                         and self.index + 2 < len(self.corners)):
                     self.index += 1  # a small turn between two runs: driven through
                     continue
