@@ -100,7 +100,6 @@ class LatticePlanner:
         self._kept_rects: list[tuple[Rect, list[tuple[tuple[slice, slice], np.ndarray]]]] = []
         # the distance of every cell to the last goal, in cells (a carrier replans to the same goal)
         self._kept_distances: tuple[tuple[float, float], np.ndarray] | None = None
-        self._workspace: Any = None  # the compiled search's arrays (`lattice_search.Workspace`)
 
     def plan(self, rects: Sequence[Rect], discs: Sequence[Disc], parts: Sequence[Rect],
              start: Sequence[float], goal: Sequence[float], carried: Sequence[float],
@@ -147,6 +146,7 @@ class LatticePlanner:
         res = grid.resolution
         # goal cells per heading: where the carried point lands within the tolerance of the goal
         goal_cells: list[set[int]] = []
+        xs, ys = grid.centre_lists()
         for k, a in enumerate(HEADINGS):
             if goal_headings is not None and k not in goal_headings:
                 goal_cells.append(set())
@@ -159,7 +159,7 @@ class LatticePlanner:
             cells = set()
             for i in range(max(gi - span, 0), min(gi + span + 1, nx)):
                 for j in range(max(gj - span, 0), min(gj + span + 1, ny)):
-                    cx, cy = grid.centre((i, j))
+                    cx, cy = xs[i], ys[j]  # `grid.centre((i, j))`
                     if math.hypot(cx - gx, cy - gy) <= tolerance_m:
                         cells.add(i * ny + j)
             goal_cells.append(cells)
@@ -255,8 +255,6 @@ class LatticePlanner:
         """`_search_reference` compiled (`sitrobot.skills.lattice_search`), on arrays: the same path."""
         from sitrobot.skills import lattice_search
 
-        if self._workspace is None:
-            self._workspace = lattice_search.Workspace()
         grid = self.grid
         nx, ny = grid.nx, grid.ny
         n = nx * ny
@@ -276,7 +274,7 @@ class LatticePlanner:
         found, parent = lattice_search.search(
             occupied, turn_quarters, near, goal, self._heuristic_table(heuristic), _STEPS_ARRAY,
             _MIDDLES_ARRAY, _LENGTHS_ARRAY, nx, ny, sk * n + start_cell, self.costs.turn, self.costs.reverse,
-            self.costs.max_expansions, self._workspace)
+            self.costs.max_expansions, lattice_search.workspace())
         if found < 0:
             return None
         states = [found]

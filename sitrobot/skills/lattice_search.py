@@ -14,6 +14,8 @@ on disk (`cache=True`) like `sitrobot.situation.kernel`. Single-threaded.
 
 from __future__ import annotations
 
+import threading
+
 import numba
 import numpy as np
 
@@ -163,6 +165,18 @@ class Workspace:
         if self.frontier[0].size < capacity:
             self.frontier = (np.empty(capacity), np.empty(capacity), np.empty(capacity, dtype=np.int64))
             self.reached = np.zeros(capacity + 1, dtype=np.int64)
+
+_THREADS = threading.local()
+
+
+def workspace() -> Workspace:
+    """This thread's workspace, shared by its planners (a search runs to its end before the next
+    starts; threads that plan at once, as a Dask worker's may, each have their own)."""
+    work = getattr(_THREADS, "workspace", None)
+    if work is None:
+        work = _THREADS.workspace = Workspace()
+    return work
+
 
 def search(occupied: np.ndarray, turn_quarters: np.ndarray, near: np.ndarray, goal: np.ndarray,
            h: np.ndarray, steps: np.ndarray, middles: np.ndarray, lengths: np.ndarray, nx: int, ny: int,

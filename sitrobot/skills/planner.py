@@ -54,6 +54,7 @@ class GridPlanner:
         ys = y_min + (np.arange(self.ny) + 0.5) * resolution
         self._cx, self._cy = np.meshgrid(xs, ys, indexing="ij")  # cell centres, shape (nx, ny)
         self._xs, self._ys = xs, ys  # the same centres per row and per column: _cx[i, j] is xs[i]
+        self._xs_list, self._ys_list = xs.tolist(), ys.tolist()
         self._wall_cache: dict[float, np.ndarray] = {}
         self._placed_cache: tuple[tuple, list] | None = None  # `_placed`'s last answer
 
@@ -65,6 +66,11 @@ class GridPlanner:
 
     def centre(self, cell: tuple[int, int]) -> tuple[float, float]:
         return float(self._cx[cell]), float(self._cy[cell])
+
+    def centre_lists(self) -> tuple[list[float], list[float]]:
+        """The cells' centres per row (x [m], by i) and per column (y [m], by j) as Python floats:
+        `centre((i, j))` is (xs[i], ys[j]), for loops that would call it cell by cell."""
+        return self._xs_list, self._ys_list
 
     def occupancy(self, rects: Sequence[Rect], discs: Sequence[Disc], inflate: float) -> np.ndarray:
         """Boolean grid: True where a disc robot of radius `inflate` [m] would touch an obstacle or wall.
