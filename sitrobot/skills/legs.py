@@ -246,15 +246,21 @@ class NavLeg:
         """(v [m/s], omega [rad/s]) after the traffic rules (`sitrobot.skills.traffic`), all read from one
         snapshot of the robots this control step: a robot that must wait backs away instead where it
         stands in the swing of a carrier it waits for (`must_give_way`, when nothing is right behind),
-        else stops (`must_wait`); a carrier also stops while its prop's swing is blocked."""
-        ranked = traffic.right_of_way([mover(self.context, name) for name in self.context.robots])
-        me = next(m for m in ranked if m.name == self.robot)
-        if v > 0 and traffic.must_wait(me, ranked, self.rules):
-            if traffic.must_give_way(me, ranked, self.rules) and not self.rear_blocked(pose):
-                return -self.context.params.back_off_speed_m_s, 0.0  # make room for a carrier that must turn
-            return 0.0, 0.0
+        else stops (`must_wait`); a carrier also stops while its prop's swing is blocked. The other
+        robots are read only where a rule asks about them: driving forward, or carrying."""
+        me = mover(self.context, self.robot)
+        if v <= 0 and not me.carrying:
+            return v, omega
+        movers = [me if name == self.robot else mover(self.context, name) for name in self.context.robots]
+        if v > 0:
+            ranked = traffic.right_of_way(movers)
+            if traffic.must_wait(me, ranked, self.rules):
+                if traffic.must_give_way(me, ranked, self.rules) and not self.rear_blocked(pose):
+                    # make room for a carrier that must turn
+                    return -self.context.params.back_off_speed_m_s, 0.0
+                return 0.0, 0.0
         if me.carrying:
-            others = [m for m in ranked if m.name != self.robot]
+            others = [m for m in movers if m.name != self.robot]  # (in any order: is any in the way?)
             swing = self._swing_rad(pose)
             if traffic.sweep_blocked(me, me.footprint[1], v, omega, others, self.rules, swing):
                 return 0.0, 0.0
