@@ -62,7 +62,8 @@ class PropIO:
         the floor, a wall, another prop or a robot's body. False means the prop is lifted."""
         touching = self.views.touching()
         mine, held_by = self.views.geom_set(self.geoms), self.views.geom_set(holders)
+        # the few geoms in contact now, not each of the prop's (asked every control step of a carry)
         return any(
             other not in mine and other not in held_by
-            for geom in mine for other in touching.get(geom, ())
+            for geom, others in touching.items() if geom in mine for other in others
         )
