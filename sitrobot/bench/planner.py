@@ -22,6 +22,9 @@ from typing import Any
 from sitrobot.errors import UsageError
 
 TRIAL = ("dependent-max_own", 14)  # Figure 8's costliest trial at its seed: (condition, index)
+# what `sitrobot.skills.lattice_queries.query_record` writes for each query
+KEYS = ("planner", "bounds", "resolution", "costs", "rects", "discs", "parts", "start", "goal", "carried",
+        "tolerance_m", "escape_m", "near_start_rects", "goal_headings")
 
 
 def record_trial(condition: str = TRIAL[0], index: int = TRIAL[1], seed: int | None = None,
@@ -49,8 +52,12 @@ def read_queries(path: Path) -> list[dict[str, Any]]:
         queries = json.loads(path.read_text())
     except (OSError, ValueError) as error:
         raise UsageError(f"cannot read lattice queries from {path}: {error}") from None
-    if not isinstance(queries, list) or not all(isinstance(q, dict) and "rects" in q for q in queries):
+    if not isinstance(queries, list) or not all(isinstance(q, dict) for q in queries):
         raise UsageError(f"{path} holds no list of lattice queries")
+    for index, query in enumerate(queries):
+        missing = [key for key in KEYS if key not in query]
+        if missing:
+            raise UsageError(f"{path}: lattice query {index} has no {missing[0]!r}")
     return queries
 
 
@@ -62,7 +69,10 @@ def compare(queries: list[dict[str, Any]], repeats: int = 3) -> dict[str, Any]:
         raise UsageError(f"--repeats must be at least 1, got {repeats}")
     if not queries:
         raise UsageError("no lattice queries to plan")
-    reference_paths, _ = replay(queries, "reference")  # untimed: imports and first allocations
+    try:
+        reference_paths, _ = replay(queries, "reference")  # untimed: imports and first allocations
+    except (TypeError, ValueError, IndexError, KeyError) as error:
+        raise UsageError(f"a lattice query cannot be planned: {error}") from None
     compiled_paths, _ = replay(queries, "compiled")
     same = reference_paths == compiled_paths
     cpu = {"reference": 0.0, "compiled": 0.0}

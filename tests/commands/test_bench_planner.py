@@ -19,6 +19,13 @@ def test_bad_input_is_a_one_line_error(capsys, tmp_path):
     (tmp_path / "bad.json").write_text('{"rects": []}')
     assert main(["bench", "planner", "--queries", str(tmp_path / "bad.json")]) == 2
     assert "holds no list of lattice queries" in capsys.readouterr().err
+    (tmp_path / "short.json").write_text('[{"rects": []}]')
+    assert main(["bench", "planner", "--queries", str(tmp_path / "short.json")]) == 2
+    assert "lattice query 0 has no 'planner'" in capsys.readouterr().err
+    query = json.loads(QUERIES.read_text())[0]
+    (tmp_path / "odd.json").write_text(json.dumps([{**query, "start": "here"}]))
+    assert main(["bench", "planner", "--queries", str(tmp_path / "odd.json")]) == 2
+    assert "a lattice query cannot be planned" in capsys.readouterr().err
     assert main(["bench", "planner", "--queries", str(QUERIES), "--save", str(tmp_path / "q.json")]) == 2
     assert "--save" in capsys.readouterr().err
 
