@@ -23,8 +23,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_results_arguments(parser, out="results/learn", seed=2026, seed_help="the learning trials' seed")
     parser.add_argument("--eval-seed", type=int, default=2008,
                         help="the evaluation scenes' seed (default 2008, Figure 8's)")
-    parser.add_argument("--priors", default="uniform,jeffreys", metavar="P,P",
-                        help="Beta priors to learn from (uniform = Beta(1,1), jeffreys = Beta(1/2,1/2))")
+    parser.add_argument("--priors", metavar="P,P",
+                        help="Beta priors to learn from, all from the same trials (jeffreys = Beta(1/2,1/2), "
+                             "the robot's prior; uniform = Beta(1,1)); default jeffreys,uniform")
     parser.add_argument("--samples", type=int, default=1000,
                         help="posterior samples of each learned decision (default 1000, as a trial's)")
     parser.add_argument("--area-samples", type=int, default=2000,
@@ -35,7 +36,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from sitrobot.experiments.learn import format_summary, run_experiment
+    from sitrobot.experiments.learn import DEFAULT_PRIORS, format_summary, run_experiment
     from sitrobot.tasks.cleanup_rescue.trial_config import check_seed
 
     check_seed(args.seed, "--seed")
@@ -46,7 +47,8 @@ def run(args: argparse.Namespace) -> int:
         eval_trials=args.eval_trials,
         seed=args.seed,
         eval_seed=args.eval_seed,
-        priors=tuple(p.strip() for p in args.priors.split(",") if p.strip()),
+        priors=(DEFAULT_PRIORS if args.priors is None
+                else tuple(p.strip() for p in args.priors.split(",") if p.strip())),
         samples=args.samples,
         area_samples=args.area_samples,
         jobs=args.jobs,

@@ -19,7 +19,9 @@ score every robot on those scenes: a robot that takes action a on scene m gets r
 that learned from k trials takes the action a `--situation learned` trial would take there.
 
 The posterior after k trials is the prior updated with trials 1..k in index order, computed from the
-records after the trials ran: no trial depends on another, so --jobs never changes a figure.
+records after the trials ran: no trial depends on another, so --jobs never changes a figure. Every prior
+learns from the same trials; the robot's own is DEFAULT_PRIOR (Jeffreys', sitrobot.situation.learned says
+why), first in DEFAULT_PRIORS and named in the summary's `robot_prior`.
 learn_curves computes the curves; learn_plot draws them.
 """
 
@@ -35,6 +37,7 @@ import numpy as np
 
 from sitrobot.errors import UsageError
 from sitrobot.experiments.runner import plan, run_trials
+from sitrobot.situation.learned import DEFAULT_PRIOR, PRIORS
 from sitrobot.tasks.cleanup_rescue.domain import ACTIONS, CONDITIONS
 from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig
 
@@ -46,6 +49,8 @@ DEFAULT_AREA_SAMPLES = 2000
 AGREEMENT_TARGET = 0.95
 VICTIMS_TARGET_PER_30 = 1.0
 PAIRS = [(r, o) for r in ACTIONS for o in ACTIONS]
+# every named prior, the robot's first (its curves are the ones learn.png plots in full)
+DEFAULT_PRIORS: tuple[str, ...] = (DEFAULT_PRIOR, *(p for p in PRIORS if p != DEFAULT_PRIOR))
 _DESIGN_STREAM = 1_000_001  # spawn-key tag of the exploration design's seeds
 
 
@@ -86,7 +91,7 @@ def run_experiment(
     eval_trials: int = DEFAULT_EVAL_TRIALS,
     seed: int = DEFAULT_SEED,
     eval_seed: int = DEFAULT_EVAL_SEED,
-    priors: tuple[str, ...] = ("uniform", "jeffreys"),
+    priors: tuple[str, ...] = DEFAULT_PRIORS,
     samples: int = 1000,
     area_samples: int = DEFAULT_AREA_SAMPLES,
     jobs: int = 1,
@@ -95,7 +100,7 @@ def run_experiment(
     **config: Any,
 ) -> dict[str, Any]:
     """Run (or resume) the trials into `out`; write summary.json, learn.png and posterior-{prior}.json."""
-    from sitrobot.experiments.learn_curves import PRIORS, learn_curves
+    from sitrobot.experiments.learn_curves import learn_curves
     from sitrobot.experiments.learn_plot import plot_learning
     from sitrobot.tasks.cleanup_rescue.trial import run_trial
 
@@ -142,9 +147,11 @@ def combined(by_condition: dict[str, Any]):
 
 
 def summarise(curves: dict[str, Any], *, trials: int, eval_trials: int, **settings: Any) -> dict[str, Any]:
-    """summary.json: per prior and condition the curve, the given robots' figures and the targets."""
+    """summary.json: per prior and condition the curve, the given robots' figures and the targets;
+    `robot_prior` names the prior the robot uses (DEFAULT_PRIOR), `robot_prior_met` whether its area
+    agreement reaches AGREEMENT_TARGET in every condition (None when that prior was not run)."""
     out: dict[str, Any] = {"trials_per_condition": trials, "eval_trials_per_condition": eval_trials,
-                           **settings, "priors": {}}
+                           **settings, "robot_prior": DEFAULT_PRIOR, "robot_prior_met": None, "priors": {}}
     for name, by_condition in curves.items():
         out["priors"][name] = {}
         for condition, result in by_condition.items():
@@ -171,6 +178,9 @@ def summarise(curves: dict[str, Any], *, trials: int, eval_trials: int, **settin
                             "victims_met": {r: g >= -VICTIMS_TARGET_PER_30 for r, g in gaps.items()}},
                 "curve": curve,
             }
+    if DEFAULT_PRIOR in out["priors"]:
+        out["robot_prior_met"] = all(row["targets"]["area_agreement_met"]
+                                     for row in out["priors"][DEFAULT_PRIOR].values())
     return out
 
 
@@ -186,7 +196,9 @@ def _first_lasting(curve: list[dict[str, Any]], target: float) -> int | None:
 
 
 def format_summary(summary: dict[str, Any]) -> str:
-    """A table for people: per prior and condition, the final agreement and the robots' victims."""
+    """A table for people: per prior and condition, the final agreement and the robots' victims; the
+    robot's prior marked with *."""
+    robot_prior = summary.get("robot_prior")
     lines = [f"{summary['trials_per_condition']} learning trials and {summary['eval_trials_per_condition']} "
              "evaluation scenes per condition",
              f"{'prior':<10}{'condition':<13}{'agree':>7}{'P(F1)':>7}{'k>=95%':>8}{'width aR':>9}"
@@ -196,13 +208,20 @@ def format_summary(summary: dict[str, Any]) -> str:
             final, given = row["final"], row["given"]
             robots = final["robots"]
             width = final["ci_width"]["alpha_robot"]
+            label = f"{name}*" if name == robot_prior else name
             lines.append(
-                f"{name:<10}{condition:<13}{final['area_agreement']:>7.3f}{final['p_figure1_area']:>7.3f}"
+                f"{label:<10}{condition:<13}{final['area_agreement']:>7.3f}{final['p_figure1_area']:>7.3f}"
                 f"{str(row['k_reaching_agreement_target']):>8}{'-' if width is None else f'{width:.3f}':>9}"
                 f"{robots['learned_most_probable_area']['victims_rescued']:>20} / "
                 f"{robots['learned_expected_outcome']['victims_rescued']:<4}"
                 f"{given['figure1_process']['victims_rescued']:>12} / "
                 f"{given['figure1_expected_outcome']['victims_rescued']:<4}")
+    met = summary.get("robot_prior_met")
+    if robot_prior is not None:
+        verdict = ("not run (not in --priors)" if met is None
+                   else f"area agreement >= {AGREEMENT_TARGET} in every condition" if met
+                   else f"area agreement below {AGREEMENT_TARGET} in a condition")
+        lines.append(f"* the robot's prior ({robot_prior}): {verdict}")
     for path in summary.get("files", {}).values():
         lines.append(f"wrote {path}")
     return "\n".join(lines)
@@ -214,7 +233,6 @@ JOB_PARAMS = {"trials", "eval_trials", "seed", "eval_seed", "priors", "samples",
 
 def check_job(params: dict[str, Any]) -> dict[str, Any]:
     """The spec job's parameters, checked (UsageError naming a bad one): the run_experiment keywords."""
-    from sitrobot.experiments.learn_curves import PRIORS
     from sitrobot.specs import check_params
     from sitrobot.tasks.cleanup_rescue.trial_config import check_seed
 
@@ -228,7 +246,7 @@ def check_job(params: dict[str, Any]) -> dict[str, Any]:
         checked[key] = value
     for key, default in (("seed", DEFAULT_SEED), ("eval_seed", DEFAULT_EVAL_SEED)):
         checked[key] = check_seed(config.pop(key, default), f"job 'learn': {key}")
-    priors = config.pop("priors", ["uniform", "jeffreys"])
+    priors = config.pop("priors", list(DEFAULT_PRIORS))
     if not isinstance(priors, list) or not all(isinstance(p, str) for p in priors):
         raise UsageError(f"job 'learn': priors must be a list of names, got {priors!r}")
     unknown = [p for p in priors if p not in PRIORS]

@@ -39,6 +39,7 @@ from sitrobot.situation import (
     location_distribution,
 )
 from sitrobot.situation.figure1 import outcomes
+from sitrobot.situation.learned import PRIORS
 from sitrobot.tasks.cleanup_rescue.choice import robot_decision
 from sitrobot.tasks.cleanup_rescue.domain import ACTIONS
 from sitrobot.tasks.cleanup_rescue.experience import deliveries
@@ -47,7 +48,6 @@ from sitrobot.tasks.cleanup_rescue.trial import decision_seed
 from sitrobot.tasks.cleanup_rescue.trial_config import MAX_PER_KIND
 
 CELLS = [(v, h) for v in range(1, MAX_PER_KIND + 1) for h in range(1, MAX_PER_KIND + 1)]
-PRIORS: dict[str, tuple[float, float]] = {"uniform": (1.0, 1.0), "jeffreys": (0.5, 0.5)}
 _AREA_STREAM = 1_000_002  # spawn-key tag of the area samples' seeds (apart from the trials' children)
 
 
@@ -68,6 +68,18 @@ def posterior_location(posterior: DeliveryPosterior, condition: str, samples: in
         width = np.diff(dist.intervals[name], axis=-1)[..., 0]
         widths[name] = float(np.nanmean(width)) if np.isfinite(width).any() else None
     return np.asarray(dist.p_area), widths
+
+
+def area_agreement(p_area: np.ndarray, condition: str) -> dict[str, Any]:
+    """How far the most probable areas of P(area) (36, areas) over CELLS agree with Figure 1's:
+    `area_agreement` the share of cells whose most probable area is Figure 1's (ties to the mapping's
+    first area, as most_probable_area), `p_figure1_area` the mean over the cells of P(Figure 1's area),
+    `disagreeing_cells` the [V, H] of the others."""
+    truth = figure1_areas(condition)
+    areas = np.argmax(p_area, axis=-1)
+    return {"area_agreement": float(np.mean(areas == truth)),
+            "p_figure1_area": float(np.mean(p_area[np.arange(len(CELLS)), truth])),
+            "disagreeing_cells": [list(CELLS[i]) for i in np.flatnonzero(areas != truth)]}
 
 
 def _seed(record: dict[str, Any]) -> np.random.SeedSequence:
@@ -136,7 +148,6 @@ def condition_curve(records: Sequence[dict[str, Any]], condition: str, prior: tu
     learning = sorted((r for r in records if r["condition_name"] == f"learn-{condition}"
                        and int(r["trial"]) < trials), key=lambda r: int(r["trial"]))
     scenes = evaluation_scenes(records, condition)
-    truth = figure1_areas(condition)
     c = CONDITIONS.index(condition)
     posterior = DeliveryPosterior(prior)
     curve, used = [], 0
@@ -147,13 +158,10 @@ def condition_curve(records: Sequence[dict[str, Any]], condition: str, prior: tu
             used += 1
         rng = np.random.SeedSequence(seed, spawn_key=(_AREA_STREAM, c, k))
         p_area, widths = posterior_location(posterior, condition, area_samples, rng)
-        areas = np.argmax(p_area, axis=-1)  # ties to the mapping's first area, as most_probable_area
         chosen = [learned_actions(posterior, condition, s, samples, convention) for s in scenes]
         robots = {f"learned_{rule}": _total(s["score"][a[rule]] for s, a in zip(scenes, chosen, strict=True))
                   for rule in UNCERTAIN_RULES}
-        curve.append({"k": k, "trials_used": used, "area_agreement": float(np.mean(areas == truth)),
-                      "p_figure1_area": float(np.mean(p_area[np.arange(len(CELLS)), truth])),
-                      "disagreeing_cells": [list(CELLS[i]) for i in np.flatnonzero(areas != truth)],
+        curve.append({"k": k, "trials_used": used, **area_agreement(p_area, condition),
                       "ci_width": widths, "robots": robots})
     given = [given_actions(condition, s, convention) for s in scenes]
     baselines = {name: _total(s["score"][a[name]] for s, a in zip(scenes, given, strict=True))

@@ -10,21 +10,33 @@ object class) the model holds
     theta ~ Beta(a, b),  theta = P(an object of this class that a robot was sent for under this action
                                    pair, in this condition, is delivered),
 
-starting from the uniform Beta(1, 1) in every cell, and updated by every observed object: a += delivered,
-b += not delivered. The cells' outcomes follow from figure1.outcomes (value x count x theta), so a
-posterior concentrated on Figure 1's own delivery pattern gives exactly the Figure 1 matrices, and a
-posterior mean gives the expected matrix. Delivery probabilities are taken not to depend on how many
-victims and hazards there are (the counts scale the outcomes, as in Figure 1).
+starting from the same prior in every cell (DEFAULT_PRIOR, Jeffreys' Beta(1/2, 1/2); see below), and
+updated by every observed object: a += delivered, b += not delivered. The cells' outcomes follow from
+figure1.outcomes (value x count x theta), so a posterior concentrated on Figure 1's own delivery pattern
+gives exactly the Figure 1 matrices, and a posterior mean gives the expected matrix. Delivery
+probabilities are taken not to depend on how many victims and hazards there are (the counts scale the
+outcomes, as in Figure 1).
 
 An object both robots went for (a joint carry) is one object: it counts once. A cell whose class neither
 action of the pair targets (victims under cleanup/cleanup) is never observed and never used.
+
+The prior. The robot starts from Jeffreys' prior Beta(1/2, 1/2), the reference prior of a Bernoulli
+rate: its density is the square root of the Fisher information, so it says the same thing whatever the
+rate is written as (theta, odds, log-odds), while the uniform Beta(1, 1) is flat in theta only and so
+already an opinion about the log-odds. It also weighs as one pseudo-observation instead of two: after n
+failures and no success the mean is 1/(2n + 2), not 1/(n + 2). That matters here because the physics
+makes some rates certain (a lone robot never lifts a heavy object: 0) and the areas of interdependence
+space are thresholds on non-linear functions of the rates (alpha_R >= 0.75): a pull toward 1/2 of a
+rate that is 0 lowers alpha_R, and the dependent Figure 1 cells with alpha_R just above 0.75 ((1, 2):
+0.791, (2, 5): 0.765) then read as l_l (docs/learning.md measures both priors on the same trials).
+PRIORS names both; any Beta(a, b) can be given.
 
     >>> model = DeliveryPosterior()
     >>> model.update(Deliveries.from_trial("dependent", "rescue", "cleanup",
     ...     sent_for={"robot": [("victim_heavy_0", "victim")], "partner": [("hazard_heavy_1", "hazard")]},
     ...     delivered=[]))
-    >>> model.mean_matrix("dependent", victims=2, hazards=2).robot.tolist()
-    [[1.0, 1.0], [0.3333333333333333, 0.5]]
+    >>> model.mean_matrix("dependent", victims=2, hazards=2).robot.tolist()  # the failed victim: 0.5/2
+    [[1.0, 1.0], [0.25, 0.5]]
 """
 
 from __future__ import annotations
@@ -46,6 +58,9 @@ from sitrobot.situation.matrix import OutcomeMatrix
 Seed = np.random.Generator | np.random.SeedSequence | int  # every draw comes from an explicit seed
 FORMAT = "sitrobot.delivery_posterior"
 VERSION = 1
+# Beta(a, b) priors by name; DEFAULT_PRIOR is the robot's (the module docstring says why)
+PRIORS: dict[str, tuple[float, float]] = {"jeffreys": (0.5, 0.5), "uniform": (1.0, 1.0)}
+DEFAULT_PRIOR = "jeffreys"
 
 
 def _index(value: Any, names: tuple[str, ...], what: str) -> int:
@@ -92,9 +107,10 @@ class DeliveryPosterior:
 
     `a` and `b` are float arrays (conditions, robot actions, partner actions, classes) in the orders of
     CONDITIONS, ACTIONS, ACTIONS and OBJECT_CLASSES; `trials` counts the updates per (condition, pair).
+    `prior` (a, b) of every cell: by default PRIORS[DEFAULT_PRIOR], Jeffreys' Beta(1/2, 1/2).
     """
 
-    def __init__(self, prior: tuple[float, float] = (1.0, 1.0)) -> None:
+    def __init__(self, prior: tuple[float, float] = PRIORS[DEFAULT_PRIOR]) -> None:
         a, b = (float(x) for x in prior)
         if not (a > 0 and b > 0 and math.isfinite(a) and math.isfinite(b)):
             raise ValueError(f"a Beta prior needs two finite numbers > 0, got {prior!r}")

@@ -17,9 +17,35 @@ import pytest
 
 from sitrobot.cli import main
 from sitrobot.errors import UsageError
-from sitrobot.experiments.learn import PAIRS, _first_lasting, experiment_trials, exploration_pairs, summarise
-from sitrobot.experiments.learn_curves import CELLS, figure1_areas, learn_curves
-from sitrobot.situation import CONDITIONS, TARGET_CLASS, DeliveryPosterior
+from sitrobot.experiments.learn import (
+    DEFAULT_PRIORS,
+    PAIRS,
+    _first_lasting,
+    check_job,
+    experiment_trials,
+    exploration_pairs,
+    format_summary,
+    summarise,
+)
+from sitrobot.experiments.learn_curves import (
+    CELLS,
+    area_agreement,
+    figure1_areas,
+    learn_curves,
+    posterior_location,
+)
+from sitrobot.situation import (
+    ACTIONS,
+    CONDITIONS,
+    TARGET_CLASS,
+    DeliveryPosterior,
+    OutcomeMatrix,
+    decide,
+    figure1,
+)
+from sitrobot.situation.figure1 import outcomes
+from sitrobot.situation.learned import PRIORS
+from sitrobot.tasks.cleanup_rescue.experience import deliveries
 
 
 @pytest.mark.parametrize("condition", CONDITIONS)
@@ -119,6 +145,83 @@ def test_curves_converge_to_figure_1_and_do_not_depend_on_the_records_order():
     assert len(row["curve"]) == 13 and row["evaluation_scenes"] == 3
 
 
+def _sharp(condition: str, joint: float, lone: float) -> DeliveryPosterior:
+    """A posterior sure (10^6 objects a cell) that matching dependent pairs deliver with rate `joint` and
+    a lone robot with rate `lone` (every independent pair: `joint`)."""
+    model = DeliveryPosterior()
+    c = CONDITIONS.index(condition)
+    for i in range(2):
+        for j in range(2):
+            rate = joint if condition == "independent" or i == j else lone
+            model.a[c, i, j] += 1e6 * rate
+            model.b[c, i, j] += 1e6 * (1 - rate)
+    return model
+
+
+@pytest.mark.parametrize(("joint", "lone"), [(1.0, 0.0), (0.9, 0.0), (1.0, 0.05), (1.0, 0.1), (0.8, 0.2)])
+def test_the_area_agreement_is_the_share_of_cells_whose_matrix_lies_in_figure_1s_area(joint, lone):
+    # the metric on a posterior without spread: the most probable area is the area of the one matrix
+    # it believes, so the agreement is the share of (V, H) whose exact matrix decide() puts where
+    # Figure 1's is. A lone robot's rate above 0 lowers alpha_R: the l_hh cells just above 0.75 go l_l
+    model = _sharp("dependent", joint, lone)
+    p_area, _ = posterior_location(model, "dependent", 200, np.random.SeedSequence(1))
+    measured = area_agreement(p_area, "dependent")
+    rates = np.broadcast_to((joint * np.eye(2) + lone * (1 - np.eye(2)))[:, :, None], (2, 2, 2))
+    agree = []
+    for v, h in CELLS:
+        robot, human = outcomes(rates, v, h)
+        believed = decide(OutcomeMatrix(robot, human, ACTIONS, ACTIONS)).area
+        agree.append(believed == decide(figure1("dependent", v, h)).area)
+    assert measured["area_agreement"] == pytest.approx(np.mean(agree))
+    assert measured["disagreeing_cells"] == [list(CELLS[n]) for n, ok in enumerate(agree) if not ok]
+    assert measured["p_figure1_area"] == pytest.approx(np.mean(agree))  # P(area) is 0 or 1 here
+    if lone == 0.0:  # the joint rate scales both matching cells alike: alpha_R does not move
+        assert measured["area_agreement"] == 1.0
+    if lone == 0.05:
+        assert measured["disagreeing_cells"] == [[2, 5]]  # alpha_R 0.765 on Figure 1 itself
+    if lone == 0.1:
+        assert [1, 2] in measured["disagreeing_cells"] and [3, 6] in measured["disagreeing_cells"]
+
+
+def test_the_robots_prior_learns_the_dependent_areas_from_40_trials_and_the_uniform_does_not():
+    # deliveries exactly as Figure 1 says (as the physics delivered them in every measured run: a
+    # lone robot never lifts a heavy object, a pair always carries it), the design's 40 trials (10 per
+    # pair): the uniform prior's pull of the lone rate toward 1/2 (mean 1/12, Jeffreys' 1/22) leaves
+    # the cells near alpha_R = 0.75 in l_l, Jeffreys' leaves at most (2, 5) (alpha_R 0.765)
+    assert DEFAULT_PRIORS == ("jeffreys", "uniform")
+    records = [_learning_record("dependent", k, *pair)
+               for k, pair in enumerate(exploration_pairs(2026, "dependent", 40))]
+    final = {}
+    for name in DEFAULT_PRIORS:
+        model = DeliveryPosterior(PRIORS[name])
+        for record in records:
+            model.update(deliveries(record))
+        assert model.trials.sum() == 40
+        p_area, _ = posterior_location(model, "dependent", 4000, np.random.SeedSequence(2026))
+        final[name] = area_agreement(p_area, "dependent")
+    assert final["jeffreys"]["area_agreement"] >= 35 / 36
+    assert set(map(tuple, final["jeffreys"]["disagreeing_cells"])) <= {(2, 5)}
+    assert final["uniform"]["area_agreement"] < 0.95
+    assert {(1, 2), (2, 4), (2, 5), (3, 6)} <= set(map(tuple, final["uniform"]["disagreeing_cells"]))
+    assert final["jeffreys"]["p_figure1_area"] > final["uniform"]["p_figure1_area"]
+
+
+def test_the_summary_names_the_robots_prior_and_whether_it_meets_the_target():
+    records = _records(trials=4)
+    curves = learn_curves(records, ["uniform", "jeffreys"], trials=4, seed=3, area_samples=200, samples=50)
+    summary = summarise(curves, trials=4, eval_trials=3)
+    assert summary["robot_prior"] == "jeffreys"
+    met = all(summary["priors"]["jeffreys"][c]["targets"]["area_agreement_met"] for c in CONDITIONS)
+    assert summary["robot_prior_met"] is met
+    text = format_summary(summary)
+    assert "jeffreys*" in text and "uniform*" not in text
+    assert f"* the robot's prior (jeffreys): area agreement {'>=' if met else 'below'} 0.95" in text
+    only_uniform = summarise({"uniform": curves["uniform"]}, trials=4, eval_trials=3)
+    assert only_uniform["robot_prior_met"] is None
+    assert "the robot's prior (jeffreys): not run" in format_summary(only_uniform)
+    assert check_job({})["priors"] == DEFAULT_PRIORS  # tasks/learn.toml's default as the command's
+
+
 def test_the_areas_of_figure_1_and_the_first_lasting_k():
     assert len(CELLS) == 36
     assert (figure1_areas("independent") == 0).all()  # l_l everywhere
@@ -161,5 +264,5 @@ def test_the_job_refuses_unknown_and_bad_parameters(tmp_path: Path):
         run_job({"trails": 3}, tmp_path, RunOptions())
     with pytest.raises(UsageError, match="trials must be a whole number"):
         run_job({"trials": 2.5}, tmp_path, RunOptions())
-    with pytest.raises(UsageError, match="unknown prior\\(s\\) flat; known: uniform, jeffreys"):
+    with pytest.raises(UsageError, match="unknown prior\\(s\\) flat; known: jeffreys, uniform"):
         run_job({"priors": ["flat"]}, tmp_path, RunOptions())

@@ -34,9 +34,24 @@ def trial(condition, robot_action, partner_action, delivered_robot, delivered_pa
                                  {"autonomous": [mine], "teleoperated": [theirs]}, done)
 
 
+def test_the_robots_prior_is_jeffreys():
+    # the reference prior of a Bernoulli rate (the module docstring and docs/learning.md say why)
+    assert learned_module.DEFAULT_PRIOR == "jeffreys"
+    assert learned_module.PRIORS == {"jeffreys": (0.5, 0.5), "uniform": (1.0, 1.0)}
+    assert DeliveryPosterior().prior == (0.5, 0.5)
+    # one pseudo-observation, not two: after n failures the mean is 1/(2n + 2), the uniform's 1/(n + 2)
+    jeffreys, uniform = DeliveryPosterior(), DeliveryPosterior(learned_module.PRIORS["uniform"])
+    for n in range(10):
+        for model in (jeffreys, uniform):
+            model.update(trial("dependent", "cleanup", "rescue", 0, 0, n))
+    cell = (CONDITIONS.index("dependent"), 0, 1)
+    np.testing.assert_allclose(jeffreys.mean()[cell], [1 / 22, 1 / 22])
+    np.testing.assert_allclose(uniform.mean()[cell], [1 / 12, 1 / 12])
+
+
 def test_the_prior_knows_nothing_of_figure_1s_dependence():
     model = DeliveryPosterior()
-    assert (model.a == 1).all() and (model.b == 1).all() and model.trials.sum() == 0
+    assert (model.a == 0.5).all() and (model.b == 0.5).all() and model.trials.sum() == 0
     independent, dependent = (model.mean_matrix(c, victims=4, hazards=2) for c in CONDITIONS)
     assert independent == dependent  # both conditions look alike before any experience
     assert independent.robot.tolist() == [[1.0, 1.0], [1.0, 1.0]]  # H * 1 * 0.5 and V * 0.5 * 0.5
@@ -68,11 +83,11 @@ def test_an_update_counts_each_object_once_and_by_its_class():
     model = DeliveryPosterior()
     model.update(trial("dependent", "rescue", "rescue", 1, 0, "a"))  # a joint carry: one victim
     c, r, v = CONDITIONS.index("dependent"), ACTIONS.index("rescue"), 1
-    assert model.a[c, r, r, v] == 2 and model.b[c, r, r, v] == 1 and model.trials[c, r, r] == 1
+    assert model.a[c, r, r, v] == 1.5 and model.b[c, r, r, v] == 0.5 and model.trials[c, r, r] == 1
     model.update(trial("dependent", "cleanup", "rescue", 0, 1, "b"))  # hazard failed, victim delivered
     cl = ACTIONS.index("cleanup")
-    assert (model.a[c, cl, r], model.b[c, cl, r]) == (pytest.approx([1, 2]), pytest.approx([2, 1]))
-    assert model.a.sum() + model.b.sum() == 2 * model.a.size + 3
+    assert (model.a[c, cl, r], model.b[c, cl, r]) == (pytest.approx([0.5, 1.5]), pytest.approx([1.5, 0.5]))
+    assert model.a.sum() + model.b.sum() == model.a.size + 3
 
 
 @pytest.mark.parametrize("build, message", [
@@ -102,7 +117,7 @@ def test_updates_that_do_not_fit_the_actions_are_refused(deliveries, message):
     with pytest.raises(ValueError) as error:
         model.update(deliveries)
     assert message in str(error.value)
-    assert (model.a == 1).all() and (model.b == 1).all()  # nothing half-counted
+    assert (model.a == 0.5).all() and (model.b == 0.5).all()  # nothing half-counted
 
 
 @settings(max_examples=30, deadline=None)
@@ -167,7 +182,7 @@ def test_bad_posterior_files_are_named(tmp_path):
         (json.dumps({**good, "version": 7}), "version 7 is not 1"),
         (json.dumps({**good, "cells": good["cells"][:-1]}), "needs each of the 16 cells once, got 15 cells"),
         (json.dumps({**good, "cells": [{**good["cells"][0], "a": -1}] + good["cells"][1:]}),
-         "cell 0: a and b must be finite numbers > 0, got -1 and 1.0"),
+         "cell 0: a and b must be finite numbers > 0, got -1 and 0.5"),
         (json.dumps({**good, "cells": [{**good["cells"][0], "class": "rubble"}] + good["cells"][1:]}),
          "cell 0: unknown object class 'rubble'"),
         (json.dumps({**good, "prior": [0, 1]}), "a Beta prior needs two finite numbers > 0"),

@@ -42,7 +42,7 @@ def test_learn_skips_trials_that_did_not_complete():
     assert learn(model, [record, {**record, "status": "failed"}, {"status": "error"}]) == 1
     for object_class in OBJECT_CLASSES:
         cell = _cell("dependent", "cleanup", "rescue", object_class)
-        assert (model.a[cell], model.b[cell]) == (1.0, 2.0)
+        assert (model.a[cell], model.b[cell]) == (0.5, 1.5)  # Jeffreys' prior and one failure
     assert model.trials.sum() == 1
 
 
@@ -69,9 +69,9 @@ def test_the_physics_teaches_the_dependence_of_heavy_objects():
     model = DeliveryPosterior()
     assert learn(model, [apart, together]) == 2
     mean = model.mean()
-    assert mean[_cell("dependent", "cleanup", "cleanup", "hazard")] == pytest.approx(2 / 3)
-    assert mean[_cell("dependent", "cleanup", "rescue", "hazard")] == pytest.approx(1 / 3)
-    assert mean[_cell("dependent", "cleanup", "rescue", "victim")] == pytest.approx(1 / 3)
+    assert mean[_cell("dependent", "cleanup", "cleanup", "hazard")] == pytest.approx(3 / 4)  # Beta(3/2, 1/2)
+    assert mean[_cell("dependent", "cleanup", "rescue", "hazard")] == pytest.approx(1 / 4)
+    assert mean[_cell("dependent", "cleanup", "rescue", "victim")] == pytest.approx(1 / 4)
     # the matrix the robot now believes pays the matching pair more than the lone cleanup
     robot = model.mean_matrix("dependent", victims=1, hazards=1).robot
     assert robot[0, 0] > robot[0, 1]
