@@ -15,10 +15,11 @@ Sub-packages:
 """
 
 from sitrobot.render import backend as _backend
+from sitrobot.render import gl as _gl
 
 # With MUJOCO_GL unset, render off-screen through EGL (GPUs and, through Mesa's software EGL, CPU-only
 # machines), opened on the first render so that simulating alone never needs libEGL. A user's own
 # MUJOCO_GL wins. See sitrobot/render/backend.py.
-_backend.install()
+_backend.install(_gl.failure_message)
 
 __version__ = "0.1.0"

@@ -178,21 +178,13 @@ def job_function(kind: str) -> Callable[..., dict[str, Any]]:
     return getattr(importlib.import_module(module_name), function_name)
 
 
-def _check_plugin_soccer(params: dict[str, Any]) -> None:
-    """plugin_soccer's parameters, checked as its run_job checks them first (it has no check_job)."""
-    from sitrobot.plugin import soccer_job
-
-    check_params(soccer_job.KIND, params, soccer_job.DEFAULTS)
-    soccer_job._check({**soccer_job.DEFAULTS, **params})
-
-
 def job_checker(kind: str) -> Callable[[dict[str, Any]], Any]:
-    """The kind's ``check_job(params)``."""
-    checker = getattr(job_module(kind), "check_job", None)
-    if checker is None and kind == "plugin_soccer":
-        return _check_plugin_soccer
+    """The kind's ``check_job(params)``; UsageError naming the module where it has none."""
+    module = job_module(kind)
+    checker = getattr(module, "check_job", None)
     if checker is None:
-        raise AssertionError(f"job kind {kind!r} defines no check_job")  # a bug: every kind must have one
+        raise UsageError(f"job kind {kind!r}: its module {module.__name__} defines no check_job(params); "
+                         "every job kind needs one (docs/specs.md, Adding a job kind)")
     return checker
 
 

@@ -13,7 +13,7 @@ robots.
     while not all(b.done for b in behaviours):           # one control step = N physics steps
         for b in behaviours:
             b.step(physics)                              # writes only its own robots' controls
-        for _ in range(PHYSICS_STEPS_PER_CONTROL_STEP):  # sitrobot.tasks.cleanup_rescue.domain
+        for _ in range(PHYSICS_STEPS_PER_CONTROL_STEP):  # sitrobot.world.timing
             physics.step()
 """
 

@@ -27,7 +27,7 @@ from sitrobot.skills.lattice import LatticeFollower
 from sitrobot.skills.legs import NavLeg, ParkManeuver
 from sitrobot.skills.navigation import NavParams, UnicycleController
 from sitrobot.skills.state_machine import STATES, StateMachine, StateSpec
-from sitrobot.tasks.cleanup_rescue.domain import CONTROL_TIMESTEP_S
+from sitrobot.world.timing import CONTROL_TIMESTEP_S
 
 # The states in which the carriers may have a hand on the prop: a failure there lets go first.
 HANDLING_STATES = ("pre_grasp", "grasp", "lift", "transport", "place")

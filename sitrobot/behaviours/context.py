@@ -8,6 +8,7 @@ see each other's claims, so two robots never go for the same light prop.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -16,9 +17,9 @@ from sitrobot.adapters.robot_io import RobotIO
 from sitrobot.adapters.views import DataViews
 from sitrobot.behaviours.params import BehaviourParams
 from sitrobot.errors import SitrobotError
+from sitrobot.situation.figure1 import TARGET_CLASS
 from sitrobot.skills.planner import Disc, GridPlanner, Rect
-from sitrobot.tasks.cleanup_rescue.domain import ACTION_CATEGORY, GOAL_ZONE, destination
-from sitrobot.world.arena import FLOOR_HALF_EXTENTS, ZONES, Zone
+from sitrobot.world.arena import FLOOR_HALF_EXTENTS, GOAL_ZONES, ZONES, Zone
 
 
 class BehaviourContext:
@@ -28,18 +29,28 @@ class BehaviourContext:
         scene: a `sitrobot.world.scene.Scene` (robots and props attached).
         physics: its Physics.
         params: behaviour parameters shared by every behaviour made from this context.
+        errands: what each action sends a robot for, {action: prop category}; default Figure 1's
+            (`sitrobot.situation.figure1.TARGET_CLASS`: cleanup -> hazard, rescue -> victim). A task
+            passes its own; the behaviours never know which task it is.
+        goal_zones: where a prop of each category is brought, {category: zone name}; default the
+            arena's (`sitrobot.world.arena.GOAL_ZONES`).
     """
 
-    def __init__(self, scene, physics, params: BehaviourParams | None = None):
-        from sitrobot.world.scene import STAGING_POSES
-
+    def __init__(self, scene, physics, params: BehaviourParams | None = None,
+                 errands: Mapping[str, str] | None = None, goal_zones: Mapping[str, str] | None = None):
         self.scene = scene
         self.params = params if params is not None else BehaviourParams()
+        self.errands = dict(TARGET_CLASS if errands is None else errands)
+        self.goal_zones = dict(GOAL_ZONES if goal_zones is None else goal_zones)
+        for action, category in self.errands.items():
+            if self.goal_zones.get(category) not in ZONES:
+                raise SitrobotError(f"action {action!r} fetches {category!r}, which has no goal zone; "
+                                    f"goal zones: {self.goal_zones}")
         self.views = DataViews(physics)  # one contact table per control step for every check
         self.robots = {name: RobotIO(physics, robot, self.views) for name, robot in scene.robots.items()}
         self.props = [PropIO(physics, prop, self.views) for prop in scene.props]
-        self.staging = {name: STAGING_POSES.get(name, next(iter(STAGING_POSES.values())))
-                        for name in self.robots}
+        # where each robot starts and returns (x [m], y [m], yaw [rad]): the scene's start poses
+        self.staging = {name: scene.start_poses[name] for name in self.robots}
         half_x, half_y = FLOOR_HALF_EXTENTS
         self.planner = GridPlanner((-half_x, half_x, -half_y, half_y), resolution=0.1)
         self.claims: dict[str, str] = {}  # prop name -> robot name(s) that claimed it
@@ -56,17 +67,16 @@ class BehaviourContext:
             raise SitrobotError(f"no robot named {name!r} in the scene; robots: {', '.join(self.robots)}")
         return self.robots[name]
 
-    @staticmethod
-    def action(action: str) -> tuple[str, Zone]:
+    def action(self, action: str) -> tuple[str, Zone]:
         """(prop category, destination zone) of an action; SitrobotError naming the known actions."""
-        if action not in ACTION_CATEGORY:
-            raise SitrobotError(f"unknown behaviour {action!r}; known: {', '.join(ACTION_CATEGORY)}")
-        category, zone_name = destination(action)
-        return category, ZONES[zone_name]
+        if action not in self.errands:
+            raise SitrobotError(f"unknown behaviour {action!r}; known: {', '.join(self.errands)}")
+        category = self.errands[action]
+        return category, ZONES[self.goal_zones[category]]
 
     def candidates(self, category: str, near: np.ndarray, heavy: bool | None = None) -> list[PropIO]:
         """Unclaimed props of `category` not yet in their destination zone, nearest to `near` first."""
-        zone = ZONES[GOAL_ZONE[category]]
+        zone = ZONES[self.goal_zones[category]]
         found = [
             p for p in self.props
             if p.category == category and p.name not in self.claims

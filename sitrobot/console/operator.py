@@ -29,7 +29,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from sitrobot.errors import UsageError
-from sitrobot.tasks.cleanup_rescue.domain import OPERATOR, ROBOT
+from sitrobot.tasks.cleanup_rescue.domain import OPERATOR, ROBOT, ROLES
 
 MODES = ("web", "web-drive")
 STATE_PERIOD_S = 0.2  # [s] wall time between state messages while running (frames go at their own rate)
@@ -44,12 +44,13 @@ def input_entry(item: Any, phase: str, asked_s: float, t_sim: float) -> dict[str
 
 def _robot_colours() -> dict[str, str]:
     """The robots' paint (CSS colours), so the page can say which robot is the person's."""
-    from sitrobot.world.robot import ROBOT_COLOURS
+    from sitrobot.world.robot import ROBOT_PAINTS
 
     def css(rgba) -> str:
         return "#" + "".join(f"{round(255 * c):02x}" for c in rgba[:3])
 
-    return {"yours": css(ROBOT_COLOURS[OPERATOR]), "autonomous": css(ROBOT_COLOURS[ROBOT])}
+    paint = dict(zip(ROLES, ROBOT_PAINTS, strict=False))  # the scene paints its robots in role order
+    return {"yours": css(paint[OPERATOR]), "autonomous": css(paint[ROBOT])}
 
 
 class WebOperator:

@@ -13,6 +13,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from sitrobot.errors import UsageError
+from sitrobot.interaction.choice import Choice
 from sitrobot.interaction.operators import Operator, OperatorContext, make_operator
 from sitrobot.interaction.strategies import Strategy, make_strategy
 from sitrobot.interaction.view import RoundView
@@ -23,7 +24,7 @@ from sitrobot.situation import ACTIONS
 class RoundChoice:
     """What both robots chose in one round and why.
 
-    choice: a `sitrobot.tasks.cleanup_rescue.choice.Choice` (matrix, the robot's Decision or None,
+    choice: a `sitrobot.interaction.choice.Choice` (matrix, the robot's Decision or None,
         both actions).
     operator_type: the transformation the operator acted by in this round (None: random, a person, an
         outside agent).
@@ -41,8 +42,6 @@ class Chooser(Protocol):
 
 
 def _choice(view: RoundView, decision, robot_action: str, operator_action: str, learned=None):
-    from sitrobot.tasks.cleanup_rescue.choice import Choice
-
     return Choice(view.matrix, decision, robot_action, operator_action, learned)
 
 

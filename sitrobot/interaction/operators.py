@@ -205,7 +205,7 @@ class SwitchOperator:
 
 
 class PromptOperator:
-    """A person: types the action at a prompt each round (`choice.prompt_operator` of the task)."""
+    """A person: types the action at a prompt each round (`sitrobot.interaction.choice.prompt_operator`)."""
 
     spec = "prompt"
 
@@ -213,7 +213,7 @@ class PromptOperator:
         self._stdin, self._stdout = stdin, stdout
 
     def act(self, view: RoundView) -> str:
-        from sitrobot.tasks.cleanup_rescue.choice import prompt_operator
+        from sitrobot.interaction.choice import prompt_operator
 
         stdout = self._stdout or sys.stderr
         if view.round > 1:

@@ -20,9 +20,11 @@ FIRST_ROUND_KEYS = (
 
 
 def round_record(task, physics, state) -> dict[str, Any]:
-    """The JSON of round `state` of `task` (a `CleanupRescue`), its outcomes as the objects lie now."""
-    from sitrobot.tasks.cleanup_rescue.domain import ROLES
+    """The JSON of round `state` of `task`, its outcomes as the objects lie now.
 
+    task: a physical task with `roles` (its robots' names), `outcomes`, `delivered`, `target`,
+        `arrived` and `failures` (as `sitrobot.tasks.cleanup_rescue.task.CleanupRescue` has)."""
+    roles = tuple(task.roles)
     chosen = state.chosen
     choice = chosen.choice if chosen is not None else None
     decision = choice.decision if choice is not None else None
@@ -44,13 +46,13 @@ def round_record(task, physics, state) -> dict[str, Any]:
         "operator_action": choice.operator_action if choice else None,
         "operator_type": chosen.operator_type if chosen is not None else None,
         "joint_carry": state.joint_carry,
-        "targets": {name: _name(task.target(name, state)) for name in ROLES},
+        "targets": {name: _name(task.target(name, state)) for name in roles},
         # what this round brought into the goal zones (objects already there stay there)
         "delivered": {k: in_zones[k] - state.in_zones.get(k, 0) for k in in_zones},
-        "arrived": {name: task.arrived(physics, name, state) for name in ROLES},
-        "outcome": {name: outcomes[name] for name in ROLES},
+        "arrived": {name: task.arrived(physics, name, state) for name in roles},
+        "outcome": {name: outcomes[name] for name in roles},
         "failures": task.failures(state),
-        "behaviours": {name: behaviour_summary(state.behaviours.get(name)) for name in ROLES},
+        "behaviours": {name: behaviour_summary(state.behaviours.get(name)) for name in roles},
     }
     if chosen is not None and chosen.belief is not None:
         record["belief"] = chosen.belief
@@ -80,9 +82,8 @@ def trial_rounds(result: dict[str, Any]) -> list[dict[str, Any]]:
 
 
 def _name(prop) -> str | None:
-    from sitrobot.tasks.cleanup_rescue.task import prop_name
-
-    return None if prop is None else prop_name(prop)
+    """A prop entity's name in the scene (its attachment prefix), or None."""
+    return None if prop is None else str(prop.mjcf_model.model)
 
 
 def behaviour_summary(behaviour) -> dict[str, Any] | None:

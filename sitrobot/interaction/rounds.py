@@ -43,7 +43,7 @@ class RoundState:
 
     @property
     def choice(self):
-        """The round's `sitrobot.tasks.cleanup_rescue.choice.Choice`, or None before both robots chose."""
+        """The round's `sitrobot.interaction.choice.Choice`, or None before both robots chose."""
         return None if self.chosen is None else self.chosen.choice
 
     @property
@@ -53,11 +53,8 @@ class RoundState:
 
     @property
     def joint_carry(self) -> bool:
-        """Whether one behaviour drives both robots (they carry one object together)."""
-        from sitrobot.tasks.cleanup_rescue.domain import OPERATOR, ROBOT
-
-        robot = self.behaviours.get(ROBOT)
-        return robot is not None and robot is self.behaviours.get(OPERATOR)
+        """Whether one behaviour drives more than one robot (they carry one object together)."""
+        return len(self.unique_behaviours()) < len(self.behaviours)
 
     def unique_behaviours(self) -> list[Any]:
         """The behaviour objects, each once (a joint carry drives both robots), autonomous first."""

@@ -186,9 +186,16 @@ def _check(p: dict[str, Any]) -> None:
         raise UsageError(f"job {KIND!r}: {error}") from None
 
 
-def run_job(params: dict[str, Any], out: Path, options: RunOptions) -> dict[str, Any]:
+def check_job(params: dict[str, Any]) -> dict[str, Any]:
+    """The job's parameters with their defaults, checked (UsageError naming a bad one)."""
     check_params(KIND, params, DEFAULTS)
-    _check({**DEFAULTS, **params})  # the spec's own values, before --quick replaces some of them
+    merged = {**DEFAULTS, **params}
+    _check(merged)
+    return merged
+
+
+def run_job(params: dict[str, Any], out: Path, options: RunOptions) -> dict[str, Any]:
+    check_job(params)  # the spec's own values, before --quick replaces some of them
     p = {**DEFAULTS, **params, **(QUICK if options.quick else {})}
     import sitrobot  # noqa: F401  (MUJOCO_GL before dm_control loads)
     tally = _Tally()

@@ -34,6 +34,15 @@ _RENDER_MODULE = "dm_control._render"
 _egl_failure: str | None = None
 
 
+def _plain_failure(error: BaseException) -> str:
+    return f"off-screen rendering is unavailable (EGL: {type(error).__name__}: {error})"
+
+
+# error -> the one-line message; `install` is given `sitrobot.render.gl.failure_message`, which asks
+# the system for the cause (this module stays below gl: gl imports it, never the other way round).
+_failure_message: Callable[[BaseException], str] = _plain_failure
+
+
 def user_backend() -> str | None:
     """The backend the user chose through MUJOCO_GL (lower case), or None when it is unset or empty."""
     return os.environ.get("MUJOCO_GL", "").strip().lower() or None
@@ -56,9 +65,7 @@ def open_egl() -> Any:
     try:
         from dm_control._render.pyopengl.egl_renderer import EGLContext
     except Exception as error:  # any failure to open EGL is one: which type depends on PyOpenGL's version
-        from sitrobot.render.gl import describe_failure, unavailable_message
-
-        _egl_failure = unavailable_message(describe_failure(error))
+        _egl_failure = _failure_message(error)
         raise RenderingUnavailableError(_egl_failure) from error
     return EGLContext
 
@@ -101,8 +108,14 @@ def _without_backend(exec_module: Callable[[ModuleType], None]) -> Callable[[Mod
     return run
 
 
-def install() -> None:
-    """Set up lazy EGL when MUJOCO_GL is unset (idempotent); does nothing when the user chose a backend."""
+def install(failure_message: Callable[[BaseException], str] | None = None) -> None:
+    """Set up lazy EGL when MUJOCO_GL is unset (idempotent); does nothing when the user chose a backend.
+
+    failure_message: turns a failure to open EGL into the one-line message (`sitrobot/__init__.py`
+    gives `sitrobot.render.gl.failure_message`); None keeps the one given before."""
+    global _failure_message
+    if failure_message is not None:
+        _failure_message = failure_message
     if not lazy_egl():
         return
     module = sys.modules.get(_RENDER_MODULE)

@@ -65,6 +65,11 @@ def unavailable_message(cause: str) -> str:
     )
 
 
+def failure_message(error: BaseException) -> str:
+    """The one-line message for a failure to open the rendering backend: its cause asked of the system."""
+    return unavailable_message(describe_failure(error))
+
+
 def _chain(error: BaseException) -> Iterator[BaseException]:
     seen: set[int] = set()
     link: BaseException | None = error

@@ -2,14 +2,14 @@
 point, and the park manoeuvre that puts the base where its arm reaches a handle.
 
 Each is stepped once per control step by a behaviour and writes only its own robot's wheel commands;
-they read the scene through the behaviours' shared context (robots, props, planner, what is carried).
+they read the scene through a `sitrobot.skills.surroundings.Surroundings` (robots, props, planner, what
+is carried; the behaviours give their shared context).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
-from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -18,20 +18,18 @@ from sitrobot.skills import traffic
 from sitrobot.skills.lattice import LatticeCosts, LatticeFollower, LatticePlanner
 from sitrobot.skills.navigation import NavParams, Obstacle, PathFollower, PointFollower, UnicycleController
 from sitrobot.skills.planner import Disc, Rect
-from sitrobot.tasks.cleanup_rescue.domain import CONTROL_TIMESTEP_S
-
-if TYPE_CHECKING:
-    from sitrobot.behaviours.context import BehaviourContext
+from sitrobot.skills.surroundings import Surroundings
+from sitrobot.world.timing import CONTROL_TIMESTEP_S
 
 
-def traffic_rules(context: BehaviourContext) -> traffic.TrafficRules:
+def traffic_rules(context: Surroundings) -> traffic.TrafficRules:
     """The traffic rules with the behaviours' parameters."""
     p = context.params
     return traffic.TrafficRules(p.safety_gap_m, p.yield_gap_m, p.yield_carry_gap_m, p.standing_speed_m_s,
                                 p.sweep_clearance_m, p.back_off_s)
 
 
-def mover(context: BehaviourContext, robot: str) -> traffic.Mover:
+def mover(context: Surroundings, robot: str) -> traffic.Mover:
     """The robot `robot` as the traffic rules see it: pose, forward speed, the discs of its base and of
     the prop it carries, its partners."""
     io = context.robots[robot]
@@ -45,7 +43,7 @@ def mover(context: BehaviourContext, robot: str) -> traffic.Mover:
                          prop is not None, context.partners.get(robot, frozenset()), float(io.twist[1]))
 
 
-def keep_out_discs(context: BehaviourContext, robot: str, exclude=(), gap: bool = True) -> list[Disc]:
+def keep_out_discs(context: Surroundings, robot: str, exclude=(), gap: bool = True) -> list[Disc]:
     """The other robots (but `exclude`) and what they carry as planner discs grown by the traffic gap
     plus the grid's half-diagonal (`traffic.keep_out`), so a planned path is one the rule lets it drive;
     `gap` False: their bare footprints."""
@@ -62,14 +60,14 @@ class NavLeg:
     `replan_s` and when it stops making progress.
 
     Args:
-        context: the shared scene view.
+        context: the scene as the drive sees it.
         robot: the driving robot's name.
         goal: (x, y) [m].
         radius_m: the robot's planning radius [m].
         exclude_props: props that are not obstacles (the one carried or about to be grasped).
     """
 
-    def __init__(self, context: BehaviourContext, robot: str, goal, radius_m: float,
+    def __init__(self, context: Surroundings, robot: str, goal, radius_m: float,
                  exclude_props=(), speed_m_s: float = 0.75, turn_rad_s: float = 2.0,
                  accel: tuple[float, float] = (1.0, 3.0)):
         self.context = context
@@ -300,7 +298,7 @@ class CarryLeg(NavLeg):
     ahead of the base and swings wide in a turn) and follows that path; where the lattice finds none, it
     plans the prop's centre on the grid (grown by `radius_m`) and follows it by off-axle point control."""
 
-    def __init__(self, context: BehaviourContext, robot: str, prop: PropIO, goal, radius_m: float,
+    def __init__(self, context: Surroundings, robot: str, prop: PropIO, goal, radius_m: float,
                  speed_m_s: float, turn_rad_s: float, accel: tuple[float, float]):
         super().__init__(context, robot, goal, radius_m, (prop.name,), speed_m_s, turn_rad_s, accel)
         self.prop = prop
@@ -355,7 +353,7 @@ class CarryLeg(NavLeg):
         return v, omega
 
 
-def _base_and_arm(context: BehaviourContext, robot: str, pose) -> list[Rect]:
+def _base_and_arm(context: Surroundings, robot: str, pose) -> list[Rect]:
     """A robot's base and its arm as it is now (a bar from the base's centre to the grasp site), as
     rectangles in the frame of its base at `pose` (x [m], y [m], yaw [rad])."""
     io = context.robots[robot]
@@ -378,10 +376,10 @@ class ParkManeuver:
     point `back_m` behind it, turn to `yaw`, creep straight in along the line, settle.
 
     Args:
-        context: the shared scene view; robot: the robot's name; park: (x [m], y [m], yaw [rad]).
+        context: the scene as the drive sees it; robot: the robot's name; park: (x [m], y [m], yaw [rad]).
     """
 
-    def __init__(self, context: BehaviourContext, robot: str, park: tuple[float, float, float]):
+    def __init__(self, context: Surroundings, robot: str, park: tuple[float, float, float]):
         self.context = context
         self.robot = robot
         self.park = park

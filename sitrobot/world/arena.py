@@ -57,6 +57,10 @@ ZONES: dict[str, Zone] = {
     "staging": Zone("staging", -5.7, -4.0, -4.7, -2.2),
 }
 ZONE_NAMES = tuple(ZONES)
+SPAWN_ZONE = "disaster"  # where a scene spawns its props unless a task names another zone
+STAGING_ZONE = "staging"  # where the robots start and return
+# Where a prop of each category belongs: victims are brought to triage, hazards to disposal.
+GOAL_ZONES: dict[str, str] = {"victim": "triage", "hazard": "disposal"}
 FLOOR_HALF_EXTENTS = (6.0, 5.0)  # [m] the floor inside the walls: x in [-6, 6], y in [-5, 5]
 
 

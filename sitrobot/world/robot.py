@@ -18,7 +18,6 @@ from dm_control import composer, mjcf
 from dm_control.composer.observation import observable
 
 from sitrobot.errors import SitrobotError
-from sitrobot.tasks.cleanup_rescue.domain import OPERATOR, ROBOT
 from sitrobot.world.assets import model_path
 
 
@@ -98,11 +97,12 @@ FINGER_JOINTS = ("left_finger", "right_finger")
 WHEEL_ACTUATORS = ("left_wheel", "right_wheel")
 GRIPPER_ACTUATOR = "gripper"
 
-# Robot colours (rgba) by role: the chassis and arm links are painted with it.
-ROBOT_COLOURS: dict[str, tuple[float, float, float, float]] = {
-    ROBOT: (0.15, 0.35, 0.85, 1.0),
-    OPERATOR: (0.85, 0.3, 0.65, 1.0),
-}
+# Robot colours (rgba) in the order a scene attaches its robots (blue, magenta): the chassis and arm
+# links are painted with it.
+ROBOT_PAINTS: tuple[tuple[float, float, float, float], ...] = (
+    (0.15, 0.35, 0.85, 1.0),
+    (0.85, 0.3, 0.65, 1.0),
+)
 
 
 class WheeledManipulatorObservables(composer.Observables):
@@ -159,9 +159,9 @@ class WheeledManipulator(composer.Entity):
 
     spec: RobotSpec = WHEELED_MANIPULATOR
 
-    def _build(self, name: str = ROBOT, rgba: Sequence[float] | None = None) -> None:
-        """name: the attachment prefix, a role of the domain (`ROBOT`, `OPERATOR`) for the scene's
-        colours; rgba: paint colour, default by role."""
+    def _build(self, name: str = "robot", rgba: Sequence[float] | None = None) -> None:
+        """name: the attachment prefix (a scene names its robots by the task's roles); rgba: paint
+        colour, default the first of `ROBOT_PAINTS`."""
         if "/" in name or not name:
             raise SitrobotError(f"robot name must be non-empty without '/': {name!r}")
         self._mjcf_root = mjcf.from_path(str(self.spec.model_path))
@@ -172,7 +172,7 @@ class WheeledManipulator(composer.Entity):
         self._home_ctrl = np.asarray(key.ctrl, dtype=float)
         key.remove()
         self._mjcf_root.find("body", self.spec.base_body).freejoint.remove()
-        colour = rgba if rgba is not None else ROBOT_COLOURS.get(name, (0.5, 0.5, 0.5, 1.0))
+        colour = rgba if rgba is not None else ROBOT_PAINTS[0]
         if len(colour) != 4:
             raise SitrobotError(f"robot colour must be rgba (4 numbers): {colour!r}")
         self._mjcf_root.find("material", "paint").rgba = colour

@@ -1,6 +1,7 @@
 """The full cleanup-and-rescue scene: arena, two robots, victims and hazards; used by the task and the
 benchmarks. `build_scene` makes the MJCF (entities attached); `Scene.reset` puts everything at its
-start: robots at home in the staging area, objects spawned in the disaster area.
+start: robots at home in the staging area, objects spawned in the disaster area (or the zones a task
+names). The world knows no task: robot names, start poses and the spawn zone are passed in.
 
 A scene may hold more props (`slots`) than one episode uses (`props`, chosen with `Scene.select`): one
 compiled scene then serves episodes with different numbers of objects, the slots out of play parked
@@ -16,17 +17,19 @@ import numpy as np
 from dm_control import mjcf
 
 from sitrobot.errors import SitrobotError
-from sitrobot.tasks.cleanup_rescue.domain import OPERATOR, ROBOT, ROLES, SEARCH_ZONE
-from sitrobot.world.arena import CleanupArena
+from sitrobot.world.arena import SPAWN_ZONE, ZONES, CleanupArena
 from sitrobot.world.props import PROP_KINDS, Prop
-from sitrobot.world.robot import WheeledManipulator
+from sitrobot.world.robot import ROBOT_PAINTS, WheeledManipulator
 from sitrobot.world.spawner import DEFAULT_CLEARANCE_M, Placement, spawn
 
-# Start poses (x [m], y [m], yaw [rad]) in the staging area, by role, facing the disaster area (+x).
-STAGING_POSES: dict[str, tuple[float, float, float]] = {
-    ROBOT: (-4.85, -2.85, 0.0),
-    OPERATOR: (-4.85, -4.05, 0.0),
-}
+Pose = tuple[float, float, float]  # (x [m], y [m], yaw [rad]) of a robot's base on the floor
+
+# Start poses in the staging area, facing the disaster area (+x): the k-th robot of a scene starts at
+# the k-th (unless its task gives the poses).
+STAGING_SLOTS: tuple[Pose, ...] = ((-4.85, -2.85, 0.0), (-4.85, -4.05, 0.0))
+# The robots of a scene unless told otherwise: two, named as the cleanup task's roles name them (the
+# task passes its own roles; names are data to the world).
+DEFAULT_ROBOTS: tuple[str, ...] = ("robot", "operator")
 # The scene `sitrobot bench physics` measures: 12 objects, three of each kind.
 DEFAULT_OBJECTS: dict[str, int] = {kind: 3 for kind in PROP_KINDS}
 
@@ -40,6 +43,8 @@ class Scene:
     robots: dict[str, WheeledManipulator]
     props: list[Prop] = field(default_factory=list)
     slots: list[Prop] = field(default_factory=list)
+    start_poses: dict[str, Pose] = field(default_factory=dict)  # robot name -> its home pose
+    spawn_zone: str = SPAWN_ZONE  # where `reset` spawns the props in play
 
     def select(self, counts: Mapping[str, int]) -> list[Prop]:
         """Put in play the first `counts[kind]` slots of each kind (in slot order) and no others;
@@ -73,40 +78,52 @@ class Scene:
         return [p for p in self.props if p.category == category or p.kind == category]
 
     def reset(self, physics, random_state, clearance: float = DEFAULT_CLEARANCE_M) -> list[Placement]:
-        """Robots at home at their STAGING_POSES; props spawned in the disaster area from random_state."""
+        """Robots at home at their `start_poses`; props spawned in `spawn_zone` from random_state."""
         for name, robot in self.robots.items():
-            x, y, yaw = STAGING_POSES.get(name, STAGING_POSES[ROBOT])
+            x, y, yaw = self.start_poses[name]
             quaternion = (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))
             robot.set_pose(physics, position=(x, y, 0.0), quaternion=quaternion)
             robot.set_velocity(physics, velocity=np.zeros(3), angular_velocity=np.zeros(3))
             robot.set_home(physics)
-        placements = spawn(physics, self.props, random_state, SEARCH_ZONE, clearance) if self.props else []
+        placements = (spawn(physics, self.props, random_state, self.spawn_zone, clearance)
+                      if self.props else [])
         physics.forward()
         return placements
 
 
 def build_scene(
     objects: Mapping[str, int] | Sequence[str] = DEFAULT_OBJECTS,
-    robots: Sequence[str] = ROLES,
+    robots: Sequence[str] = DEFAULT_ROBOTS,
     sleep: bool = True,
+    start_poses: Sequence[Pose] = STAGING_SLOTS,
+    spawn_zone: str = SPAWN_ZONE,
 ) -> Scene:
     """The arena with the given robots and objects attached.
 
     objects: counts per kind ({"victim_light": 2, ...}) or a list of kinds; kinds are PROP_KINDS.
-    robots: robot names (attachment prefixes), each painted with its role colour.
+    robots: robot names (attachment prefixes); the k-th is painted `ROBOT_PAINTS[k]` and starts at
+        `start_poses[k]`.
     sleep: enable MuJoCo 4 sleeping of bodies at rest (models/arena/README.md: faster resting scenes).
+    start_poses: the robots' home poses, in the order of `robots` (x [m], y [m], yaw [rad]).
+    spawn_zone: the zone (`sitrobot.world.arena.ZONES`) where `Scene.reset` spawns the props.
     """
     kinds = _object_kinds(objects)
     if len(set(robots)) != len(robots):
         raise SitrobotError(f"robot names must be distinct: {list(robots)}")
+    if len(robots) > len(start_poses):
+        raise SitrobotError(f"{len(robots)} robots but {len(start_poses)} start poses; give one per robot")
+    if spawn_zone not in ZONES:
+        raise SitrobotError(f"unknown spawn zone {spawn_zone!r}; zones: {', '.join(ZONES)}")
     arena = CleanupArena()
     if sleep:
         arena.mjcf_model.option.flag.sleep = "enable"
-    scene = Scene(arena=arena, robots={})
-    for name in robots:
-        robot = WheeledManipulator(name=name)
+    scene = Scene(arena=arena, robots={}, spawn_zone=spawn_zone)
+    for k, name in enumerate(robots):
+        robot = WheeledManipulator(name=name, rgba=ROBOT_PAINTS[k % len(ROBOT_PAINTS)])
         arena.add_free_entity(robot)
         scene.robots[name] = robot
+        x, y, yaw = start_poses[k]
+        scene.start_poses[name] = (float(x), float(y), float(yaw))
     counters: dict[str, int] = {}
     for kind in kinds:
         k = counters.get(kind, 0)
@@ -139,4 +156,5 @@ def warning_count(physics) -> int:
     return int(np.sum(physics.data.warning.number))
 
 
-__all__ = ["Scene", "build_scene", "STAGING_POSES", "DEFAULT_OBJECTS", "warning_count"]
+__all__ = ["DEFAULT_OBJECTS", "DEFAULT_ROBOTS", "STAGING_SLOTS", "Pose", "Scene", "build_scene",
+           "warning_count"]

@@ -13,7 +13,7 @@ from sitrobot.behaviours import (
 )
 from sitrobot.errors import SitrobotError
 from sitrobot.world.arena import ZONES
-from sitrobot.world.scene import STAGING_POSES, build_scene
+from sitrobot.world.scene import build_scene
 
 
 def scene_of(kinds, seed, robots=("robot", "operator")):
@@ -39,7 +39,7 @@ def prop_positions(physics, scene):
 
 def at_staging(physics, context, robot, tolerance=0.3):
     x, y, _ = context.robots[robot].base_pose()
-    sx, sy, _ = STAGING_POSES[robot]
+    sx, sy, _ = context.staging[robot]
     return np.hypot(x - sx, y - sy) < tolerance
 
 

@@ -10,7 +10,7 @@ from sitrobot.behaviours import BehaviourContext
 from sitrobot.behaviours.teleop import Teleop
 from sitrobot.tasks.cleanup_rescue.domain import OPERATOR
 from sitrobot.world.arena import ZONES
-from sitrobot.world.scene import build_scene
+from sitrobot.world.scene import STAGING_SLOTS, build_scene
 
 ROBOT = OPERATOR  # the teleoperated robot, the person's
 
@@ -33,7 +33,7 @@ class Person:
 def scene_with(kind: str, handle_ahead_m: float):
     """The teleoperated robot at its staging pose facing +x, one prop ahead of it (y = -4.05, along x)
     with its near handle (handle_1, the -x end) `handle_ahead_m` [m] ahead of the base."""
-    scene = build_scene([kind], robots=(ROBOT,))
+    scene = build_scene([kind], robots=(ROBOT,), start_poses=(STAGING_SLOTS[1],))  # as in a trial
     physics = scene.physics()
     scene.reset(physics, np.random.default_rng(0))
     prop = scene.props[0]

@@ -7,7 +7,7 @@ import pytest
 
 from sitrobot.errors import SitrobotError
 from sitrobot.world.arena import ZONES, CleanupArena, zone, zone_of
-from sitrobot.world.scene import STAGING_POSES, build_scene
+from sitrobot.world.scene import STAGING_SLOTS, build_scene
 
 
 def test_zone_data_matches_the_painted_geoms():
@@ -54,8 +54,8 @@ def test_body_zone_of_robots_and_props():
     scene = build_scene({"hazard_light": 1})
     physics = scene.physics()
     scene.reset(physics, np.random.RandomState(0))
-    for name, robot in scene.robots.items():
+    for k, robot in enumerate(scene.robots.values()):
         assert scene.arena.body_zone(physics, robot) == "staging"
-        assert robot.base_pose(physics)[:2] == pytest.approx(STAGING_POSES[name][:2], abs=1e-9)
+        assert robot.base_pose(physics)[:2] == pytest.approx(STAGING_SLOTS[k][:2], abs=1e-9)
     assert scene.arena.body_zone(physics, scene.props[0]) == "disaster"
     assert scene.arena.body_zone(physics, scene.props[0].body) == "disaster"

@@ -10,7 +10,7 @@ import pytest
 from sitrobot.bench.lift import top_grasp_arm_pose
 from sitrobot.errors import SitrobotError
 from sitrobot.world.props import PROP_KINDS, Prop, prop_geometry
-from sitrobot.world.robot import ROBOT_COLOURS, WHEELED_MANIPULATOR, WheeledManipulator
+from sitrobot.world.robot import ROBOT_PAINTS, WHEELED_MANIPULATOR, WheeledManipulator
 from sitrobot.world.scene import build_scene
 
 
@@ -25,11 +25,11 @@ def scene_and_physics():
 def test_two_robots_with_prefixes_and_distinct_colours(scene_and_physics):
     scene, physics = scene_and_physics
     names = [physics.model.actuator(i).name for i in range(physics.model.nu)]
-    for role in ("robot", "operator"):
+    for k, role in enumerate(("robot", "operator")):
         assert f"{role}/left_wheel" in names and f"{role}/gripper" in names
         assert physics.model.site(f"{role}/grasp_site").id >= 0
-        np.testing.assert_allclose(physics.named.model.mat_rgba[f"{role}/paint"], ROBOT_COLOURS[role])
-    assert not np.allclose(*[ROBOT_COLOURS[r] for r in ("robot", "operator")])
+        np.testing.assert_allclose(physics.named.model.mat_rgba[f"{role}/paint"], ROBOT_PAINTS[k])
+    assert not np.allclose(*ROBOT_PAINTS[:2])
 
 
 def test_robot_observables(scene_and_physics):

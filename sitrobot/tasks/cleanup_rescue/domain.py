@@ -1,8 +1,8 @@
 """The facts of the cleanup-and-rescue domain (the paper's section 4.1), each defined once.
 
-The world (the scene's robots by role), the behaviours (which category an action fetches and where
-it goes), the task, the trial runner and the benchmarks all import them from here. This module imports
-nothing but the situation module's Figure 1 vocabulary, so any layer may import it.
+The task, its trial runner, its experiments and the benchmarks import them from here; nothing below the
+task layer does (the world, the skills, the behaviours and `sitrobot.interaction` take what they need as
+data). What every physical task shares (zones, the control period) is the world's, re-exported here.
 
 Roles. Two robots interact: the autonomous robot, which chooses the rows of the Figure 1 matrix by
 situation analysis (the situation module calls it "robot"), and the teleoperated robot, whose human
@@ -12,7 +12,9 @@ this code they are `ROBOT` and `OPERATOR`; each names its robot entity in the sc
 
 from __future__ import annotations
 
-from sitrobot.situation.figure1 import ACTIONS, CONDITIONS
+from sitrobot.situation.figure1 import ACTIONS, CONDITIONS, TARGET_CLASS
+from sitrobot.world.arena import GOAL_ZONES, SPAWN_ZONE
+from sitrobot.world.timing import CONTROL_TIMESTEP_S, PHYSICS_STEPS_PER_CONTROL_STEP, PHYSICS_TIMESTEP_S
 
 ROBOT = "robot"  # the autonomous robot: the row chooser
 OPERATOR = "operator"  # the teleoperated robot: its operator is the column chooser
@@ -21,13 +23,10 @@ ROLES: tuple[str, str] = (ROBOT, OPERATOR)
 CATEGORIES: tuple[str, str] = ("victim", "hazard")
 # What each action fetches: "locate the closest attractor, pickup the attractor, transport the attractor
 # to a disposal area where it is dropped off and finally return to a staging area".
-ACTION_CATEGORY: dict[str, str] = {"cleanup": "hazard", "rescue": "victim"}
-GOAL_ZONE: dict[str, str] = {"victim": "triage", "hazard": "disposal"}  # where each category must arrive
-SEARCH_ZONE = "disaster"  # where the victims and hazards wait (and are counted)
-
-CONTROL_TIMESTEP_S = 0.05  # [s] the behaviours' control period (20 Hz)
-PHYSICS_TIMESTEP_S = 0.002  # [s] the arena MJCF's <option timestep> (tests/world/test_arena.py checks)
-PHYSICS_STEPS_PER_CONTROL_STEP = round(CONTROL_TIMESTEP_S / PHYSICS_TIMESTEP_S)  # 25
+ACTION_CATEGORY: dict[str, str] = dict(TARGET_CLASS)  # Figure 1's: cleanup -> hazard, rescue -> victim
+GOAL_ZONE: dict[str, str] = GOAL_ZONES  # where each category must arrive (the arena's data)
+SEARCH_ZONE = SPAWN_ZONE  # where the victims and hazards wait (and are counted)
+# The control period and the physics timestep are the world's (sitrobot.world.timing), shared by tasks.
 
 
 def destination(action: str) -> tuple[str, str]:

@@ -43,6 +43,7 @@ from sitrobot.interaction.rounds import ENDED_EMPTY, ENDED_ROUNDS, ENDED_TIME, R
 from sitrobot.interaction.view import RoundView, round_view
 from sitrobot.tasks.cleanup_rescue.choice import Choice
 from sitrobot.tasks.cleanup_rescue.domain import (
+    ACTION_CATEGORY,
     CATEGORIES,
     CONTROL_TIMESTEP_S,
     GOAL_ZONE,
@@ -50,6 +51,7 @@ from sitrobot.tasks.cleanup_rescue.domain import (
     PHYSICS_TIMESTEP_S,
     ROBOT,
     ROLES,
+    SEARCH_ZONE,
 )
 from sitrobot.tasks.cleanup_rescue.perception import perceive
 from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig
@@ -123,6 +125,8 @@ class CleanupRescue(composer.Task):
         condition, on the same compiled model.
     """
 
+    roles: tuple[str, ...] = ROLES  # the robots' names in the scene and in the result, autonomous first
+
     def __init__(
         self,
         config: TrialConfig,
@@ -141,7 +145,8 @@ class CleanupRescue(composer.Task):
         self.weight = _weight(config)
         per_category = {"victim": int(victims if slots is None else slots),
                         "hazard": int(hazards if slots is None else slots)}
-        self.scene: Scene = build_scene({f"{c}_{self.weight}": n for c, n in per_category.items()})
+        self.scene: Scene = build_scene({f"{c}_{self.weight}": n for c, n in per_category.items()},
+                                        robots=self.roles, spawn_zone=SEARCH_ZONE)
         self.chooser: Chooser | None = None  # made afresh for each episode unless given
         self._step_reward = 0.0
         self.episode = EpisodeState()
@@ -404,7 +409,7 @@ def start_behaviours(scene: Scene, physics, actions: Mapping[str, str]) -> dict[
     """
     from sitrobot.behaviours import BehaviourContext, make_behaviours
 
-    context = BehaviourContext(scene, physics)
+    context = BehaviourContext(scene, physics, errands=ACTION_CATEGORY, goal_zones=GOAL_ZONE)
     by_robot = {name: behaviour for behaviour in make_behaviours(context, actions)
                 for name in behaviour.robots}
     return {name: by_robot[name] for name in actions}

@@ -7,7 +7,7 @@ from dm_control import mjcf
 from sitrobot.situation import figure1
 from sitrobot.tasks.cleanup_rescue import domain
 from sitrobot.world.arena import ZONES, CleanupArena
-from sitrobot.world.scene import STAGING_POSES, build_scene
+from sitrobot.world.scene import STAGING_SLOTS, build_scene
 
 
 def test_actions_and_conditions_are_figure_1s():
@@ -32,4 +32,5 @@ def test_the_control_period_is_a_whole_number_of_the_arenas_physics_steps():
 
 def test_the_scene_has_one_robot_per_role_at_its_staging_pose():
     scene = build_scene([])
-    assert tuple(scene.robots) == domain.ROLES == tuple(STAGING_POSES)
+    assert tuple(scene.robots) == domain.ROLES
+    assert tuple(scene.start_poses.values()) == STAGING_SLOTS[: len(domain.ROLES)]
