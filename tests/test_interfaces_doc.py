@@ -65,8 +65,15 @@ def test_the_page_cites_many_sitrobot_names():
     assert len(cited) >= 20, sorted(cited)
 
 
+def entry_point_groups() -> set[str]:
+    """The Python entry point groups sitrobot reads (cited by name; they are no modules)."""
+    from sitrobot.world import robots
+
+    return {robots.ENTRY_POINT_GROUP}
+
+
 def test_every_dotted_sitrobot_name_resolves():
-    cited = sorted({name for span in spans() for name in DOTTED.findall(span)})
+    cited = sorted({name for span in spans() for name in DOTTED.findall(span)} - entry_point_groups())
     assert [name for name in cited if not resolves(name)] == []
 
 

@@ -17,20 +17,34 @@ import numpy as np
 from sitrobot.adapters.views import DataViews
 from sitrobot.skills.ik import ArmIK, pose_matrix
 from sitrobot.skills.navigation import DriveGeometry
-from sitrobot.world.robot import WHEELED_MANIPULATOR, RobotSpec
+from sitrobot.world.robot import RobotSpec
 
 
 @functools.cache
-def robot_only_model(path: str) -> mujoco.MjModel:
-    """A robot's MJCF compiled alone (free base, wheels, arm, fingers), shared by every ArmIK of it."""
-    return mujoco.MjModel.from_xml_path(path)
+def _compiled_alone(xml: str, assets: tuple[tuple[str, bytes], ...], base_body: str) -> mujoco.MjModel:
+    spec = mujoco.MjSpec.from_string(xml, dict(assets))
+    spec.body(base_body).add_freejoint(name="root")  # the entity's base lost its free joint to the arena
+    return spec.compile()
 
 
-def make_arm_ik(spec: RobotSpec = WHEELED_MANIPULATOR) -> ArmIK:
-    """mink IK on the robot-only model: base, wheels and fingers frozen, posture pulled toward the
-    spec's `ik_posture` so solutions stay on one branch."""
-    model = robot_only_model(str(spec.model_path))
-    return ArmIK(model, spec.grasp_site, spec.arm_joints, spec.base_body, posture=spec.ik_posture)
+def robot_only_model(robot) -> mujoco.MjModel:
+    """A robot entity's MJCF as built (a variant's edits included) compiled alone, with a free base:
+    the model its IK solves on. Cached per entity, and per MJCF text across entities."""
+    model = getattr(robot, "_robot_only_model", None)
+    if model is None:
+        root = robot.mjcf_model
+        assets = tuple(sorted((str(k), bytes(v)) for k, v in root.get_assets().items()))
+        model = _compiled_alone(root.to_xml_string(), assets, robot.spec.base_body)
+        robot._robot_only_model = model
+    return model
+
+
+def make_arm_ik(robot) -> ArmIK:
+    """mink IK on the robot's own model (`robot_only_model`): base, wheels and fingers frozen, posture
+    pulled toward its spec's `ik_posture` so solutions stay on one branch."""
+    spec: RobotSpec = robot.spec
+    return ArmIK(robot_only_model(robot), spec.grasp_site, spec.arm_joints, spec.base_body,
+                 posture=spec.ik_posture)
 
 
 class RobotIO:
@@ -60,7 +74,7 @@ class RobotIO:
         # every geom of this robot (for contact filtering), and those of its gripper (palm + pads)
         self.geoms = np.array(bind(robot.mjcf_model.find_all("geom")).element_id, dtype=int).ravel()
         self.gripper_geoms = np.array(bind(robot.gripper_body.find_all("geom")).element_id, dtype=int).ravel()
-        self.ik = make_arm_ik(spec)
+        self.ik = make_arm_ik(robot)
         self.views = views if views is not None else DataViews(physics)  # one shared per scene is cheaper
         self.twist = (0.0, 0.0)  # the last commanded (v [m/s], omega [rad/s])
 

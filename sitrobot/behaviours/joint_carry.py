@@ -32,6 +32,19 @@ from sitrobot.skills.planner import Rect
 UNPLANNED_DRIVE = 3.0  # a drive the grid finds no path for counts as this many times the straight line
 
 
+def joint_reach(context: BehaviourContext, robots: tuple[str, ...]) -> float:
+    """[m] how far from its handle each robot of the pair parks: their robots' `joint_reach_m`, which
+    must agree (the pair drives as one rigid body with both bases level); SitrobotError naming them if
+    not."""
+    reaches = {name: context.robot(name).spec.joint_reach_m for name in robots}
+    if len(set(reaches.values())) != 1:
+        told = ", ".join(f"{name} ({context.robot(name).spec.name}) {reach:.2f} m"
+                         for name, reach in reaches.items())
+        raise SitrobotError(f"a joint carry needs two robots that park alike beside a heavy prop; "
+                            f"their joint reach differs: {told}")
+    return next(iter(reaches.values()))
+
+
 class JointCarry(CarryBehaviour):
     """A joint carry of one (heavy) prop of the action's category by two robots.
 
@@ -48,6 +61,7 @@ class JointCarry(CarryBehaviour):
         if len(robots) != 2 or robots[0] == robots[1]:
             raise SitrobotError(f"a joint carry needs two different robots, got {robots!r}")
         params = context.params
+        self.joint_reach_m = joint_reach(context, robots)
         super().__init__(context, robots, action, target, params.joint_turn_rate_rad_s,
                          params.joint_place_speed_m_s)
         self._held_s = 0.0  # [s] when both grippers last touched their handles in transport
@@ -131,7 +145,7 @@ class JointCarry(CarryBehaviour):
         """Park poses for handle_0 and handle_1 of `prop`, side by side on its side `sign`."""
         handles = [prop.handle_matrix(k) for k in (0, 1)]
         side = handles[0][:2, 1] / max(float(np.hypot(*handles[0][:2, 1])), 1e-9)  # the prop's y axis
-        return [park_pose(h[:2, 3], sign * side, self.params.joint_reach_m) for h in handles]
+        return [park_pose(h[:2, 3], sign * side, self.joint_reach_m) for h in handles]
 
     def _choose_park(self, props: list[PropIO]) -> tuple[PropIO, float, str] | None:
         """The first (prop, side) of `props` (nearest first) and their `_sides` not tried yet where the
@@ -182,7 +196,7 @@ class JointCarry(CarryBehaviour):
         options: list[tuple[int, float, float]] = []
         for sign in (1.0, -1.0):
             n = sign * side  # robots stand on this side, facing -n
-            parks = [park_pose(h[:2, 3], n, self.params.joint_reach_m) for h in handles]
+            parks = [park_pose(h[:2, 3], n, self.joint_reach_m) for h in handles]
             backs = [np.array(p[:2]) + self.params.approach_back_m * n for p in parks]
             cell = self.context.planner.cell
             cells = [cell(p[:2]) for p in parks] + [cell(b[:2]) for b in backs]

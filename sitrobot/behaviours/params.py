@@ -39,8 +39,7 @@ class BehaviourParams:
     back_off_s: float = 1.5  # one more for each robot listed before it: breaks a symmetric deadlock)
     rear_reach_m: float = 0.15  # anything this close behind the base stops a back-off
     # --- parking beside a handle -------------------------------------------------------------
-    reach_m: float = 0.52  # handle this far ahead of the base origin when parked
-    joint_reach_m: float = 0.60  # the same beside a heavy prop (its body then clears the chassis front)
+    # (how far from a handle a robot parks is its own: `RobotSpec.reach_m`, `joint_reach_m`)
     approach_back_m: float = 0.35  # the final straight approach starts this far behind the park pose
     park_near_m: float = 0.3  # a park leg this close to its start point after `park_give_up_s` ...
     park_give_up_s: float = 20.0  # ... starts the straight approach anyway (its goal may be wedged in)

@@ -78,7 +78,8 @@ class PickCarry(CarryBehaviour):
         rects, _ = self.context.obstacles(exclude_props=(self.prop.name,))
         occupied = self.context.planner.occupancy(rects, [], self.io.radius_m)
         options = []
-        for closer, reach in enumerate((params.reach_m, params.reach_m - params.repark_closer_m)):
+        reach_m = self.io.spec.reach_m  # this robot's: a long arm parks farther out
+        for closer, reach in enumerate((reach_m, reach_m - params.repark_closer_m)):
             for handle in (0, 1):
                 h = self.prop.handle_matrix(handle)
                 outward = h[:2, 0] / max(float(np.hypot(*h[:2, 0])), 1e-9)

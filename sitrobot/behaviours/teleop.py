@@ -42,9 +42,9 @@ TURN_RAD_S = 1.2  # [rad/s] top turn rate empty
 CARRY_SPEED_M_S = 0.4  # [m/s] holding a prop: slower than the scripted carry, so it does not swing ...
 # ... and the turn rate [rad/s] holding one is the params' carry_turn_rad_s
 EMPTY_ACCEL = (1.0, 3.0)  # [m/s^2], [rad/s^2]: NavLeg's limits; holding a prop, the params' carry_accel
-# Where a handle may lie, seen from the base, for G to go for it: distance [m] ahead of the base origin
-# and angle off the heading [rad]. The arm reaches ~0.55 m; the behaviours park it `reach_m` away.
-REACH_MIN_M, REACH_MAX_M, REACH_ANGLE_RAD = 0.30, 0.72, math.radians(40.0)
+# Where a handle may lie, seen from the base, for G to go for it: the robot's `grasp_window_m` ahead of
+# the base origin (its spec's: the arm's), and this angle off the heading [rad].
+REACH_ANGLE_RAD = math.radians(40.0)
 STATES = ("drive", "pre_grasp", "grasp", "lift", "transport", "place", "release", "retreat")
 
 
@@ -196,9 +196,10 @@ class Teleop(PickCarry):
 
     def handle_in_front(self) -> tuple[PropIO, int] | None:
         """(prop, handle) of the handle nearest to where a parked arm reaches, among those within
-        REACH_MIN_M..REACH_MAX_M ahead of the base and REACH_ANGLE_RAD off its heading; None if none."""
+        the robot's `grasp_window_m` ahead of the base and REACH_ANGLE_RAD off its heading; None if none."""
         x, y, yaw = self.io.base_pose()
         heading = np.array([math.cos(yaw), math.sin(yaw)])
+        reach_min_m, reach_max_m = self.io.spec.grasp_window_m
         best: tuple[float, PropIO, int] | None = None
         for prop in self.context.props:
             if any(p is prop for p in self.context.carried.values()):
@@ -206,12 +207,12 @@ class Teleop(PickCarry):
             for handle in (0, 1):
                 offset = prop.handle_matrix(handle)[:2, 3] - np.array([x, y])
                 distance = float(np.hypot(*offset))
-                if not REACH_MIN_M <= distance <= REACH_MAX_M:
+                if not reach_min_m <= distance <= reach_max_m:
                     continue
                 angle = math.acos(max(-1.0, min(1.0, float(offset @ heading) / max(distance, 1e-9))))
                 if angle > REACH_ANGLE_RAD:
                     continue
-                score = abs(distance - self.params.reach_m) + 0.3 * angle
+                score = abs(distance - self.io.spec.reach_m) + 0.3 * angle
                 if best is None or score < best[0]:
                     best = (score, prop, handle)
         return None if best is None else (best[1], best[2])

@@ -21,7 +21,7 @@ from sitrobot.errors import SitrobotError
 from sitrobot.skills.ik import ArmIK
 from sitrobot.tasks.cleanup_rescue.domain import ROLES
 from sitrobot.world.props import Prop
-from sitrobot.world.robot import WHEELED_MANIPULATOR
+from sitrobot.world.robot import WHEELED_MANIPULATOR, WheeledManipulator
 
 SPEC = WHEELED_MANIPULATOR  # the robot that lifts
 GRIPPER_OPEN, GRIPPER_CLOSED = SPEC.gripper_open_m, SPEC.gripper_closed_m
@@ -44,6 +44,12 @@ TOP_GRASP_IN_BASE = np.diag([-1.0, 1.0, -1.0])
 
 
 @functools.cache
+def _lifter() -> WheeledManipulator:
+    """The robot whose model the lift's arm poses are solved on (the one `lift_trial` builds)."""
+    return WheeledManipulator(spec=SPEC)
+
+
+@functools.cache
 def top_grasp_arm_pose(reach_m: float, height_m: float) -> tuple[float, ...]:
     """Arm joint values [rad] (`SPEC.arm_joints` order) putting grasp_site at (reach, 0, height) in the base
     frame, approach straight down, fingers closing along the base's y axis. SitrobotError if unreachable.
@@ -51,7 +57,7 @@ def top_grasp_arm_pose(reach_m: float, height_m: float) -> tuple[float, ...]:
     The behaviours' mink IK (`ArmIK` on the robot-only model), solved to convergence from the IK posture:
     a 5-DoF arm reaches this pose exactly, so the posture pull is made negligible (it only picks the
     elbow-up branch) and the tolerances tight."""
-    ik = ArmIK(robot_only_model(str(SPEC.model_path)), SPEC.grasp_site, SPEC.arm_joints, SPEC.base_body,
+    ik = ArmIK(robot_only_model(_lifter()), SPEC.grasp_site, SPEC.arm_joints, SPEC.base_body,
                posture=SPEC.ik_posture, posture_cost=1e-8, max_iterations=200, tol_m=1e-6, tol_rad=1e-5,
                warm_start=False)
     target = np.eye(4)

@@ -14,7 +14,8 @@ DEFAULT_TIME_LIMIT_S = 180.0  # sitrobot.tasks.cleanup_rescue.trial_config's def
 
 
 def add_scene_arguments(parser: argparse.ArgumentParser, *, per: str = "trial") -> None:
-    """--victims, --hazards (a count or an inclusive range LO..HI), --perception and --time-limit-s.
+    """--victims, --hazards (a count or an inclusive range LO..HI), --perception, --robot and
+    --time-limit-s.
 
     per: what one time limit and one spawn cover ("trial" or "round"), for the help text.
     """
@@ -24,6 +25,11 @@ def add_scene_arguments(parser: argparse.ArgumentParser, *, per: str = "trial") 
         )
     parser.add_argument("--perception", default="state", help="state | camera (default state)")
     parser.add_argument(
+        "--robot", "--robots", dest="robot", action="append", metavar="NAME|ROLE=NAME",
+        help="the robots (sitrobot.world.robots, e.g. long_arm): NAME for both, or ROLE=NAME "
+             "(robot=..., operator=...), repeatable (default wheeled_manipulator)",
+    )
+    parser.add_argument(
         "--time-limit-s", "--time-limit", dest="time_limit_s", type=float, default=None, metavar="S",
         help=f"simulated seconds per {per} (default {DEFAULT_TIME_LIMIT_S:g})",
     )
@@ -32,7 +38,7 @@ def add_scene_arguments(parser: argparse.ArgumentParser, *, per: str = "trial") 
 def scene_config(args: argparse.Namespace) -> dict[str, Any]:
     """The checked keywords of the scene options: victims, hazards, perception and, where given,
     time_limit_s (left out otherwise, so that the configuration's default applies)."""
-    from sitrobot.tasks.cleanup_rescue.trial_config import check_time_limit, parse_count_range
+    from sitrobot.tasks.cleanup_rescue.trial_config import check_time_limit, parse_count_range, parse_robots
 
     config: dict[str, Any] = {
         "victims": parse_count_range(args.victims, "--victims"),
@@ -41,6 +47,9 @@ def scene_config(args: argparse.Namespace) -> dict[str, Any]:
     }
     if args.time_limit_s is not None:
         config["time_limit_s"] = check_time_limit(args.time_limit_s, "--time-limit-s")
+    robots = parse_robots(getattr(args, "robot", None))
+    if robots is not None:
+        config["robots"] = robots
     return config
 
 

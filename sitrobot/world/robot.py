@@ -9,9 +9,10 @@ the keyframe's values.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from dm_control import composer, mjcf
@@ -40,6 +41,14 @@ class RobotSpec:
         the IK takes), the body whose subtree holds the gripper's geoms.
     stow_pose [rad]: the arm folded over the base (the model's `home` keyframe), while driving empty.
     ik_posture [rad]: the arm pose the IK is pulled toward (keeps solutions on one branch).
+    name: the robot's name in the robot registry (`sitrobot.world.robots`), in trials and results.
+    reach_m [m]: a lone robot parks with the handle it grasps this far ahead of its base origin.
+    joint_reach_m [m]: the same for each robot of a pair beside a heavy prop (its body then clears the
+        chassis front); two robots carry together only with the same value.
+    grasp_window_m [m]: where a handle may lie ahead of the base origin for a person's grasp (teleop).
+    edit: a change made to the base MJCF once loaded (a variant: `sitrobot.world.robots.variant`), or
+        None; the IK and everything else read the model as edited, never the file.
+    card: where the robot's model card is (a README and its section).
     """
 
     model_folder: str
@@ -57,12 +66,20 @@ class RobotSpec:
     gripper_body: str
     stow_pose: tuple[float, ...]
     ik_posture: tuple[float, ...]
+    name: str = "wheeled_manipulator"
+    reach_m: float = 0.52
+    joint_reach_m: float = 0.60
+    grasp_window_m: tuple[float, float] = (0.30, 0.72)
+    edit: Callable[[Any], None] | None = None
+    card: str = "models/wheeled_manipulator/README.md"
 
     def __post_init__(self) -> None:
         if min(self.wheel_radius_m, self.track_m, self.max_wheel_speed_rad_s, self.radius_m,
-               *self.footprint_half_m) <= 0:
-            raise SitrobotError("robot spec needs positive wheel radius, track, wheel speed, radius and "
-                                f"footprint: {self}")
+               *self.footprint_half_m, self.reach_m, self.joint_reach_m, *self.grasp_window_m) <= 0:
+            raise SitrobotError("robot spec needs positive wheel radius, track, wheel speed, radius, "
+                                f"footprint, reaches and grasp window: {self}")
+        if not self.name or "/" in self.name:
+            raise SitrobotError(f"robot spec needs a name without '/': {self.name!r}")
         for what in ("stow_pose", "ik_posture"):
             if len(getattr(self, what)) != len(self.arm_joints):
                 raise SitrobotError(f"robot spec {what} needs one value per arm joint {self.arm_joints}")
@@ -155,16 +172,22 @@ class WheeledManipulator(composer.Entity):
     """A differential-drive base (two velocity-servoed wheels, two ball casters) with a 5-DoF arm and a
     parallel-jaw gripper. Controls (physics.bind(robot.actuators).ctrl): left, right wheel [rad/s],
     arm_yaw, shoulder, elbow, wrist_pitch, wrist_roll [rad], gripper [m, mean finger opening].
-    `spec` (`WHEELED_MANIPULATOR`) gives the numbers the skills and adapters use."""
+    `spec` (`WHEELED_MANIPULATOR`, or a variant's) gives the numbers the skills and adapters use; the
+    MJCF is the spec's file with the spec's `edit` applied."""
 
     spec: RobotSpec = WHEELED_MANIPULATOR
 
-    def _build(self, name: str = "robot", rgba: Sequence[float] | None = None) -> None:
+    def _build(self, name: str = "robot", rgba: Sequence[float] | None = None,
+               spec: RobotSpec | None = None) -> None:
         """name: the attachment prefix (a scene names its robots by the task's roles); rgba: paint
-        colour, default the first of `ROBOT_PAINTS`."""
+        colour, default the first of `ROBOT_PAINTS`; spec: the robot (default `WHEELED_MANIPULATOR`)."""
         if "/" in name or not name:
             raise SitrobotError(f"robot name must be non-empty without '/': {name!r}")
+        if spec is not None:
+            self.spec = spec
         self._mjcf_root = mjcf.from_path(str(self.spec.model_path))
+        if self.spec.edit is not None:
+            self.spec.edit(self._mjcf_root)
         self._mjcf_root.model = name
         key = self._mjcf_root.find("key", "home")
         # The keyframe covers the free joint (7 values) then the hinge/slide joints in tree order.

@@ -19,7 +19,8 @@ from dm_control import mjcf
 from sitrobot.errors import SitrobotError
 from sitrobot.world.arena import SPAWN_ZONE, ZONES, CleanupArena
 from sitrobot.world.props import PROP_KINDS, Prop
-from sitrobot.world.robot import ROBOT_PAINTS, WheeledManipulator
+from sitrobot.world.robot import ROBOT_PAINTS, WHEELED_MANIPULATOR, RobotSpec, WheeledManipulator
+from sitrobot.world.robots import robot_spec
 from sitrobot.world.spawner import DEFAULT_CLEARANCE_M, Placement, spawn
 
 Pose = tuple[float, float, float]  # (x [m], y [m], yaw [rad]) of a robot's base on the floor
@@ -97,6 +98,7 @@ def build_scene(
     sleep: bool = True,
     start_poses: Sequence[Pose] = STAGING_SLOTS,
     spawn_zone: str = SPAWN_ZONE,
+    models: Sequence[RobotSpec | str] | None = None,
 ) -> Scene:
     """The arena with the given robots and objects attached.
 
@@ -106,12 +108,18 @@ def build_scene(
     sleep: enable MuJoCo 4 sleeping of bodies at rest (models/arena/README.md: faster resting scenes).
     start_poses: the robots' home poses, in the order of `robots` (x [m], y [m], yaw [rad]).
     spawn_zone: the zone (`sitrobot.world.arena.ZONES`) where `Scene.reset` spawns the props.
+    models: each robot's model, in the order of `robots`: a `RobotSpec` or a registered robot's name
+        (`sitrobot.world.robots`); default the wheeled manipulator for every robot.
     """
     kinds = _object_kinds(objects)
     if len(set(robots)) != len(robots):
         raise SitrobotError(f"robot names must be distinct: {list(robots)}")
     if len(robots) > len(start_poses):
         raise SitrobotError(f"{len(robots)} robots but {len(start_poses)} start poses; give one per robot")
+    specs = [WHEELED_MANIPULATOR] * len(robots) if models is None else [
+        robot_spec(m) if isinstance(m, str) else m for m in models]
+    if len(specs) != len(robots):
+        raise SitrobotError(f"{len(robots)} robots but {len(specs)} robot models; give one per robot")
     if spawn_zone not in ZONES:
         raise SitrobotError(f"unknown spawn zone {spawn_zone!r}; zones: {', '.join(ZONES)}")
     arena = CleanupArena()
@@ -119,7 +127,7 @@ def build_scene(
         arena.mjcf_model.option.flag.sleep = "enable"
     scene = Scene(arena=arena, robots={}, spawn_zone=spawn_zone)
     for k, name in enumerate(robots):
-        robot = WheeledManipulator(name=name, rgba=ROBOT_PAINTS[k % len(ROBOT_PAINTS)])
+        robot = WheeledManipulator(name=name, rgba=ROBOT_PAINTS[k % len(ROBOT_PAINTS)], spec=specs[k])
         arena.add_free_entity(robot)
         scene.robots[name] = robot
         x, y, yaw = start_poses[k]

@@ -57,8 +57,10 @@ def test_position_actuators_take_the_arm_there_within_1_cm(parked):
 
 def test_a_warm_start_tracks_a_moving_target_in_one_iteration_and_a_still_one_in_none():
     from sitrobot.adapters.robot_io import make_arm_ik
+    from sitrobot.world.robot import WheeledManipulator
 
-    warm, cold = make_arm_ik(), make_arm_ik()
+    robot = WheeledManipulator()
+    warm, cold = make_arm_ik(robot), make_arm_ik(robot)
     cold.warm_start = False
     stowed = np.array([0.0, -0.6, 2.4, 1.2, 0.0])
     base = np.eye(4)

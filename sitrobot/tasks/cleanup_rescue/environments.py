@@ -63,7 +63,7 @@ def trial_environment(
     from sitrobot.tasks.cleanup_rescue.task import CleanupRescue, _weight
     from sitrobot.tasks.environment import Environment
 
-    key = (_weight(config), float(config.trial_time_limit_s))
+    key = (_weight(config), float(config.trial_time_limit_s), tuple(config.robots))  # all that is compiled
     kept = _kept()
     found = kept.get(key) if reuse else None
     if found is not None and found[0].closed:  # closed by whoever used it last: build anew

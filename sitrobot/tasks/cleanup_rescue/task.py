@@ -145,8 +145,9 @@ class CleanupRescue(composer.Task):
         self.weight = _weight(config)
         per_category = {"victim": int(victims if slots is None else slots),
                         "hazard": int(hazards if slots is None else slots)}
+        self.robot_models = tuple(config.robots)  # each role's robot (sitrobot.world.robots)
         self.scene: Scene = build_scene({f"{c}_{self.weight}": n for c, n in per_category.items()},
-                                        robots=self.roles, spawn_zone=SEARCH_ZONE)
+                                        robots=self.roles, spawn_zone=SEARCH_ZONE, models=self.robot_models)
         self.chooser: Chooser | None = None  # made afresh for each episode unless given
         self._step_reward = 0.0
         self.episode = EpisodeState()
@@ -190,6 +191,9 @@ class CleanupRescue(composer.Task):
         if _weight(config) != self.weight:
             raise SitrobotError(f"this task's scene holds {self.weight} props; a {config.condition} trial "
                                 f"needs {_weight(config)} ones")
+        if tuple(config.robots) != self.robot_models:
+            raise SitrobotError(f"this task's scene holds the robots {self.robot_models}; the trial asks "
+                                f"for {tuple(config.robots)}")
         counts = {"victim": int(victims), "hazard": int(hazards)}
         if config.situation == "learned" and learned is None:
             raise SitrobotError("a learned situation needs its LearnedSituation (trial.make_environment)")

@@ -147,6 +147,8 @@ def trial_result(config: TrialConfig, seed: np.random.SeedSequence, task, physic
         "sim_time_s": float(physics.data.time),
     }
     result.update(learning_parts(config, task, physics))
+    if "robots" in config.to_dict():  # robots other than the paper's (whose results stay as they were)
+        result["robots"] = list(config.robots)
     if lists_rounds(config):
         result.update(rounds=records, totals=totals(records), ended=episode.ended or "stopped")
     return result

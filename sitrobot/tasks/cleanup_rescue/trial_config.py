@@ -8,7 +8,7 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 from sitrobot.errors import UsageError
-from sitrobot.tasks.cleanup_rescue.domain import CONDITIONS
+from sitrobot.tasks.cleanup_rescue.domain import CONDITIONS, ROLES
 
 PERCEPTIONS = ("state", "camera")
 SITUATIONS = ("figure1", "learned")  # the robot's outcome matrix: given (Figure 1) or learned (a posterior)
@@ -17,8 +17,10 @@ MAX_PER_KIND = 6  # the paper's range of victims and of hazards: 1..6 each
 MAX_SAMPLES = 100_000  # posterior samples of a learned decision: more only costs memory
 # fields written into to_dict() only when they differ from these defaults, so that the manifest of a run
 # made before they existed still matches (and the run resumes)
+DEFAULT_ROBOT = "wheeled_manipulator"  # sitrobot.world.robots' name of the paper's robot (models/)
+DEFAULT_ROBOTS = (DEFAULT_ROBOT,) * len(ROLES)
 _OPTIONAL = {"situation": "figure1", "posterior": None, "decision_rule": "expected_outcome", "samples": 1000,
-             "rounds": 1, "partner_prior": None}
+             "rounds": 1, "partner_prior": None, "robots": DEFAULT_ROBOTS}
 
 
 def count_range(value: int | tuple[int, int] | list[int], what: str) -> tuple[int, int]:
@@ -107,6 +109,9 @@ class TrialConfig:
     partner_prior: strategy partner_model's belief about the operator's type to start from, as
         ((type, probability), ...) over the nine types (a mapping is accepted and normalised; None:
         uniform), e.g. the posterior an earlier trial with the same operator ended with.
+    robots: each role's robot (`sitrobot.world.robots`), in role order (robot, operator): a pair of
+        names, one name for both, or {role: name} (the others the wheeled manipulator). In the dependent
+        condition both must park alike beside a heavy prop (the same `joint_reach_m`).
     """
 
     condition: str = "independent"
@@ -123,6 +128,7 @@ class TrialConfig:
     samples: int = 1000
     rounds: int = 1
     partner_prior: tuple[tuple[str, float], ...] | None = None
+    robots: tuple[str, ...] = DEFAULT_ROBOTS
 
     def __post_init__(self) -> None:
         from sitrobot.interaction.operators import check_operator
@@ -151,6 +157,7 @@ class TrialConfig:
             raise UsageError(f"samples must be a whole number within 1..{MAX_SAMPLES}, got {samples!r}")
         if self.partner_prior is not None:
             object.__setattr__(self, "partner_prior", _check_partner_prior(self.partner_prior, self.strategy))
+        object.__setattr__(self, "robots", _check_robots(self.robots, self.condition))
 
     @property
     def trial_time_limit_s(self) -> float:
@@ -165,6 +172,7 @@ class TrialConfig:
         data = asdict(self)
         data["victims"], data["hazards"] = list(self.victims), list(self.hazards)
         data["partner_prior"] = self.prior_dict()
+        data["robots"] = list(self.robots) if self.robots != DEFAULT_ROBOTS else DEFAULT_ROBOTS
         for key, default in _OPTIONAL.items():
             if data[key] == default:
                 del data[key]
@@ -186,6 +194,50 @@ def _check_partner_prior(prior: Any, strategy: str) -> tuple[tuple[str, float], 
         return tuple(check_prior(prior).items())
     except ValueError as error:
         raise UsageError(f"partner_prior: {error}") from None
+
+
+def parse_robots(texts: list[str] | None) -> tuple[str, ...] | None:
+    """`--robot` values as typed: NAME (every role) or ROLE=NAME, later ones win; None when none given."""
+    if not texts:
+        return None
+    chosen = dict.fromkeys(ROLES, DEFAULT_ROBOT)
+    for text in texts:
+        role, _, name = text.rpartition("=")
+        if role and role not in ROLES:
+            raise UsageError(f"--robot {text!r}: unknown role {role!r}; roles: {', '.join(ROLES)}")
+        for r in (role,) if role else ROLES:
+            chosen[r] = name
+    return tuple(chosen[r] for r in ROLES)
+
+
+def _check_robots(robots: Any, condition: str) -> tuple[str, ...]:
+    """The robots in role order from a pair, one name or {role: name}; UsageError naming a bad one."""
+    if isinstance(robots, str):
+        robots = (robots,) * len(ROLES)
+    elif isinstance(robots, Mapping):
+        unknown = set(robots) - set(ROLES)
+        if unknown:
+            raise UsageError(f"robots: unknown role(s) {sorted(unknown)}; roles: {', '.join(ROLES)}")
+        robots = tuple(robots.get(r, DEFAULT_ROBOT) for r in ROLES)
+    if not isinstance(robots, (list, tuple)) or len(robots) != len(ROLES) or not all(
+            isinstance(r, str) for r in robots):
+        raise UsageError(f"robots must name one robot per role {ROLES}, got {robots!r}")
+    robots = tuple(robots)
+    if robots == DEFAULT_ROBOTS:
+        return robots  # the paper's robots: nothing to look up (and no MuJoCo import)
+    from sitrobot.errors import SitrobotError
+    from sitrobot.world.robots import robot_spec
+
+    try:
+        specs = [robot_spec(name) for name in robots]
+    except SitrobotError as error:
+        raise UsageError(f"robots: {error}") from None
+    if condition == "dependent" and len({s.joint_reach_m for s in specs}) > 1:
+        told = ", ".join(f"{role} {spec.name} {spec.joint_reach_m:.2f} m"
+                         for role, spec in zip(ROLES, specs, strict=True))
+        raise UsageError(f"robots: a dependent trial's joint carry needs two robots that park alike beside a "
+                         f"heavy prop, but their joint reach differs ({told})")
+    return robots
 
 
 def _one_of(what: str, value: str, known: tuple[str, ...]) -> None:
