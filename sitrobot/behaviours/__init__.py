@@ -1,10 +1,13 @@
 """The robots' behaviours of section 4.1: locate, pick up, transport, drop off, return (and joint carry).
 
-Modules: `protocol` (`Behaviour`, what a task needs of one), `params` (`BehaviourParams`: every speed,
+Modules: `protocol` (`Behaviour`, what a task needs of one), `base` (`BehaviourBase`: the clock,
+states, fail / finish and summary of any behaviour), `params` (`BehaviourParams`: every speed,
 distance, time and limit), `context` (`BehaviourContext`: a scene's robots and props, the planner,
 shared claims), `carry` (`CarryBehaviour`: the skeleton shared by one carrier and two), `pick_carry`
-(one robot) and `joint_carry` (two robots, one heavy prop). They are built from `sitrobot.skills`
-(planning, navigation legs, IK and arm motion, grasps, state machines) over `sitrobot.adapters`.
+(one robot), `joint_carry` (two robots, one heavy prop), `push` (one robot pushes a light prop) and
+`registry` (behaviours by name, entry point group `sitrobot.behaviours`). They are built from
+`sitrobot.skills` (planning, navigation legs, IK and arm motion, grasps, state machines) over
+`sitrobot.adapters`.
 Behaviours never know which strategy chose them: they are given an action ("cleanup" / "rescue") and
 robots.
 
@@ -23,17 +26,25 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from sitrobot.behaviours.base import BehaviourBase
 from sitrobot.behaviours.carry import CarryBehaviour
 from sitrobot.behaviours.context import BehaviourContext
 from sitrobot.behaviours.joint_carry import JointCarry
 from sitrobot.behaviours.params import BehaviourParams
 from sitrobot.behaviours.pick_carry import PickCarry
 from sitrobot.behaviours.protocol import Behaviour
+from sitrobot.behaviours.push import Push
+from sitrobot.behaviours.registry import AUTO, behaviour_factory, known_behaviours, register_behaviour
 from sitrobot.skills.state_machine import DONE, STATES
 
 
-def make_behaviours(context: BehaviourContext, actions: Mapping[str, str]) -> list[Behaviour]:
+def make_behaviours(context: BehaviourContext, actions: Mapping[str, str],
+                    named: Mapping[str, str] | None = None) -> list[Behaviour]:
     """The behaviours for the robots' chosen actions ({robot name: "cleanup" | "rescue"}).
+
+    named: {robot name: behaviour name} (`sitrobot.behaviours.registry`): those robots run that
+    behaviour for their action (in the order of `actions`); the others ("auto", or not named) follow the
+    rule below among themselves.
 
     This is where the joint-carry rule lives: two robots that chose the same action form one
     `JointCarry` when the prop of that category nearest to them is heavy (one robot cannot lift it);
@@ -44,6 +55,19 @@ def make_behaviours(context: BehaviourContext, actions: Mapping[str, str]) -> li
     for robot, action in actions.items():
         context.robot(robot)
         context.action(action)
+    named = {robot: name for robot, name in (named or {}).items() if name != AUTO}
+    if named:
+        factories = {robot: behaviour_factory(name) for robot, name in named.items()}
+        made: list[Behaviour] = []
+        auto: dict[str, str] = {}
+        for robot, action in actions.items():
+            if robot in factories:
+                made.extend(make_behaviours(context, auto))  # those before it claim first
+                auto = {}
+                made.append(factories[robot](context, robot, action))
+            else:
+                auto[robot] = action
+        return made + make_behaviours(context, auto)
     by_action: dict[str, list[str]] = {}
     for robot, action in actions.items():
         by_action.setdefault(action, []).append(robot)
@@ -64,10 +88,14 @@ __all__ = [
     "DONE",
     "STATES",
     "Behaviour",
+    "BehaviourBase",
     "BehaviourContext",
     "BehaviourParams",
     "CarryBehaviour",
     "JointCarry",
     "PickCarry",
+    "Push",
+    "known_behaviours",
     "make_behaviours",
+    "register_behaviour",
 ]

@@ -3,9 +3,10 @@
 "locate the closest attractor, pickup the attractor, transport the attractor to a disposal area where
 it is dropped off and finally return to a staging area": a state machine over `STATES`, every state
 with a timeout and a failure reason. What does not depend on how many robots carry lives here, once:
-the clock, the per-robot `Carrier` state, timeouts, failures (let go, then go home), bounded retries of
-a grasp or lift, driving to the park poses, putting the prop down, letting go, backing away, and the
-summary the task reads. `PickCarry` (one carrier) and `JointCarry` (two) add how they locate, grasp,
+the per-robot `Carrier` state, the carry's states and their timeouts, failures (let go, then go home),
+bounded retries of a grasp or lift, driving to the park poses, putting the prop down, letting go, backing
+away, and what the summary adds (the clock, the state machine and the summary itself are
+`BehaviourBase`'s). `PickCarry` (one carrier) and `JointCarry` (two) add how they locate, grasp,
 lift, transport and return.
 """
 
@@ -17,8 +18,8 @@ from typing import Any
 
 import numpy as np
 
-from sitrobot.adapters.prop_io import PropIO
 from sitrobot.adapters.robot_io import RobotIO
+from sitrobot.behaviours.base import BehaviourBase
 from sitrobot.behaviours.context import BehaviourContext
 from sitrobot.behaviours.params import BehaviourParams
 from sitrobot.skills.arm import move_joints, track_arm
@@ -26,8 +27,7 @@ from sitrobot.skills.grasp import SlipMonitor, lifted
 from sitrobot.skills.lattice import LatticeFollower
 from sitrobot.skills.legs import NavLeg, ParkManeuver
 from sitrobot.skills.navigation import NavParams, UnicycleController
-from sitrobot.skills.state_machine import STATES, StateMachine, StateSpec
-from sitrobot.world.timing import CONTROL_TIMESTEP_S
+from sitrobot.skills.state_machine import STATES, StateSpec
 
 # The states in which the carriers may have a hand on the prop: a failure there lets go first.
 HANDLING_STATES = ("pre_grasp", "grasp", "lift", "transport", "place")
@@ -68,7 +68,7 @@ class Carrier:
         self.line: tuple[float, float, float] = (0.0, 0.0, 0.0)  # (x, y, yaw) a straight back-off follows
 
 
-class CarryBehaviour:
+class CarryBehaviour(BehaviourBase):
     """The shared skeleton of a carry by the robots `robots` (see the module docstring).
 
     A subclass implements the states `_locate`, `_pre_grasp`, `_grasp`, `_lift`, `_transport` and
@@ -82,124 +82,45 @@ class CarryBehaviour:
         target: a prop name to handle instead of the nearest one of the action's category.
     """
 
-    _summary_extra: dict[str, Any] = {}  # keys a subclass adds to its summary (e.g. joint_carry)
-
     def __init__(self, context: BehaviourContext, robots: Sequence[str], action: str,
                  target: str | None, turn_rate_rad_s: float, place_speed_m_s: float):
-        self.context = context
-        self.params = context.params
         self.carriers = [Carrier(context.robot(name)) for name in robots]
         for name in robots:  # this behaviour's robots carry together (a lone carrier has no partner)
             context.partners[name] = frozenset(robots) - {name}
-        self.action = action
-        self.category, self.zone = context.action(action)
+        super().__init__(context, robots, action, state_specs(context.params), "locate")
         self._requested = target
-        self.machine = StateMachine(state_specs(self.params), "locate", name=f"{'+'.join(robots)}:{action}")
-        self.prop: PropIO | None = None
         self.attempts = 0
         self.reparks = 0  # times it parked somewhere else because the arm or the pair could not get there
         self._no_repark = False  # every other place to park was tried
-        self.started_s: float | None = None
-        self.finished_s: float | None = None
         self.holding = False
-        self.dt = CONTROL_TIMESTEP_S  # [s] the last control period, from the physics clock
-        self._last_s: float | None = None
-        self._phase = ""
-        self._phase_s = 0.0
         self._z = 0.0  # [m] the vertical offset of the move in progress (descend, lift, lower, raise)
         self._regrasp = False  # a prop set down to be grasped again (a lone carrier's drag recovery)
         self.place_speed_m_s = place_speed_m_s
         self.turner = UnicycleController(NavParams(max_turn_rad_s=turn_rate_rad_s))
-
-    # --- what the task reads (the `Behaviour` protocol) ------------------------------------------
-    @property
-    def robots(self) -> tuple[str, ...]:
-        return tuple(c.name for c in self.carriers)
-
-    @property
-    def state(self) -> str:
-        return self.machine.state
-
-    @property
-    def done(self) -> bool:
-        return self.machine.done
-
-    @property
-    def success(self) -> bool | None:
-        return self.machine.success
-
-    @property
-    def failure_reason(self) -> str:
-        return self.machine.failure_reason
-
-    @property
-    def object_name(self) -> str | None:
-        return self.prop.name if self.prop is not None else None
 
     @property
     def max_slip_m(self) -> float:
         """[m] the largest slip of a handle in its grasp so far (over the carriers)."""
         return max(c.slip.max_slip_m for c in self.carriers)
 
-    def summary(self) -> dict[str, Any]:
-        """JSON-ready result: action, robot(s), object, success, failure reason, slip, time, the log."""
-        elapsed = None  # [s] simulated, from the first step to done (None while running)
-        if self.started_s is not None and self.finished_s is not None:
-            elapsed = self.finished_s - self.started_s
-        return {
-            "behaviour": self.action,
-            "robots": list(self.robots),
-            **self._summary_extra,
-            "object": self.object_name,
-            "success": self.success,
-            "failure_reason": self.failure_reason,
-            "grasp_attempts": self.attempts,
-            "reparks": self.reparks,
-            "max_slip_m": round(self.max_slip_m, 5),
-            "sim_time_s": None if elapsed is None else round(elapsed, 3),
-            "transitions": self.machine.log(),
-        }
+    def _summary_fields(self) -> dict[str, Any]:
+        return {"grasp_attempts": self.attempts, "reparks": self.reparks,
+                "max_slip_m": round(self.max_slip_m, 5)}
 
-    # --- stepping ------------------------------------------------------------------------------
-    def step(self, physics) -> None:
-        """Advance one control step at simulated time physics.data.time: read, decide, write the
-        carriers' controls."""
-        now, first = self._advance_clock(physics)
-        if first:
-            for c in self.carriers:
-                c.q = c.io.arm_target()
-        if self.done:
-            for c in self.carriers:
-                c.io.stop()
-            return
+    # --- stepping (`BehaviourBase.step` calls these) -------------------------------------------
+    def _on_first_step(self, now: float) -> None:
+        for c in self.carriers:
+            c.q = c.io.arm_target()
+
+    def _hold(self) -> None:
+        for c in self.carriers:
+            c.io.stop()
+
+    def _before_state(self, now: float) -> None:
         if self.holding and self.prop is not None and self.state in ("lift", "transport"):
             # carry slip: from the confirmed grasp until the prop is lowered (placing it shifts it on purpose)
             for c in self.carriers:
                 c.slip.update(c.io.site_matrix(), self.prop.handle_matrix(c.handle))
-        if self.machine.timed_out(now):
-            self._on_timeout(now)
-            return
-        getattr(self, f"_{self.state}")(now)
-
-    def _advance_clock(self, physics) -> tuple[float, bool]:
-        """Read simulated time [s]; update `dt` (the last control period) and, on the first step, the
-        start times. Returns (now, first step?)."""
-        now = float(physics.data.time)
-        if self._last_s is not None and 0 < now - self._last_s < self.params.max_control_period_s:
-            self.dt = now - self._last_s
-        self._last_s = now
-        if self.started_s is not None:
-            return now, False
-        self.started_s = now
-        self.machine.entered_s = now
-        return now, True
-
-    def _go(self, state: str, now: float, reason: str = "", phase: str = "") -> None:
-        self.machine.transition(state, now, reason)
-        self._phase, self._phase_s = phase, now
-
-    def _set_phase(self, phase: str, now: float) -> None:
-        self._phase, self._phase_s = phase, now
 
     @property
     def _max_step(self) -> float:

@@ -54,7 +54,9 @@ class BehaviourContext:
         half_x, half_y = FLOOR_HALF_EXTENTS
         self.planner = GridPlanner((-half_x, half_x, -half_y, half_y), resolution=0.1)
         self.claims: dict[str, str] = {}  # prop name -> robot name(s) that claimed it
-        self.carried: dict[str, PropIO] = {}  # robot name -> the prop it holds aloft now
+        # robot name -> the prop it moves now (held aloft, or pushed): the traffic rules count it as part
+        # of that robot's footprint
+        self.carried: dict[str, PropIO] = {}
         # robot name -> the robots it carries with (set by each behaviour for its robots): partners keep
         # clear of touching, not of the traffic gap (they park side by side)
         self.partners: dict[str, frozenset[str]] = {}

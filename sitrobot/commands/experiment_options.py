@@ -14,8 +14,8 @@ DEFAULT_TIME_LIMIT_S = 180.0  # sitrobot.tasks.cleanup_rescue.trial_config's def
 
 
 def add_scene_arguments(parser: argparse.ArgumentParser, *, per: str = "trial") -> None:
-    """--victims, --hazards (a count or an inclusive range LO..HI), --perception, --robot and
-    --time-limit-s.
+    """--victims, --hazards (a count or an inclusive range LO..HI), --perception, --robot, --behaviour
+    and --time-limit-s.
 
     per: what one time limit and one spawn cover ("trial" or "round"), for the help text.
     """
@@ -28,6 +28,11 @@ def add_scene_arguments(parser: argparse.ArgumentParser, *, per: str = "trial") 
         "--robot", "--robots", dest="robot", action="append", metavar="NAME|ROLE=NAME",
         help="the robots (sitrobot.world.robots, e.g. long_arm): NAME for both, or ROLE=NAME "
              "(robot=..., operator=...), repeatable (default wheeled_manipulator)",
+    )
+    parser.add_argument(
+        "--behaviour", "--behaviours", dest="behaviour", action="append", metavar="NAME|ROLE=NAME",
+        help="how a role carries out its action (sitrobot.behaviours.registry, e.g. push): NAME for both, "
+             "or ROLE=NAME, repeatable (default auto: pick-carry, or a joint carry of a heavy prop)",
     )
     parser.add_argument(
         "--time-limit-s", "--time-limit", dest="time_limit_s", type=float, default=None, metavar="S",
@@ -50,6 +55,9 @@ def scene_config(args: argparse.Namespace) -> dict[str, Any]:
     robots = parse_robots(getattr(args, "robot", None))
     if robots is not None:
         config["robots"] = robots
+    behaviours = parse_robots(getattr(args, "behaviour", None), "--behaviour", "auto")
+    if behaviours is not None:
+        config["behaviours"] = behaviours
     return config
 
 

@@ -205,7 +205,8 @@ def format_summary(summary: dict[str, Any]) -> str:
 
 
 JOB_PARAMS = {"trials", "seed", "victims", "hazards", "perception", "time_limit_s", "scheduler",
-              "scheduler_timeout_s", "situation", "posterior", "decision_rule", "samples", "robots"}
+              "scheduler_timeout_s", "situation", "posterior", "decision_rule", "samples", "robots",
+              "behaviours"}
 
 
 def check_job(params: dict[str, Any]) -> dict[str, Any]:

@@ -170,7 +170,7 @@ class Surroundings(Protocol):
 
     @property
     def carried(self) -> Mapping[str, PropIO]:
-        """robot name -> the prop it holds aloft now."""
+        """robot name -> the prop it moves now (held aloft or pushed): part of its footprint."""
         ...
 
     @property

@@ -318,8 +318,12 @@ class CleanupRescue(composer.Task):
         current.chosen = chosen
         choice = chosen.choice
         actions = {ROBOT: choice.robot_action, OPERATOR: choice.operator_action}
-        make = self._make_behaviours or getattr(self._operator, "make_behaviours", None) or start_behaviours
-        current.behaviours = make(self.scene, physics, actions)
+        make = self._make_behaviours or getattr(self._operator, "make_behaviours", None)
+        if make is None:
+            named = dict(zip(self.roles, self.config.behaviours, strict=True))
+            current.behaviours = start_behaviours(self.scene, physics, actions, named)
+        else:
+            current.behaviours = make(self.scene, physics, actions)
 
     def _end_round(self, physics) -> None:
         """Freeze the current round's record (outcomes from where its objects lie now)."""
@@ -403,9 +407,11 @@ def prop_name(prop: Prop) -> str:
     return str(prop.mjcf_model.model)
 
 
-def start_behaviours(scene: Scene, physics, actions: Mapping[str, str]) -> dict[str, Behaviour]:
+def start_behaviours(scene: Scene, physics, actions: Mapping[str, str],
+                     named: Mapping[str, str] | None = None) -> dict[str, Behaviour]:
     """Each robot's behaviour for its action, sharing one scene context ({robot name: behaviour}, in
-    the order of `actions`; a joint carry is one behaviour under both names).
+    the order of `actions`; a joint carry is one behaviour under both names); `named`: {robot name:
+    behaviour name} for the roles that run a registered behaviour (`TrialConfig.behaviours`).
 
     `sitrobot.behaviours.make_behaviours` decides who carries what: the robot's action comes first, so
     when both go for the same category of light objects it claims the nearest one and the operator's
@@ -414,7 +420,7 @@ def start_behaviours(scene: Scene, physics, actions: Mapping[str, str]) -> dict[
     from sitrobot.behaviours import BehaviourContext, make_behaviours
 
     context = BehaviourContext(scene, physics, errands=ACTION_CATEGORY, goal_zones=GOAL_ZONE)
-    by_robot = {name: behaviour for behaviour in make_behaviours(context, actions)
+    by_robot = {name: behaviour for behaviour in make_behaviours(context, actions, named)
                 for name in behaviour.robots}
     return {name: by_robot[name] for name in actions}
 

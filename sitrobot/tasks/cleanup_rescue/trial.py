@@ -149,6 +149,8 @@ def trial_result(config: TrialConfig, seed: np.random.SeedSequence, task, physic
     result.update(learning_parts(config, task, physics))
     if "robots" in config.to_dict():  # robots other than the paper's (whose results stay as they were)
         result["robots"] = list(config.robots)
+    if "behaviours" in config.to_dict():
+        result["behaviour_names"] = list(config.behaviours)
     if lists_rounds(config):
         result.update(rounds=records, totals=totals(records), ended=episode.ended or "stopped")
     return result

@@ -19,8 +19,11 @@ MAX_SAMPLES = 100_000  # posterior samples of a learned decision: more only cost
 # made before they existed still matches (and the run resumes)
 DEFAULT_ROBOT = "wheeled_manipulator"  # sitrobot.world.robots' name of the paper's robot (models/)
 DEFAULT_ROBOTS = (DEFAULT_ROBOT,) * len(ROLES)
+AUTO_BEHAVIOUR = "auto"  # sitrobot.behaviours.registry.AUTO: the paper's rule (pick-carry or joint carry)
+DEFAULT_BEHAVIOURS = (AUTO_BEHAVIOUR,) * len(ROLES)
 _OPTIONAL = {"situation": "figure1", "posterior": None, "decision_rule": "expected_outcome", "samples": 1000,
-             "rounds": 1, "partner_prior": None, "robots": DEFAULT_ROBOTS}
+             "rounds": 1, "partner_prior": None, "robots": DEFAULT_ROBOTS,
+             "behaviours": DEFAULT_BEHAVIOURS}
 
 
 def count_range(value: int | tuple[int, int] | list[int], what: str) -> tuple[int, int]:
@@ -112,6 +115,9 @@ class TrialConfig:
     robots: each role's robot (`sitrobot.world.robots`), in role order (robot, operator): a pair of
         names, one name for both, or {role: name} (the others the wheeled manipulator). In the dependent
         condition both must park alike beside a heavy prop (the same `joint_reach_m`).
+    behaviours: how each role carries out its action, by behaviour name (`sitrobot.behaviours.registry`,
+        e.g. "push"), in role order; accepted as for `robots`. "auto" (the default): the paper's rule, a
+        pick-carry each or one joint carry of a heavy prop by both.
     """
 
     condition: str = "independent"
@@ -129,6 +135,7 @@ class TrialConfig:
     rounds: int = 1
     partner_prior: tuple[tuple[str, float], ...] | None = None
     robots: tuple[str, ...] = DEFAULT_ROBOTS
+    behaviours: tuple[str, ...] = DEFAULT_BEHAVIOURS
 
     def __post_init__(self) -> None:
         from sitrobot.interaction.operators import check_operator
@@ -158,6 +165,7 @@ class TrialConfig:
         if self.partner_prior is not None:
             object.__setattr__(self, "partner_prior", _check_partner_prior(self.partner_prior, self.strategy))
         object.__setattr__(self, "robots", _check_robots(self.robots, self.condition))
+        object.__setattr__(self, "behaviours", _check_behaviours(self.behaviours))
 
     @property
     def trial_time_limit_s(self) -> float:
@@ -172,7 +180,8 @@ class TrialConfig:
         data = asdict(self)
         data["victims"], data["hazards"] = list(self.victims), list(self.hazards)
         data["partner_prior"] = self.prior_dict()
-        data["robots"] = list(self.robots) if self.robots != DEFAULT_ROBOTS else DEFAULT_ROBOTS
+        for key, paper in (("robots", DEFAULT_ROBOTS), ("behaviours", DEFAULT_BEHAVIOURS)):
+            data[key] = paper if data[key] == paper else list(data[key])  # the paper's is left out
         for key, default in _OPTIONAL.items():
             if data[key] == default:
                 del data[key]
@@ -196,33 +205,57 @@ def _check_partner_prior(prior: Any, strategy: str) -> tuple[tuple[str, float], 
         raise UsageError(f"partner_prior: {error}") from None
 
 
-def parse_robots(texts: list[str] | None) -> tuple[str, ...] | None:
-    """`--robot` values as typed: NAME (every role) or ROLE=NAME, later ones win; None when none given."""
+def parse_robots(texts: list[str] | None, option: str = "--robot",
+                 default: str = DEFAULT_ROBOT) -> tuple[str, ...] | None:
+    """`--robot` (or `--behaviour`) values as typed: NAME (every role) or ROLE=NAME, later ones win;
+    None when none given."""
     if not texts:
         return None
-    chosen = dict.fromkeys(ROLES, DEFAULT_ROBOT)
+    chosen = dict.fromkeys(ROLES, default)
     for text in texts:
         role, _, name = text.rpartition("=")
         if role and role not in ROLES:
-            raise UsageError(f"--robot {text!r}: unknown role {role!r}; roles: {', '.join(ROLES)}")
+            raise UsageError(f"{option} {text!r}: unknown role {role!r}; roles: {', '.join(ROLES)}")
         for r in (role,) if role else ROLES:
             chosen[r] = name
     return tuple(chosen[r] for r in ROLES)
 
 
+def _per_role(value: Any, what: str, default: str) -> tuple[str, ...]:
+    """One name per role, in role order, from a pair, one name or {role: name}; UsageError if not."""
+    if isinstance(value, str):
+        value = (value,) * len(ROLES)
+    elif isinstance(value, Mapping):
+        unknown = set(value) - set(ROLES)
+        if unknown:
+            raise UsageError(f"{what}: unknown role(s) {sorted(unknown)}; roles: {', '.join(ROLES)}")
+        value = tuple(value.get(r, default) for r in ROLES)
+    if not isinstance(value, (list, tuple)) or len(value) != len(ROLES) or not all(
+            isinstance(v, str) for v in value):
+        raise UsageError(f"{what} must name one per role {ROLES}, got {value!r}")
+    return tuple(value)
+
+
+def _check_behaviours(behaviours: Any) -> tuple[str, ...]:
+    """The behaviours in role order; UsageError naming an unknown one."""
+    behaviours = _per_role(behaviours, "behaviours", AUTO_BEHAVIOUR)
+    if behaviours == DEFAULT_BEHAVIOURS:
+        return behaviours
+    from sitrobot.behaviours.registry import behaviour_factory
+    from sitrobot.errors import SitrobotError
+
+    for name in behaviours:
+        if name != AUTO_BEHAVIOUR:
+            try:
+                behaviour_factory(name)
+            except SitrobotError as error:
+                raise UsageError(f"behaviours: {error}") from None
+    return behaviours
+
+
 def _check_robots(robots: Any, condition: str) -> tuple[str, ...]:
     """The robots in role order from a pair, one name or {role: name}; UsageError naming a bad one."""
-    if isinstance(robots, str):
-        robots = (robots,) * len(ROLES)
-    elif isinstance(robots, Mapping):
-        unknown = set(robots) - set(ROLES)
-        if unknown:
-            raise UsageError(f"robots: unknown role(s) {sorted(unknown)}; roles: {', '.join(ROLES)}")
-        robots = tuple(robots.get(r, DEFAULT_ROBOT) for r in ROLES)
-    if not isinstance(robots, (list, tuple)) or len(robots) != len(ROLES) or not all(
-            isinstance(r, str) for r in robots):
-        raise UsageError(f"robots must name one robot per role {ROLES}, got {robots!r}")
-    robots = tuple(robots)
+    robots = _per_role(robots, "robots", DEFAULT_ROBOT)
     if robots == DEFAULT_ROBOTS:
         return robots  # the paper's robots: nothing to look up (and no MuJoCo import)
     from sitrobot.errors import SitrobotError
