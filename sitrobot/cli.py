@@ -33,6 +33,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "run": ("sitrobot.commands.run_spec", "run an experiment spec (tasks/*.toml)"),
     "analyze": ("sitrobot.commands.analyze", "situation analysis of one outcome matrix (Figure 5)"),
     "trial": ("sitrobot.commands.trial", "one physical cleanup-and-rescue interaction"),
+    "task": ("sitrobot.commands.task", "one trial of a registered physical task, by name (--list)"),
     "view": ("sitrobot.commands.view", "MuJoCo's interactive viewer on the scene (needs a display)"),
     "study": ("sitrobot.commands.study", "a participant through a study at the operator's console (web)"),
 }

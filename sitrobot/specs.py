@@ -54,6 +54,7 @@ JOB_KINDS: dict[str, str] = {
     "learn": "sitrobot.experiments.learn:run_job",
     "partners": "sitrobot.experiments.partners:run_job",
     "plugin_soccer": "sitrobot.plugin.soccer_job:run_job",
+    "task": "sitrobot.tasks.jobs:run_job",
 }
 TOP_KEYS = ("description", "include", "job")
 JOB_KEYS = ("kind", "out", "params")

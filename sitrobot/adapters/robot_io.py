@@ -8,7 +8,6 @@ when the RobotIO is built, so its methods take no `physics`: they act on the one
 
 from __future__ import annotations
 
-import functools
 import math
 
 import mujoco
@@ -20,22 +19,27 @@ from sitrobot.skills.navigation import DriveGeometry
 from sitrobot.world.robot import RobotSpec
 
 
-@functools.cache
-def _compiled_alone(xml: str, assets: tuple[tuple[str, bytes], ...], base_body: str) -> mujoco.MjModel:
-    spec = mujoco.MjSpec.from_string(xml, dict(assets))
+def _compiled_alone(xml: str, assets: dict[str, bytes], base_body: str) -> mujoco.MjModel:
+    spec = mujoco.MjSpec.from_string(xml, assets)
     spec.body(base_body).add_freejoint(name="root")  # the entity's base lost its free joint to the arena
     return spec.compile()
 
 
+# RobotSpec -> its robot-only model: an entity's MJCF is its spec's file with the spec's edit applied
+# (its name and paint do not change the kinematics), so one compile serves every entity of a spec;
+# serialising the entity's MJCF costs ~80 ms, the compile ~1 ms
+_ROBOT_ONLY: dict[RobotSpec, mujoco.MjModel] = {}
+
+
 def robot_only_model(robot) -> mujoco.MjModel:
     """A robot entity's MJCF as built (a variant's edits included) compiled alone, with a free base:
-    the model its IK solves on. Cached per entity, and per MJCF text across entities."""
-    model = getattr(robot, "_robot_only_model", None)
+    the model its IK solves on. Compiled from the first entity of each robot spec, then shared."""
+    spec: RobotSpec = robot.spec
+    model = _ROBOT_ONLY.get(spec)
     if model is None:
         root = robot.mjcf_model
-        assets = tuple(sorted((str(k), bytes(v)) for k, v in root.get_assets().items()))
-        model = _compiled_alone(root.to_xml_string(), assets, robot.spec.base_body)
-        robot._robot_only_model = model
+        assets = {str(k): bytes(v) for k, v in root.get_assets().items()}
+        model = _ROBOT_ONLY[spec] = _compiled_alone(root.to_xml_string(), assets, spec.base_body)
     return model
 
 

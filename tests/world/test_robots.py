@@ -46,7 +46,7 @@ def test_a_variant_edits_the_base_model_as_loaded_and_its_ik_model_is_the_edited
         mujoco.mj_forward(model, data)  # arm straight up at qpos0
         upright.append(float(data.site("grasp_site").xpos[2]))
     assert upright[1] - upright[0] == pytest.approx(0.15, abs=1e-9)
-    assert robot_only_model(long) is models[1]  # compiled once per entity
+    assert robot_only_model(WheeledManipulator(name="other", spec=LONG_ARM)) is models[1]  # once per spec
 
 
 def test_the_long_arm_reaches_farther_than_the_base_model():

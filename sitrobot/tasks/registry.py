@@ -1,0 +1,91 @@
+"""The task registry: physical tasks by name, run through the shared trial runner.
+
+A task is a `TaskSpec`: its name, its roles, its parameters with their defaults, and two functions named
+as "module:function" (so a worker process finds them by import): ``check(params) -> dict`` (the
+parameters merged with the defaults, UsageError naming a bad one) and ``trial(params, seed,
+recorder=None) -> dict`` (one trial's JSON result, from a `numpy.random.SeedSequence`; `recorder`, when
+given, is a `sitrobot.render.video.VideoRecorder` captured once per control step). Register one with
+`register_task(spec)`; a package registers its tasks through the entry point group `sitrobot.tasks`
+(each entry point names a `TaskSpec`), loaded the first time a name is not found.
+
+Every task then runs by name: `sitrobot task NAME` (one trial, `--video`), and the spec job kind
+`task` (`sitrobot.tasks.jobs`: trials streamed to results.jsonl, resumed, `--jobs` and Dask, videos of
+the first trials) through `sitrobot.experiments.runner`.
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from importlib import metadata
+from typing import Any
+
+from sitrobot.errors import SitrobotError
+
+ENTRY_POINT_GROUP = "sitrobot.tasks"
+
+
+@dataclass(frozen=True)
+class TaskSpec:
+    """A physical task: name, roles (its robots' names), description, parameters' defaults, and its
+    `check` and `trial` functions as "module:function"."""
+
+    name: str
+    roles: tuple[str, ...]
+    description: str
+    trial: str
+    check: str
+    defaults: Mapping[str, Any] = field(default_factory=dict)
+
+    def function(self, which: str) -> Callable[..., Any]:
+        """The task's `trial` or `check` function, imported."""
+        module, _, function = getattr(self, which).partition(":")
+        return getattr(importlib.import_module(module), function)
+
+
+_TASKS: dict[str, TaskSpec] = {}
+_entry_points_loaded = False
+
+
+def register_task(spec: TaskSpec, replace: bool = False) -> TaskSpec:
+    """Register `spec` under its name; SitrobotError if the name is taken (unless `replace`)."""
+    if not isinstance(spec, TaskSpec):
+        raise SitrobotError(f"a task is registered as a TaskSpec, got {type(spec).__name__}")
+    if spec.name in _TASKS and not replace and _TASKS[spec.name] != spec:
+        raise SitrobotError(f"a task named {spec.name!r} is already registered")
+    _TASKS[spec.name] = spec
+    return spec
+
+
+def task_spec(name: str) -> TaskSpec:
+    """The task registered as `name`; SitrobotError naming the known tasks."""
+    if name not in _TASKS:
+        _load_entry_points()
+    if name not in _TASKS:
+        raise SitrobotError(f"unknown task {name!r}; known: {', '.join(known_tasks())}")
+    return _TASKS[name]
+
+
+def known_tasks() -> tuple[str, ...]:
+    _load_entry_points()
+    return tuple(sorted(_TASKS))
+
+
+def _load_entry_points() -> None:
+    global _entry_points_loaded
+    if _entry_points_loaded:
+        return
+    _entry_points_loaded = True
+    for entry in metadata.entry_points(group=ENTRY_POINT_GROUP):
+        register_task(entry.load(), replace=True)
+
+
+register_task(TaskSpec(
+    name="rescue_one", roles=("robot",),
+    description="one robot, light victims: it brings the nearest one to triage",
+    trial="sitrobot.tasks.rescue_one:run_trial", check="sitrobot.tasks.rescue_one:check",
+    defaults={"victims": 1, "behaviour": "pick_carry", "robot": "wheeled_manipulator", "time_limit_s": 120.0},
+))
+
+__all__ = ["ENTRY_POINT_GROUP", "TaskSpec", "known_tasks", "register_task", "task_spec"]
