@@ -158,6 +158,8 @@ def test_imports_point_down_the_layers():
         here = layer_of(module, table)
         assert here is not None
         for target in sorted(targets):
+            if target == "sitrobot":
+                continue  # the package itself (its version, EGL hook): imported before any of its modules
             there = layer_of(target, table)
             assert there is not None
             if there > here:
