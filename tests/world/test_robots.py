@@ -129,3 +129,4 @@ def test_the_trial_config_chooses_robots_per_role():
     with pytest.raises(UsageError, match="joint reach differs"):
         TrialConfig(condition="dependent", robots={"operator": "wide_config_test"})
     TrialConfig(condition="independent", robots={"operator": "wide_config_test"})  # no joint carry there
+
