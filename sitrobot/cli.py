@@ -61,6 +61,7 @@ BENCHMARKS: dict[str, tuple[str, str]] = {
     "push": ("sitrobot.commands.bench_push", "how often the push behaviour brings a light prop in"),
     "console": ("sitrobot.commands.bench_console", "frames/s of the operator's console stream (640x480)"),
     "figure8": ("sitrobot.commands.bench_figure8", "Figure 8's wall time, CPU/sim s, speed-up per backend"),
+    "planner": ("sitrobot.commands.bench_planner", "lattice planner: compiled search vs Python reference"),
 }
 
 
