@@ -33,6 +33,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "run": ("sitrobot.commands.run_spec", "run an experiment spec (tasks/*.toml)"),
     "analyze": ("sitrobot.commands.analyze", "situation analysis of one outcome matrix (Figure 5)"),
     "trial": ("sitrobot.commands.trial", "one physical cleanup-and-rescue interaction"),
+    "task": ("sitrobot.commands.task", "one trial of a registered physical task, by name (--list)"),
     "view": ("sitrobot.commands.view", "MuJoCo's interactive viewer on the scene (needs a display)"),
     "study": ("sitrobot.commands.study", "a participant through a study at the operator's console (web)"),
 }
@@ -57,6 +58,7 @@ BENCHMARKS: dict[str, tuple[str, str]] = {
     "plugin": ("sitrobot.commands.bench_plugin", "steps/s of dm_control soccer with the situation plug-in"),
     "physics": ("sitrobot.commands.bench_physics", "steps/s, drift, drive accuracy of the physics scene"),
     "grasp": ("sitrobot.commands.bench_grasp", "success, slip and sim time of pickups and joint carries"),
+    "push": ("sitrobot.commands.bench_push", "how often the push behaviour brings a light prop in"),
     "console": ("sitrobot.commands.bench_console", "frames/s of the operator's console stream (640x480)"),
     "figure8": ("sitrobot.commands.bench_figure8", "Figure 8's wall time, CPU/sim s, speed-up per backend"),
     "planner": ("sitrobot.commands.bench_planner", "lattice planner: compiled search vs Python reference"),

@@ -121,7 +121,7 @@ class LatticePlanner:
         cpu = time.process_time()
         try:
             if RECORDERS:  # `lattice_queries.recording`: the queries of a trial, for the benchmark
-                from sitrobot.skills.lattice_queries import query_record
+                from sitrobot.skills.lattice_record import query_record
 
                 record = query_record(self, rects, discs, parts, start, goal, carried, tolerance_m, escape_m,
                                       near_start_rects, goal_headings)

@@ -9,16 +9,16 @@ the keyframe's values.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from dm_control import composer, mjcf
 from dm_control.composer.observation import observable
 
 from sitrobot.errors import SitrobotError
-from sitrobot.tasks.cleanup_rescue.domain import OPERATOR, ROBOT
 from sitrobot.world.assets import model_path
 
 
@@ -41,6 +41,14 @@ class RobotSpec:
         the IK takes), the body whose subtree holds the gripper's geoms.
     stow_pose [rad]: the arm folded over the base (the model's `home` keyframe), while driving empty.
     ik_posture [rad]: the arm pose the IK is pulled toward (keeps solutions on one branch).
+    name: the robot's name in the robot registry (`sitrobot.world.robots`), in trials and results.
+    reach_m [m]: a lone robot parks with the handle it grasps this far ahead of its base origin.
+    joint_reach_m [m]: the same for each robot of a pair beside a heavy prop (its body then clears the
+        chassis front); two robots carry together only with the same value.
+    grasp_window_m [m]: where a handle may lie ahead of the base origin for a person's grasp (teleop).
+    edit: a change made to the base MJCF once loaded (a variant: `sitrobot.world.robots.variant`), or
+        None; the IK and everything else read the model as edited, never the file.
+    card: where the robot's model card is (a README and its section).
     """
 
     model_folder: str
@@ -58,12 +66,20 @@ class RobotSpec:
     gripper_body: str
     stow_pose: tuple[float, ...]
     ik_posture: tuple[float, ...]
+    name: str = "wheeled_manipulator"
+    reach_m: float = 0.52
+    joint_reach_m: float = 0.60
+    grasp_window_m: tuple[float, float] = (0.30, 0.72)
+    edit: Callable[[Any], None] | None = None
+    card: str = "models/wheeled_manipulator/README.md"
 
     def __post_init__(self) -> None:
         if min(self.wheel_radius_m, self.track_m, self.max_wheel_speed_rad_s, self.radius_m,
-               *self.footprint_half_m) <= 0:
-            raise SitrobotError("robot spec needs positive wheel radius, track, wheel speed, radius and "
-                                f"footprint: {self}")
+               *self.footprint_half_m, self.reach_m, self.joint_reach_m, *self.grasp_window_m) <= 0:
+            raise SitrobotError("robot spec needs positive wheel radius, track, wheel speed, radius, "
+                                f"footprint, reaches and grasp window: {self}")
+        if not self.name or "/" in self.name:
+            raise SitrobotError(f"robot spec needs a name without '/': {self.name!r}")
         for what in ("stow_pose", "ik_posture"):
             if len(getattr(self, what)) != len(self.arm_joints):
                 raise SitrobotError(f"robot spec {what} needs one value per arm joint {self.arm_joints}")
@@ -98,11 +114,12 @@ FINGER_JOINTS = ("left_finger", "right_finger")
 WHEEL_ACTUATORS = ("left_wheel", "right_wheel")
 GRIPPER_ACTUATOR = "gripper"
 
-# Robot colours (rgba) by role: the chassis and arm links are painted with it.
-ROBOT_COLOURS: dict[str, tuple[float, float, float, float]] = {
-    ROBOT: (0.15, 0.35, 0.85, 1.0),
-    OPERATOR: (0.85, 0.3, 0.65, 1.0),
-}
+# Robot colours (rgba) in the order a scene attaches its robots (blue, magenta): the chassis and arm
+# links are painted with it.
+ROBOT_PAINTS: tuple[tuple[float, float, float, float], ...] = (
+    (0.15, 0.35, 0.85, 1.0),
+    (0.85, 0.3, 0.65, 1.0),
+)
 
 
 class WheeledManipulatorObservables(composer.Observables):
@@ -155,16 +172,22 @@ class WheeledManipulator(composer.Entity):
     """A differential-drive base (two velocity-servoed wheels, two ball casters) with a 5-DoF arm and a
     parallel-jaw gripper. Controls (physics.bind(robot.actuators).ctrl): left, right wheel [rad/s],
     arm_yaw, shoulder, elbow, wrist_pitch, wrist_roll [rad], gripper [m, mean finger opening].
-    `spec` (`WHEELED_MANIPULATOR`) gives the numbers the skills and adapters use."""
+    `spec` (`WHEELED_MANIPULATOR`, or a variant's) gives the numbers the skills and adapters use; the
+    MJCF is the spec's file with the spec's `edit` applied."""
 
     spec: RobotSpec = WHEELED_MANIPULATOR
 
-    def _build(self, name: str = ROBOT, rgba: Sequence[float] | None = None) -> None:
-        """name: the attachment prefix, a role of the domain (`ROBOT`, `OPERATOR`) for the scene's
-        colours; rgba: paint colour, default by role."""
+    def _build(self, name: str = "robot", rgba: Sequence[float] | None = None,
+               spec: RobotSpec | None = None) -> None:
+        """name: the attachment prefix (a scene names its robots by the task's roles); rgba: paint
+        colour, default the first of `ROBOT_PAINTS`; spec: the robot (default `WHEELED_MANIPULATOR`)."""
         if "/" in name or not name:
             raise SitrobotError(f"robot name must be non-empty without '/': {name!r}")
+        if spec is not None:
+            self.spec = spec
         self._mjcf_root = mjcf.from_path(str(self.spec.model_path))
+        if self.spec.edit is not None:
+            self.spec.edit(self._mjcf_root)
         self._mjcf_root.model = name
         key = self._mjcf_root.find("key", "home")
         # The keyframe covers the free joint (7 values) then the hinge/slide joints in tree order.
@@ -172,7 +195,7 @@ class WheeledManipulator(composer.Entity):
         self._home_ctrl = np.asarray(key.ctrl, dtype=float)
         key.remove()
         self._mjcf_root.find("body", self.spec.base_body).freejoint.remove()
-        colour = rgba if rgba is not None else ROBOT_COLOURS.get(name, (0.5, 0.5, 0.5, 1.0))
+        colour = rgba if rgba is not None else ROBOT_PAINTS[0]
         if len(colour) != 4:
             raise SitrobotError(f"robot colour must be rgba (4 numbers): {colour!r}")
         self._mjcf_root.find("material", "paint").rgba = colour

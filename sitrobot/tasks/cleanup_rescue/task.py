@@ -43,6 +43,7 @@ from sitrobot.interaction.rounds import ENDED_EMPTY, ENDED_ROUNDS, ENDED_TIME, R
 from sitrobot.interaction.view import RoundView, round_view
 from sitrobot.tasks.cleanup_rescue.choice import Choice
 from sitrobot.tasks.cleanup_rescue.domain import (
+    ACTION_CATEGORY,
     CATEGORIES,
     CONTROL_TIMESTEP_S,
     GOAL_ZONE,
@@ -50,6 +51,7 @@ from sitrobot.tasks.cleanup_rescue.domain import (
     PHYSICS_TIMESTEP_S,
     ROBOT,
     ROLES,
+    SEARCH_ZONE,
 )
 from sitrobot.tasks.cleanup_rescue.perception import perceive
 from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig
@@ -123,6 +125,8 @@ class CleanupRescue(composer.Task):
         condition, on the same compiled model.
     """
 
+    roles: tuple[str, ...] = ROLES  # the robots' names in the scene and in the result, autonomous first
+
     def __init__(
         self,
         config: TrialConfig,
@@ -141,7 +145,9 @@ class CleanupRescue(composer.Task):
         self.weight = _weight(config)
         per_category = {"victim": int(victims if slots is None else slots),
                         "hazard": int(hazards if slots is None else slots)}
-        self.scene: Scene = build_scene({f"{c}_{self.weight}": n for c, n in per_category.items()})
+        self.robot_models = tuple(config.robots)  # each role's robot (sitrobot.world.robots)
+        self.scene: Scene = build_scene({f"{c}_{self.weight}": n for c, n in per_category.items()},
+                                        robots=self.roles, spawn_zone=SEARCH_ZONE, models=self.robot_models)
         self.chooser: Chooser | None = None  # made afresh for each episode unless given
         self._step_reward = 0.0
         self.episode = EpisodeState()
@@ -185,6 +191,9 @@ class CleanupRescue(composer.Task):
         if _weight(config) != self.weight:
             raise SitrobotError(f"this task's scene holds {self.weight} props; a {config.condition} trial "
                                 f"needs {_weight(config)} ones")
+        if tuple(config.robots) != self.robot_models:
+            raise SitrobotError(f"this task's scene holds the robots {self.robot_models}; the trial asks "
+                                f"for {tuple(config.robots)}")
         counts = {"victim": int(victims), "hazard": int(hazards)}
         if config.situation == "learned" and learned is None:
             raise SitrobotError("a learned situation needs its LearnedSituation (trial.make_environment)")
@@ -309,8 +318,12 @@ class CleanupRescue(composer.Task):
         current.chosen = chosen
         choice = chosen.choice
         actions = {ROBOT: choice.robot_action, OPERATOR: choice.operator_action}
-        make = self._make_behaviours or getattr(self._operator, "make_behaviours", None) or start_behaviours
-        current.behaviours = make(self.scene, physics, actions)
+        make = self._make_behaviours or getattr(self._operator, "make_behaviours", None)
+        if make is None:
+            named = dict(zip(self.roles, self.config.behaviours, strict=True))
+            current.behaviours = start_behaviours(self.scene, physics, actions, named)
+        else:
+            current.behaviours = make(self.scene, physics, actions)
 
     def _end_round(self, physics) -> None:
         """Freeze the current round's record (outcomes from where its objects lie now)."""
@@ -394,9 +407,11 @@ def prop_name(prop: Prop) -> str:
     return str(prop.mjcf_model.model)
 
 
-def start_behaviours(scene: Scene, physics, actions: Mapping[str, str]) -> dict[str, Behaviour]:
+def start_behaviours(scene: Scene, physics, actions: Mapping[str, str],
+                     named: Mapping[str, str] | None = None) -> dict[str, Behaviour]:
     """Each robot's behaviour for its action, sharing one scene context ({robot name: behaviour}, in
-    the order of `actions`; a joint carry is one behaviour under both names).
+    the order of `actions`; a joint carry is one behaviour under both names); `named`: {robot name:
+    behaviour name} for the roles that run a registered behaviour (`TrialConfig.behaviours`).
 
     `sitrobot.behaviours.make_behaviours` decides who carries what: the robot's action comes first, so
     when both go for the same category of light objects it claims the nearest one and the operator's
@@ -404,8 +419,8 @@ def start_behaviours(scene: Scene, physics, actions: Mapping[str, str]) -> dict[
     """
     from sitrobot.behaviours import BehaviourContext, make_behaviours
 
-    context = BehaviourContext(scene, physics)
-    by_robot = {name: behaviour for behaviour in make_behaviours(context, actions)
+    context = BehaviourContext(scene, physics, errands=ACTION_CATEGORY, goal_zones=GOAL_ZONE)
+    by_robot = {name: behaviour for behaviour in make_behaviours(context, actions, named)
                 for name in behaviour.robots}
     return {name: by_robot[name] for name in actions}
 
