@@ -209,7 +209,7 @@
     <!-- Gripper: commanded mean finger opening [m] (0 closed, 0.045 open: a 9 cm gap). Closed on a 3 cm
          handle the tendon force is min(kp x 0.015, 52) = 52 N: a 26 N squeeze per pad. That squeeze sets
          the robot's lift capacity C: friction carries at most 2 x 1.5 x 26 N = 78 N (8 kg) on a handle in
-         theory, C = 6.2 kg measured (models/victim/README.md): between M/2 and M for the 9 kg heavy
+         theory, C = 5.8 kg measured (models/victim/README.md): between M/2 and M for the 9 kg heavy
          props. A one-handle lift of a light prop (1.0 kg) must also hold its weight moment about the
          closing axis (m g d = 2.2-2.5 N m) by the pads' friction couple (~2 x 1.5 x 26 N x 0.045 m =
          3.5 N m with 10 cm pads). -->

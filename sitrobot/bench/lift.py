@@ -27,13 +27,14 @@ SPEC = WHEELED_MANIPULATOR  # the robot that lifts
 GRIPPER_OPEN, GRIPPER_CLOSED = SPEC.gripper_open_m, SPEC.gripper_closed_m
 
 # [kg] One robot's lift capacity: the largest load per gripper that stays held when two robots lift a
-# re-weighted hazard_heavy drum 0.3 m (`lift_capacity_sweep` in 0.05 kg steps: every load up to 6.1 kg
-# held, every load from 6.3 kg slipped out, 6.15-6.25 kg either way). Near C the outcome is not monotonic
+# re-weighted hazard_heavy drum 0.3 m (`lift_capacity_sweep` in 0.05 kg steps on MuJoCo 4.2.0: every load
+# up to 5.75 kg held, every load from 6.1 kg slipped out, 5.8-6.05 kg either way; on 4.0.1 the band was
+# 6.15-6.25 kg). Near C the outcome is not monotonic
 # in the load and turns on micro-radian differences of the arm pose, so bisections over 3-10 kg land
-# anywhere from 6.0 to 6.3 kg.
+# anywhere in that band.
 # The friction bound 2 x mu x squeeze / g = 2 x 1.5 x 26 N / g = 8.0 kg is not reached: the pads also
 # hold the bar's tilt. Light props (1.0 kg) lie below C, heavy ones (9.0 kg) satisfy M/2 < C < M.
-LIFT_CAPACITY_KG = 6.2
+LIFT_CAPACITY_KG = 5.8
 GRASP_REACH_M = 0.55  # [m] grasp point ahead of the base origin (0.43 m ahead of the arm's axis)
 GRASP_HEIGHT_M = 0.20  # [m] handle height of every prop
 
