@@ -16,8 +16,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="independent | dependent (default independent)")
     parser.add_argument(
         "--strategy", default="situation",
-        help="situation (default), partner_model (learns the operator's type over the rounds), or a "
-             "transformation as a fixed control (max_own ...)",
+        help="situation (default), partner_model (learns the operator's type over the rounds), "
+             "partner_model:told (told the operator's type: the ceiling), or a transformation as a "
+             "fixed control (max_own ...)",
     )
     parser.add_argument("--seed", type=int, default=0, help="the trial's seed (default 0)")
     add_scene_arguments(parser, per="round")

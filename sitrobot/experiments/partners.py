@@ -9,10 +9,16 @@ dependent). Every trial is a repeated interaction of up to ``rounds`` rounds in 
 `sitrobot.experiments.runner` as Figure 8's trials are; `partners_stats` sums and tests them and
 `partners_plot` draws partners.png and partners_identification.png.
 
-With ``carry_belief`` partner_model remembers an operator from one trial to the next: trial k of a cell
-starts from the posterior that trial k - 1 of the same cell ended with. The trials then run in waves of
-one index (trial k of every cell in parallel, after every trial k - 1 is done), so the results are the
-same with any number of jobs, and a resumed run reads the beliefs to carry from results.jsonl.
+Strategy partner_model:carry (and partner_model too, with ``carry_belief``) remembers an operator from
+one trial to the next: trial k of a cell starts from the posterior that trial k - 1 of the same cell
+ended with. The trials then run in waves of one index (trial k of every cell in parallel, after every
+trial k - 1 is done), so the results are the same with any number of jobs, and a resumed run reads the
+beliefs to carry from results.jsonl. partner_model:told is the ceiling: told the operator's true type.
+
+The headline in Figure 8's shape (single interactions, a max_own operator, seed 2008):
+
+    sitrobot experiment partners --conditions dependent --operators max_own --trials 30 --rounds 1
+        --strategies situation partner_model partner_model:carry partner_model:told
 """
 
 from __future__ import annotations
@@ -29,6 +35,7 @@ from sitrobot.experiments.runner import KEY, plan, run_trials
 from sitrobot.experiments.trials import Trial
 from sitrobot.files import saved, write_text
 from sitrobot.interaction.record import trial_rounds
+from sitrobot.interaction.strategies import CARRY, PARTNER_MODELS
 from sitrobot.tasks.cleanup_rescue.trial_config import CONDITIONS, TrialConfig, check_rounds
 
 STRATEGIES = ("max_own", "situation", "partner_model")
@@ -88,13 +95,18 @@ def final_belief(record: dict[str, Any]) -> dict[str, float] | None:
     return beliefs[-1] if beliefs else None
 
 
-def _carrying_belief(trials: list[Trial], out: Path, **run: Any) -> list[dict[str, Any]]:
-    """Run `trials` in waves of one index, each partner_model trial starting from the belief its cell's
-    previous trial ended with (a failed trial passes on the belief it was given)."""
+def carries(config: TrialConfig, carry_belief: bool = False) -> bool:
+    """Whether a cell of `config` carries partner_model's belief from trial to trial."""
+    return config.strategy == CARRY or (carry_belief and config.strategy == "partner_model")
+
+
+def _carrying_belief(trials: list[Trial], out: Path, carry_belief: bool, **run: Any) -> list[dict[str, Any]]:
+    """Run `trials` in waves of one index, each trial of a carrying cell starting from the belief its
+    cell's previous trial ended with (a failed trial passes on the belief it was given)."""
     records: list[dict[str, Any]] = []
     carried: dict[str, dict[str, float] | None] = {}
     for k in sorted({t.index for t in trials}):
-        wave = [t if t.config.strategy != "partner_model" or carried.get(t.condition) is None
+        wave = [t if not carries(t.config, carry_belief) or carried.get(t.condition) is None
                 else replace(t, config=replace(t.config, partner_prior=carried[t.condition]))
                 for t in trials if t.index == k]
         done = run_trials(timed_trial, wave, out, description=f"partner trials, index {k + 1}", **run)
@@ -119,8 +131,8 @@ def run_experiment(out: Path, *, trials: int = DEFAULT_TRIALS, rounds: int = DEF
     if carry_belief:  # a folder of independent trials cannot be resumed with carried beliefs, nor back
         manifest["carry_belief"] = True
     run: dict[str, Any] = dict(manifest=manifest, jobs=jobs, scheduler=scheduler, progress=progress)
-    if carry_belief:
-        records = _carrying_belief(plan(cells, trials, seed), out, **run)
+    if any(carries(config, carry_belief) for config in cells.values()):
+        records = _carrying_belief(plan(cells, trials, seed), out, carry_belief, **run)
     else:
         records = run_trials(timed_trial, plan(cells, trials, seed), out, description="partner trials", **run)
     summary = {"seed": seed, "trials_per_cell": trials, "rounds": rounds, "carry_belief": carry_belief,
@@ -166,29 +178,40 @@ def format_summary(summary: dict[str, Any]) -> str:
                     f"{_mean(row['net']):>11}{coordination:>8}{row['failed_trials']:>7}"
                 )
     if summary["paired"]:
-        lines.append("partner_model minus situation, paired by trial: mean ± 95% (paired t p, Wilcoxon p)")
+        lines.append("minus situation, paired by trial: mean ± 95% (paired t p, Wilcoxon p)")
         for key, comparison in summary["paired"].items():
             parts = []
-            for metric in ("victims", "net"):
+            for metric in ("victims", "hazards", "net"):
                 entry = comparison[metric]
                 if entry["mean_difference"] is None:
                     parts.append(f"{metric} -")
                     continue
-                ci = "" if entry["ci95"] is None else f" ± {entry['ci95']:.1f}"
-                ps = "" if entry["t_p"] is None else f" (p {entry['t_p']:.3f}, {entry['wilcoxon_p']:.3f})"
+                ci = "" if entry["ci95"] is None else f" ± {entry['ci95']:.2f}"
+                ps = "" if entry["t_p"] is None else f" (p {entry['t_p']:.2g}, {entry['wilcoxon_p']:.2g})"
                 parts.append(f"{metric} {entry['mean_difference']:+.2f}{ci}{ps}")
-            lines.append(f"  {key:<40}{comparison['pairs']:>3} pairs: " + "; ".join(parts))
+            label = f"{comparison['strategy']} {key.removesuffix('-' + comparison['strategy'])}"
+            lines.append(f"  {label:<52}{comparison['pairs']:>3} pairs: " + "; ".join(parts))
     for condition in summary["conditions"]:
         for operator in summary["operators"]:
-            name = cell_name(condition, "partner_model", operator)
-            ident = summary["cells"].get(name, {}).get("identification")
-            if ident:
+            for strategy in (s for s in summary["strategies"] if s in PARTNER_MODELS):
+                cell = summary["cells"].get(cell_name(condition, strategy, operator), {})
+                ident = cell.get("identification")
+                if not ident:
+                    continue
                 known = ident["rounds_to_know"]
                 p = ", ".join("-" if v is None else f"{v:.2f}" for v in ident["p_actual_action"])
                 median, share = ident.get("predicted_from_median"), ident.get("predicted_from_share")
                 predicts = "never" if median is None else f"round {median:g} (median; {share:.0%} of trials)"
-                lines.append(f"  {condition} {operator}: predicted from {predicts}, known from round "
-                             f"{known or 'never'}; P(actual action) by round {p}")
+                lines.append(f"  {condition} {operator} {strategy}: predicted from {predicts}, known from "
+                             f"round {known or 'never'}; P(actual action) by round {p}; followed its "
+                             f"prediction in {ident['followed']:.0%} of the rounds")
+    for name, cell in summary["cells"].items():
+        curve = cell.get("learning_curve")
+        if curve and summary["trials_per_cell"] > 1:
+            victims = "".join(str(int(v)) if v is not None else "." for v in curve["victims"])
+            first = curve["predicted_from_trial"]
+            lines.append(f"  {name}: victims by trial {victims}; operator's first-round action predicted "
+                         f"from trial {first or 'never'} on")
     cost = summary.get("cost", {})
     if cost.get("cpu_s_per_trial_round") is not None:
         lines.append(f"{cost['trial_rounds']} trial-rounds, {cost['cpu_time_s']:.0f} s of CPU: "

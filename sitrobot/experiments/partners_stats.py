@@ -70,6 +70,7 @@ def identification(records: list[dict[str, Any]], rounds: int) -> dict[str, Any]
     predicted: list[list[float]] = [[] for _ in range(rounds)]
     true_type: list[list[float]] = [[] for _ in range(rounds)]
     firsts: list[int | None] = []
+    followed: list[bool] = []
     for record in records:
         trial_p: list[float] = []
         for r in trial_rounds(record):
@@ -77,6 +78,7 @@ def identification(records: list[dict[str, Any]], rounds: int) -> dict[str, Any]
             if not belief or k >= rounds:
                 continue
             p = float(belief["predicted_operator"][r["operator_action"]])
+            followed.append(bool(belief.get("followed", True)))
             predicted[k].append(p)
             trial_p.append(p)
             if r.get("operator_type") in belief["posterior"]:
@@ -92,7 +94,33 @@ def identification(records: list[dict[str, Any]], rounds: int) -> dict[str, Any]
         "trials": [len(p) for p in predicted],
         "predicted_from_median": float(np.median(reached)) if reached else None,
         "predicted_from_share": len(reached) / len(firsts) if firsts else None,
+        "followed": float(np.mean(followed)) if followed else 0.0,
     }
+
+
+def learning_curve(records: list[dict[str, Any]]) -> dict[str, Any]:
+    """Over the trial index (0, 1, ...): each trial's victims and hazards (None: failed) and, for a
+    strategy with a belief, the probability its first round gave the operator's actual action; the
+    trial from which on (1-based) every first-round prediction was right (`predicted_from` over the
+    trials: for a belief carried across trials, when it has learned the operator)."""
+    by_index = {int(r["trial"]): r for r in records}
+    n = max(by_index) + 1 if by_index else 0
+    victims: list[float | None] = []
+    hazards: list[float | None] = []
+    p_first: list[float | None] = []
+    for k in range(n):
+        record = by_index.get(k)
+        ok = record is not None and record.get("status") == "ok"
+        metrics = trial_metrics(record) if ok and record is not None else None
+        victims.append(None if metrics is None else metrics["victims"])
+        hazards.append(None if metrics is None else metrics["hazards"])
+        rounds = trial_rounds(record) if ok and record is not None else []
+        belief = rounds[0].get("belief") if rounds else None
+        p_first.append(None if not belief
+                       else float(belief["predicted_operator"][rounds[0]["operator_action"]]))
+    played = [p for p in p_first if p is not None]
+    return {"victims": victims, "hazards": hazards, "p_actual_first_round": p_first,
+            "predicted_from_trial": predicted_from(played) if played and len(played) == n else None}
 
 
 def rounds_to_know(ident: dict[str, Any]) -> int | None:
@@ -130,6 +158,7 @@ def summarise_cell(records: list[dict[str, Any]], rounds: int) -> dict[str, Any]
     if any(x.get("belief") for x in all_rounds):
         ident = identification(ok, rounds)
         summary["identification"] = {**ident, "rounds_to_know": rounds_to_know(ident)}
+    summary["learning_curve"] = learning_curve(records)
     return summary
 
 
@@ -157,9 +186,12 @@ def paired(a: list[dict[str, Any]], b: list[dict[str, Any]]) -> dict[str, Any]:
 
 
 def summarise(records: Iterable[dict[str, Any]], cells: dict[str, Any], rounds: int,
-              compare: tuple[str, str] = ("partner_model", "situation")) -> dict[str, Any]:
-    """Every cell's summary and the paired comparisons of strategy compare[0] against compare[1] for each
-    (condition, operator) in which both were run. cells: name -> TrialConfig."""
+              against: str = "situation") -> dict[str, Any]:
+    """Every cell's summary and the paired comparisons of each partner-modelling strategy against
+    `against` for each (condition, operator) in which both were run (keyed "condition-operator" for
+    partner_model, "condition-operator-strategy" for the others). cells: name -> TrialConfig."""
+    from sitrobot.interaction.strategies import PARTNER_MODELS
+
     records = list(records)
     by_cell = {name: [r for r in records if r.get(KEY) == name] for name in cells}
     summary: dict[str, Any] = {
@@ -170,11 +202,13 @@ def summarise(records: Iterable[dict[str, Any]], cells: dict[str, Any], rounds: 
     summary["cost"] = {"trial_rounds": played, "cpu_time_s": cpu,
                        "cpu_s_per_trial_round": cpu / played if played else None}
     for name, config in cells.items():
-        if config.strategy != compare[0]:
+        if config.strategy not in PARTNER_MODELS:
             continue
-        other = next((n for n, c in cells.items() if c.strategy == compare[1]
+        other = next((n for n, c in cells.items() if c.strategy == against
                       and (c.condition, c.operator) == (config.condition, config.operator)), None)
         if other is not None:
-            summary["paired"][f"{config.condition}-{config.operator}"] = {
-                "a": name, "b": other, **paired(by_cell[name], by_cell[other])}
+            key = f"{config.condition}-{config.operator}"
+            key += "" if config.strategy == "partner_model" else f"-{config.strategy}"
+            summary["paired"][key] = {"a": name, "b": other, "strategy": config.strategy,
+                                      **paired(by_cell[name], by_cell[other])}
     return summary

@@ -53,6 +53,9 @@ class StrategyChooser:
         self.strategy, self.operator = strategy, operator
 
     def choose(self, view: RoundView) -> RoundChoice:
+        tell = getattr(self.strategy, "tell", None)
+        if tell is not None:  # the ceiling strategy is told the operator's true type of this round
+            tell(self.operator.type_at(view.round))
         decision = self.strategy.decide(view)
         operator_action = self.operator.act(view)
         learned = self.strategy.observe(view, operator_action)

@@ -59,7 +59,9 @@ def round_record(task, physics, state) -> dict[str, Any]:
 
 def lists_rounds(config) -> bool:
     """Whether a trial of `config` reports its rounds (all but the paper's single interactions)."""
-    return config.rounds > 1 or config.strategy == "partner_model"
+    from sitrobot.interaction.strategies import PARTNER_MODELS
+
+    return config.rounds > 1 or config.strategy in PARTNER_MODELS
 
 
 def totals(records: list[dict[str, Any]]) -> dict[str, Any]:

@@ -19,6 +19,7 @@ from sitrobot.experiments.partners import (
 )
 from sitrobot.experiments.partners_plot import plot_identification, plot_partners
 from sitrobot.experiments.partners_stats import predicted_from, rounds_to_know, summarise, trial_metrics
+from sitrobot.situation import PartnerBelief
 from sitrobot.specs import RunOptions, load_spec
 
 ROOT = Path(__file__).parents[2]
@@ -93,9 +94,36 @@ def test_statistics_sum_the_rounds_and_pair_the_trials():
     assert comparison["pairs"] == 2  # trial 2 of partner_model failed
     assert comparison["victims"]["mean_difference"] == pytest.approx(((1 - 0) + (2 - 1)) / 2)
     assert 0 <= comparison["net"]["t_p"] <= 1 and 0 <= comparison["net"]["wilcoxon_p"] <= 1
-    assert "partner_model minus situation" in format_summary({
-        **summary, "trials_per_cell": 3, "rounds": 2, "strategies": ["situation", "partner_model"],
-        "operators": ["max_own"], "conditions": ["dependent"]})
+    text = format_summary({**summary, "trials_per_cell": 3, "rounds": 2,
+                           "strategies": ["situation", "partner_model"], "operators": ["max_own"],
+                           "conditions": ["dependent"]})
+    assert "minus situation, paired by trial" in text and "partner_model dependent-max_own" in text
+    curve = summary["cells"][pm]["learning_curve"]
+    assert curve["victims"] == [1.0, 2.0, None] and curve["p_actual_first_round"] == [0.3, 0.3, None]
+    assert curve["predicted_from_trial"] is None  # a trial failed: no first-round prediction to judge
+    assert "victims by trial 12." in text
+
+
+def test_every_partner_model_is_paired_with_situation_and_its_learning_curve_kept():
+    cells = partners_cells(strategies=("situation", "partner_model:carry", "partner_model:told"),
+                           operators=("max_own",), conditions=("dependent",), rounds=1)
+    rescue = _round(1, "rescue", "rescue", {"victims": 1, "hazards": 0}, {"robot": 2.0, "operator": 4.0})
+    miss = _round(1, "cleanup", "rescue", {"victims": 0, "hazards": 0}, {"robot": 0.0, "operator": 0.0})
+    records = []
+    for k, p in enumerate((0.3, 0.9, 0.4, 0.9, 0.95)):  # the carried belief learns, slips, then knows
+        records.append(_trial("dependent-situation-max_own", k, [miss]))
+        records.append(_trial("dependent-partner_model:carry-max_own", k,
+                              [{**(rescue if p > 0.5 else miss), "belief": _belief(p, p)}]))
+        records.append(_trial("dependent-partner_model:told-max_own", k,
+                              [{**rescue, "belief": _belief(1, 1)}]))
+    summary = summarise(records, cells, rounds=1)
+    assert set(summary["paired"]) == {"dependent-max_own-partner_model:carry",
+                                      "dependent-max_own-partner_model:told"}
+    told = summary["paired"]["dependent-max_own-partner_model:told"]
+    assert told["victims"]["mean_difference"] == pytest.approx(1.0)
+    assert told["strategy"] == "partner_model:told"
+    curve = summary["cells"]["dependent-partner_model:carry-max_own"]["learning_curve"]
+    assert curve["victims"] == [0.0, 1.0, 0.0, 1.0, 1.0] and curve["predicted_from_trial"] == 4
 
 
 def test_rounds_to_know_ignores_rounds_no_trial_reached():
@@ -145,24 +173,26 @@ def test_a_tiny_run_writes_its_files_and_resumes(tmp_path):
         run_experiment(tmp_path, **{**options, "rounds": 3})
 
 
-def test_carried_beliefs_start_each_trial_where_the_last_one_ended(tmp_path):
+@pytest.mark.parametrize("strategy, flag", [("partner_model", True), ("partner_model:carry", False)])
+def test_carried_beliefs_start_each_trial_where_the_last_one_ended(tmp_path, strategy, flag):
     # two physical trials of one round against a max_joint operator: the second starts from the first's
     # posterior; the folder then refuses a run without carried beliefs
-    options = dict(trials=2, rounds=1, strategies=("partner_model",), operators=("max_joint",),
+    options = dict(trials=2, rounds=1, strategies=(strategy,), operators=("max_joint",),
                    conditions=("independent",), victims=(1, 1), hazards=(1, 1), progress=False)
-    summary = run_experiment(tmp_path, carry_belief=True, **options)
-    assert summary["carry_belief"] is True
+    summary = run_experiment(tmp_path, carry_belief=flag, **options)
+    assert summary["carry_belief"] is flag
     first, second = [json.loads(line) for line in (tmp_path / "results.jsonl").read_text().splitlines()]
     assert (first["trial"], second["trial"]) == (0, 1)
-    uniform = pytest.approx(dict.fromkeys(first["rounds"][0]["belief"]["prior"], 1 / 9))
-    assert first["rounds"][0]["belief"]["prior"] == uniform
+    fresh = pytest.approx(PartnerBelief().posterior())
+    assert first["rounds"][0]["belief"]["prior"] == fresh
     ended = final_belief(first)
-    assert ended != uniform and max(ended.values()) > 1 / 9
+    assert ended != fresh
     assert second["rounds"][0]["belief"]["prior"] == pytest.approx(ended)
-    again = run_experiment(tmp_path, carry_belief=True, **options)  # resumed: nothing to run
+    again = run_experiment(tmp_path, carry_belief=flag, **options)  # resumed: nothing to run
     assert again["cells"] == summary["cells"]
-    with pytest.raises(UsageError, match="holds a run with different carry_belief"):
-        run_experiment(tmp_path, **options)
+    if flag:
+        with pytest.raises(UsageError, match="holds a run with different carry_belief"):
+            run_experiment(tmp_path, **options)
 
 
 def test_the_figures_draw_cells_without_trials(tmp_path):

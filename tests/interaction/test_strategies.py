@@ -49,7 +49,8 @@ def _coordination(strategy, operator, rounds=6, trials=100, seed=0, after=0):
 def test_partner_model_learns_operators_that_situation_analysis_misreads(operator):
     # Figure 1, dependent: situation analysis presumes a partner who acts for the pair (or max_own, on
     # ties), which these operators are not; over six rounds the partner model learns what they are
-    assert _coordination("partner_model", operator) > _coordination("situation", operator) + 1.5
+    # (it acts as situation analysis until its prediction is confident, which costs it the first rounds)
+    assert _coordination("partner_model", operator) > _coordination("situation", operator) + 1.0
 
 
 @pytest.mark.parametrize("operator", ["max_own", "max_joint"])
@@ -64,15 +65,61 @@ def test_partner_model_reports_its_belief_each_round():
     first = chooser.choose(round_view(1, "dependent", 3, 4))
     assert first.operator_type == "max_own"
     belief = first.belief
-    assert set(belief) == {"prior", "predicted_operator", "posterior"}
-    assert np.isclose(sum(belief["prior"].values()), 1.0) and len(set(belief["prior"].values())) == 1
+    assert set(belief) == {"prior", "predicted_operator", "followed", "posterior"}
+    assert np.isclose(sum(belief["prior"].values()), 1.0) and not belief["followed"]
+    assert max(belief["prior"], key=belief["prior"].get) == "max_own"  # the paper's assumption first
     assert belief["posterior"]["max_own"] > belief["prior"]["max_own"]
     second = chooser.choose(round_view(2, "dependent", 3, 3))
     assert second.belief["prior"] == belief["posterior"]  # carried from round to round
 
 
+ALL_CELLS = [(c, v, h) for c in ("independent", "dependent") for v in range(7) for h in range(7) if v or h]
+OPERATOR_TYPES = (*TRANSFORMATION_NAMES, "random", "switch:max_own,max_other,2")
+
+
+@pytest.mark.parametrize("operator", OPERATOR_TYPES)
+def test_with_no_evidence_partner_model_is_situation_analysis(operator):
+    # item 2 of issue 31: in the first round of a trial, and so in every trial of single interactions
+    # from a fresh belief, partner_model takes situation analysis's action in every Figure 1 situation
+    for condition, v, h in ALL_CELLS:
+        view = round_view(1, condition, v, h)
+        chosen = make_chooser("partner_model", operator, seed=np.random.SeedSequence(v * 7 + h)).choose(view)
+        assert chosen.choice.robot_action == make_strategy("situation").decide(view).action_label
+        assert not chosen.belief["followed"]
+
+
+def test_partner_model_follows_a_confident_prediction_and_falls_back_on_an_uncertain_one():
+    view = round_view(1, "dependent", 3, 4)  # situation: cleanup (max_joint); a max_own operator rescues
+    told = {t: 0.0 for t in TRANSFORMATION_NAMES}
+    sure = make_strategy("partner_model", prior={**told, "max_own": 1.0})
+    assert sure.decide(view).action_label == "rescue"
+    torn = make_strategy("partner_model", prior={**told, "max_own": 1.0, "max_joint": 1.0})  # P = 1/2
+    assert torn.decide(view).action_label == "cleanup"
+    coin = make_strategy("partner_model", prior={**told, "random": 1.0})  # no type explains it
+    assert coin.decide(view).action_label == "cleanup"
+    with pytest.raises(UsageError, match=r"confidence must lie in \[0.5, 1\]"):
+        strategies.PartnerModelStrategy(confidence=0.2)
+
+
+def test_the_told_ceiling_best_responds_to_the_true_type_of_each_round():
+    chooser = make_chooser("partner_model:told", "switch:max_own,max_other,2")
+    first = chooser.choose(round_view(1, "dependent", 3, 4))  # max_own rescues
+    assert first.choice.robot_action == first.choice.operator_action == "rescue"
+    assert first.belief["posterior"] == {"max_own": 1.0}
+    second = chooser.choose(round_view(2, "dependent", 4, 3))  # max_other cleans up; situation rescues
+    assert second.choice.robot_action == second.choice.operator_action == "cleanup"
+    for v, h in CELLS:  # a random operator has no type to tell: situation analysis
+        view = round_view(1, "dependent", v, h)
+        chooser = make_chooser("partner_model:told", "random", seed=np.random.SeedSequence(v))
+        assert (chooser.choose(view).choice.robot_action
+                == make_strategy("situation").decide(view).action_label)
+    with pytest.raises(UsageError, match="only strategies partner_model and partner_model:carry"):
+        make_strategy("partner_model:told", prior={t: 1.0 for t in TRANSFORMATION_NAMES})
+
+
 def test_unknown_strategies_are_refused_naming_the_known_ones():
-    known = "unknown strategy 'bogus'; known: situation, partner_model, max_own"
+    known = ("unknown strategy 'bogus'; known: situation, partner_model, partner_model:carry, "
+             "partner_model:told, max_own")
     with pytest.raises(UsageError, match=known):
         make_strategy("bogus")
 

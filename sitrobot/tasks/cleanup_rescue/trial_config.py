@@ -82,7 +82,8 @@ class TrialConfig:
     strategy: "situation" (the Figure 5 process chooses the transformation) or the name of a
         transformation applied as a fixed control (e.g. "max_own").
     strategy: also "partner_model" (situation analysis responding to a learned model of the operator;
-        see `sitrobot.interaction.strategies`).
+        see `sitrobot.interaction.strategies`), "partner_model:carry" (the same; an experiment carries
+        its belief across trials) or "partner_model:told" (told the operator's true type: the ceiling).
     operator: the operator type (`sitrobot.interaction.operators`): "max_own" (the paper's static human
         strategy) or any other of the nine transformations, "random", "switch:A,B,K", "prompt" (a
         person types the teleoperated robot's action on standard input), "web" (a person chooses it at
@@ -105,8 +106,9 @@ class TrialConfig:
     rounds: the most rounds of the repeated interaction (1: the paper's single interaction); fewer are
         played when the disaster area is empty earlier or the time limit comes first.
     partner_prior: strategy partner_model's belief about the operator's type to start from, as
-        ((type, probability), ...) over the nine types (a mapping is accepted and normalised; None:
-        uniform), e.g. the posterior an earlier trial with the same operator ended with.
+        ((type, probability), ...) over the nine types and optionally "random" (a mapping is accepted
+        and normalised; None: the belief's base prior), e.g. the posterior an earlier trial with the same
+        operator ended with.
     """
 
     condition: str = "independent"
@@ -172,9 +174,10 @@ class TrialConfig:
 
 
 def _check_partner_prior(prior: Any, strategy: str) -> tuple[tuple[str, float], ...]:
+    from sitrobot.interaction.strategies import learns_operator
     from sitrobot.situation.partner import check_prior
 
-    if strategy != "partner_model":
+    if not learns_operator(strategy):
         raise UsageError(f"partner_prior is a belief of strategy 'partner_model', not of {strategy!r}")
     if not isinstance(prior, Mapping):
         try:
