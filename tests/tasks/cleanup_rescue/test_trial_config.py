@@ -73,7 +73,7 @@ def test_a_partner_prior_is_partner_models_normalised_and_left_out_when_uniform(
     from sitrobot.situation import PARTNER_TYPES
 
     config = TrialConfig(strategy="partner_model", partner_prior={t: 2.0 for t in PARTNER_TYPES})
-    assert config.prior_dict() == pytest.approx({t: 1 / 9 for t in PARTNER_TYPES})
+    assert config.prior_dict() == pytest.approx({**{t: 1 / 9 for t in PARTNER_TYPES}, "random": 0.0})
     assert config.to_dict()["partner_prior"] == config.prior_dict()
     again = TrialConfig(**config.to_dict())  # a record's config gives the trial back
     assert again.prior_dict() == pytest.approx(config.prior_dict())
@@ -81,6 +81,11 @@ def test_a_partner_prior_is_partner_models_normalised_and_left_out_when_uniform(
     assert "partner_prior" not in TrialConfig(strategy="partner_model").to_dict()
     with pytest.raises(UsageError, match="belief of strategy 'partner_model', not of 'situation'"):
         TrialConfig(strategy="situation", partner_prior=config.partner_prior)
+    with pytest.raises(UsageError, match="not of 'partner_model:told'"):  # the ceiling is told, not taught
+        TrialConfig(strategy="partner_model:told", partner_prior=config.partner_prior)
+    prior = {"max_own": 1.0, "random": 1.0, **{t: 0.0 for t in PARTNER_TYPES[1:]}}
+    carried = TrialConfig(strategy="partner_model:carry", partner_prior=prior)
+    assert carried.prior_dict()["random"] == pytest.approx(0.5)
     with pytest.raises(UsageError, match="partner_prior: .*missing: max_own"):
         TrialConfig(strategy="partner_model", partner_prior={t: 1.0 for t in PARTNER_TYPES[1:]})
     with pytest.raises(UsageError, match="partner_prior must map operator types"):
