@@ -164,7 +164,7 @@ def format_summary(summary: dict[str, Any]) -> str:
     """Tables for people: per cell the means with 95% half-widths, then the paired comparisons."""
     lines = [f"partners: {summary['trials_per_cell']} trials per cell, up to {summary['rounds']} rounds; "
              "means per trial ± 95% half-width"]
-    header = f"{'condition':<12}{'operator':<28}{'strategy':<15}{'victims':>10}{'hazards':>10}" \
+    header = f"{'condition':<12}{'operator':<28}{'strategy':<21}{'victims':>10}{'hazards':>10}" \
              f"{'net robot':>11}{'net oper.':>11}{'net':>11}{'coord.':>8}{'failed':>7}"
     lines.append(header)
     for condition in summary["conditions"]:
@@ -173,7 +173,7 @@ def format_summary(summary: dict[str, Any]) -> str:
                 row = _cell(summary, condition, strategy, operator)
                 coordination = "-" if row["coordination"] is None else f"{row['coordination']:.2f}"
                 lines.append(
-                    f"{condition:<12}{operator:<28}{strategy:<15}{_mean(row['victims']):>10}"
+                    f"{condition:<12}{operator:<28}{strategy:<21}{_mean(row['victims']):>10}"
                     f"{_mean(row['hazards']):>10}{_mean(row['net_robot']):>11}{_mean(row['net_operator']):>11}"
                     f"{_mean(row['net']):>11}{coordination:>8}{row['failed_trials']:>7}"
                 )
@@ -208,10 +208,13 @@ def format_summary(summary: dict[str, Any]) -> str:
     for name, cell in summary["cells"].items():
         curve = cell.get("learning_curve")
         if curve and summary["trials_per_cell"] > 1:
-            victims = "".join(str(int(v)) if v is not None else "." for v in curve["victims"])
-            first = curve["predicted_from_trial"]
-            lines.append(f"  {name}: victims by trial {victims}; operator's first-round action predicted "
-                         f"from trial {first or 'never'} on")
+            counts = [str(int(v)) if v is not None else "." for v in curve["victims"]]
+            victims = ("" if all(len(c) == 1 for c in counts) else " ").join(counts)
+            text = f"  {name}: victims by trial {victims}"
+            if any(f is not None for f in curve["followed_first_round"]):
+                text += (f"; first round's prediction right from trial {curve['predicted_from_trial'] or '-'}"
+                         f" on, followed from trial {curve['followed_from_trial'] or '-'} on")
+            lines.append(text)
     cost = summary.get("cost", {})
     if cost.get("cpu_s_per_trial_round") is not None:
         lines.append(f"{cost['trial_rounds']} trial-rounds, {cost['cpu_time_s']:.0f} s of CPU: "

@@ -100,14 +100,17 @@ def identification(records: list[dict[str, Any]], rounds: int) -> dict[str, Any]
 
 def learning_curve(records: list[dict[str, Any]]) -> dict[str, Any]:
     """Over the trial index (0, 1, ...): each trial's victims and hazards (None: failed) and, for a
-    strategy with a belief, the probability its first round gave the operator's actual action; the
-    trial from which on (1-based) every first-round prediction was right (`predicted_from` over the
-    trials: for a belief carried across trials, when it has learned the operator)."""
+    strategy with a belief, the probability its first round gave the operator's actual action and
+    whether it followed its prediction there; the trial from which on (1-based) every first-round
+    prediction was right (`predicted_from` over the trials: for a belief carried across trials, when
+    it has learned the operator), and the trial from which on it followed its prediction in every
+    first round (None: not in the last one)."""
     by_index = {int(r["trial"]): r for r in records}
     n = max(by_index) + 1 if by_index else 0
     victims: list[float | None] = []
     hazards: list[float | None] = []
     p_first: list[float | None] = []
+    followed: list[bool | None] = []
     for k in range(n):
         record = by_index.get(k)
         ok = record is not None and record.get("status") == "ok"
@@ -118,9 +121,13 @@ def learning_curve(records: list[dict[str, Any]]) -> dict[str, Any]:
         belief = rounds[0].get("belief") if rounds else None
         p_first.append(None if not belief
                        else float(belief["predicted_operator"][rounds[0]["operator_action"]]))
+        followed.append(None if not belief else bool(belief.get("followed", True)))
     played = [p for p in p_first if p is not None]
+    complete = bool(played) and len(played) == n
     return {"victims": victims, "hazards": hazards, "p_actual_first_round": p_first,
-            "predicted_from_trial": predicted_from(played) if played and len(played) == n else None}
+            "followed_first_round": followed,
+            "predicted_from_trial": predicted_from(played) if complete else None,
+            "followed_from_trial": predicted_from([float(bool(f)) for f in followed]) if complete else None}
 
 
 def rounds_to_know(ident: dict[str, Any]) -> int | None:

@@ -124,6 +124,7 @@ def test_every_partner_model_is_paired_with_situation_and_its_learning_curve_kep
     assert told["strategy"] == "partner_model:told"
     curve = summary["cells"]["dependent-partner_model:carry-max_own"]["learning_curve"]
     assert curve["victims"] == [0.0, 1.0, 0.0, 1.0, 1.0] and curve["predicted_from_trial"] == 4
+    assert curve["followed_from_trial"] == 1  # _belief reports no "followed": taken as followed
 
 
 def test_rounds_to_know_ignores_rounds_no_trial_reached():
