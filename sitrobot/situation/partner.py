@@ -136,7 +136,8 @@ class PartnerBelief:
     probability 1 - hazard and redraws it from the base prior with probability hazard (predict step:
     belief <- (1 - hazard) belief + hazard base); after it, the partner's action updates the belief with
     the lapse likelihood (1 - epsilon for the types that predicted it, epsilon / (m - 1) for the others,
-    1 / m for "random"). hazard = 0 and random_weight = 0 is the fixed-type posterior of `update`.
+    1 / m for "random"). hazard = 0, random_weight = 0 and a uniform base is the fixed-type posterior of
+    `update`.
 
     epsilon: the probability that the partner acts against its type in one interaction.
     hazard: the probability that the partner changes its hypothesis between two interactions (default
