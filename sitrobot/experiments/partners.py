@@ -211,7 +211,9 @@ def format_summary(summary: dict[str, Any]) -> str:
             counts = [str(int(v)) if v is not None else "." for v in curve["victims"]]
             victims = ("" if all(len(c) == 1 for c in counts) else " ").join(counts)
             text = f"  {name}: victims by trial {victims}"
-            if any(f is not None for f in curve["followed_first_round"]):
+            strategy = name.split("-")[1]  # condition-strategy-operator; neither of the first two has "-"
+            carried = strategy == CARRY or (summary.get("carry_belief") and strategy == "partner_model")
+            if carried and any(f is not None for f in curve["followed_first_round"]):
                 text += (f"; first round's prediction right from trial {curve['predicted_from_trial'] or '-'}"
                          f" on, followed from trial {curve['followed_from_trial'] or '-'} on")
             lines.append(text)

@@ -125,6 +125,12 @@ def test_every_partner_model_is_paired_with_situation_and_its_learning_curve_kep
     curve = summary["cells"]["dependent-partner_model:carry-max_own"]["learning_curve"]
     assert curve["victims"] == [0.0, 1.0, 0.0, 1.0, 1.0] and curve["predicted_from_trial"] == 4
     assert curve["followed_from_trial"] == 1  # _belief reports no "followed": taken as followed
+    text = format_summary({**summary, "trials_per_cell": 5, "rounds": 1, "carry_belief": False,
+                           "strategies": ["situation", "partner_model:carry", "partner_model:told"],
+                           "operators": ["max_own"], "conditions": ["dependent"]})
+    assert "partner_model:carry-max_own: victims by trial 01011; first round's prediction right from " \
+           "trial 4 on, followed from trial 1 on" in text
+    assert "partner_model:told-max_own: victims by trial 11111\n" in text  # told: nothing to learn
 
 
 def test_rounds_to_know_ignores_rounds_no_trial_reached():
