@@ -18,18 +18,18 @@ time a name is not found.
 from __future__ import annotations
 
 from collections.abc import Callable
-from importlib import metadata
 from typing import Any
 
 from sitrobot.errors import SitrobotError
+from sitrobot.registry import Registry
 
 ENTRY_POINT_GROUP = "sitrobot.behaviours"
 AUTO = "auto"  # the paper's rule: make_behaviours decides (pick-carry, or a joint carry of a heavy prop)
 
 Factory = Callable[[Any, str, str], Any]  # (context, robot name, action) -> Behaviour
 
-_FACTORIES: dict[str, Factory] = {}
-_entry_points_loaded = False
+_FACTORIES: Registry[Factory] = Registry(
+    "behaviour", ENTRY_POINT_GROUP, lambda entry: register_behaviour(entry.name, entry.load(), replace=True))
 
 
 def register_behaviour(name: str, factory: Factory, replace: bool = False) -> Factory:
@@ -38,34 +38,17 @@ def register_behaviour(name: str, factory: Factory, replace: bool = False) -> Fa
         raise SitrobotError(f"a behaviour needs a name other than {AUTO!r}, got {name!r}")
     if not callable(factory):
         raise SitrobotError(f"behaviour {name!r}: the factory must be callable, got {factory!r}")
-    if name in _FACTORIES and not replace and _FACTORIES[name] is not factory:
-        raise SitrobotError(f"a behaviour named {name!r} is already registered")
-    _FACTORIES[name] = factory
-    return factory
+    return _FACTORIES.register(name, factory, replace)
 
 
 def behaviour_factory(name: str) -> Factory:
     """The factory registered as `name`; SitrobotError naming the known behaviours."""
-    if name not in _FACTORIES:
-        _load_entry_points()
-    if name not in _FACTORIES:
-        raise SitrobotError(f"unknown behaviour {name!r}; known: {', '.join(known_behaviours())}")
-    return _FACTORIES[name]
+    return _FACTORIES.get(name, known_behaviours)
 
 
 def known_behaviours() -> tuple[str, ...]:
     """"auto" and the registered behaviours' names (entry points included), sorted."""
-    _load_entry_points()
-    return (AUTO, *sorted(_FACTORIES))
-
-
-def _load_entry_points() -> None:
-    global _entry_points_loaded
-    if _entry_points_loaded:
-        return
-    _entry_points_loaded = True
-    for entry in metadata.entry_points(group=ENTRY_POINT_GROUP):
-        register_behaviour(entry.name, entry.load(), replace=True)
+    return (AUTO, *_FACTORIES.names())
 
 
 def _builtins() -> None:

@@ -18,10 +18,10 @@ from __future__ import annotations
 import importlib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from importlib import metadata
 from typing import Any
 
 from sitrobot.errors import SitrobotError
+from sitrobot.registry import Registry
 
 ENTRY_POINT_GROUP = "sitrobot.tasks"
 
@@ -44,41 +44,25 @@ class TaskSpec:
         return getattr(importlib.import_module(module), function)
 
 
-_TASKS: dict[str, TaskSpec] = {}
-_entry_points_loaded = False
+_TASKS: Registry[TaskSpec] = Registry(
+    "task", ENTRY_POINT_GROUP, lambda entry: register_task(entry.load(), replace=True))
 
 
 def register_task(spec: TaskSpec, replace: bool = False) -> TaskSpec:
     """Register `spec` under its name; SitrobotError if the name is taken (unless `replace`)."""
     if not isinstance(spec, TaskSpec):
         raise SitrobotError(f"a task is registered as a TaskSpec, got {type(spec).__name__}")
-    if spec.name in _TASKS and not replace and _TASKS[spec.name] != spec:
-        raise SitrobotError(f"a task named {spec.name!r} is already registered")
-    _TASKS[spec.name] = spec
-    return spec
+    return _TASKS.register(spec.name, spec, replace)
 
 
 def task_spec(name: str) -> TaskSpec:
     """The task registered as `name`; SitrobotError naming the known tasks."""
-    if name not in _TASKS:
-        _load_entry_points()
-    if name not in _TASKS:
-        raise SitrobotError(f"unknown task {name!r}; known: {', '.join(known_tasks())}")
-    return _TASKS[name]
+    return _TASKS.get(name)
 
 
 def known_tasks() -> tuple[str, ...]:
-    _load_entry_points()
-    return tuple(sorted(_TASKS))
-
-
-def _load_entry_points() -> None:
-    global _entry_points_loaded
-    if _entry_points_loaded:
-        return
-    _entry_points_loaded = True
-    for entry in metadata.entry_points(group=ENTRY_POINT_GROUP):
-        register_task(entry.load(), replace=True)
+    """The registered tasks' names (entry points included), sorted."""
+    return _TASKS.names()
 
 
 register_task(TaskSpec(

@@ -19,53 +19,40 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-from importlib import metadata
 from typing import Any
 
 from sitrobot.errors import SitrobotError
+from sitrobot.registry import Registry
 from sitrobot.world.robot import WHEELED_MANIPULATOR, RobotSpec
 
 ENTRY_POINT_GROUP = "sitrobot.robots"
 BASE_UPPER_ARM_M = 0.30  # [m] the wheeled manipulator's shoulder-elbow link (models/wheeled_manipulator)
 
-_ROBOTS: dict[str, RobotSpec] = {}
-_entry_points_loaded = False
+def _from_entry(entry: Any) -> None:
+    """Register an entry point's robot: a RobotSpec, or a function returning one."""
+    loaded = entry.load()
+    spec = loaded() if callable(loaded) and not isinstance(loaded, RobotSpec) else loaded
+    register_robot(spec, replace=True)
+
+
+_ROBOTS: Registry[RobotSpec] = Registry("robot", ENTRY_POINT_GROUP, _from_entry)
 
 
 def register_robot(spec: RobotSpec, replace: bool = False) -> RobotSpec:
     """Register `spec` under `spec.name`; SitrobotError if the name is taken (unless `replace`)."""
     if not isinstance(spec, RobotSpec):
         raise SitrobotError(f"a robot is registered as a RobotSpec, got {type(spec).__name__}")
-    if spec.name in _ROBOTS and not replace and _ROBOTS[spec.name] is not spec:
-        raise SitrobotError(f"a robot named {spec.name!r} is already registered")
-    _ROBOTS[spec.name] = spec
-    return spec
+    return _ROBOTS.register(spec.name, spec, replace)
 
 
 def robot_spec(name: str) -> RobotSpec:
     """The robot registered as `name`; SitrobotError naming the known robots."""
-    if name not in _ROBOTS:
-        _load_entry_points()
-    if name not in _ROBOTS:
-        raise SitrobotError(f"unknown robot {name!r}; known: {', '.join(known_robots())}")
-    return _ROBOTS[name]
+    return _ROBOTS.get(name)
 
 
 def known_robots() -> tuple[str, ...]:
     """The registered robots' names (entry points included), sorted."""
-    _load_entry_points()
-    return tuple(sorted(_ROBOTS))
-
-
-def _load_entry_points() -> None:
-    global _entry_points_loaded
-    if _entry_points_loaded:
-        return
-    _entry_points_loaded = True
-    for entry in metadata.entry_points(group=ENTRY_POINT_GROUP):
-        loaded = entry.load()
-        spec = loaded() if callable(loaded) and not isinstance(loaded, RobotSpec) else loaded
-        register_robot(spec, replace=True)
+    return _ROBOTS.names()
 
 
 def _edit_arm(root: Any, upper_arm_m: float) -> None:

@@ -8,6 +8,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
+import sitrobot.registry
 from sitrobot.behaviours import BehaviourBase, BehaviourContext, PickCarry, Push, make_behaviours, registry
 from sitrobot.errors import SitrobotError, UsageError
 from sitrobot.skills.legs import mover
@@ -48,9 +49,9 @@ def test_behaviours_are_registered_by_name_and_unknown_ones_listed():
 
 def test_a_package_registers_a_behaviour_through_the_entry_point_group(monkeypatch):
     entry = SimpleNamespace(name="wait_test", load=lambda: Wait)
-    monkeypatch.setattr(registry.metadata, "entry_points",
+    monkeypatch.setattr(sitrobot.registry.metadata, "entry_points",
                         lambda group: [entry] if group == registry.ENTRY_POINT_GROUP else [])
-    monkeypatch.setattr(registry, "_entry_points_loaded", False)
+    monkeypatch.setattr(registry._FACTORIES, "entry_points_loaded", False)
     assert registry.behaviour_factory("wait_test") is Wait
 
 

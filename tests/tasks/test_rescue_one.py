@@ -9,6 +9,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
+import sitrobot.registry
 from sitrobot.errors import SitrobotError, UsageError
 from sitrobot.specs import RunOptions, load_spec
 from sitrobot.tasks import registry
@@ -24,9 +25,9 @@ def test_tasks_are_registered_by_name_and_unknown_ones_listed(monkeypatch):
         registry.register_task(registry.TaskSpec("rescue_one", ("robot",), "another", spec.trial, spec.check))
     other = registry.TaskSpec("sort_test", ("robot",), "a package's task", spec.trial, spec.check)
     entry = SimpleNamespace(load=lambda: other)
-    monkeypatch.setattr(registry.metadata, "entry_points",
+    monkeypatch.setattr(sitrobot.registry.metadata, "entry_points",
                         lambda group: [entry] if group == registry.ENTRY_POINT_GROUP else [])
-    monkeypatch.setattr(registry, "_entry_points_loaded", False)
+    monkeypatch.setattr(registry._TASKS, "entry_points_loaded", False)
     assert registry.task_spec("sort_test") is other
 
 
