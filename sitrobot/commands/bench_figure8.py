@@ -6,7 +6,6 @@ Dask cluster of two workers the same as --jobs 2, 30 trials per condition in <= 
 from __future__ import annotations
 
 import argparse
-import json
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -31,11 +30,7 @@ def run(args: argparse.Namespace) -> int:
     if args.time_limit is not None:
         extra = ["--time-limit", str(check_time_limit(args.time_limit, "--time-limit"))]
     figures = run_benchmark(args.trials, backends, extra)
-    if args.json:
-        print(json.dumps(figures))
-        return 0
-    width = max(len(name) for name in figures)
-    for name, value in figures.items():
-        shown = f"{value:.4g}" if isinstance(value, float) else str(value)
-        print(f"{name:<{width}}  {shown}")
+    from sitrobot.commands.formatting import print_figures
+
+    print_figures(figures, args.json)
     return 0

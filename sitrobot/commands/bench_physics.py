@@ -26,7 +26,6 @@ Figures, each from one function in FIGURES (a new figure is one more function ap
 from __future__ import annotations
 
 import argparse
-import json
 import time
 from collections.abc import Callable
 
@@ -180,11 +179,7 @@ def run(args: argparse.Namespace) -> int:
     figures: dict = {}
     for figure in FIGURES:
         figures.update(figure(args))
-    if args.json:
-        print(json.dumps(figures))
-    else:
-        width = max(len(name) for name in figures)
-        for name, value in figures.items():
-            shown = f"{value:.4g}" if isinstance(value, float) else str(value)
-            print(f"{name:<{width}}  {shown}")
+    from sitrobot.commands.formatting import print_figures
+
+    print_figures(figures, args.json)
     return 0

@@ -5,7 +5,6 @@ and whether the two found the same paths."""
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 
@@ -28,11 +27,7 @@ def run(args: argparse.Namespace) -> int:
     if args.queries is not None and args.save is not None:
         raise UsageError("--save writes recorded queries: it does not go with --queries")
     figures = planner_figures(args.queries, args.repeats, args.save)
-    if args.json:
-        print(json.dumps(figures))
-        return 0
-    width = max(len(name) for name in figures)
-    for name, value in figures.items():
-        shown = f"{value:.4g}" if isinstance(value, float) else str(value)
-        print(f"{name:<{width}}  {shown}")
+    from sitrobot.commands.formatting import print_figures
+
+    print_figures(figures, args.json)
     return 0

@@ -39,3 +39,15 @@ def print_summary(summary: object, as_json: bool, readable: Callable[[Any], str]
         print()
     else:
         print(readable(summary))
+
+
+def print_figures(figures: Mapping[str, object], as_json: bool) -> None:
+    """A benchmark's figures on stdout: one JSON line (`as_json`), or a name and value per line with
+    floats to 4 significant digits."""
+    if as_json:
+        print(json.dumps(figures))
+        return
+    width = max((len(name) for name in figures), default=0)
+    for name, value in figures.items():
+        shown = f"{value:.4g}" if isinstance(value, float) else str(value)
+        print(f"{name:<{width}}  {shown}")
