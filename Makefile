@@ -70,12 +70,15 @@ lock: | $(UV)
 	    --generate-hashes --no-header --upgrade -o requirements.lock
 
 # The newest versions the lower bounds allow, in a venv of their own, against the whole test suite:
-# upstream drift shows here before a refreshed lock passes it on to users.
+# upstream drift shows here before a refreshed lock passes it on to users. The build system's own
+# requirements ([build-system] requires) go in too: the wheel test builds without isolation, and a new
+# venv's seeded setuptools is older than pyproject.toml asks.
 test-latest:
 	rm -rf $(LATEST)
 	$(PYTHON) -m venv $(LATEST)
 	$(LATEST)/bin/python -m pip install -q --disable-pip-version-check uv==$(UV_VERSION)
-	$(LATEST)/bin/uv pip install -q --python $(LATEST)/bin/python --refresh -e '.[dev,envs,dask]'
+	$(LATEST)/bin/uv pip install -q --python $(LATEST)/bin/python --refresh -e '.[dev,envs,dask]' \
+	    $$($(PYTHON) -c 'import tomllib; print(" ".join(repr(r) for r in tomllib.load(open("pyproject.toml", "rb"))["build-system"]["requires"]))')
 	$(LATEST)/bin/uv pip list --python $(LATEST)/bin/python
 	$(LATEST)/bin/python -m pytest -q -n 2
 
