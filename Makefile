@@ -78,7 +78,7 @@ test-latest:
 	$(PYTHON) -m venv $(LATEST)
 	$(LATEST)/bin/python -m pip install -q --disable-pip-version-check uv==$(UV_VERSION)
 	$(LATEST)/bin/uv pip install -q --python $(LATEST)/bin/python --refresh -e '.[dev,envs,dask]' \
-	    $$($(PYTHON) -c 'import tomllib; print(" ".join(repr(r) for r in tomllib.load(open("pyproject.toml", "rb"))["build-system"]["requires"]))')
+	    $$($(PYTHON) -c 'import tomllib; print(" ".join(tomllib.load(open("pyproject.toml", "rb"))["build-system"]["requires"]))')
 	$(LATEST)/bin/uv pip list --python $(LATEST)/bin/python
 	$(LATEST)/bin/python -m pytest -q -n 2
 
