@@ -160,7 +160,8 @@ def test_sigterm_stops_the_run_and_its_workers_cleanly(tmp_path):
     if len(os.sched_getaffinity(0)) < 2:
         pytest.skip("needs 2 CPUs for 2 workers")
     out = tmp_path / "run"
-    command = [sys.executable, "-m", "sitrobot", "experiment", "cleanup", "--trials", "2", "--jobs", "2",
+    # 10 trials per condition: more than the run gets through before the signal (a trial takes ~1-2 s)
+    command = [sys.executable, "-m", "sitrobot", "experiment", "cleanup", "--trials", "10", "--jobs", "2",
                "--time-limit-s", "60", "--out", str(out)]
     run = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=tmp_path)
     workers: list[int] = []
@@ -181,7 +182,11 @@ def test_sigterm_stops_the_run_and_its_workers_cleanly(tmp_path):
         while not all(_gone(pid) for pid in workers):
             assert time.monotonic() < deadline, "the workers outlived the run"
             time.sleep(0.1)
-        assert (out / "results.jsonl").read_bytes() == b""  # nothing half-written
+        # the trials that finished before the signal are kept whole; nothing is half-written
+        text = (out / "results.jsonl").read_text()
+        assert text == "" or text.endswith("\n")
+        records = [json.loads(line) for line in text.splitlines()]
+        assert len(records) < 40 and all("trial" in record and "status" in record for record in records)
     finally:
         run.kill()
         for pid in workers:
