@@ -13,6 +13,7 @@ position-actuator targets.
 from __future__ import annotations
 
 import ctypes
+import logging
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -25,6 +26,18 @@ import numpy as np
 from sitrobot.errors import SitrobotError
 
 _BOTTOM_ROW = np.array([0.0, 0.0, 0.0, 1.0])  # of every homogeneous transform
+_C_INT = np.dtype(ctypes.c_int)  # DAQP's constraint senses (resolving a ctypes type costs ~5 us a call)
+# mink's check of the joint limits, with safety_break False, only logs at DEBUG on this logger
+_MINK_LOG = logging.getLogger("mink")
+
+
+def se3_from_matrix(transform: np.ndarray) -> mink.SE3:
+    """`mink.SE3.from_matrix(transform)` built in one step: the same quaternion (MuJoCo's
+    mju_mat2Quat of the rotation) and translation, without mink's intermediate SO3 and checks."""
+    wxyz_xyz = np.empty(7)
+    mujoco.mju_mat2Quat(wxyz_xyz[:4], transform[:3, :3].ravel())
+    wxyz_xyz[4:] = transform[:3, 3]
+    return mink.SE3(wxyz_xyz=wxyz_xyz)
 
 
 def pose_matrix(position: np.ndarray, rotation: np.ndarray) -> np.ndarray:
@@ -176,7 +189,7 @@ class ArmIK:
         little each control step then takes one iteration, and one that has not moved none (only the
         forward kinematics), where a solve from the lagging arm values takes several."""
         target = self.to_model_frame(world_target, world_base)
-        self.frame_task.set_target(mink.SE3.from_matrix(target))
+        self.frame_task.set_target(se3_from_matrix(target))
         near = self._last_target is not None and self.warm_start and (
             math.dist(target[:3, 3], self._last_target[:3, 3]) < self.warm_start_m
             and rotation_error(target[:3, :3], self._last_target[:3, :3]) < 10 * self.tol_rad
@@ -202,7 +215,8 @@ class ArmIK:
         order, so the same velocity bit for bit), without the per-call wrapping of mink's and
         qpsolvers' problem and solution objects."""
         configuration = self.configuration
-        configuration.check_limits(safety_break=False)
+        if _MINK_LOG.isEnabledFor(logging.DEBUG):  # all it would do is log out-of-limit joints
+            configuration.check_limits(safety_break=False)
         problem = mink.build_ik(configuration, self.tasks, self.dt, self.damping, self.limits, None)
         H, c, G, h = problem.P, problem.q, problem.G, problem.h
         A, b = self._equality if self._equality is not None else (None, None)
@@ -220,7 +234,7 @@ class ArmIK:
             upper = np.asarray(h if n_ineq else (b if n_eq else np.zeros(0)), dtype=float)
             rows = np.asarray(G if n_ineq else (A if n_eq else np.zeros((0, c.size))), dtype=float)
         lower = np.full(n_ineq + n_eq, -1e30)
-        sense = np.zeros(n_ineq + n_eq, dtype=ctypes.c_int)
+        sense = np.zeros(n_ineq + n_eq, dtype=_C_INT)
         sense[n_ineq:] = 5
         x, _, exitflag, _ = daqp.solve(H, c, rows, upper, lower, sense, primal_start=None)
         if exitflag <= 0:

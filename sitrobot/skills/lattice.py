@@ -316,8 +316,12 @@ class LatticePlanner:
         fractions = np.linspace(0.0, 1.0, 5)
         pose = np.stack([x + fractions * (cx - x), y + fractions * (cy - y), yaw + fractions * turn], axis=1)
 
+        placed = grid.placed_parts(parts, pose) if compiled else []
+
         def touched(r: Sequence[Rect], d: Sequence[Disc]) -> bool:
-            return bool(grid.footprint_hits(r, d, parts, pose, bounds=False, compiled=compiled).any())
+            if compiled:  # the footprint placed once for the many shrunk obstacles asked about
+                return grid.placed_hits(placed, r, d)
+            return bool(grid.footprint_hits(r, d, parts, pose, bounds=False, compiled=False).any())
 
         # near the start only what lies within the footprint's reach of it matters; what the footprint
         # touches there it may touch, but no deeper: it is shrunk until the start no longer touches it

@@ -262,6 +262,35 @@ class GridPlanner:
                 hits |= _disc_overlaps(px, py, a, part, d)
         return hits
 
+    def placed_parts(self, parts: Sequence[Rect], poses: np.ndarray) -> list[tuple]:
+        """The footprint `parts` placed at each pose of `poses` (n, 3), part by part: (centres x, y [m]
+        (n,), the cosine and sine of the part's yaw (n,), half extents [m]), as `footprint_hits`
+        computes them; for asking `placed_hits` about many obstacles at the same poses."""
+        poses = np.asarray(poses, dtype=float).reshape(-1, 3)
+        x, y, heading = poses[:, 0], poses[:, 1], poses[:, 2]
+        ch, sh = np.cos(heading), np.sin(heading)
+        placed = []
+        for part in parts:
+            px, py = x + ch * part.x - sh * part.y, y + sh * part.x + ch * part.y
+            a = heading + part.yaw
+            placed.append((px, py, np.cos(a), np.sin(a), part.half_x, part.half_y))
+        return placed
+
+    def placed_hits(self, placed: list[tuple], rects: Sequence[Rect], discs: Sequence[Disc]) -> bool:
+        """Whether the footprint placed by `placed_parts` overlaps one of `rects` or `discs` at any of
+        its poses (the bounds not asked): `footprint_hits(rects, discs, parts, poses, bounds=False)
+        .any()`, the same compiled tests on the same numbers."""
+        from sitrobot.skills import footprint_kernels as kernels
+
+        if not placed:
+            return False
+        rect_rows, disc_rows = kernels.rects_array(rects), kernels.discs_array(discs)
+        box = np.zeros(0)
+        hits = np.zeros(len(placed[0][0]), dtype=bool)
+        for px, py, ca, sa, half_x, half_y in placed:
+            kernels.pose_hits(px, py, ca, sa, half_x, half_y, rect_rows, disc_rows, box, hits)
+        return bool(hits.any())
+
     def _off_bounds(self, px, py, yaw, part: Rect) -> np.ndarray:
         """Whether the rectangle `part`'s half extents, centred at (px, py) at `yaw`, cross the bounds."""
         return self._off_bounds_cs(px, py, np.cos(yaw), np.sin(yaw), part)

@@ -2,6 +2,7 @@
 
 import math
 
+import mujoco
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -101,3 +102,21 @@ def test_rotation_error_is_the_angle_between_two_rotations(axis, angle, start):
     b = a @ rodrigues(np.array(axis) / np.linalg.norm(axis) * angle)
     assert abs(rotation_error(a, b) - angle) < 1e-6
     assert rotation_error(a, a) < 1e-6
+
+
+@settings(max_examples=50, deadline=None)
+@given(axis=st.tuples(st.floats(-1, 1), st.floats(-1, 1), st.floats(-1, 1)).filter(
+           lambda a: np.linalg.norm(a) > 1e-3),
+       angle=st.floats(-np.pi, np.pi),
+       position=st.tuples(st.floats(-2, 2), st.floats(-2, 2), st.floats(-2, 2)))
+def test_se3_from_matrix_is_minks_bit_for_bit(axis, angle, position):
+    import mink
+
+    from sitrobot.skills.ik import pose_matrix, se3_from_matrix
+
+    rotation = np.empty(4)
+    mujoco.mju_axisAngle2Quat(rotation, np.asarray(axis, dtype=float) / np.linalg.norm(axis), angle)
+    matrix = np.empty(9)
+    mujoco.mju_quat2Mat(matrix, rotation)
+    transform = pose_matrix(np.asarray(position), matrix)
+    assert np.array_equal(se3_from_matrix(transform).wxyz_xyz, mink.SE3.from_matrix(transform).wxyz_xyz)

@@ -196,3 +196,23 @@ def test_footprint_layers_are_footprint_occupancy_at_each_heading(rects, discs, 
     for heading, layer in zip(headings, layers, strict=True):
         np.testing.assert_array_equal(layer, PLANNER.footprint_occupancy(rects, discs, parts, heading,
                                                                          bounds=bounds))
+
+
+_coord = st.floats(-2.5, 2.5, allow_nan=False)
+_half = st.floats(0.02, 0.6, allow_nan=False)
+_angle = st.floats(-math.pi, math.pi, allow_nan=False)
+
+
+@settings(max_examples=60, deadline=None)
+@given(parts=st.lists(st.tuples(st.floats(-0.5, 0.5), st.floats(-0.5, 0.5), _angle, _half, _half), min_size=1,
+                      max_size=3),
+       poses=st.lists(st.tuples(_coord, _coord, _angle), min_size=1, max_size=6),
+       rects=st.lists(st.tuples(_coord, _coord, _angle, _half, _half), max_size=3),
+       discs=st.lists(st.tuples(_coord, _coord, _half), max_size=2))
+def test_a_footprint_placed_once_answers_as_footprint_hits_does(parts, poses, rects, discs):
+    footprint = [Rect(*p) for p in parts]
+    rects_, discs_ = [Rect(*r) for r in rects], [Disc(*d) for d in discs]
+    placed = PLANNER.placed_parts(footprint, np.array(poses))
+    expected = bool(PLANNER.footprint_hits(rects_, discs_, footprint, np.array(poses), bounds=False).any())
+    assert PLANNER.placed_hits(placed, rects_, discs_) is expected
+    assert PLANNER.placed_hits(placed, [], []) is False
