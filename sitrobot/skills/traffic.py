@@ -15,6 +15,7 @@ Poses are (x [m], y [m], yaw [rad]); discs (x [m], y [m], radius [m]).
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -168,8 +169,8 @@ def sweep_blocked(me: Mover, prop: Disc, v: float, omega: float, others: Sequenc
     if abs(omega) * sweep <= abs(v):
         return False
     turn = 1.0 if omega >= 0 else -1.0
-    arc = [(math.cos(a), math.sin(a)) for a in np.linspace(0.0, min(arc_rad, 0.5 * math.pi), 7).tolist()]
-    swung = [(x0 + c * arm_x - turn * s * arm_y, y0 + turn * s * arm_x + c * arm_y) for c, s in arc]
+    swung = [(x0 + c * arm_x - turn * s * arm_y, y0 + turn * s * arm_x + c * arm_y)
+             for c, s in _arc(min(arc_rad, 0.5 * math.pi))]
     for other in others:
         if other.name == me.name or other.name in me.partners:
             continue
@@ -178,6 +179,13 @@ def sweep_blocked(me: Mover, prop: Disc, v: float, omega: float, others: Sequenc
             if any(math.hypot(sx - x, sy - y) < reach for sx, sy in swung):
                 return True
     return False
+
+
+@functools.lru_cache(maxsize=256)
+def _arc(span_rad: float) -> tuple[tuple[float, float], ...]:
+    """(cos, sin) of 7 angles evenly from 0 to `span_rad` [rad]; kept per span (a carrier asks about the
+    same quarter turn at every control step of a turn)."""
+    return tuple((math.cos(a), math.sin(a)) for a in np.linspace(0.0, span_rad, 7).tolist())
 
 
 def right_of_way(movers: Sequence[Mover]) -> list[Mover]:
