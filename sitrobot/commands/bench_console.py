@@ -22,7 +22,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from sitrobot.console.bench import bench_console, format_figures
-    from sitrobot.tasks.cleanup_rescue.trial_config import check_seed
+    from sitrobot.experiments.trials import check_seed
 
     if not (0.5 <= args.seconds <= 600 and math.isfinite(args.seconds)):
         raise UsageError(f"--seconds must lie in [0.5, 600], got {args.seconds}")

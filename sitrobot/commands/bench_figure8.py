@@ -21,7 +21,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from sitrobot.bench.figure8 import parse_backends, run_benchmark
     from sitrobot.errors import UsageError
-    from sitrobot.tasks.cleanup_rescue.trial_config import check_time_limit
+    from sitrobot.experiments.trials import check_time_limit
 
     if args.trials < 1:
         raise UsageError(f"--trials must be >= 1, got {args.trials}")

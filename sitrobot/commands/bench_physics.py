@@ -173,7 +173,7 @@ def run(args: argparse.Namespace) -> int:
     if args.trials < 3:
         raise UsageError(f"--trials must be at least 3 (both conditions), got {args.trials}")
     if args.trial_time_limit is not None:
-        from sitrobot.tasks.cleanup_rescue.trial_config import check_time_limit
+        from sitrobot.experiments.trials import check_time_limit
 
         check_time_limit(args.trial_time_limit, "--trial-time-limit")
     figures: dict = {}

@@ -42,9 +42,8 @@ def run(args: argparse.Namespace) -> int:
     from sitrobot.console.cli_options import console_from_args
     from sitrobot.experiments.cleanup import format_summary, run_experiment
     from sitrobot.experiments.runner import check_scheduler_timeout
-    from sitrobot.experiments.trials import check_trial_count
+    from sitrobot.experiments.trials import check_seed, check_trial_count
     from sitrobot.render.cli_options import video_settings
-    from sitrobot.tasks.cleanup_rescue.trial_config import check_seed
 
     check_seed(args.seed, "--seed")
     check_trial_count(args.trials, "--trials")

@@ -43,7 +43,8 @@ def add_scene_arguments(parser: argparse.ArgumentParser, *, per: str = "trial") 
 def scene_config(args: argparse.Namespace) -> dict[str, Any]:
     """The checked keywords of the scene options: victims, hazards, perception and, where given,
     time_limit_s (left out otherwise, so that the configuration's default applies)."""
-    from sitrobot.tasks.cleanup_rescue.trial_config import check_time_limit, parse_count_range, parse_robots
+    from sitrobot.experiments.trials import check_time_limit
+    from sitrobot.tasks.cleanup_rescue.trial_config import parse_count_range, parse_robots
 
     config: dict[str, Any] = {
         "victims": parse_count_range(args.victims, "--victims"),

@@ -37,7 +37,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from sitrobot.experiments.partners import format_summary, run_experiment
-    from sitrobot.tasks.cleanup_rescue.trial_config import check_seed
+    from sitrobot.experiments.trials import check_seed
 
     check_seed(args.seed, "--seed")
     summary = run_experiment(

@@ -31,8 +31,8 @@ def run(args: argparse.Namespace) -> int:
     import numpy as np
 
     from sitrobot.errors import SitrobotError, UsageError
+    from sitrobot.experiments.trials import check_seed
     from sitrobot.render.cli_options import recorder_from_args
-    from sitrobot.tasks.cleanup_rescue.trial_config import check_seed
     from sitrobot.tasks.registry import known_tasks, task_spec
 
     if args.list:
@@ -64,10 +64,8 @@ def run(args: argparse.Namespace) -> int:
         json.dump(result, sys.stdout, indent=2)
         print()
     else:
-        behaviour = result.get("behaviour", {})
-        print(f"{spec.name}, seed {args.seed}: status {result.get('status')}; delivered "
-              f"{result.get('delivered')}; behaviour {behaviour.get('behaviour')} success "
-              f"{behaviour.get('success')} {behaviour.get('failure_reason') or ''}".rstrip())
+        line = spec.function("describe")(result) if spec.describe else f"status {result.get('status')}"
+        print(f"{spec.name}, seed {args.seed}: {line}")
         if "video" in result:
             print(f"wrote {result['video']['path']} ({result['video']['frames']} frames)")
     return 0

@@ -69,7 +69,8 @@ def situation_config(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def config_from_args(args: argparse.Namespace):
-    from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig, check_rounds, check_seed
+    from sitrobot.experiments.trials import check_seed
+    from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig, check_rounds
 
     check_seed(args.seed, "--seed")
     return TrialConfig(

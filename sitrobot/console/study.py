@@ -40,7 +40,8 @@ import numpy as np
 from sitrobot.console.order import SCHEMES, condition_order
 from sitrobot.errors import UsageError
 from sitrobot.experiments.runner import Trial, pending, run_trials
-from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig, check_seed, check_time_limit
+from sitrobot.experiments.trials import check_seed, check_time_limit
+from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig
 
 STUDY_KEYS = {"name", "operator", "trials_each", "order", "seed", "out", "victims", "hazards", "perception",
               "time_limit_s", "operator_timeout_s", "speed"}

@@ -220,9 +220,8 @@ JOB_PARAMS = {"trials", "seed", "victims", "hazards", "perception", "time_limit_
 def check_job(params: dict[str, Any]) -> dict[str, Any]:
     """The spec job's parameters, checked (UsageError naming a bad one): the run_experiment keywords."""
     from sitrobot.experiments.runner import check_scheduler_timeout
-    from sitrobot.experiments.trials import check_trial_count
+    from sitrobot.experiments.trials import check_seed, check_trial_count
     from sitrobot.specs import check_params
-    from sitrobot.tasks.cleanup_rescue.trial_config import check_seed
 
     check_params("cleanup", params, JOB_PARAMS)
     config = dict(params)

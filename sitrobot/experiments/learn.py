@@ -233,8 +233,8 @@ JOB_PARAMS = {"trials", "eval_trials", "seed", "eval_seed", "priors", "samples",
 
 def check_job(params: dict[str, Any]) -> dict[str, Any]:
     """The spec job's parameters, checked (UsageError naming a bad one): the run_experiment keywords."""
+    from sitrobot.experiments.trials import check_seed
     from sitrobot.specs import check_params
-    from sitrobot.tasks.cleanup_rescue.trial_config import check_seed
 
     check_params("learn", params, JOB_PARAMS)
     config = dict(params)

@@ -232,9 +232,8 @@ JOB_PARAMS = {"trials", "rounds", "seed", "strategies", "operators", "conditions
 
 def check_job(params: dict[str, Any]) -> dict[str, Any]:
     """The spec job's parameters, checked (UsageError naming a bad one): the run_experiment keywords."""
-    from sitrobot.experiments.trials import check_trial_count
+    from sitrobot.experiments.trials import check_seed, check_trial_count
     from sitrobot.specs import check_params
-    from sitrobot.tasks.cleanup_rescue.trial_config import check_seed
 
     check_params("partners", params, JOB_PARAMS)
     config = dict(params)

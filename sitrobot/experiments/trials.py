@@ -8,6 +8,7 @@ matrix was tested with both situation analysis and the control strategy).
 
 from __future__ import annotations
 
+import math
 import time
 import traceback
 from collections.abc import Callable, Mapping
@@ -47,6 +48,21 @@ def check_trial_count(n_trials: Any, what: str = "the number of trials") -> int:
     if not 1 <= n_trials <= MAX_TRIALS:
         raise UsageError(f"{what} must lie within 1..{MAX_TRIALS}, got {n_trials}")
     return n_trials
+
+
+def check_seed(value: Any, what: str) -> int:
+    """A seed for numpy's SeedSequence: a non-negative whole number; refuses the rest naming `what`."""
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        raise UsageError(f"{what} must be a non-negative integer, got {value!r}")
+    return value
+
+
+def check_time_limit(value: Any, what: str) -> float:
+    """A trial's simulated time limit in [s]: a positive finite number; refuses the rest naming `what` (no
+    infinity: a stuck robot would then run forever, and JSON has no infinity for the manifest and results)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 < value < math.inf:
+        raise UsageError(f"{what} must be a positive number of seconds, got {value!r}")
+    return float(value)
 
 
 def plan(conditions: Mapping[str, Any], n_trials: int, seed: int) -> list[Trial]:

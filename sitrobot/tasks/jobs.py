@@ -1,7 +1,7 @@
 """The spec job kind "task": trials of any registered task (`sitrobot.tasks.registry`) by name, through
 the shared runner (`sitrobot.experiments.runner`: one JSON line per trial in results.jsonl as it
 finishes, resumed from what is there, `--jobs` worker processes or a Dask scheduler), the first
-`videos` trials recorded as `{task}-episode-{k}.mp4`.
+`videos` trials recorded as `{task}-episode-{k}.mp4`; the summary adds the task's `totals`.
 
     [[job]]
     kind = "task"
@@ -50,9 +50,8 @@ class TaskTrial:
 def check_job(params: dict[str, Any]) -> dict[str, Any]:
     """The job's parameters with their defaults, checked (UsageError naming a bad one)."""
     from sitrobot.errors import SitrobotError
-    from sitrobot.experiments.trials import check_trial_count
+    from sitrobot.experiments.trials import check_seed, check_trial_count
     from sitrobot.specs import check_params
-    from sitrobot.tasks.cleanup_rescue.trial_config import check_seed
     from sitrobot.tasks.registry import task_spec
 
     check_params(KIND, params, DEFAULTS)
@@ -78,6 +77,7 @@ def run_job(params: dict[str, Any], out: Path, options: Any) -> dict[str, Any]:
     """Run (or resume) the job's trials into `out`; a summary of them."""
     from sitrobot.experiments.runner import run_trials
     from sitrobot.experiments.trials import plan
+    from sitrobot.tasks.registry import task_spec
 
     p = check_job(params)
     trials = min(p["trials"], 1) if options.quick else p["trials"]
@@ -88,11 +88,13 @@ def run_job(params: dict[str, Any], out: Path, options: Any) -> dict[str, Any]:
                          manifest=manifest, jobs=options.jobs, scheduler=p["scheduler"],
                          progress=options.progress, description=f"{name} trials")
     done = [r for r in records if r.get("status") == "ok"]
-    summary = {"task": name, "trials": len(records), "ok": len(done),
-               "delivered": sum(int(r.get("delivered", 0)) for r in done),
+    spec = task_spec(name)
+    totals = spec.function("totals")(done) if spec.totals else {}
+    summary = {"task": name, "trials": len(records), "ok": len(done), **totals,
                "videos": sorted(str(v) for v in Path(out).glob(f"{name}-episode-*.mp4"))}
-    summary["text"] = (f"{name}: {summary['ok']} of {summary['trials']} trials ok, "
-                       f"{summary['delivered']} delivered; results in {Path(out) / 'results.jsonl'}")
+    counted = "".join(f", {value:g} {key.replace('_', ' ')}" for key, value in totals.items())
+    summary["text"] = (f"{name}: {summary['ok']} of {summary['trials']} trials ok{counted}; "
+                       f"results in {Path(out) / 'results.jsonl'}")
     return summary
 
 

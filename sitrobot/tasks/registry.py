@@ -1,10 +1,12 @@
 """The task registry: physical tasks by name, run through the shared trial runner.
 
-A task is a `TaskSpec`: its name, its roles, its parameters with their defaults, and two functions named
+A task is a `TaskSpec`: its name, its roles, its parameters with their defaults, and its functions named
 as "module:function" (so a worker process finds them by import): ``check(params) -> dict`` (the
 parameters merged with the defaults, UsageError naming a bad one) and ``trial(params, seed,
 recorder=None) -> dict`` (one trial's JSON result, from a `numpy.random.SeedSequence`; `recorder`, when
-given, is a `sitrobot.render.video.VideoRecorder` captured once per control step). Register one with
+given, is a `sitrobot.render.video.VideoRecorder` captured once per control step); optionally
+``describe(result) -> str`` (a trial's result in a line for people) and ``totals(records) -> dict``
+(numbers summed over the trials that finished, for a job's summary). Register one with
 `register_task(spec)`; a package registers its tasks through the entry point group `sitrobot.tasks`
 (each entry point names a `TaskSpec`), loaded the first time a name is not found.
 
@@ -28,8 +30,9 @@ ENTRY_POINT_GROUP = "sitrobot.tasks"
 
 @dataclass(frozen=True)
 class TaskSpec:
-    """A physical task: name, roles (its robots' names), description, parameters' defaults, and its
-    `check` and `trial` functions as "module:function"."""
+    """A physical task: name, roles (its robots' names), description, its `check` and `trial` functions as
+    "module:function", the parameters' defaults (empty where `check` knows them), and its optional
+    `describe` and `totals` functions ("" for none)."""
 
     name: str
     roles: tuple[str, ...]
@@ -37,10 +40,14 @@ class TaskSpec:
     trial: str
     check: str
     defaults: Mapping[str, Any] = field(default_factory=dict)
+    describe: str = ""
+    totals: str = ""
 
     def function(self, which: str) -> Callable[..., Any]:
-        """The task's `trial` or `check` function, imported."""
+        """The task's `trial`, `check`, `describe` or `totals` function, imported."""
         module, _, function = getattr(self, which).partition(":")
+        if not function:
+            raise SitrobotError(f"task {self.name!r} has no {which} function")
         return getattr(importlib.import_module(module), function)
 
 
@@ -66,10 +73,20 @@ def known_tasks() -> tuple[str, ...]:
 
 
 register_task(TaskSpec(
+    name="cleanup_rescue", roles=("robot", "operator"),
+    description="the paper's section 4.1: a robot and a teleoperated one choose between cleanup and rescue "
+                "(parameters: TrialConfig's fields)",
+    trial="sitrobot.tasks.cleanup_rescue.by_name:run_trial",
+    check="sitrobot.tasks.cleanup_rescue.by_name:check",
+    describe="sitrobot.tasks.cleanup_rescue.by_name:describe",
+    totals="sitrobot.tasks.cleanup_rescue.by_name:totals",
+))
+register_task(TaskSpec(
     name="rescue_one", roles=("robot",),
     description="one robot, light victims: it brings the nearest one to triage",
     trial="sitrobot.tasks.rescue_one:run_trial", check="sitrobot.tasks.rescue_one:check",
     defaults={"victims": 1, "behaviour": "pick_carry", "robot": "wheeled_manipulator", "time_limit_s": 120.0},
+    describe="sitrobot.tasks.rescue_one:describe", totals="sitrobot.tasks.rescue_one:totals",
 ))
 
 __all__ = ["ENTRY_POINT_GROUP", "TaskSpec", "known_tasks", "register_task", "task_spec"]

@@ -142,10 +142,23 @@ def run_trial(params: dict[str, Any], seed: np.random.SeedSequence | int, record
     return result
 
 
+def describe(result: dict[str, Any]) -> str:
+    """One trial's result in a line for people."""
+    behaviour = result.get("behaviour", {})
+    return (f"status {result.get('status')}; delivered {result.get('delivered')}; behaviour "
+            f"{behaviour.get('behaviour')} success {behaviour.get('success')} "
+            f"{behaviour.get('failure_reason') or ''}").rstrip()
+
+
+def totals(records: list[dict[str, Any]]) -> dict[str, int]:
+    """Victims delivered to triage, summed over the trials."""
+    return {"delivered": sum(int(r["delivered"]) for r in records)}
+
+
 def _capture(recorder, physics, task: RescueOne) -> None:
     if recorder is not None:
         state = task.behaviour.state if task.behaviour is not None else "-"
         recorder.capture(physics, {"task": NAME, "behaviour": task.params["behaviour"], "state": state})
 
 
-__all__ = ["NAME", "RescueOne", "check", "run_trial"]
+__all__ = ["NAME", "RescueOne", "check", "describe", "run_trial", "totals"]

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 from typing import Any
 
 from sitrobot.errors import UsageError
+from sitrobot.experiments.trials import check_seed as check_seed  # its old home: still importable here
+from sitrobot.experiments.trials import check_time_limit
 from sitrobot.tasks.cleanup_rescue.domain import CONDITIONS, ROLES
 
 PERCEPTIONS = ("state", "camera")
@@ -41,14 +42,6 @@ def count_range(value: int | tuple[int, int] | list[int], what: str) -> tuple[in
     return (low, high)
 
 
-def check_time_limit(value: Any, what: str) -> float:
-    """A time limit in [s]: a positive finite number; refuses the rest naming `what` (no infinity: a stuck
-    robot would then run forever, and JSON has no infinity for the manifest and results)."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 < value < math.inf:
-        raise UsageError(f"{what} must be a positive number of seconds, got {value!r}")
-    return float(value)
-
-
 MAX_ROUNDS = 100  # a trial's rounds at most: a round is ~1 min of simulated time, 100 of them hours of CPU
 
 
@@ -56,13 +49,6 @@ def check_rounds(value: Any, what: str) -> int:
     """A number of rounds: a whole number in 1..MAX_ROUNDS; refuses the rest naming `what`."""
     if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= MAX_ROUNDS:
         raise UsageError(f"{what} must be a whole number of rounds within 1..{MAX_ROUNDS}, got {value!r}")
-    return value
-
-
-def check_seed(value: Any, what: str) -> int:
-    """A seed for numpy's SeedSequence: a non-negative whole number; refuses the rest naming `what`."""
-    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
-        raise UsageError(f"{what} must be a non-negative integer, got {value!r}")
     return value
 
 
