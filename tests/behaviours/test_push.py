@@ -3,12 +3,9 @@ seeing a pushed prop, and a trial whose operator pushes its hazard in, chosen by
 
 from __future__ import annotations
 
-from types import SimpleNamespace
-
 import numpy as np
 import pytest
 
-import sitrobot.registry
 from sitrobot.behaviours import BehaviourBase, BehaviourContext, PickCarry, Push, make_behaviours, registry
 from sitrobot.errors import SitrobotError, UsageError
 from sitrobot.skills.legs import mover
@@ -45,14 +42,7 @@ def test_behaviours_are_registered_by_name_and_unknown_ones_listed():
         registry.register_behaviour("push", PickCarry)
     with pytest.raises(SitrobotError, match="other than 'auto'"):
         registry.register_behaviour("auto", Push)
-
-
-def test_a_package_registers_a_behaviour_through_the_entry_point_group(monkeypatch):
-    entry = SimpleNamespace(name="wait_test", load=lambda: Wait)
-    monkeypatch.setattr(sitrobot.registry.metadata, "entry_points",
-                        lambda group: [entry] if group == registry.ENTRY_POINT_GROUP else [])
-    monkeypatch.setattr(registry._FACTORIES, "entry_points_loaded", False)
-    assert registry.behaviour_factory("wait_test") is Wait
+    # a package's behaviours through the entry point group: tests/test_entry_points.py, for real
 
 
 def test_a_small_behaviour_on_the_base_has_the_clock_states_and_summary():

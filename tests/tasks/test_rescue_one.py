@@ -4,31 +4,24 @@ the shared runner (results streamed to results.jsonl, resumed, the first trial o
 from __future__ import annotations
 
 import json
-from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
-import sitrobot.registry
 from sitrobot.errors import SitrobotError, UsageError
 from sitrobot.specs import RunOptions, load_spec
 from sitrobot.tasks import registry
 from sitrobot.tasks.jobs import check_job, run_job
 
 
-def test_tasks_are_registered_by_name_and_unknown_ones_listed(monkeypatch):
+def test_tasks_are_registered_by_name_and_unknown_ones_listed():
     assert "rescue_one" in registry.known_tasks()
     with pytest.raises(SitrobotError, match="unknown task 'sort'; known: .*rescue_one"):
         registry.task_spec("sort")
     spec = registry.task_spec("rescue_one")
     with pytest.raises(SitrobotError, match="already registered"):
         registry.register_task(registry.TaskSpec("rescue_one", ("robot",), "another", spec.trial, spec.check))
-    other = registry.TaskSpec("sort_test", ("robot",), "a package's task", spec.trial, spec.check)
-    entry = SimpleNamespace(load=lambda: other)
-    monkeypatch.setattr(sitrobot.registry.metadata, "entry_points",
-                        lambda group: [entry] if group == registry.ENTRY_POINT_GROUP else [])
-    monkeypatch.setattr(registry._TASKS, "entry_points_loaded", False)
-    assert registry.task_spec("sort_test") is other
+    # a package's tasks through the entry point group: tests/test_entry_points.py, for real
 
 
 def test_one_robot_rescues_a_victim_by_the_tasks_name():
