@@ -13,7 +13,9 @@ import math
 import mujoco
 import numpy as np
 
+from sitrobot.adapters.footprint import base_footprint_half_m
 from sitrobot.adapters.views import DataViews
+from sitrobot.errors import SitrobotError
 from sitrobot.skills.ik import ArmIK, pose_matrix
 from sitrobot.skills.navigation import DriveGeometry
 from sitrobot.world.robot import RobotSpec
@@ -55,7 +57,8 @@ class RobotIO:
     """Indices of one robot (a composer entity with a `spec` and the parts `WheeledManipulator` names:
     base, grasp site, arm, finger and wheel joints and actuators, gripper) in `physics`; reads and writes
     its state through `views` (the physics' `DataViews`, shared by everything built for that physics).
-    The robot's numbers (drive, gripper commands, stow pose, radius, IK model) come from its spec."""
+    The robot's numbers (drive, gripper commands, stow pose, radius) come from its spec; its footprint
+    and IK model from the model as built for it."""
 
     def __init__(self, physics, robot, views: DataViews | None = None):
         self.robot = robot
@@ -64,10 +67,16 @@ class RobotIO:
         self.spec = spec
         self.drive_geometry = DriveGeometry(spec.wheel_radius_m, spec.track_m, spec.max_wheel_speed_rad_s)
         self.radius_m = spec.radius_m  # [m] the disc bounding the base
-        self.footprint_half_m = spec.footprint_half_m  # [m] the base's half length and half width
         self.stow_pose = np.array(spec.stow_pose, dtype=float)  # [rad] the arm folded, while driving empty
         bind = physics.bind
         self.base_id = int(bind(robot.base).element_id)
+        # [m] the base's half length and half width (chassis and tyres), as compiled into this physics
+        chassis = robot.mjcf_model.find("geom", spec.chassis_geom)
+        if chassis is None:
+            raise SitrobotError(f"robot {spec.name!r} has no chassis geom {spec.chassis_geom!r}")
+        self.footprint_half_m = base_footprint_half_m(
+            physics.model.ptr, self.base_id, int(bind(chassis).element_id),
+            [int(bind(joint.parent).element_id) for joint in robot.wheel_joints])
         self.site_id = int(bind(robot.grasp_site).element_id)
         self.arm_qpos = np.array(bind(robot.arm_joints).qposadr, dtype=int).ravel()
         self.finger_qpos = np.array(bind(robot.finger_joints).qposadr, dtype=int).ravel()

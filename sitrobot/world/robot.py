@@ -32,8 +32,9 @@ class RobotSpec:
     wheel_radius_m [m], track_m [m] (between the wheel centres), max_wheel_speed_rad_s [rad/s] (the
         wheel actuators' ctrlrange): the drive's kinematics.
     radius_m [m]: the disc bounding the base, for planning and keeping robots apart.
-    footprint_half_m [m]: half the base's length (along x) and width (along y, wheels included): its
-        true shape, for planning where the bounding disc is too coarse (two robots carrying a prop).
+    chassis_geom: the base's chassis geom; with the wheels' tyres it gives the base's footprint, its
+        true shape for planning where the bounding disc is too coarse (two robots carrying a prop), read
+        from the compiled model (`sitrobot.adapters.footprint`, `RobotIO.footprint_half_m`).
     gripper_open_m / gripper_closed_m [m]: gripper actuator commands for open and for closed (mean
         finger opening; the gap is twice it).
     arm_joints: the arm's joints (and its position actuators, same names), base to wrist.
@@ -57,7 +58,6 @@ class RobotSpec:
     track_m: float
     max_wheel_speed_rad_s: float
     radius_m: float
-    footprint_half_m: tuple[float, float]
     gripper_open_m: float
     gripper_closed_m: float
     arm_joints: tuple[str, ...]
@@ -66,6 +66,7 @@ class RobotSpec:
     gripper_body: str
     stow_pose: tuple[float, ...]
     ik_posture: tuple[float, ...]
+    chassis_geom: str = "chassis"
     name: str = "wheeled_manipulator"
     reach_m: float = 0.52
     joint_reach_m: float = 0.60
@@ -75,9 +76,9 @@ class RobotSpec:
 
     def __post_init__(self) -> None:
         if min(self.wheel_radius_m, self.track_m, self.max_wheel_speed_rad_s, self.radius_m,
-               *self.footprint_half_m, self.reach_m, self.joint_reach_m, *self.grasp_window_m) <= 0:
+               self.reach_m, self.joint_reach_m, *self.grasp_window_m) <= 0:
             raise SitrobotError("robot spec needs positive wheel radius, track, wheel speed, radius, "
-                                f"footprint, reaches and grasp window: {self}")
+                                f"reaches and grasp window: {self}")
         if not self.name or "/" in self.name:
             raise SitrobotError(f"robot spec needs a name without '/': {self.name!r}")
         for what in ("stow_pose", "ik_posture"):
@@ -98,7 +99,6 @@ WHEELED_MANIPULATOR = RobotSpec(
     track_m=0.46,
     max_wheel_speed_rad_s=10.0,
     radius_m=0.34,  # 0.5 x 0.5 m with the wheels
-    footprint_half_m=(0.25, 0.25),  # chassis 0.50 m long; wheels' outer faces 0.25 m off the centre line
     gripper_open_m=0.045,
     gripper_closed_m=0.0,  # on a 3 cm handle the fingers then squeeze with 26 N per pad
     arm_joints=("arm_yaw", "shoulder", "elbow", "wrist_pitch", "wrist_roll"),
