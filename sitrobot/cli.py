@@ -58,6 +58,7 @@ BENCHMARKS: dict[str, tuple[str, str]] = {
     "plugin": ("sitrobot.commands.bench_plugin", "steps/s of dm_control soccer with the situation plug-in"),
     "physics": ("sitrobot.commands.bench_physics", "steps/s, drift, drive accuracy of the physics scene"),
     "grasp": ("sitrobot.commands.bench_grasp", "success, slip and sim time of pickups and joint carries"),
+    "lift": ("sitrobot.commands.bench_lift", "a robot's lift capacity and tipping margin"),
     "push": ("sitrobot.commands.bench_push", "how often the push behaviour brings a light prop in"),
     "console": ("sitrobot.commands.bench_console", "frames/s of the operator's console stream (640x480)"),
     "figure8": ("sitrobot.commands.bench_figure8", "Figure 8's wall time, CPU/sim s, speed-up per backend"),
