@@ -282,3 +282,10 @@ def check_params(kind: str, params: dict[str, Any], allowed: set[str] | dict[str
         raise UsageError(
             f"job {kind!r}: unknown parameter(s) {unknown}{hint}; known: {', '.join(sorted(allowed))}"
         )
+
+
+def with_defaults(kind: str, params: dict[str, Any], defaults: dict[str, Any]) -> dict[str, Any]:
+    """A job's parameters merged over its `defaults`, after refusing unknown ones (`check_params`): what a
+    job's `check_job` checks next."""
+    check_params(kind, params, defaults)
+    return {**defaults, **params}

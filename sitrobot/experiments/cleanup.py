@@ -219,7 +219,7 @@ JOB_PARAMS = {"trials", "seed", "victims", "hazards", "perception", "time_limit_
 
 def check_job(params: dict[str, Any]) -> dict[str, Any]:
     """The spec job's parameters, checked (UsageError naming a bad one): the run_experiment keywords."""
-    from sitrobot.experiments.runner import check_scheduler_timeout
+    from sitrobot.experiments.runner import check_scheduler, check_scheduler_timeout
     from sitrobot.experiments.trials import check_seed, check_trial_count
     from sitrobot.specs import check_params
 
@@ -228,12 +228,10 @@ def check_job(params: dict[str, Any]) -> dict[str, Any]:
     checked = {
         "trials": check_trial_count(config.pop("trials", DEFAULT_TRIALS), "trials"),
         "seed": check_seed(config.pop("seed", DEFAULT_SEED), "seed"),
-        "scheduler": config.pop("scheduler", None),
+        "scheduler": check_scheduler(config.pop("scheduler", None)),
         "scheduler_timeout_s": check_scheduler_timeout(
             config.pop("scheduler_timeout_s", SCHEDULER_TIMEOUT_S), "scheduler_timeout_s"),
     }
-    if checked["scheduler"] is not None and not isinstance(checked["scheduler"], str):
-        raise UsageError(f"scheduler must be an address string, got {checked['scheduler']!r}")
     figure8_conditions(**config)  # victims, hazards, perception, time_limit_s: as TrialConfig checks them
     return {**checked, **config}
 

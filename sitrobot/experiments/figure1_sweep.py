@@ -16,7 +16,7 @@ from typing import Any
 from sitrobot.errors import UsageError
 from sitrobot.experiments.numerical import convention_name, output_folder
 from sitrobot.files import write_text
-from sitrobot.specs import RunOptions, check_params
+from sitrobot.specs import RunOptions, with_defaults
 
 DEFAULTS: dict[str, Any] = {"victims": [1, 6], "hazards": [1, 6], "convention": "kelley", "tie": "first"}
 
@@ -72,8 +72,7 @@ def _table(records: list[dict[str, Any]]) -> str:
 
 def check_job(params: dict[str, Any]) -> dict[str, Any]:
     """The job's parameters with their defaults, checked (UsageError naming a bad one)."""
-    check_params("figure1_sweep", params, DEFAULTS)
-    merged = {**DEFAULTS, **params}
+    merged = with_defaults("figure1_sweep", params, DEFAULTS)
     _range(merged, "victims"), _range(merged, "hazards")
     convention_name(merged["convention"])
     return merged

@@ -233,6 +233,7 @@ JOB_PARAMS = {"trials", "eval_trials", "seed", "eval_seed", "priors", "samples",
 
 def check_job(params: dict[str, Any]) -> dict[str, Any]:
     """The spec job's parameters, checked (UsageError naming a bad one): the run_experiment keywords."""
+    from sitrobot.experiments.runner import check_scheduler
     from sitrobot.experiments.trials import check_seed
     from sitrobot.specs import check_params
 
@@ -258,9 +259,7 @@ def check_job(params: dict[str, Any]) -> dict[str, Any]:
         n = config.get(key)
         if n is not None and (isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= 100_000):
             raise UsageError(f"job 'learn': {key} must be a whole number within 1..100000, got {n!r}")
-    scheduler = config.get("scheduler")
-    if scheduler is not None and not isinstance(scheduler, str):
-        raise UsageError(f"job 'learn': scheduler must be an address string, got {scheduler!r}")
+    check_scheduler(config.get("scheduler"), "job 'learn': scheduler")
     for key in ("victims", "hazards"):
         if isinstance(config.get(key), list):
             config[key] = tuple(config[key])

@@ -226,10 +226,9 @@ def write(results: dict[str, Any], shown: str, out: Path) -> list[str]:
 
 def check_job(params: dict[str, Any]) -> dict[str, Any]:
     """The job's parameters with their defaults, checked (UsageError naming a bad one)."""
-    from sitrobot.specs import check_params
+    from sitrobot.specs import with_defaults
 
-    check_params("mapping", params, DEFAULTS)
-    merged = {**DEFAULTS, **params}
+    merged = with_defaults("mapping", params, DEFAULTS)
     check_arguments(**merged)
     return merged
 

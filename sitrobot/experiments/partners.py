@@ -232,6 +232,7 @@ JOB_PARAMS = {"trials", "rounds", "seed", "strategies", "operators", "conditions
 
 def check_job(params: dict[str, Any]) -> dict[str, Any]:
     """The spec job's parameters, checked (UsageError naming a bad one): the run_experiment keywords."""
+    from sitrobot.experiments.runner import check_scheduler
     from sitrobot.experiments.trials import check_seed, check_trial_count
     from sitrobot.specs import check_params
 
@@ -241,13 +242,11 @@ def check_job(params: dict[str, Any]) -> dict[str, Any]:
         "trials": check_trial_count(config.pop("trials", DEFAULT_TRIALS), "trials"),
         "rounds": check_rounds(config.pop("rounds", DEFAULT_ROUNDS), "rounds"),
         "seed": check_seed(config.pop("seed", DEFAULT_SEED), "seed"),
-        "scheduler": config.pop("scheduler", None),
+        "scheduler": check_scheduler(config.pop("scheduler", None)),
         "carry_belief": config.pop("carry_belief", False),
     }
     if not isinstance(checked["carry_belief"], bool):
         raise UsageError(f"carry_belief must be true or false, got {checked['carry_belief']!r}")
-    if checked["scheduler"] is not None and not isinstance(checked["scheduler"], str):
-        raise UsageError(f"scheduler must be an address string, got {checked['scheduler']!r}")
     for what in ("strategies", "operators", "conditions"):
         if what in config:
             value = config[what]

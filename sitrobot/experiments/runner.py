@@ -40,8 +40,8 @@ from sitrobot.experiments.trials import (  # noqa: F401  (the runner's public na
 )
 from sitrobot.files import cannot_write, cause, write_text
 
-__all__ = ["KEY", "MANIFEST_FILE", "RESULTS_FILE", "Trial", "execute", "plan", "read_results", "pending",
-           "run_trials", "seed_record", "worker_count"]
+__all__ = ["KEY", "MANIFEST_FILE", "RESULTS_FILE", "Trial", "check_scheduler", "check_scheduler_timeout",
+           "execute", "plan", "read_results", "pending", "run_trials", "seed_record", "worker_count"]
 
 MANIFEST_FILE = "manifest.json"
 VERSION_KEY = "sitrobot_version"  # every manifest names the version of sitrobot that ran its trials
@@ -109,6 +109,13 @@ def worker_count(jobs: int) -> int:
               file=sys.stderr)
         return available
     return jobs
+
+
+def check_scheduler(value: Any, what: str = "scheduler") -> str | None:
+    """A Dask scheduler's address (a string) or None (the trials run here), else UsageError naming `what`."""
+    if value is not None and not isinstance(value, str):
+        raise UsageError(f"{what} must be an address string, got {value!r}")
+    return value
 
 
 def check_scheduler_timeout(value: Any, what: str = "--scheduler-timeout-s") -> float:

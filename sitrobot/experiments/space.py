@@ -140,10 +140,9 @@ DEFAULTS: dict[str, Any] = {"trials": 100, "matrices": 1000, "seed": 2008, "conv
 
 def check_job(params: dict[str, Any]) -> dict[str, Any]:
     """The job's parameters with their defaults, checked (UsageError naming a bad one)."""
-    from sitrobot.specs import check_params
+    from sitrobot.specs import with_defaults
 
-    check_params("interdependence_space", params, DEFAULTS)
-    merged = {**DEFAULTS, **params}
+    merged = with_defaults("interdependence_space", params, DEFAULTS)
     check_arguments(merged["trials"], merged["matrices"], merged["seed"], merged["convention"])
     return merged
 

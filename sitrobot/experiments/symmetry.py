@@ -268,10 +268,9 @@ def write(summary: dict[str, Any], out: Path) -> list[str]:
 
 def check_job(params: dict[str, Any]) -> dict[str, Any]:
     """The job's parameters with their defaults, checked (UsageError naming a bad one)."""
-    from sitrobot.specs import check_params
+    from sitrobot.specs import with_defaults
 
-    check_params("symmetry", params, DEFAULTS)
-    merged = {**DEFAULTS, **params}
+    merged = with_defaults("symmetry", params, DEFAULTS)
     check_arguments(**merged)
     return merged
 

@@ -196,10 +196,9 @@ DEFAULTS: dict[str, Any] = {"per_area": 1000, "seed": 2008, "convention": "kelle
 
 def check_job(params: dict[str, Any]) -> dict[str, Any]:
     """The job's parameters with their defaults, checked (UsageError naming a bad one)."""
-    from sitrobot.specs import check_params
+    from sitrobot.specs import with_defaults
 
-    check_params("table3", params, DEFAULTS)
-    merged = {**DEFAULTS, **params}
+    merged = with_defaults("table3", params, DEFAULTS)
     check_arguments(merged["per_area"], merged["seed"], merged["convention"])
     return merged
 

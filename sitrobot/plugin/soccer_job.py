@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from sitrobot.errors import UsageError
-from sitrobot.specs import RunOptions, check_params
+from sitrobot.specs import RunOptions, with_defaults
 
 KIND = "plugin_soccer"
 DEFAULTS: dict[str, Any] = {
@@ -189,8 +189,7 @@ def _check(p: dict[str, Any]) -> None:
 
 def check_job(params: dict[str, Any]) -> dict[str, Any]:
     """The job's parameters with their defaults, checked (UsageError naming a bad one)."""
-    check_params(KIND, params, DEFAULTS)
-    merged = {**DEFAULTS, **params}
+    merged = with_defaults(KIND, params, DEFAULTS)
     _check(merged)
     return merged
 

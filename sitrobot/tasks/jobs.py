@@ -50,12 +50,12 @@ class TaskTrial:
 def check_job(params: dict[str, Any]) -> dict[str, Any]:
     """The job's parameters with their defaults, checked (UsageError naming a bad one)."""
     from sitrobot.errors import SitrobotError
+    from sitrobot.experiments.runner import check_scheduler
     from sitrobot.experiments.trials import check_seed, check_trial_count
-    from sitrobot.specs import check_params
+    from sitrobot.specs import with_defaults
     from sitrobot.tasks.registry import task_spec
 
-    check_params(KIND, params, DEFAULTS)
-    merged = {**DEFAULTS, **params}
+    merged = with_defaults(KIND, params, DEFAULTS)
     if not isinstance(merged["task"], str):
         raise UsageError(f"job {KIND!r}: task must name a registered task, got {merged['task']!r}")
     try:
@@ -64,6 +64,7 @@ def check_job(params: dict[str, Any]) -> dict[str, Any]:
         raise UsageError(f"job {KIND!r}: {error}") from None
     check_trial_count(merged["trials"], "trials")
     check_seed(merged["seed"], "seed")
+    check_scheduler(merged["scheduler"], f"job {KIND!r}: scheduler")
     videos = merged["videos"]
     if isinstance(videos, bool) or not isinstance(videos, int) or videos < 0:
         raise UsageError(f"job {KIND!r}: videos must be a whole number >= 0, got {videos!r}")

@@ -45,6 +45,8 @@ def test_the_task_job_runs_streams_resumes_and_records_the_first_trial(tmp_path)
     assert check_job(params)["task_params"]["behaviour"] == "pick_carry"
     with pytest.raises(UsageError, match="unknown task"):
         check_job({**params, "task": "sort"})
+    with pytest.raises(UsageError, match="job 'task': scheduler must be an address string, got 5"):
+        check_job({**params, "scheduler": 5})
     out = tmp_path / "rescue"
     summary = run_job(params, out, RunOptions())
     assert summary["trials"] == 2 and summary["ok"] == 2 and summary["delivered"] == 2
