@@ -30,9 +30,10 @@ def _value(text: str) -> Any:
 def run(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from sitrobot.errors import SitrobotError, UsageError
+    from sitrobot.errors import OutputError, SitrobotError, UsageError
     from sitrobot.experiments.trials import check_seed
     from sitrobot.render.cli_options import recorder_from_args
+    from sitrobot.render.video import finish_video
     from sitrobot.tasks.registry import known_tasks, task_spec
 
     if args.list:
@@ -54,12 +55,14 @@ def run(args: argparse.Namespace) -> int:
     params = spec.function("check")(params)
     check_seed(args.seed, "--seed")
     recorder = recorder_from_args(args)  # None without --video; validates the options first
+    video_error = None
     if recorder is None:
         result = spec.function("trial")(params, np.random.SeedSequence(args.seed))
     else:
         with recorder:
             result = spec.function("trial")(params, np.random.SeedSequence(args.seed), recorder)
-        result["video"] = recorder.summary()
+            # a video that could not be written costs the video, never the trial: "video_error"
+            video_error = finish_video(recorder, result)
     if args.json:
         json.dump(result, sys.stdout, indent=2)
         print()
@@ -68,4 +71,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"{spec.name}, seed {args.seed}: {line}")
         if "video" in result:
             print(f"wrote {result['video']['path']} ({result['video']['frames']} frames)")
+    if video_error is not None:
+        sys.stdout.flush()  # the result first, then the one line on stderr
+        raise OutputError(f"{video_error}; the trial's result is printed, with video_error")
     return 0

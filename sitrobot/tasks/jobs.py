@@ -27,7 +27,8 @@ DEFAULTS: dict[str, Any] = {"task": None, "trials": 3, "seed": 1, "videos": 0, "
 @dataclass(frozen=True)
 class TaskTrial:
     """A picklable `(params, seed) -> result` for the runner: the task's trial function, found by name in
-    the worker; trial k < `videos` (the last spawn-key entry of its seed) recorded into `folder`."""
+    the worker; trial k < `videos` (the last spawn-key entry of its seed) recorded into `folder`, its
+    result noting the video ("video"), or why it could not be written ("video_error": the trial is kept)."""
 
     task: str
     folder: str = ""
@@ -41,10 +42,12 @@ class TaskTrial:
         k = int(seed.spawn_key[-1]) if seed.spawn_key else 0
         if k >= self.videos:
             return trial(params, seed)
-        from sitrobot.render.video import VideoRecorder, episode_video_path
+        from sitrobot.render.video import VideoRecorder, episode_video_path, finish_video
 
         with VideoRecorder(episode_video_path(Path(self.folder), self.task, k), **self.settings) as recorder:
-            return trial(params, seed, recorder)
+            result = trial(params, seed, recorder)
+            finish_video(recorder, result)
+        return result
 
 
 def check_job(params: dict[str, Any]) -> dict[str, Any]:

@@ -4,7 +4,8 @@ A task is a `TaskSpec`: its name, its roles, its parameters with their defaults,
 as "module:function" (so a worker process finds them by import): ``check(params) -> dict`` (the
 parameters merged with the defaults, UsageError naming a bad one) and ``trial(params, seed,
 recorder=None) -> dict`` (one trial's JSON result, from a `numpy.random.SeedSequence`; `recorder`, when
-given, is a `sitrobot.render.video.VideoRecorder` captured once per control step); optionally
+given, is a `sitrobot.render.video.VideoRecorder` captured once per control step, which whoever made it
+closes and notes in the result: "video", or "video_error"); optionally
 ``describe(result) -> str`` (a trial's result in a line for people) and ``totals(records) -> dict``
 (numbers summed over the trials that finished, for a job's summary). Register one with
 `register_task(spec)`; a package registers its tasks through the entry point group `sitrobot.tasks`

@@ -137,8 +137,6 @@ def run_trial(params: dict[str, Any], seed: np.random.SeedSequence | int, record
     }
     if reason:
         result["reason"] = reason
-    if recorder is not None and hasattr(recorder, "summary"):
-        result["video"] = recorder.summary()
     return result
 
 

@@ -52,14 +52,11 @@ def check(params: dict[str, Any]) -> dict[str, Any]:
 
 
 def run_trial(params: dict[str, Any], seed: np.random.SeedSequence | int, recorder=None) -> dict[str, Any]:
-    """One interaction from `seed`: the result of `sitrobot trial` for `TrialConfig(**params)`, with
-    "video" (the recorder's summary) when `recorder`, a `VideoRecorder`, captured it."""
+    """One interaction from `seed`: the result of `sitrobot trial` for `TrialConfig(**params)`; `recorder`,
+    a `VideoRecorder`, captures every control step."""
     from sitrobot.tasks.cleanup_rescue.trial import run_trial as run
 
-    result = run(TrialConfig(**check(dict(params))), seed, recorder)
-    if recorder is not None and hasattr(recorder, "summary"):
-        result["video"] = recorder.summary()
-    return result
+    return run(TrialConfig(**check(dict(params))), seed, recorder)
 
 
 def describe(result: dict[str, Any]) -> str:

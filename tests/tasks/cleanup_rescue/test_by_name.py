@@ -108,3 +108,18 @@ def test_a_spec_names_the_task_and_its_trial_config(tmp_path):
     spec.write_text(spec.read_text().replace('condition = "dependent"', 'operator = "web"'))
     with pytest.raises(UsageError, match="is a person"):
         load_spec(spec)
+
+
+def test_a_video_that_cannot_be_written_costs_the_video_not_the_trial(capfd, tmp_path):
+    path = tmp_path / "x.mp4"
+    path.mkdir()  # a folder where the file should go
+    status = main(["task", "cleanup_rescue", "--seed", "1", "--param", "victims=1", "--param", "hazards=1",
+                   "--param", "time_limit_s=1", "--json", "--video", str(path), "--width", "160",
+                   "--height", "120"])
+    out, err = capfd.readouterr()
+    assert status == 2 and len(err.splitlines()) == 1
+    assert err.startswith(f"sitrobot task: error: cannot write {path}: Is a directory; the trial's result is "
+                          f"printed, with video_error")
+    result = json.loads(out)
+    assert result["status"] == "ok" and "video" not in result
+    assert result["video_error"].startswith(f"cannot write {path}")
