@@ -99,6 +99,10 @@ def run_job(params: dict[str, Any], out: Path, options: Any) -> dict[str, Any]:
     counted = "".join(f", {value:g} {key.replace('_', ' ')}" for key, value in totals.items())
     summary["text"] = (f"{name}: {summary['ok']} of {summary['trials']} trials ok{counted}; "
                        f"results in {Path(out) / 'results.jsonl'}")
+    lost = [r["video_error"] for r in records if "video_error" in r]
+    if lost:  # the trials are kept; their videos are not
+        summary["video_errors"] = lost
+        summary["text"] += f"; {len(lost)} video(s) could not be written (video_error in results.jsonl)"
     return summary
 
 

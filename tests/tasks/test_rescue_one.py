@@ -65,3 +65,14 @@ def test_the_shipped_spec_names_the_task(tmp_path):
 
     (job,) = load_spec(Path(__file__).resolve().parents[2] / "tasks" / "rescue_one.toml")
     assert job.kind == "task" and job.params["task"] == "rescue_one"
+
+
+def test_a_lost_video_keeps_its_trial_in_the_job(tmp_path):
+    out = tmp_path / "rescue"
+    (out / "rescue_one-episode-0.mp4").mkdir(parents=True)  # a folder where the video should go
+    summary = run_job({"task": "rescue_one", "trials": 1, "videos": 1, "task_params": {"time_limit_s": 5},
+                       "video_settings": {"width": 160, "height": 120, "fps": 5}}, out, RunOptions())
+    (record,) = [json.loads(line) for line in (out / "results.jsonl").read_text().splitlines()]
+    assert record["status"] == "ok" and "video" not in record and "Is a directory" in record["video_error"]
+    assert summary["ok"] == 1 and summary["video_errors"] == [record["video_error"]]
+    assert "1 video(s) could not be written" in summary["text"]
