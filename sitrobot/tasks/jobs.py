@@ -1,7 +1,7 @@
 """The spec job kind "task": trials of any registered task (`sitrobot.tasks.registry`) by name, through
 the shared runner (`sitrobot.experiments.runner`: one JSON line per trial in results.jsonl as it
 finishes, resumed from what is there, `--jobs` worker processes or a Dask scheduler), the first
-`videos` trials recorded as `{task}-episode-{k}.mp4`.
+`videos` trials recorded as `{task}-episode-{k}.mp4`; the summary adds the task's `totals`.
 
     [[job]]
     kind = "task"
@@ -27,7 +27,8 @@ DEFAULTS: dict[str, Any] = {"task": None, "trials": 3, "seed": 1, "videos": 0, "
 @dataclass(frozen=True)
 class TaskTrial:
     """A picklable `(params, seed) -> result` for the runner: the task's trial function, found by name in
-    the worker; trial k < `videos` (the last spawn-key entry of its seed) recorded into `folder`."""
+    the worker; trial k < `videos` (the last spawn-key entry of its seed) recorded into `folder`, its
+    result noting the video ("video"), or why it could not be written ("video_error": the trial is kept)."""
 
     task: str
     folder: str = ""
@@ -41,22 +42,23 @@ class TaskTrial:
         k = int(seed.spawn_key[-1]) if seed.spawn_key else 0
         if k >= self.videos:
             return trial(params, seed)
-        from sitrobot.render.video import VideoRecorder, episode_video_path
+        from sitrobot.render.video import VideoRecorder, episode_video_path, finish_video
 
         with VideoRecorder(episode_video_path(Path(self.folder), self.task, k), **self.settings) as recorder:
-            return trial(params, seed, recorder)
+            result = trial(params, seed, recorder)
+            finish_video(recorder, result)
+        return result
 
 
 def check_job(params: dict[str, Any]) -> dict[str, Any]:
     """The job's parameters with their defaults, checked (UsageError naming a bad one)."""
     from sitrobot.errors import SitrobotError
-    from sitrobot.experiments.trials import check_trial_count
-    from sitrobot.specs import check_params
-    from sitrobot.tasks.cleanup_rescue.trial_config import check_seed
+    from sitrobot.experiments.runner import check_scheduler
+    from sitrobot.experiments.trials import check_seed, check_trial_count
+    from sitrobot.specs import with_defaults
     from sitrobot.tasks.registry import task_spec
 
-    check_params(KIND, params, DEFAULTS)
-    merged = {**DEFAULTS, **params}
+    merged = with_defaults(KIND, params, DEFAULTS)
     if not isinstance(merged["task"], str):
         raise UsageError(f"job {KIND!r}: task must name a registered task, got {merged['task']!r}")
     try:
@@ -65,6 +67,7 @@ def check_job(params: dict[str, Any]) -> dict[str, Any]:
         raise UsageError(f"job {KIND!r}: {error}") from None
     check_trial_count(merged["trials"], "trials")
     check_seed(merged["seed"], "seed")
+    check_scheduler(merged["scheduler"], f"job {KIND!r}: scheduler")
     videos = merged["videos"]
     if isinstance(videos, bool) or not isinstance(videos, int) or videos < 0:
         raise UsageError(f"job {KIND!r}: videos must be a whole number >= 0, got {videos!r}")
@@ -78,6 +81,7 @@ def run_job(params: dict[str, Any], out: Path, options: Any) -> dict[str, Any]:
     """Run (or resume) the job's trials into `out`; a summary of them."""
     from sitrobot.experiments.runner import run_trials
     from sitrobot.experiments.trials import plan
+    from sitrobot.tasks.registry import task_spec
 
     p = check_job(params)
     trials = min(p["trials"], 1) if options.quick else p["trials"]
@@ -88,11 +92,17 @@ def run_job(params: dict[str, Any], out: Path, options: Any) -> dict[str, Any]:
                          manifest=manifest, jobs=options.jobs, scheduler=p["scheduler"],
                          progress=options.progress, description=f"{name} trials")
     done = [r for r in records if r.get("status") == "ok"]
-    summary = {"task": name, "trials": len(records), "ok": len(done),
-               "delivered": sum(int(r.get("delivered", 0)) for r in done),
+    spec = task_spec(name)
+    totals = spec.function("totals")(done) if spec.totals else {}
+    summary = {"task": name, "trials": len(records), "ok": len(done), **totals,
                "videos": sorted(str(v) for v in Path(out).glob(f"{name}-episode-*.mp4"))}
-    summary["text"] = (f"{name}: {summary['ok']} of {summary['trials']} trials ok, "
-                       f"{summary['delivered']} delivered; results in {Path(out) / 'results.jsonl'}")
+    counted = "".join(f", {value:g} {key.replace('_', ' ')}" for key, value in totals.items())
+    summary["text"] = (f"{name}: {summary['ok']} of {summary['trials']} trials ok{counted}; "
+                       f"results in {Path(out) / 'results.jsonl'}")
+    lost = [r["video_error"] for r in records if "video_error" in r]
+    if lost:  # the trials are kept; their videos are not
+        summary["video_errors"] = lost
+        summary["text"] += f"; {len(lost)} video(s) could not be written (video_error in results.jsonl)"
     return summary
 
 
