@@ -47,8 +47,8 @@ def make_behaviours(context: BehaviourContext, actions: Mapping[str, str],
     rule below among themselves.
 
     This is where the joint-carry rule lives: two robots that chose the same action form one
-    `JointCarry` when the prop of that category nearest to them is heavy (one robot cannot lift it);
-    otherwise each gets a `PickCarry` and they go for different props (each claims its prop on its
+    `JointCarry` for the heavy prop of that category nearest to them, if there is one (one robot cannot
+    lift it); otherwise each gets a `PickCarry` and they go for different props (each claims its prop on its
     first step, in the order of `actions`). Robots that chose different actions each get a `PickCarry`
     (nearest prop of the action's category; a heavy one they fail to lift, physically, and give up on).
     """
@@ -76,9 +76,10 @@ def make_behaviours(context: BehaviourContext, actions: Mapping[str, str],
         if len(robots) == 2:
             category, _ = context.action(action)
             middle = np.mean([context.robots[r].base_pose()[:2] for r in robots], axis=0)
-            nearest = context.candidates(category, middle)
-            if nearest and nearest[0].heavy:
-                behaviours.append(JointCarry(context, (robots[0], robots[1]), action, target=nearest[0].name))
+            # the nearest heavy prop of the category: a scene of one weight has it first or not at all
+            heavy = [p for p in context.candidates(category, middle) if p.heavy]
+            if heavy:
+                behaviours.append(JointCarry(context, (robots[0], robots[1]), action, target=heavy[0].name))
                 continue
         behaviours.extend(PickCarry(context, robot, action) for robot in robots)
     return behaviours

@@ -95,6 +95,9 @@ class CarryBehaviour(BehaviourBase):
         self.holding = False
         self._z = 0.0  # [m] the vertical offset of the move in progress (descend, lift, lower, raise)
         self._regrasp = False  # a prop set down to be grasped again (a lone carrier's drag recovery)
+        # [m] how far above the floor the prop stood when grasped (on a platform; 0.0 on the floor): it is
+        # lowered that much further to reach the floor
+        self.raised_m = 0.0
         self.place_speed_m_s = place_speed_m_s
         self.turner = UnicycleController(NavParams(max_turn_rad_s=turn_rate_rad_s))
 
@@ -254,7 +257,7 @@ class CarryBehaviour(BehaviourBase):
         """Lower the prop from where each hand stopped until it rests on the floor."""
         assert self.prop is not None
         params = self.params
-        depth = params.lift_m + params.place_extra_m
+        depth = params.lift_m + params.place_extra_m + self.raised_m
         self._z = min(depth, self._z + self.place_speed_m_s * self.dt)
         for c in self.carriers:
             c.io.stop()

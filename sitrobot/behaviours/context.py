@@ -34,11 +34,19 @@ class BehaviourContext:
             passes its own; the behaviours never know which task it is.
         goal_zones: where a prop of each category is brought, {category: zone name}; default the
             arena's (`sitrobot.world.arena.GOAL_ZONES`).
+        take_check: a lone robot skips the props it cannot take (`can_take`: heavy, or a handle above
+            what its arm reaches) instead of trying; off by default (the paper's robots try and fail).
+
+    The scene's platform (`scene.platform`, if any) is a fixed obstacle of every plan (`obstacles`).
     """
 
     def __init__(self, scene, physics, params: BehaviourParams | None = None,
-                 errands: Mapping[str, str] | None = None, goal_zones: Mapping[str, str] | None = None):
+                 errands: Mapping[str, str] | None = None, goal_zones: Mapping[str, str] | None = None,
+                 take_check: bool = False):
         self.scene = scene
+        self.take_check = bool(take_check)
+        platform = getattr(scene, "platform", None)
+        self.fixtures = [] if platform is None else [platform]  # static obstacles: footprint(grow) each
         self.params = params if params is not None else BehaviourParams()
         self.errands = dict(TARGET_CLASS if errands is None else errands)
         self.goal_zones = dict(GOAL_ZONES if goal_zones is None else goal_zones)
@@ -86,9 +94,23 @@ class BehaviourContext:
         ]
         return sorted(found, key=lambda p: float(np.hypot(*(p.position()[:2] - near[:2]))))
 
+    def can_take(self, robot: str, prop: PropIO) -> bool:
+        """Whether robot `robot` can take `prop` by itself: it is light, and both of its handles lie no
+        higher than the highest handle its arm takes from the closest park a re-park may use
+        (`sitrobot.skills.reach`, measured on its compiled model)."""
+        from sitrobot.skills.reach import within_reach
+
+        if prop.heavy:
+            return False
+        io, params = self.robot(robot), self.params
+        heights = [float(prop.handle_matrix(h)[2, 3]) for h in (0, 1)]
+        return within_reach(self.scene.robots[robot], heights, io.spec.reach_m - params.repark_closer_m,
+                            params.pre_grasp_height_m)
+
     def obstacles(self, exclude_props=(), exclude_robots=(), grow: float = 0.05):
         """(rectangles of props, discs of robots) for planning, leaving out the named ones."""
         rects = [p.rect(grow) for p in self.props if p.name not in exclude_props]
+        rects += [Rect(*fixture.footprint(grow)) for fixture in self.fixtures]
         discs = []
         for name, io in self.robots.items():
             if name not in exclude_robots:

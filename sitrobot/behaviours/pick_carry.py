@@ -23,6 +23,8 @@ from sitrobot.skills.grasp import grasp_target, lifted
 from sitrobot.skills.legs import CarryLeg, NavLeg, ParkManeuver
 from sitrobot.skills.navigation import park_pose, wrap_angle
 
+RAISED_MIN_M = 0.05  # [m] a prop grasped with its frame higher than this stood raised (on a platform)
+
 
 class PickCarry(CarryBehaviour):
     """One robot's cleanup or rescue behaviour.
@@ -59,8 +61,11 @@ class PickCarry(CarryBehaviour):
             found = [p for p in self.context.props if p.name == self._requested]
         else:
             found = self.context.candidates(self.category, np.array(pose[:2]))
+        if self.context.take_check:
+            found = [p for p in found if self.context.can_take(self.robot, p)]
         if not found:
-            self._fail(now, f"locate: no {self.category} left to pick up")
+            what = "it can take" if self.context.take_check else "left to pick up"
+            self._fail(now, f"locate: no {self.category} {what}")
             return
         self.prop = found[0]
         self.context.claims[self.prop.name] = self.robot
@@ -115,6 +120,8 @@ class PickCarry(CarryBehaviour):
         which = self.prop.name
         if not options:
             others = self.context.candidates(self.category, np.array(pose[:2]), heavy=self.prop.heavy)
+            if self.context.take_check:
+                others = [p for p in others if self.context.can_take(self.robot, p)]
             if not others:
                 return False
             self.context.claims.pop(self.prop.name, None)
@@ -180,6 +187,8 @@ class PickCarry(CarryBehaviour):
                 self._attempt_failed(now, "fingers closed on nothing")
             elif left and right and now - self._phase_s > params.grasp_settle_s:
                 self.holding = True
+                z = float(self.prop.position()[2])
+                self.raised_m = z if z > RAISED_MIN_M else 0.0  # exactly 0.0 for a prop on the floor
                 arm.slip.start(io.site_matrix(), handle)
                 self._z = 0.0
                 self._go("lift", now, f"both pads on {self.prop.name}/handle_{arm.handle}, gap {gap:.3f} m",

@@ -65,12 +65,12 @@ class StrategyChooser:
 
 def make_chooser(strategy: str, operator: str, convention: str = "kelley",
                  seed: np.random.SeedSequence | None = None, stdin=None, stdout=None,
-                 ask=None, learned=None, prior=None) -> StrategyChooser:
+                 ask=None, learned=None, prior=None, mapping=None) -> StrategyChooser:
     """The chooser of a trial: strategy and operator by name, the operator's seed a child of the trial's,
     `ask` the operator's console (for the web operators), `learned` the robot's learned situation
     (`learned_choice.LearnedSituation`; None: Figure 1), `prior` partner_model's starting belief about
-    the operator ({type: probability}; None: uniform)."""
-    return StrategyChooser(make_strategy(strategy, convention, learned, prior),
+    the operator ({type: probability}; None: uniform), `mapping` strategy f_delta's DeltaMapping."""
+    return StrategyChooser(make_strategy(strategy, convention, learned, prior, mapping),
                            make_operator(operator, OperatorContext(seed, stdin, stdout, ask)))
 
 

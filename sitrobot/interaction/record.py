@@ -17,6 +17,7 @@ FIRST_ROUND_KEYS = (
     "perceived", "matrices", "location_tuple", "location", "transformation", "robot_action",
     "operator_action", "joint_carry", "targets", "delivered", "arrived", "outcome", "failures", "behaviours",
 )
+OPTIONAL_FIRST_ROUND_KEYS = ("capabilities",)  # at the top level too, when round 1 has them
 
 
 def round_record(task, physics, state) -> dict[str, Any]:
@@ -56,6 +57,8 @@ def round_record(task, physics, state) -> dict[str, Any]:
     }
     if chosen is not None and chosen.belief is not None:
         record["belief"] = chosen.belief
+    if state.view is not None and state.view.capabilities is not None:
+        record["capabilities"] = state.view.capabilities  # what each robot could do (robots that differ)
     return record
 
 
@@ -80,7 +83,8 @@ def trial_rounds(result: dict[str, Any]) -> list[dict[str, Any]]:
     top-level keys as its one round."""
     if "rounds" in result:
         return list(result["rounds"])
-    return [{"round": 1, **{k: result.get(k) for k in FIRST_ROUND_KEYS}}]
+    return [{"round": 1, **{k: result.get(k) for k in FIRST_ROUND_KEYS},
+             **{k: result[k] for k in OPTIONAL_FIRST_ROUND_KEYS if k in result}}]
 
 
 def _name(prop) -> str | None:

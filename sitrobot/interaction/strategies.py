@@ -15,6 +15,8 @@
                            (`sitrobot experiment partners`)
     partner_model:told     the ceiling: the best response to the action of the operator's true type,
                            told before each round (situation analysis when the operator has no type)
+    f_delta                the Figure 5 process by a mapping that reads symmetry too (a `DeltaMapping`,
+                           `sitrobot experiment symmetry`'s f_delta), given with the strategy
     cleanup, rescue        scripted: takes that action in every round; the situation analysis is still
                            made and reported (the learning trials of `sitrobot experiment learn`)
     learned                (not named: `situation = "learned"` of a trial) any of the above deciding
@@ -47,12 +49,23 @@ import numpy as np
 
 from sitrobot.errors import UsageError
 from sitrobot.interaction.view import RoundView, action_index
-from sitrobot.situation import ACTIONS, TRANSFORMATION_NAMES, Decision, PartnerBelief, decide, partner_actions
+from sitrobot.situation import (
+    ACTIONS,
+    DEFAULT_MAPPING,
+    TRANSFORMATION_NAMES,
+    Decision,
+    DeltaMapping,
+    PartnerBelief,
+    decide,
+    partner_actions,
+)
 from sitrobot.situation.partner import DEFAULT_EPSILON, DEFAULT_HAZARD, DEFAULT_RANDOM_WEIGHT, best_rows
 
 CARRY, TOLD = "partner_model:carry", "partner_model:told"
 PARTNER_MODELS: tuple[str, ...] = ("partner_model", CARRY, TOLD)
-STRATEGY_NAMES: tuple[str, ...] = ("situation", *PARTNER_MODELS, *TRANSFORMATION_NAMES, *ACTIONS)
+MAPPING_STRATEGY = "f_delta"  # the Figure 5 process by a given mapping (a DeltaMapping)
+STRATEGY_NAMES: tuple[str, ...] = ("situation", *PARTNER_MODELS, MAPPING_STRATEGY, *TRANSFORMATION_NAMES,
+                                   *ACTIONS)
 
 
 def learns_operator(name: str) -> bool:
@@ -82,14 +95,19 @@ TIE = "partner"
 
 
 class TransformationStrategy:
-    """A fixed transformation (`name`), or the Figure 5 process when `name` is "situation"."""
+    """A fixed transformation (`name`), or the Figure 5 process when `name` is "situation" (by the paper's
+    f) or "f_delta" (by `mapping`, a Mapping or DeltaMapping)."""
 
-    def __init__(self, name: str):
+    def __init__(self, name: str, mapping: Any = None):
+        if (name == MAPPING_STRATEGY) != (mapping is not None):
+            raise UsageError(f"strategy {MAPPING_STRATEGY!r} and only it decides by a given mapping")
         self.name = name
+        self.mapping = DEFAULT_MAPPING if mapping is None else mapping
 
     def decide(self, view: RoundView) -> Decision:
-        fixed = None if self.name == "situation" else self.name
-        return decide(view.matrix, convention=view.convention, transformation=fixed, tie=TIE)
+        fixed = None if self.name in ("situation", MAPPING_STRATEGY) else self.name
+        return decide(view.matrix, convention=view.convention, mapping=self.mapping, transformation=fixed,
+                      tie=TIE)
 
     def observe(self, view: RoundView, operator_action: str) -> dict[str, Any]:
         return {}
@@ -228,11 +246,25 @@ def check_strategy(name: object) -> str:
 
 
 def make_strategy(name: str, convention: str = "kelley", learned: Any = None,
-                  prior: Mapping[str, float] | None = None) -> Strategy:
+                  prior: Mapping[str, float] | None = None, mapping: Any = None) -> Strategy:
     """A fresh strategy object for one trial; `learned` (a `learned_choice.LearnedSituation`) makes it
     decide from that learned matrix; `prior` is partner_model's belief about the operator to start from
-    (None: uniform), and only partner_model takes one."""
+    (None: uniform), and only partner_model takes one; `mapping` is f_delta's (a DeltaMapping, or its
+    to_dict()), and only f_delta takes one."""
     check_strategy(name)
+    if name == MAPPING_STRATEGY:
+        if learned is not None:
+            raise UsageError(f"strategy {name!r} cannot decide from a learned situation")
+        if mapping is None:
+            raise UsageError(f"strategy {name!r} needs its mapping (a DeltaMapping)")
+        if not isinstance(mapping, DeltaMapping):
+            try:
+                mapping = DeltaMapping.from_dict(mapping)
+            except ValueError as error:
+                raise UsageError(f"strategy {name!r}: {error}") from None
+        return TransformationStrategy(name, mapping)
+    if mapping is not None:
+        raise UsageError(f"only strategy {MAPPING_STRATEGY!r} decides by a given mapping, not {name!r}")
     if prior is not None and not learns_operator(name):
         raise UsageError(f"only strategies partner_model and {CARRY} start from a prior over operator "
                          f"types, not {name!r}")
@@ -247,6 +279,6 @@ def make_strategy(name: str, convention: str = "kelley", learned: Any = None,
     return TransformationStrategy(name)
 
 
-__all__ = ["ACTIONS", "CARRY", "PARTNER_MODELS", "STRATEGY_NAMES", "TOLD", "LearnedStrategy",
-           "PartnerModelStrategy", "ScriptedStrategy", "Strategy", "ToldTypeStrategy",
+__all__ = ["ACTIONS", "CARRY", "MAPPING_STRATEGY", "PARTNER_MODELS", "STRATEGY_NAMES", "TOLD",
+           "LearnedStrategy", "PartnerModelStrategy", "ScriptedStrategy", "Strategy", "ToldTypeStrategy",
            "TransformationStrategy", "check_strategy", "learns_operator", "make_strategy"]

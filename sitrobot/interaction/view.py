@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 from sitrobot.situation import ACTIONS, OutcomeMatrix, figure1
 
@@ -17,6 +18,9 @@ class RoundView:
     matrix: the Figure 1 outcome matrix of those counts (rows: autonomous robot, columns: operator).
     convention: the situation module's convention both deciders analyse the matrix under.
     history: (autonomous robot's action, operator's action) of each earlier round, in order.
+    capabilities: for robots that differ, what each can do: {"alone": {"robot": {class: n}, "human":
+        {...}}, "joint": {class: n}} (`sitrobot.situation.unequal`), from which `matrix` is built instead
+        of Figure 1; None for the paper's equal robots.
     """
 
     round: int
@@ -26,13 +30,23 @@ class RoundView:
     matrix: OutcomeMatrix
     convention: str = "kelley"
     history: tuple[tuple[str, str], ...] = ()
+    capabilities: dict[str, Any] | None = None
 
 
 def round_view(round: int, condition: str, victims: int, hazards: int, convention: str = "kelley",
-               history: tuple[tuple[str, str], ...] = ()) -> RoundView:
-    """The RoundView of perceived counts: builds their Figure 1 matrix."""
-    matrix = figure1(condition, victims=victims, hazards=hazards)
-    return RoundView(int(round), condition, int(victims), int(hazards), matrix, convention, tuple(history))
+               history: tuple[tuple[str, str], ...] = (), capabilities: dict[str, Any] | None = None
+               ) -> RoundView:
+    """The RoundView of perceived counts: builds their Figure 1 matrix, or with `capabilities` (see
+    RoundView) the matrix of robots that differ (`sitrobot.situation.unequal.capability_matrix`)."""
+    if capabilities is None:
+        matrix = figure1(condition, victims=victims, hazards=hazards)
+    else:
+        from sitrobot.situation.unequal import capability_matrix
+
+        matrix = capability_matrix(capabilities["alone"], capabilities["joint"],
+                                   totals={"victim": victims, "hazard": hazards})
+    return RoundView(int(round), condition, int(victims), int(hazards), matrix, convention, tuple(history),
+                     capabilities)
 
 
 def action_index(action: str) -> int:

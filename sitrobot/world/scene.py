@@ -17,7 +17,8 @@ import numpy as np
 from dm_control import mjcf
 
 from sitrobot.errors import SitrobotError
-from sitrobot.world.arena import SPAWN_ZONE, ZONES, CleanupArena
+from sitrobot.world.arena import SPAWN_ZONE, ZONES, CleanupArena, zone
+from sitrobot.world.platform import Platform
 from sitrobot.world.props import PROP_KINDS, Prop
 from sitrobot.world.robot import ROBOT_PAINTS, WHEELED_MANIPULATOR, RobotSpec, WheeledManipulator
 from sitrobot.world.robots import robot_spec
@@ -46,6 +47,14 @@ class Scene:
     slots: list[Prop] = field(default_factory=list)
     start_poses: dict[str, Pose] = field(default_factory=dict)  # robot name -> its home pose
     spawn_zone: str = SPAWN_ZONE  # where `reset` spawns the props in play
+    platform: Platform | None = None  # a raised shelf in the arena (None: the open arena)
+    raised_kinds: tuple[str, ...] = ()  # the prop kinds `reset` puts on the platform
+
+    def raised(self, physics) -> list[Prop]:
+        """The props in play that rest on the platform now (none without one)."""
+        if self.platform is None:
+            return []
+        return [p for p in self.props if self.platform.holds(p.position(physics))]
 
     def select(self, counts: Mapping[str, int]) -> list[Prop]:
         """Put in play the first `counts[kind]` slots of each kind (in slot order) and no others;
@@ -86,10 +95,31 @@ class Scene:
             robot.set_pose(physics, position=(x, y, 0.0), quaternion=quaternion)
             robot.set_velocity(physics, velocity=np.zeros(3), angular_velocity=np.zeros(3))
             robot.set_home(physics)
+        if self.platform is not None:
+            return self._reset_props_with_platform(physics, random_state, clearance)
         placements = (spawn(physics, self.props, random_state, self.spawn_zone, clearance)
                       if self.props else [])
         physics.forward()
         return placements
+
+    def _reset_props_with_platform(self, physics, random_state, clearance: float) -> list[Placement]:
+        """The props of `raised_kinds` upright on the platform, the others spawned on the floor in front
+        of it (`Platform.floor_zone`), every random number from random_state."""
+        assert self.platform is not None
+        raised = [p for p in self.props if p.kind in self.raised_kinds]
+        floor = [p for p in self.props if p.kind not in self.raised_kinds]
+        region = self.platform.floor_zone(zone(self.spawn_zone))
+        placements = {id(p): q for p, q in zip(floor, spawn(physics, floor, random_state, region, clearance)
+                                                if floor else [], strict=True)}
+        spots = self.platform.placements([(p.geometry.half_x_m, p.geometry.half_y_m) for p in raised],
+                                         random_state, clearance)
+        for prop, (x, y, yaw) in zip(raised, spots, strict=True):
+            placement = Placement(x, y, yaw)
+            prop.set_pose(physics, position=(x, y, self.platform.height_m), quaternion=placement.quaternion)
+            prop.set_velocity(physics, velocity=np.zeros(3), angular_velocity=np.zeros(3))
+            placements[id(prop)] = placement
+        physics.forward()
+        return [placements[id(p)] for p in self.props]
 
 
 def build_scene(
@@ -99,6 +129,8 @@ def build_scene(
     start_poses: Sequence[Pose] = STAGING_SLOTS,
     spawn_zone: str = SPAWN_ZONE,
     models: Sequence[RobotSpec | str] | None = None,
+    platform: Platform | None = None,
+    raised_kinds: Sequence[str] = (),
 ) -> Scene:
     """The arena with the given robots and objects attached.
 
@@ -110,6 +142,8 @@ def build_scene(
     spawn_zone: the zone (`sitrobot.world.arena.ZONES`) where `Scene.reset` spawns the props.
     models: each robot's model, in the order of `robots`: a `RobotSpec` or a registered robot's name
         (`sitrobot.world.robots`); default the wheeled manipulator for every robot.
+    platform: a raised shelf to build into the arena (`sitrobot.world.platform`); None: none.
+    raised_kinds: the prop kinds `Scene.reset` puts on the platform (the others spawn on the floor).
     """
     kinds = _object_kinds(objects)
     if len(set(robots)) != len(robots):
@@ -122,10 +156,17 @@ def build_scene(
         raise SitrobotError(f"{len(robots)} robots but {len(specs)} robot models; give one per robot")
     if spawn_zone not in ZONES:
         raise SitrobotError(f"unknown spawn zone {spawn_zone!r}; zones: {', '.join(ZONES)}")
+    unknown = [k for k in raised_kinds if k not in PROP_KINDS]
+    if unknown or (raised_kinds and platform is None):
+        raise SitrobotError(f"raised kinds {list(raised_kinds)} need a platform and known kinds "
+                            f"({', '.join(PROP_KINDS)})")
     arena = CleanupArena()
+    if platform is not None:
+        platform.add_to(arena.mjcf_model)
     if sleep:
         arena.mjcf_model.option.flag.sleep = "enable"
-    scene = Scene(arena=arena, robots={}, spawn_zone=spawn_zone)
+    scene = Scene(arena=arena, robots={}, spawn_zone=spawn_zone, platform=platform,
+                  raised_kinds=tuple(raised_kinds))
     for k, name in enumerate(robots):
         robot = WheeledManipulator(name=name, rgba=ROBOT_PAINTS[k % len(ROBOT_PAINTS)], spec=specs[k])
         arena.add_free_entity(robot)

@@ -52,6 +52,7 @@ def trial_environment(
     learned: Any = None,
     reuse: bool = True,
     lazy_observations: bool = False,
+    raised: tuple[int, int] | None = None,
 ) -> tuple[Any, Any]:
     """(environment, task) set up for one trial with `victims` and `hazards` in play, its random state
     a copy of `random_state`'s; chooser, operator_seed, operator, learned as for `CleanupRescue`.
@@ -59,11 +60,13 @@ def trial_environment(
     reuse: take this thread's environment for the config's props and trial time limit (built at
         its first use); False builds a new one (and keeps none).
     lazy_observations: the environment's steps return observations computed only when read
-        (`Environment`)."""
+        (`Environment`).
+    raised: the platform layout's (victims, hazards) on the platform (`CleanupRescue`)."""
     from sitrobot.tasks.cleanup_rescue.task import CleanupRescue, _weight
     from sitrobot.tasks.environment import Environment
 
-    key = (_weight(config), float(config.trial_time_limit_s), tuple(config.robots))  # all that is compiled
+    key = (_weight(config), float(config.trial_time_limit_s), tuple(config.robots),
+           config.layout)  # all that is compiled
     kept = _kept()
     found = kept.get(key) if reuse else None
     if found is not None and found[0].closed:  # closed by whoever used it last: build anew
@@ -71,7 +74,7 @@ def trial_environment(
     if found is None:
         task = CleanupRescue(config, victims, hazards, stdin=stdin, stdout=stdout, chooser=chooser,
                              operator_seed=operator_seed, operator=operator, learned=learned,
-                             slots=MAX_PER_KIND)
+                             slots=MAX_PER_KIND, raised=raised)
         env = Environment(
             task, time_limit=config.trial_time_limit_s, random_state=np.random.RandomState(),
             strip_singleton_obs_buffer_dim=True, raise_exception_on_physics_error=True,
@@ -85,7 +88,7 @@ def trial_environment(
         env, task = found
         kept.move_to_end(key)
         task.prepare(config, victims, hazards, stdin=stdin, stdout=stdout, chooser=chooser,
-                     operator_seed=operator_seed, operator=operator, learned=learned)
+                     operator_seed=operator_seed, operator=operator, learned=learned, raised=raised)
     env.random_state.set_state(random_state.get_state())
     env.lazy_observations = lazy_observations
     return env, task

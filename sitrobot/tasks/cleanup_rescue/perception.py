@@ -6,6 +6,11 @@ Two modes:
              least `MIN_PIXELS` pixels counts once, when the centre of its pixels, projected back onto
              the floor through the camera, lies in the disaster area.
 The camera mode sees only what the camera sees: an occluded prop is not counted.
+
+Robots that differ (the platform layout) also need what each of them can do with what is there
+(`capabilities`, from the simulator's state): per robot, the props in the disaster area it can take by
+itself (light, handles within its arm's reach, measured on its compiled model: `sitrobot.skills.reach`),
+and the heavy ones the two can carry together (handles within both arms' reach at the pair's park).
 """
 
 from __future__ import annotations
@@ -17,7 +22,7 @@ import numpy as np
 
 from sitrobot.errors import UsageError
 from sitrobot.render.gl import require_rendering
-from sitrobot.tasks.cleanup_rescue.domain import CATEGORIES, SEARCH_ZONE
+from sitrobot.tasks.cleanup_rescue.domain import CATEGORIES, OPERATOR, ROBOT, SEARCH_ZONE
 from sitrobot.world.arena import zone
 
 CAMERA_WIDTH, CAMERA_HEIGHT = 320, 240  # segmentation render size [px]: ~4 cm per pixel on the floor
@@ -37,6 +42,36 @@ def state_counts(physics, scene) -> dict[str, int]:
     """Props per category whose frame lies in the disaster area."""
     area = zone(SEARCH_ZONE)
     return {c: sum(area.contains(p.position(physics)) for p in scene.props_of(c)) for c in CATEGORIES}
+
+
+# the situation module's persons: the autonomous robot chooses rows, the operator's robot columns
+PERSON = {ROBOT: "robot", OPERATOR: "human"}
+
+
+def capabilities(physics, scene, params=None) -> dict[str, dict]:
+    """{"alone": {"robot": {category: n}, "human": {...}}, "joint": {category: n}} of the props in the
+    disaster area now (`sitrobot.situation.unequal`'s input); params: the behaviours' (their defaults)."""
+    from sitrobot.behaviours.params import BehaviourParams
+    from sitrobot.skills.reach import within_reach
+
+    params = params or BehaviourParams()
+    area = zone(SEARCH_ZONE)
+    alone = {person: dict.fromkeys(CATEGORIES, 0) for person in PERSON.values()}
+    joint = dict.fromkeys(CATEGORIES, 0)
+    for prop in scene.props:
+        if not area.contains(prop.position(physics)):
+            continue
+        heights = np.asarray(physics.bind(list(prop.handle_sites)).xpos)[:, 2]
+        if prop.heavy:
+            joint[prop.category] += all(
+                within_reach(scene.robots[role], heights, scene.robots[role].spec.joint_reach_m,
+                             params.pre_grasp_height_m) for role in PERSON)
+            continue
+        for role, person in PERSON.items():
+            robot = scene.robots[role]
+            closest_m = robot.spec.reach_m - params.repark_closer_m  # the closest a re-park stands
+            alone[person][prop.category] += within_reach(robot, heights, closest_m, params.pre_grasp_height_m)
+    return {"alone": alone, "joint": joint}
 
 
 def camera_counts(physics, scene, width: int = CAMERA_WIDTH, height: int = CAMERA_HEIGHT) -> dict[str, int]:

@@ -53,10 +53,11 @@ from sitrobot.tasks.cleanup_rescue.domain import (
     ROLES,
     SEARCH_ZONE,
 )
-from sitrobot.tasks.cleanup_rescue.perception import perceive
+from sitrobot.tasks.cleanup_rescue.perception import capabilities, perceive
 from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig
 from sitrobot.world.arena import zone_of
 from sitrobot.world.parking import Parking
+from sitrobot.world.platform import PLATFORM
 from sitrobot.world.props import Prop
 from sitrobot.world.scene import Scene, build_scene
 from sitrobot.world.spawner import DEFAULT_CLEARANCE_M
@@ -64,6 +65,7 @@ from sitrobot.world.spawner import DEFAULT_CLEARANCE_M
 if TYPE_CHECKING:
     from sitrobot.behaviours.protocol import Behaviour
 
+RAISED_KINDS = ("victim_light", "hazard_light")  # what stands on the platform (one robot lifts it)
 # Free space between spawned props [m], tried in turn (the spawner's default first).
 SPAWN_CLEARANCES_M = (DEFAULT_CLEARANCE_M, 0.2, 0.12)
 
@@ -123,6 +125,9 @@ class CleanupRescue(composer.Task):
         With more slots than props in play, the rest are parked out of play (`sitrobot.world.parking`)
         and `prepare` can set up a later episode with other counts, or another config of the same
         condition, on the same compiled model.
+    raised: in the platform layout, (victims, hazards) of the totals that stand on the platform (light
+        props; the rest are heavy ones on the floor); the scene then also holds `PLATFORM.capacity`
+        light slots of each category.
     """
 
     roles: tuple[str, ...] = ROLES  # the robots' names in the scene and in the result, autonomous first
@@ -141,13 +146,22 @@ class CleanupRescue(composer.Task):
         operator: Any = None,
         learned: Any = None,
         slots: int | None = None,
+        raised: tuple[int, int] | None = None,
     ):
         self.weight = _weight(config)
+        self.layout = config.layout
         per_category = {"victim": int(victims if slots is None else slots),
                         "hazard": int(hazards if slots is None else slots)}
         self.robot_models = tuple(config.robots)  # each role's robot (sitrobot.world.robots)
-        self.scene: Scene = build_scene({f"{c}_{self.weight}": n for c, n in per_category.items()},
-                                        robots=self.roles, spawn_zone=SEARCH_ZONE, models=self.robot_models)
+        objects = {f"{c}_{self.weight}": n for c, n in per_category.items()}
+        platform = None
+        if self.layout == "platform":
+            platform = PLATFORM
+            light = dict(zip(CATEGORIES, raised or (0, 0), strict=True)) if slots is None else {}
+            objects.update({f"{c}_light": light.get(c, platform.capacity) for c in CATEGORIES})
+        self.scene: Scene = build_scene(objects, robots=self.roles, spawn_zone=SEARCH_ZONE,
+                                        models=self.robot_models, platform=platform,
+                                        raised_kinds=RAISED_KINDS if platform else ())
         self.chooser: Chooser | None = None  # made afresh for each episode unless given
         self._step_reward = 0.0
         self.episode = EpisodeState()
@@ -169,7 +183,8 @@ class CleanupRescue(composer.Task):
         for obs in enabled:
             obs.enabled = True
         self.prepare(config, victims, hazards, make_behaviours=make_behaviours, stdin=stdin, stdout=stdout,
-                     chooser=chooser, operator_seed=operator_seed, operator=operator, learned=learned)
+                     chooser=chooser, operator_seed=operator_seed, operator=operator, learned=learned,
+                     raised=raised)
 
     def prepare(
         self,
@@ -184,6 +199,7 @@ class CleanupRescue(composer.Task):
         operator_seed: np.random.SeedSequence | None = None,
         operator: Any = None,
         learned: Any = None,
+        raised: tuple[int, int] | None = None,
     ) -> None:
         """Set up the next episode (the arguments as in the constructor): the config, which may differ in
         all but its condition (the weight of the props the scene holds), and the props in play.
@@ -194,10 +210,18 @@ class CleanupRescue(composer.Task):
         if tuple(config.robots) != self.robot_models:
             raise SitrobotError(f"this task's scene holds the robots {self.robot_models}; the trial asks "
                                 f"for {tuple(config.robots)}")
+        if config.layout != self.layout:
+            raise SitrobotError(f"this task's scene has the {self.layout} layout; the trial asks for "
+                                f"{config.layout}")
         counts = {"victim": int(victims), "hazard": int(hazards)}
         if config.situation == "learned" and learned is None:
             raise SitrobotError("a learned situation needs its LearnedSituation (trial.make_environment)")
-        self.scene.select({f"{c}_{self.weight}": n for c, n in counts.items()})  # first: it may refuse
+        selected = {f"{c}_{self.weight}": n for c, n in counts.items()}
+        if self.layout == "platform":  # of each total, `raised` light props on the platform, the rest heavy
+            up = dict(zip(CATEGORIES, raised or (0, 0), strict=True))
+            selected = {**{f"{c}_{self.weight}": counts[c] - up[c] for c in CATEGORIES},
+                        **{f"{c}_light": up[c] for c in CATEGORIES}}
+        self.scene.select(selected)  # first: it may refuse
         self.config, self.counts = config, counts
         self.learned = learned
         self._make_behaviours = make_behaviours
@@ -238,7 +262,7 @@ class CleanupRescue(composer.Task):
         self.chooser = self._chooser_given or make_chooser(
             self.config.strategy, self.config.operator, self.config.convention, seed=self._operator_seed,
             stdin=self._stdin, stdout=self._stdout, ask=ask, learned=self.learned,
-            prior=self.config.prior_dict(),
+            prior=self.config.prior_dict(), mapping=self.config.mapping,
         )
         self._step_reward = 0.0
         self._begin_round(physics)
@@ -304,8 +328,9 @@ class CleanupRescue(composer.Task):
             self.episode.ended = ENDED_EMPTY
             return
         number = len(rounds) + 1
+        able = capabilities(physics, self.scene) if self.layout == "platform" else None
         view = round_view(number, self.config.condition, perceived["victim"], perceived["hazard"],
-                          self.config.convention, history(rounds))
+                          self.config.convention, history(rounds), able)
         rounds.append(RoundState(number, float(physics.data.time), perceived, self.delivered(physics), view))
         self._choose(physics)
 
@@ -321,7 +346,9 @@ class CleanupRescue(composer.Task):
         make = self._make_behaviours or getattr(self._operator, "make_behaviours", None)
         if make is None:
             named = dict(zip(self.roles, self.config.behaviours, strict=True))
-            current.behaviours = start_behaviours(self.scene, physics, actions, named)
+            current.behaviours = start_behaviours(self.scene, physics, actions, named,
+                                                  take_check=self.layout == "platform"
+                                                  and self.config.reach_check)
         else:
             current.behaviours = make(self.scene, physics, actions)
 
@@ -408,10 +435,12 @@ def prop_name(prop: Prop) -> str:
 
 
 def start_behaviours(scene: Scene, physics, actions: Mapping[str, str],
-                     named: Mapping[str, str] | None = None) -> dict[str, Behaviour]:
+                     named: Mapping[str, str] | None = None,
+                     take_check: bool = False) -> dict[str, Behaviour]:
     """Each robot's behaviour for its action, sharing one scene context ({robot name: behaviour}, in
     the order of `actions`; a joint carry is one behaviour under both names); `named`: {robot name:
-    behaviour name} for the roles that run a registered behaviour (`TrialConfig.behaviours`).
+    behaviour name} for the roles that run a registered behaviour (`TrialConfig.behaviours`);
+    take_check: a lone robot skips what it cannot take (`BehaviourContext`; the platform layout).
 
     `sitrobot.behaviours.make_behaviours` decides who carries what: the robot's action comes first, so
     when both go for the same category of light objects it claims the nearest one and the operator's
@@ -419,7 +448,8 @@ def start_behaviours(scene: Scene, physics, actions: Mapping[str, str],
     """
     from sitrobot.behaviours import BehaviourContext, make_behaviours
 
-    context = BehaviourContext(scene, physics, errands=ACTION_CATEGORY, goal_zones=GOAL_ZONE)
+    context = BehaviourContext(scene, physics, errands=ACTION_CATEGORY, goal_zones=GOAL_ZONE,
+                               take_check=take_check)
     by_robot = {name: behaviour for behaviour in make_behaviours(context, actions, named)
                 for name in behaviour.robots}
     return {name: by_robot[name] for name in actions}

@@ -17,7 +17,8 @@ from sitrobot.tasks.cleanup_rescue.domain import OPERATOR, ROBOT
 from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig
 
 # Children of the trial's SeedSequence, by purpose (never reorder: results depend on them).
-_COUNTS, _SCENE, _OPERATOR, _DECISION = 0, 1, 2, 3
+_COUNTS, _SCENE, _OPERATOR, _DECISION, _RAISED = 0, 1, 2, 3, 4
+RAISED_SHARE = 0.5  # in the platform layout, each victim and hazard stands on the platform with this chance
 
 
 def child_seed(seed: np.random.SeedSequence, index: int) -> np.random.SeedSequence:
@@ -36,6 +37,21 @@ def draw_counts(config: TrialConfig, seed: np.random.SeedSequence) -> tuple[int,
     victims = int(rng.integers(config.victims[0], config.victims[1] + 1))
     hazards = int(rng.integers(config.hazards[0], config.hazards[1] + 1))
     return victims, hazards
+
+
+def draw_raised(config: TrialConfig, seed: np.random.SeedSequence, victims: int,
+                hazards: int) -> tuple[int, int] | None:
+    """In the platform layout, (victims, hazards) of the trial's that stand on the platform: each one with
+    probability RAISED_SHARE, drawn again until they fit its capacity; None in the open arena."""
+    if config.layout != "platform":
+        return None
+    from sitrobot.world.platform import PLATFORM
+
+    rng = np.random.default_rng(child_seed(seed, _RAISED))
+    while True:
+        up = int(rng.binomial(victims, RAISED_SHARE)), int(rng.binomial(hazards, RAISED_SHARE))
+        if sum(up) <= PLATFORM.capacity:
+            return up
 
 
 def make_environment(
@@ -62,11 +78,13 @@ def make_environment(
     from sitrobot.tasks.cleanup_rescue.learned_choice import learned_situation
 
     victims, hazards = draw_counts(config, seed)
+    raised = draw_raised(config, seed, victims, hazards)
     learned = learned_situation(config, decision_seed(seed))
     random_state = np.random.RandomState(child_seed(seed, _SCENE).generate_state(4))
     return trial_environment(config, victims, hazards, random_state, stdin=stdin, stdout=stdout,
                              chooser=chooser, operator_seed=child_seed(seed, _OPERATOR), operator=operator,
-                             learned=learned, reuse=reuse, lazy_observations=lazy_observations)
+                             learned=learned, reuse=reuse, lazy_observations=lazy_observations,
+                             **({} if raised is None else {"raised": raised}))
 
 
 def run_trial(
@@ -129,7 +147,13 @@ def run_trial(
 def trial_result(config: TrialConfig, seed: np.random.SeedSequence, task, physics) -> dict[str, Any]:
     """The JSON result of a finished (or stopped) episode: round 1 at the top level, as the paper's
     single interaction, and every round in `rounds` (`sitrobot.interaction.record`)."""
-    from sitrobot.interaction.record import FIRST_ROUND_KEYS, lists_rounds, round_record, totals
+    from sitrobot.interaction.record import (
+        FIRST_ROUND_KEYS,
+        OPTIONAL_FIRST_ROUND_KEYS,
+        lists_rounds,
+        round_record,
+        totals,
+    )
 
     episode = task.episode
     records = [state.record or round_record(task, physics, state) for state in episode.rounds]
@@ -144,6 +168,7 @@ def trial_result(config: TrialConfig, seed: np.random.SeedSequence, task, physic
         "hazards": task.counts["hazard"],
         "spawn_clearance_m": episode.clearance_m,
         **{key: first[key] for key in FIRST_ROUND_KEYS},
+        **{key: first[key] for key in OPTIONAL_FIRST_ROUND_KEYS if key in first},
         "sim_time_s": float(physics.data.time),
     }
     result.update(learning_parts(config, task, physics))

@@ -11,6 +11,9 @@ from sitrobot.errors import UsageError
 from sitrobot.tasks.cleanup_rescue.domain import CONDITIONS, ROLES
 
 PERCEPTIONS = ("state", "camera")
+# the arena: "open" (the paper's) or "platform" (a raised shelf holds light props that only a robot whose
+# arm reaches high enough can take, the heavy ones lie on the floor: robots that differ, docs/symmetry.md)
+LAYOUTS = ("open", "platform")
 SITUATIONS = ("figure1", "learned")  # the robot's outcome matrix: given (Figure 1) or learned (a posterior)
 DECISION_RULES = ("expected_outcome", "most_probable_area")  # sitrobot.situation.uncertainty's rules
 MAX_PER_KIND = 6  # the paper's range of victims and of hazards: 1..6 each
@@ -23,7 +26,8 @@ AUTO_BEHAVIOUR = "auto"  # sitrobot.behaviours.registry.AUTO: the paper's rule (
 DEFAULT_BEHAVIOURS = (AUTO_BEHAVIOUR,) * len(ROLES)
 _OPTIONAL = {"situation": "figure1", "posterior": None, "decision_rule": "expected_outcome", "samples": 1000,
              "rounds": 1, "partner_prior": None, "robots": DEFAULT_ROBOTS,
-             "behaviours": DEFAULT_BEHAVIOURS}
+             "behaviours": DEFAULT_BEHAVIOURS, "layout": "open", "mapping": None,
+             "reach_check": True}
 
 
 def count_range(value: int | tuple[int, int] | list[int], what: str) -> tuple[int, int]:
@@ -120,6 +124,15 @@ class TrialConfig:
     behaviours: how each role carries out its action, by behaviour name (`sitrobot.behaviours.registry`,
         e.g. "push"), in role order; accepted as for `robots`. "auto" (the default): the paper's rule, a
         pick-carry each or one joint carry of a heavy prop by both.
+    layout: "open" (the paper's arena) or "platform": heavy props on the floor and light ones on a raised
+        shelf (`sitrobot.world.platform`), which only a robot whose arm reaches high enough takes; both
+        robots' matrices are built from what each can take (`sitrobot.situation.unequal`). Dependent
+        condition only.
+    reach_check: in the platform layout, a lone robot skips the props it cannot take (heavy, or beyond
+        its arm's reach, measured on its compiled model) instead of trying and failing (False: it tries:
+        learning trials, where the failures are what is learned).
+    mapping: strategy "f_delta"'s mapping, a `sitrobot.situation.DeltaMapping` as its to_dict() (the
+        robot decides by it instead of the paper's f); only with that strategy.
     """
 
     condition: str = "independent"
@@ -138,6 +151,9 @@ class TrialConfig:
     partner_prior: tuple[tuple[str, float], ...] | None = None
     robots: tuple[str, ...] = DEFAULT_ROBOTS
     behaviours: tuple[str, ...] = DEFAULT_BEHAVIOURS
+    layout: str = "open"
+    mapping: dict[str, Any] | None = None
+    reach_check: bool = True
 
     def __post_init__(self) -> None:
         from sitrobot.interaction.operators import check_operator
@@ -168,6 +184,13 @@ class TrialConfig:
             object.__setattr__(self, "partner_prior", _check_partner_prior(self.partner_prior, self.strategy))
         object.__setattr__(self, "robots", _check_robots(self.robots, self.condition))
         object.__setattr__(self, "behaviours", _check_behaviours(self.behaviours))
+        _one_of("layout", self.layout, LAYOUTS)
+        if self.layout == "platform" and self.condition != "dependent":
+            raise UsageError("layout 'platform' is a variant of the dependent condition (heavy props on the "
+                             f"floor, light ones on the platform), not of {self.condition!r}")
+        object.__setattr__(self, "mapping", _check_mapping(self.mapping, self.strategy))
+        if not isinstance(self.reach_check, bool):
+            raise UsageError(f"reach_check must be true or false, got {self.reach_check!r}")
 
     @property
     def trial_time_limit_s(self) -> float:
@@ -188,6 +211,25 @@ class TrialConfig:
             if data[key] == default:
                 del data[key]
         return data
+
+
+def _check_mapping(mapping: Any, strategy: str) -> dict[str, Any] | None:
+    """Strategy f_delta's DeltaMapping as a dict (checked by reading it), None for the others."""
+    from sitrobot.interaction.strategies import MAPPING_STRATEGY
+
+    if strategy != MAPPING_STRATEGY:
+        if mapping is not None:
+            raise UsageError(f"a mapping is used only by strategy {MAPPING_STRATEGY!r}, not {strategy!r}")
+        return None
+    if not isinstance(mapping, Mapping):
+        raise UsageError(f"strategy {MAPPING_STRATEGY!r} needs its mapping (a DeltaMapping's to_dict()), "
+                         f"got {mapping!r}")
+    from sitrobot.situation import DeltaMapping
+
+    try:
+        return DeltaMapping.from_dict(mapping).to_dict()
+    except ValueError as error:
+        raise UsageError(f"mapping: {error}") from None
 
 
 def _check_partner_prior(prior: Any, strategy: str) -> tuple[tuple[str, float], ...]:
