@@ -49,6 +49,8 @@ EXPERIMENTS: dict[str, tuple[str, str]] = {
     "learn": ("sitrobot.commands.experiment_learn", "beyond the paper: outcome matrices learned (physics)"),
     "partners": ("sitrobot.commands.experiment_partners",
                  "beyond the paper: repeated physical interaction with operator types"),
+    "unequal": ("sitrobot.commands.experiment_unequal",
+                "beyond the paper: unequal robots, a raised platform only the long arm reaches (physics)"),
 }
 
 # `sitrobot bench NAME`: name -> (module, help)

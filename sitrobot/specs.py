@@ -56,6 +56,7 @@ JOB_KINDS: dict[str, str] = {
     "cleanup": "sitrobot.experiments.cleanup:run_job",
     "learn": "sitrobot.experiments.learn:run_job",
     "partners": "sitrobot.experiments.partners:run_job",
+    "unequal": "sitrobot.experiments.unequal:run_job",
     "plugin_soccer": "sitrobot.plugin.soccer_job:run_job",
     "task": "sitrobot.tasks.jobs:run_job",
 }
