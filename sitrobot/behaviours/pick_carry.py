@@ -34,12 +34,16 @@ class PickCarry(CarryBehaviour):
         robot: the robot's name (its attachment prefix in the scene, a role: `ROBOT` or `OPERATOR`).
         action: "cleanup" (nearest hazard -> disposal) or "rescue" (nearest victim -> triage).
         target: a prop name to handle instead of the nearest one of the action's category.
+        heavy: go only for heavy (True) or light (False) props of the category; None: the nearest of any
+            (the "pick_light" behaviour is False: learning trials send a lone robot for a light prop).
     """
 
-    def __init__(self, context: BehaviourContext, robot: str, action: str, target: str | None = None):
+    def __init__(self, context: BehaviourContext, robot: str, action: str, target: str | None = None,
+                 heavy: bool | None = None):
         params = context.params
         super().__init__(context, (robot,), action, target, params.turn_rate_rad_s, params.place_speed_m_s)
         self.robot = robot
+        self._heavy = heavy
         self._held_s = 0.0  # [s] when a pad last touched the handle in transport
         self._aloft_s = 0.0  # [s] when the carried prop last touched nothing but grippers
         self._back_out_m = 0.0  # [m] how far to back out before turning with the prop
@@ -60,7 +64,7 @@ class PickCarry(CarryBehaviour):
         if self._requested is not None:
             found = [p for p in self.context.props if p.name == self._requested]
         else:
-            found = self.context.candidates(self.category, np.array(pose[:2]))
+            found = self.context.candidates(self.category, np.array(pose[:2]), heavy=self._heavy)
         if self.context.take_check:
             found = [p for p in found if self.context.can_take(self.robot, p)]
         if not found:

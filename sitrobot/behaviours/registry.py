@@ -17,6 +17,7 @@ time a name is not found.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from typing import Any
 
@@ -56,6 +57,7 @@ def _builtins() -> None:
     from sitrobot.behaviours.push import Push
 
     register_behaviour("pick_carry", PickCarry)
+    register_behaviour("pick_light", functools.partial(PickCarry, heavy=False))  # light props only
     register_behaviour("push", Push)
 
 

@@ -85,8 +85,15 @@ def unequal_cells(strategies=STRATEGIES, operators=OPERATORS, robots=ROBOTS, f_d
             for o in operators for s in strategies}
 
 
+LONE = ("pick_light", "pick_light")  # both robots sent alone for light props (sitrobot.behaviours.registry)
+
+
 def learning_trials(n: int, seed: int, robots=ROBOTS, **config: Any) -> tuple[list, dict[str, Any]]:
-    """The learning trials (scripted pairs, reach check off) and their manifest entry."""
+    """The learning trials and their manifest entry: the four action pairs in permuted blocks
+    (`experiment learn`'s design), reach check off; blocks 0, 2, ... under the paper's rule (a joint carry
+    of a heavy prop when both chose one action, else each the nearest of its class, mostly heavy on the
+    floor), blocks 1, 3, ... with each robot sent for the nearest light prop of its class (on the shelf),
+    so that both robots try both weights."""
     from sitrobot.experiments.learn import exploration_pairs
 
     base = TrialConfig(condition=CONDITION, layout="platform", robots=tuple(robots), reach_check=False,
@@ -94,9 +101,11 @@ def learning_trials(n: int, seed: int, robots=ROBOTS, **config: Any) -> tuple[li
     if n == 0:
         return [], {}
     pairs = exploration_pairs(seed, CONDITION, n)
-    trials = [replace(t, config=replace(base, strategy=pairs[t.index][0], operator=pairs[t.index][1]))
+    trials = [replace(t, config=replace(base, strategy=pairs[t.index][0], operator=pairs[t.index][1],
+                                        behaviours=LONE if (t.index // 4) % 2 else base.behaviours))
               for t in plan({LEARN: base}, n, seed)]
-    return trials, {**base.to_dict(), "strategy": "scripted", "operator": "scripted", "seed": seed}
+    return trials, {**base.to_dict(), "strategy": "scripted", "operator": "scripted", "seed": seed,
+                    "design": "pairs in permuted blocks of 4; odd blocks: behaviours pick_light"}
 
 
 def run_experiment(out: Path, *, trials: int = DEFAULT_TRIALS, learn_trials: int = DEFAULT_LEARN_TRIALS,

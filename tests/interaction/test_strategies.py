@@ -119,7 +119,7 @@ def test_the_told_ceiling_best_responds_to_the_true_type_of_each_round():
 
 def test_unknown_strategies_are_refused_naming_the_known_ones():
     known = ("unknown strategy 'bogus'; known: situation, partner_model, partner_model:carry, "
-             "partner_model:told, max_own")
+             "partner_model:told, f_delta, max_own")
     with pytest.raises(UsageError, match=known):
         make_strategy("bogus")
 
@@ -140,3 +140,21 @@ def test_an_external_chooser_waits_for_submitted_actions():
         scripted.submit("fly")
     with pytest.raises(UsageError, match="exactly when no scripted operator"):
         scripted.submit("cleanup", "rescue")
+
+
+def test_f_delta_decides_by_its_delta_mapping_and_needs_one():
+    from sitrobot.errors import UsageError
+    from sitrobot.interaction.strategies import make_strategy
+    from sitrobot.interaction.view import RoundView
+    from sitrobot.situation import DeltaMapping, OutcomeMatrix
+
+    matrix = OutcomeMatrix([[10, 2], [10, 2]], [[9, 1], [9, 1]])  # the partner holds the control: delta -1
+    view = RoundView(1, "dependent", 1, 1, matrix)
+    mapping = DeltaMapping(delta_edges=(-0.5,), f={"l_hh:d0": "max_own"})
+    decision = make_strategy("f_delta", mapping=mapping.to_dict()).decide(view)
+    assert (decision.area, decision.transformation) == ("l_hh:d0", "max_own")
+    assert make_strategy("situation").decide(view).transformation == "max_joint"  # the paper's f
+    with pytest.raises(UsageError, match="needs its mapping"):
+        make_strategy("f_delta")
+    with pytest.raises(UsageError, match="only strategy 'f_delta' decides by a given mapping"):
+        make_strategy("situation", mapping=mapping)
