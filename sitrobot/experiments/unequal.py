@@ -136,7 +136,7 @@ def run_experiment(out: Path, *, trials: int = DEFAULT_TRIALS, learn_trials: int
         "robots": {"robot": robots[0], "operator": robots[1]},
         **summarise(played, cells),
         "design": design(cells, trials, seed, played),
-        "learning": learned_agreement(learned, robots, learn_trials),
+        "learning": learned_agreement(learned, robots, learn_trials, learn_seed),
     }
     note = (f"all {len(records)} trials are kept in {out / 'results.jsonl'}; "
             "run again to write the summary and figure")

@@ -12,9 +12,11 @@ the areas over the scene distribution (the trials' own count draws, no physics) 
 scenes as the robot perceived them, with the equal robots' Figure 1 on the same counts for contrast.
 
 Learned: `learned_agreement` updates a `CapabilityPosterior` with the learning trials in index order and
-after every k compares the posterior-mean matrix with the built one on every cell of the count space
-(victims and hazards 1..6 each, split into heavy on the floor and light on the shelf within its
-capacity): the share of cells with the same area, the same sign of delta, and both.
+after every fourth k compares it with the built matrices on every cell of the count space (victims and
+hazards 1..6 each, split into heavy on the floor and light on the shelf within its capacity): the share
+of cells whose most probable area over AREA_SAMPLES posterior draws (as `experiment learn` measures its
+area agreement) is the built matrix's, the same for the sign of delta (|delta| < SIGN_TOLERANCE counts
+as 0), and both.
 """
 
 from __future__ import annotations
@@ -26,10 +28,10 @@ from typing import Any
 
 import numpy as np
 
-from sitrobot.situation import decide, figure1
+from sitrobot.situation import AREA_NAMES, analyze_batch, decide, figure1
 from sitrobot.situation.figure1 import OBJECT_CLASSES
-from sitrobot.situation.unequal import PERSONS, capability_matrix
-from sitrobot.situation.unequal_learned import CapabilityPosterior
+from sitrobot.situation.unequal import PERSONS, capability_matrix, capability_outcomes
+from sitrobot.situation.unequal_learned import DOERS, WEIGHTS, CapabilityPosterior
 from sitrobot.tasks.cleanup_rescue.domain import OPERATOR, ROBOT, ROLES
 from sitrobot.tasks.cleanup_rescue.trial import draw_counts, draw_raised
 from sitrobot.tasks.cleanup_rescue.trial_config import MAX_PER_KIND
@@ -38,6 +40,8 @@ SIGN_TOLERANCE = 0.05  # |delta| below this counts as 0 (balanced) when signs ar
 AGREEMENT_TARGET = 0.90
 DISTRIBUTION_SCENES = 2000
 _DESIGN_STREAM = 1_000_003  # spawn-key tag of the distribution's scene seeds
+_AREA_STREAM = 1_000_004  # spawn-key tag of the learned agreement's posterior draws
+AREA_SAMPLES = 1000  # posterior draws per k: the most probable area and sign over them
 PERSON = {ROBOT: "robot", OPERATOR: "human"}
 
 
@@ -157,51 +161,69 @@ def experience(record: dict[str, Any]) -> list[tuple[str, str, str, bool]]:
     return out
 
 
-def _agreement(posterior: CapabilityPosterior, cells, truth) -> dict[str, float]:
-    area = delta = both = 0
-    for (light, heavy), (true_area, true_sign) in zip(cells, truth, strict=True):
-        d = decide(posterior.matrix({"light": light, "heavy": heavy}))
-        same_area, same_sign = d.area == true_area, sign(d.location.delta) == true_sign
-        area += same_area
-        delta += same_sign
-        both += same_area and same_sign
-    n = len(cells)
-    return {"area": area / n, "delta_sign": delta / n, "both": both / n}
+def _sign_codes(delta: np.ndarray) -> np.ndarray:
+    """0 for "+", 1 for "-", 2 for "0" (|delta| < SIGN_TOLERANCE, or undefined), as `sign`."""
+    delta = np.nan_to_num(np.asarray(delta, dtype=np.float64), nan=0.0)
+    return np.where(delta >= SIGN_TOLERANCE, 0, np.where(delta <= -SIGN_TOLERANCE, 1, 2))
 
 
-def learned_agreement(records: Sequence[dict[str, Any]], robots: Sequence[str],
-                      trials: int) -> dict[str, Any]:
-    """The agreement curve k = 0..trials of the learned matrices with the built ones (see the module)."""
+def _most_probable(codes: np.ndarray, n_codes: int) -> np.ndarray:
+    """Per row of (cells, samples) codes, the most frequent one (ties to the lowest code)."""
+    counts = np.stack([(codes == k).sum(axis=-1) for k in range(n_codes)], axis=-1)
+    return np.argmax(counts, axis=-1)
+
+
+def _agreement(posterior: CapabilityPosterior, light: np.ndarray, heavy: np.ndarray, truth: np.ndarray,
+               rng: np.random.SeedSequence) -> dict[str, float]:
+    """Shares of cells whose most probable area, sign of delta and both (over AREA_SAMPLES posterior
+    draws) are the built matrix's (truth: (cells, 2) area code, sign code)."""
+    robot, human = posterior.sample_outcomes(light, heavy, AREA_SAMPLES, rng)
+    cells = robot.shape[0]
+    batch = analyze_batch(robot.reshape(-1, 2, 2), human.reshape(-1, 2, 2))
+    areas = _most_probable(batch.areas.reshape(cells, -1), len(AREA_NAMES))
+    signs = _most_probable(_sign_codes(batch.location.delta).reshape(cells, -1), 3)
+    same_area, same_sign = areas == truth[:, 0], signs == truth[:, 1]
+    return {"area": float(same_area.mean()), "delta_sign": float(same_sign.mean()),
+            "both": float((same_area & same_sign).mean())}
+
+
+def learned_agreement(records: Sequence[dict[str, Any]], robots: Sequence[str], trials: int,
+                      seed: int = 2026) -> dict[str, Any]:
+    """The agreement curve k = 0..trials of the learned matrices with the built ones (see the module);
+    the posterior draws after k trials come from SeedSequence(seed, (tag, k))."""
     if trials == 0:
         return {}
     takes = takes_platform(tuple(robots))
     cells = count_cells()
-    truth = []
-    for light, heavy in cells:
-        d = decide(capability_matrix(**_as_kwargs(built_capabilities(light, heavy, takes))))
-        truth.append((d.area, sign(d.location.delta)))
+    light = np.array([[lt[c] for c in OBJECT_CLASSES] for lt, _ in cells], dtype=float)
+    heavy = np.array([[hv[c] for c in OBJECT_CLASSES] for _, hv in cells], dtype=float)
+    built = [built_capabilities(lt, hv, takes) for lt, hv in cells]
+    alone = np.array([[[b["alone"][p][c] for c in OBJECT_CLASSES] for p in PERSONS] for b in built])
+    joint = np.array([[b["joint"][c] for c in OBJECT_CLASSES] for b in built])
+    robot, human = capability_outcomes(alone, joint, joint > 0)
+    batch = analyze_batch(robot, human)
+    truth = np.stack([batch.areas.astype(int), _sign_codes(batch.location.delta)], axis=-1)
     by_k = {int(r["trial"]): r for r in records}
     posterior = CapabilityPosterior()
-    curve, used = [{"k": 0, **_agreement(posterior, cells, truth)}], 0
+
+    def point(k: int) -> dict[str, Any]:
+        rng = np.random.SeedSequence(seed, spawn_key=(_AREA_STREAM, k))
+        return {"k": k, **_agreement(posterior, light, heavy, truth, rng)}
+
+    curve, used = [point(0)], 0
     for k in range(trials):
         record = by_k.get(k)
         if record is not None and record.get("status") == "ok":
-            for doer, category, weight, delivered in experience(record):
-                posterior.update(doer, category, weight, delivered)
+            for doer, _, weight, delivered in experience(record):
+                posterior.update(doer, weight, delivered)
             used += 1
-        if k + 1 in (1, 2, 4, 8, 12, 16, 20, 24, 28, 32, 36, 40) or k + 1 == trials:
-            curve.append({"k": k + 1, **_agreement(posterior, cells, truth)})
-    doers = ("robot", "human", "joint")
+        if (k + 1) % 4 == 0 or k + 1 == trials:
+            curve.append(point(k + 1))
     theta = posterior.mean()
     return {"cells": len(cells), "trials_used": used, "target": AGREEMENT_TARGET, "curve": curve,
-            "observations": posterior.observations(),
-            "theta": {d: {c: {w: float(theta[i, k, j]) for j, w in enumerate(("light", "heavy"))}
-                          for k, c in enumerate(OBJECT_CLASSES)} for i, d in enumerate(doers)}}
+            "samples": AREA_SAMPLES, "observations": posterior.observations(),
+            "theta": {d: {w: float(theta[i, j]) for j, w in enumerate(WEIGHTS)} for i, d in enumerate(DOERS)}}
 
 
-def _as_kwargs(capabilities: dict) -> dict:
-    return {"alone": capabilities["alone"], "joint": capabilities["joint"]}
-
-
-__all__ = ["AGREEMENT_TARGET", "SIGN_TOLERANCE", "built_capabilities", "count_cells", "design", "experience",
-           "learned_agreement", "sign", "takes_platform"]
+__all__ = ["AGREEMENT_TARGET", "AREA_SAMPLES", "SIGN_TOLERANCE", "built_capabilities", "count_cells",
+           "design", "experience", "learned_agreement", "sign", "takes_platform"]

@@ -44,22 +44,48 @@ def _counts(values: Mapping[str, float], what: str) -> dict[str, float]:
     return {c: _count(values[c], f"{what}[{c!r}]") for c in OBJECT_CLASSES}
 
 
+def delivered_arrays(alone: np.ndarray, joint: np.ndarray,
+                     joint_possible: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The module's rule on arrays: per person (robot, human), (..., 2, 2, classes) objects of each class
+    the action pair (i, j) delivers for that person when its action targets that class.
+
+    alone: (..., 2, classes) what each person can take by itself (persons in PERSONS' order); joint:
+    (..., classes) what the two carry together; joint_possible: (..., classes) whether the pair forms a
+    joint carry for a class when both choose it (there is a heavy object of it). Classes in
+    OBJECT_CLASSES' order."""
+    alone, joint = np.asarray(alone, dtype=np.float64), np.asarray(joint, dtype=np.float64)
+    possible = np.asarray(joint_possible, dtype=bool)
+    lead = np.broadcast_shapes(alone.shape[:-2], joint.shape[:-1], possible.shape[:-1])
+    out = [np.zeros((*lead, len(ACTIONS), len(ACTIONS), len(OBJECT_CLASSES))) for _ in PERSONS]
+    for i, a in enumerate(ACTIONS):
+        for j, b in enumerate(ACTIONS):
+            for p, own in enumerate((a, b)):
+                k = OBJECT_CLASSES.index(TARGET_CLASS[own])
+                together = possible[..., k] if a == b else np.zeros(lead, dtype=bool)
+                out[p][..., i, j, k] = np.where(together, joint[..., k], alone[..., p, k])
+    return out[0], out[1]
+
+
+def capability_outcomes(alone: np.ndarray, joint: np.ndarray,
+                        joint_possible: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """robot, human outcomes (..., 2, 2) of `delivered_arrays`' counts: VALUES x count, exactly
+    (`figure1.outcomes` with one object per class and the counts as its "probabilities")."""
+    robot_counts, human_counts = delivered_arrays(alone, joint, joint_possible)
+    return outcomes(robot_counts, 1.0, 1.0)[0], outcomes(human_counts, 1.0, 1.0)[1]
+
+
 def delivered_counts(alone: Mapping[str, Mapping[str, float]],
                      joint: Mapping[str, float]) -> dict[str, np.ndarray]:
     """Per person, (2, 2, classes): how many objects of each class the action pair (i, j) delivers for
-    that person when its action targets that class (the module's rule)."""
+    that person when its action targets that class (the module's rule; a joint carry where joint > 0)."""
     if not isinstance(alone, Mapping) or set(alone) != set(PERSONS):
         raise ValueError(f"alone must map each of {', '.join(PERSONS)} to its counts, got {alone!r}")
     each = {p: _counts(alone[p], f"alone[{p!r}]") for p in PERSONS}
     together = _counts(joint, "joint")
-    out = {p: np.zeros((len(ACTIONS), len(ACTIONS), len(OBJECT_CLASSES))) for p in PERSONS}
-    for i, a in enumerate(ACTIONS):
-        for j, b in enumerate(ACTIONS):
-            for p, own in (("robot", a), ("human", b)):
-                c = TARGET_CLASS[own]
-                n = together[c] if a == b and together[c] > 0 else each[p][c]
-                out[p][i, j, OBJECT_CLASSES.index(c)] = n
-    return out
+    alone_array = np.array([[each[p][c] for c in OBJECT_CLASSES] for p in PERSONS])
+    joint_array = np.array([together[c] for c in OBJECT_CLASSES])
+    robot, human = delivered_arrays(alone_array, joint_array, joint_array > 0)
+    return {"robot": robot, "human": human}
 
 
 def capability_matrix(alone: Mapping[str, Mapping[str, float]], joint: Mapping[str, float],
@@ -79,9 +105,8 @@ def capability_matrix(alone: Mapping[str, Mapping[str, float]], joint: Mapping[s
             if most > n[c]:
                 raise ValueError(f"{most:g} {c}s delivered but only {n[c]:g} in play")
     # value x count exactly: figure1.outcomes with one object per class and the counts as "probabilities"
-    robot, _ = outcomes(counts["robot"], 1.0, 1.0)
-    _, human = outcomes(counts["human"], 1.0, 1.0)
+    robot, human = outcomes(counts["robot"], 1.0, 1.0)[0], outcomes(counts["human"], 1.0, 1.0)[1]
     return OutcomeMatrix(robot, human, ACTIONS, ACTIONS)
 
 
-__all__ = ["PERSONS", "capability_matrix", "delivered_counts"]
+__all__ = ["PERSONS", "capability_matrix", "capability_outcomes", "delivered_arrays", "delivered_counts"]

@@ -44,18 +44,20 @@ def test_a_partner_that_can_act_alone_moves_delta():
 def test_a_sure_capability_posterior_gives_the_built_matrix():
     model = CapabilityPosterior()
     for _ in range(400):
-        for category in ("victim", "hazard"):
-            model.update("human", category, "light", True)
-            model.update("robot", category, "light", False)
-            model.update("joint", category, "heavy", True)
-            for doer in ("robot", "human"):
-                model.update(doer, category, "heavy", False)
+        model.update("human", "light", True)
+        model.update("robot", "light", False)
+        model.update("joint", "heavy", True)
+        for doer in ("robot", "human"):
+            model.update(doer, "heavy", False)
     counts = {"light": {"victim": 2, "hazard": 1}, "heavy": {"victim": 3, "hazard": 2}}
     learned = model.matrix(counts)
     built = capability_matrix({"robot": NONE, "human": counts["light"]}, counts["heavy"])
     assert np.allclose(learned.robot, built.robot, atol=0.02)
     assert np.allclose(learned.human, built.human, atol=0.02)
     assert decide(learned).area == decide(built).area
-    assert model.observations() == 400 * 2 * 5
+    assert model.observations() == 400 * 5
+    robot, human = model.sample_outcomes(np.array([[1, 2]]), np.array([[2, 3]]), 3, 0)  # hazard, victim
+    assert robot.shape == (1, 3, 2, 2) and np.allclose(robot[0], built.robot, atol=0.05)
+    assert np.allclose(human[0], built.human, atol=0.05)
     with pytest.raises(ValueError, match="unknown doer 'both'"):
-        model.update("both", "victim", "heavy", True)
+        model.update("both", "heavy", True)
