@@ -42,7 +42,7 @@ def plot_unequal(summary: dict[str, Any], path: Path) -> None:
         axis.set_title(f"operator {operator}", fontsize=10)
         handles = [h for a in (axis, net) for h in a.get_legend_handles_labels()[0]]
         labels = [lab for a in (axis, net) for lab in a.get_legend_handles_labels()[1]]
-        axis.legend(handles, labels, loc="upper left", fontsize=7)
+        axis.legend(handles, labels, loc="best", fontsize=7)
     if learning.get("curve"):
         axis = axes[0][-1]
         k = [p["k"] for p in learning["curve"]]

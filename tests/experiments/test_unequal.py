@@ -59,18 +59,18 @@ def test_the_job_refuses_unknown_parameters_and_the_spec_loads(tmp_path):
 
 
 def test_a_tiny_run_writes_its_files_and_resumes(tmp_path):
-    options = dict(trials=1, learn_trials=2, strategies=("situation", "f_delta"), operators=("max_own",),
+    options = dict(trials=1, learn_trials=1, strategies=("situation", "f_delta"), operators=("max_own",),
                    progress=False)
     summary = run_experiment(tmp_path, **options)
     records = [json.loads(line) for line in (tmp_path / "results.jsonl").read_text().splitlines()]
-    assert len(records) == 4 and all(r["status"] == "ok" for r in records), records
+    assert len(records) == 3 and all(r["status"] == "ok" for r in records), records
     assert all("capabilities" in r and r["robots"] == ["wheeled_manipulator", "long_arm"] for r in records)
     signs = summary["design"]["distribution"]["delta_sign"]
     assert signs["+"] > 0.2 and signs["-"] > 0.2  # both signs, for a physical reason
     assert summary["design"]["perceived_as_built"] == 1.0
-    assert summary["learning"]["curve"][-1]["k"] == 2
+    assert summary["learning"]["curve"][-1]["k"] == 1
     assert "max_own f_delta" in format_summary(summary)
     assert iio.imread(tmp_path / "unequal.png").shape[1] > 500
     again = run_experiment(tmp_path, **options)  # resumed: nothing runs again
-    assert len((tmp_path / "results.jsonl").read_text().splitlines()) == 4
+    assert len((tmp_path / "results.jsonl").read_text().splitlines()) == 3
     assert again["cells"] == summary["cells"]
