@@ -17,8 +17,8 @@ def summarise(records: Iterable[dict[str, Any]], cells: dict[str, Any]) -> dict[
     """{"cells": name -> summary, "paired": "operator-strategy" -> strategy minus the paper's f}."""
     records = list(records)
     by_cell = {name: [r for r in records if r.get(KEY) == name] for name in cells}
-    out: dict[str, Any] = {"cells": {name: summarise_cell(rows, 1) for name, rows in by_cell.items()},
-                           "paired": {}}
+    out: dict[str, Any] = {"cells": {name: {**summarise_cell(rows, 1), "promised_net": promised(rows)}
+                                     for name, rows in by_cell.items()}, "paired": {}}
     for name, config in cells.items():
         if config.strategy == AGAINST:
             continue
@@ -28,6 +28,23 @@ def summarise(records: Iterable[dict[str, Any]], cells: dict[str, Any]) -> dict[
             out["paired"][name] = {"a": name, "b": other, "strategy": config.strategy,
                                    "operator": config.operator, **paired(by_cell[name], by_cell[other])}
     return out
+
+
+def promised(records: list[dict[str, Any]]) -> float | None:
+    """The mean over the completed trials of both robots' matrix cells of the action pair they chose:
+    the net outcome the matrices promise if every object they went for arrives (the physics' net
+    outcome falls short by what did not arrive)."""
+    import numpy as np
+
+    cells = []
+    for r in records:
+        matrix = (r.get("matrices") or {}).get("figure1")
+        if r.get("status") != "ok" or not matrix:
+            continue
+        i, j = (matrix["robot_actions"].index(r["robot_action"]),
+                matrix["human_actions"].index(r["operator_action"]))
+        cells.append(float(matrix["robot"][i][j]) + float(matrix["human"][i][j]))
+    return float(np.mean(cells)) if cells else None
 
 
 def _mean(stat: dict[str, Any]) -> str:
@@ -57,14 +74,15 @@ def format_summary(summary: dict[str, Any]) -> str:
         lines.append(f"perception agrees with the built capabilities in {design['perceived_as_built']:.0%} "
                      "of the run's scenes")
     lines.append(f"{'operator':<12}{'strategy':<22}{'victims':>12}{'hazards':>12}{'net robot':>12}"
-                 f"{'net oper.':>12}{'net':>12}{'coord.':>8}{'failed':>7}")
+                 f"{'net oper.':>12}{'net':>12}{'promised':>10}{'coord.':>8}{'failed':>7}")
     for operator in summary["operators"]:
         for strategy in summary["strategies"]:
             row = summary["cells"][f"{operator}-{strategy}"]
             coordination = "-" if row["coordination"] is None else f"{row['coordination']:.2f}"
+            promise = "-" if row.get("promised_net") is None else f"{row['promised_net']:.2f}"
             lines.append(f"{operator:<12}{strategy:<22}{_mean(row['victims']):>12}{_mean(row['hazards']):>12}"
                          f"{_mean(row['net_robot']):>12}{_mean(row['net_operator']):>12}{_mean(row['net']):>12}"
-                         f"{coordination:>8}{row['failed_trials']:>7}")
+                         f"{promise:>10}{coordination:>8}{row['failed_trials']:>7}")
     if summary["paired"]:
         lines.append(f"minus {AGAINST} (the paper's f), paired by trial: mean ± 95% (paired t p, Wilcoxon p)")
         for comparison in summary["paired"].values():
