@@ -34,6 +34,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--rounds", type=int, default=1, metavar="N",
         help="repeat the interaction up to N rounds, each on what is left in the disaster area (default 1)",
     )
+    parser.add_argument(
+        "--layout", default="open",
+        help="open (the paper's arena, default) | platform (dependent condition: light props on a raised "
+             "shelf that only a long arm reaches, e.g. --robot operator=long_arm)",
+    )
     add_situation_arguments(parser)
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
     from sitrobot.render.cli_options import add_video_arguments
@@ -77,6 +82,7 @@ def config_from_args(args: argparse.Namespace):
         strategy=args.strategy,
         operator=args.operator,
         rounds=check_rounds(args.rounds, "--rounds"),
+        layout=args.layout,
         **situation_config(args),
         **scene_config(args),
     )
