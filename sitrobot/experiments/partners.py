@@ -30,7 +30,7 @@ from typing import Any
 
 from sitrobot.errors import UsageError
 from sitrobot.experiments.partners_plot import plot_identification, plot_partners
-from sitrobot.experiments.partners_stats import summarise
+from sitrobot.experiments.partners_stats import paired_text, summarise
 from sitrobot.experiments.runner import KEY, plan, run_trials
 from sitrobot.experiments.trials import Trial
 from sitrobot.files import saved, write_text
@@ -180,17 +180,8 @@ def format_summary(summary: dict[str, Any]) -> str:
     if summary["paired"]:
         lines.append("minus situation, paired by trial: mean ± 95% (paired t p, Wilcoxon p)")
         for key, comparison in summary["paired"].items():
-            parts = []
-            for metric in ("victims", "hazards", "net"):
-                entry = comparison[metric]
-                if entry["mean_difference"] is None:
-                    parts.append(f"{metric} -")
-                    continue
-                ci = "" if entry["ci95"] is None else f" ± {entry['ci95']:.2f}"
-                ps = "" if entry["t_p"] is None else f" (p {entry['t_p']:.2g}, {entry['wilcoxon_p']:.2g})"
-                parts.append(f"{metric} {entry['mean_difference']:+.2f}{ci}{ps}")
             label = f"{comparison['strategy']} {key.removesuffix('-' + comparison['strategy'])}"
-            lines.append(f"  {label:<52}{comparison['pairs']:>3} pairs: " + "; ".join(parts))
+            lines.append(f"  {label:<52}{comparison['pairs']:>3} pairs: " + paired_text(comparison))
     for condition in summary["conditions"]:
         for operator in summary["operators"]:
             for strategy in (s for s in summary["strategies"] if s in PARTNER_MODELS):

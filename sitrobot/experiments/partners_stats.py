@@ -219,3 +219,18 @@ def summarise(records: Iterable[dict[str, Any]], cells: dict[str, Any], rounds: 
             summary["paired"][key] = {"a": name, "b": other, "strategy": config.strategy,
                                       **paired(by_cell[name], by_cell[other])}
     return summary
+
+
+def paired_text(comparison: dict[str, Any], metrics: tuple[str, ...] = ("victims", "hazards", "net")) -> str:
+    """One paired comparison (`paired`'s entry) as text: per metric the mean difference ± its 95 %
+    half-width (paired t-test p, Wilcoxon p), "-" where there were no pairs."""
+    parts = []
+    for metric in metrics:
+        entry = comparison[metric]
+        if entry["mean_difference"] is None:
+            parts.append(f"{metric} -")
+            continue
+        ci = "" if entry["ci95"] is None else f" ± {entry['ci95']:.2f}"
+        ps = "" if entry["t_p"] is None else f" (p {entry['t_p']:.2g}, {entry['wilcoxon_p']:.2g})"
+        parts.append(f"{metric} {entry['mean_difference']:+.2f}{ci}{ps}")
+    return "; ".join(parts)

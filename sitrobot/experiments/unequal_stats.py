@@ -7,7 +7,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 from typing import Any
 
-from sitrobot.experiments.partners_stats import paired, summarise_cell
+from sitrobot.experiments.partners_stats import paired, paired_text, summarise_cell
 from sitrobot.experiments.runner import KEY
 
 AGAINST = "situation"  # the paper's f: every other strategy is compared with it
@@ -86,17 +86,8 @@ def format_summary(summary: dict[str, Any]) -> str:
     if summary["paired"]:
         lines.append(f"minus {AGAINST} (the paper's f), paired by trial: mean ± 95% (paired t p, Wilcoxon p)")
         for comparison in summary["paired"].values():
-            parts = []
-            for metric in ("victims", "hazards", "net"):
-                entry = comparison[metric]
-                if entry["mean_difference"] is None:
-                    parts.append(f"{metric} -")
-                    continue
-                ci = "" if entry["ci95"] is None else f" ± {entry['ci95']:.2f}"
-                ps = "" if entry["t_p"] is None else f" (p {entry['t_p']:.2g}, {entry['wilcoxon_p']:.2g})"
-                parts.append(f"{metric} {entry['mean_difference']:+.2f}{ci}{ps}")
             label = f"{comparison['operator']} {comparison['strategy']}"
-            lines.append(f"  {label:<34}{comparison['pairs']:>3} pairs: " + "; ".join(parts))
+            lines.append(f"  {label:<34}{comparison['pairs']:>3} pairs: " + paired_text(comparison))
     learning = summary.get("learning") or {}
     if learning.get("curve"):
         final = learning["curve"][-1]
