@@ -74,3 +74,18 @@ def test_a_tiny_run_writes_its_files_and_resumes(tmp_path):
     again = run_experiment(tmp_path, **options)  # resumed: nothing runs again
     assert len((tmp_path / "results.jsonl").read_text().splitlines()) == 3
     assert again["cells"] == summary["cells"]
+
+
+def test_the_base_arm_no_longer_pushes_a_shelf_prop_to_the_floor():
+    """Learning trials 12 and 21 (seed 2026): before the shelf had its rim, the base arm's tries pushed
+    the light victim off it, then it took it from the floor. Now it never lifts it."""
+    from sitrobot.experiments.unequal import learning_trials
+    from sitrobot.tasks.cleanup_rescue.trial import run_trial
+
+    trials, _ = learning_trials(22, 2026)
+    for trial in (trials[12], trials[21]):
+        record = run_trial(trial.config, trial.seed)
+        sent = record["sent_for"]["robot"]
+        assert "light" in sent["object"] and not sent["delivered"], trial.index
+        states = {t["to"] for t in record["behaviours"]["robot"]["transitions"]}
+        assert "lift" not in states and "arm did not reach the pre-grasp pose" in record["failures"]["robot"]
