@@ -32,7 +32,7 @@ from typing import Any
 
 from sitrobot.errors import UsageError
 from sitrobot.experiments.partners import _carrying_belief
-from sitrobot.experiments.runner import KEY, plan
+from sitrobot.experiments.runner import KEY, check_scheduler, plan
 from sitrobot.files import saved, write_text
 from sitrobot.interaction.strategies import CARRY, MAPPING_STRATEGY
 from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig
@@ -169,8 +169,7 @@ def check_job(params: dict[str, Any]) -> dict[str, Any]:
     learn = checked["learn_trials"]
     if isinstance(learn, bool) or not isinstance(learn, int) or not 0 <= learn <= 1000:
         raise UsageError(f"learn_trials must be a whole number within 0..1000, got {learn!r}")
-    if checked["scheduler"] is not None and not isinstance(checked["scheduler"], str):
-        raise UsageError(f"scheduler must be an address string, got {checked['scheduler']!r}")
+    check_scheduler(checked["scheduler"])
     for what in ("strategies", "operators", "robots"):
         if what in config:
             value = config[what]
