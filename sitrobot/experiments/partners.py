@@ -238,13 +238,9 @@ def check_job(params: dict[str, Any]) -> dict[str, Any]:
     }
     if not isinstance(checked["carry_belief"], bool):
         raise UsageError(f"carry_belief must be true or false, got {checked['carry_belief']!r}")
-    for what in ("strategies", "operators", "conditions"):
-        if what in config:
-            value = config[what]
-            if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
-                raise UsageError(f"{what} must be a list of names, got {value!r}")
-            config[what] = tuple(value)
-    names = {k: config[k] for k in ("strategies", "operators", "conditions") if k in config}
+    from sitrobot.experiments.trials import name_lists
+
+    names = name_lists(config, ("strategies", "operators", "conditions"))
     rest = {k: v for k, v in config.items() if k not in names}
     partners_cells(**names, rounds=checked["rounds"], **rest)  # every name and value, as TrialConfig checks
     return {**checked, **config}

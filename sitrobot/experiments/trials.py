@@ -115,3 +115,17 @@ def execute(trial_fn: TrialFunction, trial: Trial) -> dict[str, Any]:
     record.setdefault("status", "ok")
     record.setdefault("wall_time_s", time.perf_counter() - start)
     return _stamp(record, trial)
+
+
+def name_lists(config: dict, keys: tuple[str, ...]) -> dict[str, tuple[str, ...]]:
+    """The entries of `config` under `keys` that a spec gives as lists of names, as tuples (changed in
+    `config` too); UsageError naming the first that is not a list of strings."""
+    from sitrobot.errors import UsageError
+
+    for what in keys:
+        if what in config:
+            value = config[what]
+            if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+                raise UsageError(f"{what} must be a list of names, got {value!r}")
+            config[what] = tuple(value)
+    return {k: config[k] for k in keys if k in config}

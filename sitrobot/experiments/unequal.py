@@ -170,13 +170,9 @@ def check_job(params: dict[str, Any]) -> dict[str, Any]:
     if isinstance(learn, bool) or not isinstance(learn, int) or not 0 <= learn <= 1000:
         raise UsageError(f"learn_trials must be a whole number within 0..1000, got {learn!r}")
     check_scheduler(checked["scheduler"])
-    for what in ("strategies", "operators", "robots"):
-        if what in config:
-            value = config[what]
-            if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
-                raise UsageError(f"{what} must be a list of names, got {value!r}")
-            config[what] = tuple(value)
-    names = {k: config[k] for k in ("strategies", "operators", "robots") if k in config}
+    from sitrobot.experiments.trials import name_lists
+
+    names = name_lists(config, ("strategies", "operators", "robots"))
     rest = {k: v for k, v in config.items() if k not in names}
     unequal_cells(**names, f_delta=_placeholder_mapping(), **rest)  # every name, as TrialConfig checks
     return {**checked, **config}
