@@ -35,21 +35,55 @@ _ROBOT_ONLY: dict[RobotSpec, mujoco.MjModel] = {}
 
 def robot_only_model(robot) -> mujoco.MjModel:
     """A robot entity's MJCF as built (a variant's edits included) compiled alone, with a free base:
-    the model its IK solves on. Compiled from the first entity of each robot spec, then shared."""
+    its whole body (masses, casters, wheels, fingers), as the lift bench weighs it. Compiled from the
+    first entity of each robot spec, then shared."""
     spec: RobotSpec = robot.spec
     model = _ROBOT_ONLY.get(spec)
     if model is None:
-        root = robot.mjcf_model
-        assets = {str(k): bytes(v) for k, v in root.get_assets().items()}
-        model = _ROBOT_ONLY[spec] = _compiled_alone(root.to_xml_string(), assets, spec.base_body)
+        model = _ROBOT_ONLY[spec] = _compiled_alone(*_entity_xml(robot), spec.base_body)
+    return model
+
+
+def _entity_xml(robot) -> tuple[str, dict[str, bytes]]:
+    root = robot.mjcf_model
+    return root.to_xml_string(), {str(k): bytes(v) for k, v in root.get_assets().items()}
+
+
+# RobotSpec -> its arm-only model (see `arm_model`)
+_ARM_ONLY: dict[RobotSpec, mujoco.MjModel] = {}
+
+
+def arm_model(robot) -> mujoco.MjModel:
+    """The robot entity's MJCF as built with only its arm joints (`spec.arm_joints`) left: the base
+    fixed at the model's origin, wheels and fingers welded where they stand, no actuators, tendons,
+    equalities, sensors or keyframes (they name the joints taken out). The grasp site's pose for given
+    arm values is the same as in the whole robot's model; its IK then works on the 5 DoFs it may
+    move, instead of freezing the other 10 of the free-base model with equality rows. Compiled once
+    per robot spec."""
+    spec: RobotSpec = robot.spec
+    model = _ARM_ONLY.get(spec)
+    if model is None:
+        xml, assets = _entity_xml(robot)
+        edit = mujoco.MjSpec.from_string(xml, assets)
+        for kind in ("actuators", "tendons", "equalities", "sensors", "keys"):
+            for element in list(getattr(edit, kind)):
+                edit.delete(element)
+        arm = set(spec.arm_joints)
+        for joint in list(edit.joints):
+            if joint.name not in arm:
+                edit.delete(joint)
+        model = _ARM_ONLY[spec] = edit.compile()
+        if model.nv != len(spec.arm_joints):
+            raise SitrobotError(f"robot {spec.name!r}: arm model has {model.nv} DoFs, "
+                                f"not the {len(spec.arm_joints)} arm joints")
     return model
 
 
 def make_arm_ik(robot) -> ArmIK:
-    """mink IK on the robot's own model (`robot_only_model`): base, wheels and fingers frozen, posture
-    pulled toward its spec's `ik_posture` so solutions stay on one branch."""
+    """mink IK on the robot's arm (`arm_model`), posture pulled toward its spec's `ik_posture` so
+    solutions stay on one branch."""
     spec: RobotSpec = robot.spec
-    return ArmIK(robot_only_model(robot), spec.grasp_site, spec.arm_joints, spec.base_body,
+    return ArmIK(arm_model(robot), spec.grasp_site, spec.arm_joints, spec.base_body,
                  posture=spec.ik_posture)
 
 

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from sitrobot.adapters.robot_io import robot_only_model
+from sitrobot.adapters.robot_io import arm_model, robot_only_model
 from sitrobot.errors import SitrobotError
 from sitrobot.skills.ik import ArmIK
 from sitrobot.tasks.cleanup_rescue.domain import ROLES
@@ -66,11 +66,11 @@ def top_grasp_arm_pose(reach_m: float, height_m: float, robot: str = ROBOT) -> t
     the base frame, approach straight down, fingers closing along the base's y axis. SitrobotError if
     unreachable.
 
-    The behaviours' mink IK (`ArmIK` on the robot-only model), solved to convergence from the IK posture:
+    The behaviours' mink IK (`ArmIK` on the arm-only model), solved to convergence from the IK posture:
     a 5-DoF arm reaches this pose exactly, so the posture pull is made negligible (it only picks the
     elbow-up branch) and the tolerances tight."""
     spec = _spec(robot)
-    ik = ArmIK(robot_only_model(_lifter(robot)), spec.grasp_site, spec.arm_joints, spec.base_body,
+    ik = ArmIK(arm_model(_lifter(robot)), spec.grasp_site, spec.arm_joints, spec.base_body,
                posture=spec.ik_posture, posture_cost=1e-8, max_iterations=200, tol_m=1e-6, tol_rad=1e-5,
                warm_start=False)
     target = np.eye(4)

@@ -3,7 +3,7 @@
 A top grasp approaches straight down with the fingers closing across the base's y axis (as the
 behaviours grasp a handle); a point (distance ahead of the base origin, height above the floor) counts as
 reached when the behaviours' mink IK, solved to convergence on the robot's model as built
-(`sitrobot.adapters.robot_io.robot_only_model`: a variant's edits included), puts the grasp site there
+(`sitrobot.adapters.robot_io.arm_model`: a variant's edits included), puts the grasp site there
 within 1 mm and 0.01 rad. The model cards (models/*/README.md) quote these figures.
 """
 

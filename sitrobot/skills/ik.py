@@ -1,12 +1,13 @@
-"""Arm inverse kinematics with mink on a robot-only model.
+"""Arm inverse kinematics with mink on a model of the robot's arm alone.
 
 The full scene (two robots, a dozen free objects) has ~150 DoFs; a differential IK solve on it costs
-~3x one on the robot alone (~1 ms against ~0.3 ms on one CPU core). So each robot gets its own
-robot-only `MjModel` compiled from the robot's MJCF. Before each solve the arm's joint values are
-copied from the scene, the target is moved from the world frame into the robot's base frame, and mink
-solves a FrameTask on the grasp site plus a PostureTask, under joint limits, with every DoF that is not
-an arm joint (wheels, casters, a free base if the model has one) frozen by a DofFreezingTask
-constraint, as in mink's mobile-manipulator examples. The solution is meant to be sent as
+~3x one on the robot alone. So each robot gets its own small `MjModel` compiled from the robot's MJCF
+(`sitrobot.adapters.robot_io.arm_model`: only the arm joints left, the base fixed at the origin). Before
+each solve the arm's joint values are copied from the scene, the target is moved from the world frame
+into the robot's base frame, and mink solves a FrameTask on the grasp site plus a PostureTask, under
+joint limits. `ArmIK` also takes a model with more DoFs (a free base, wheels, fingers): every DoF that
+is not an arm joint is then frozen by a DofFreezingTask constraint, as in mink's mobile-manipulator
+examples, which gives the same solution at a higher cost. The solution is meant to be sent as
 position-actuator targets.
 """
 
@@ -43,7 +44,7 @@ def se3_from_matrix(transform: np.ndarray) -> mink.SE3:
 def pose_matrix(position: np.ndarray, rotation: np.ndarray) -> np.ndarray:
     """4x4 homogeneous transform from a position (3,) [m] and a rotation matrix (3, 3) or (9,)."""
     transform = np.empty((4, 4))
-    transform[:3, :3] = np.reshape(rotation, (3, 3))
+    transform[:3, :3] = rotation.reshape(3, 3)
     transform[:3, 3] = position
     transform[3] = _BOTTOM_ROW
     return transform
@@ -79,7 +80,8 @@ class ArmIK:
     """mink IK for one arm on a robot-only model.
 
     Args:
-        model: the robot alone (compiled from its MJCF); its root body stands for the base.
+        model: the robot's arm (or the whole robot) compiled from its MJCF; the body `base_body`
+            stands for the base.
         site: the grasp site's name in `model`.
         arm_joints: names of the joints IK may move, in the order of the returned `q`.
         base_body: name of the body whose world pose the caller passes as the base pose.
@@ -142,6 +144,32 @@ class ArmIK:
              np.hstack([-c.gain * c.compute_error(self.configuration) for c in self.constraints]))
             if self.constraints else None
         )
+        # A model whose every DoF is an arm joint (hinges or slides: `arm_model`) has nothing to freeze;
+        # its QP is then built here from mink's frame-task residual, with the posture task (Jacobian I,
+        # error q - q*) and the joint limits ([I; -I] dq <= gain (q_max - q, q - q_min)) written out
+        # for such joints: the problem mink.build_ik states, without its per-task objects.
+        self._arm_qp = not frozen and all(
+            int(model.jnt_type[j]) in (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE))
+            for j in range(model.njnt))
+        if self._arm_qp:
+            limit = self.limits[0]
+            limited = np.asarray(limit.indices, dtype=int)
+            rows = (np.vstack([np.eye(model.nv)[limited], -np.eye(model.nv)[limited]])
+                    if limited.size else np.zeros((0, model.nv)))
+            gain = float(limit.gain)
+            self._limit_rows = rows
+            # h = gain (q_max - q, q - q_min) = gain ((q_max, -q_min) - rows q)
+            self._limit_h0 = gain * np.concatenate((np.asarray(limit.upper, dtype=float)[limited],
+                                                    -np.asarray(limit.lower, dtype=float)[limited]))
+            self._limit_gain_rows = gain * rows
+            self._no_lower = np.full(rows.shape[0], -1e30)
+            self._senses = np.zeros(rows.shape[0], dtype=_C_INT)
+            cost = np.broadcast_to(np.asarray(self.posture_task.cost, dtype=float), (model.nv,)).copy()
+            # the posture rows' weighted error cost * (-gain (q - q*)) = scale * (q - q*), Jacobian diag(cost)
+            self._posture_scale = -float(self.posture_task.gain) * cost
+            self._posture_cost = cost
+            self._posture_lm = float(self.posture_task.lm_damping)
+            self._posture_target = np.asarray(self.posture_task.target_q, dtype=float).copy()
         self.damping = damping
         self.dt = dt
         self.max_iterations = max_iterations
@@ -217,6 +245,8 @@ class ArmIK:
         configuration = self.configuration
         if _MINK_LOG.isEnabledFor(logging.DEBUG):  # all it would do is log out-of-limit joints
             configuration.check_limits(safety_break=False)
+        if self._arm_qp:
+            return self._arm_velocity()
         problem = mink.build_ik(configuration, self.tasks, self.dt, self.damping, self.limits, None)
         H, c, G, h = problem.P, problem.q, problem.G, problem.h
         A, b = self._equality if self._equality is not None else (None, None)
@@ -237,6 +267,28 @@ class ArmIK:
         sense = np.zeros(n_ineq + n_eq, dtype=_C_INT)
         sense[n_ineq:] = 5
         x, _, exitflag, _ = daqp.solve(H, c, rows, upper, lower, sense, primal_start=None)
+        if exitflag <= 0:
+            raise mink.NoSolutionFound("daqp")
+        return x / self.dt
+
+    def _arm_velocity(self) -> np.ndarray:
+        """`_velocity` on a model of arm joints only: the QP of ``mink.build_ik(configuration, [frame,
+        posture], dt, damping, [ConfigurationLimit])`` assembled from mink's frame-task residual and the
+        posture and limit rows of hinge or slide joints (for them q2 - q1 is mj_differentiatePos'),
+        solved by DAQP. The same problem as mink's; tests/skills/test_ik.py checks the velocities agree."""
+        configuration = self.configuration
+        weighted_jacobian, weighted_error, mu = self.frame_task.compute_qp_residual(configuration)
+        q = configuration.data.qpos
+        posture_error = self._posture_scale * (q - self._posture_target)
+        if self._posture_lm:
+            mu += self._posture_lm * float(posture_error @ posture_error)
+        cost = self._posture_cost
+        H = weighted_jacobian.T @ weighted_jacobian
+        H.flat[:: H.shape[0] + 1] += cost * cost + (self.damping + mu)
+        c = -(weighted_error @ weighted_jacobian) - cost * posture_error
+        upper = self._limit_h0 - self._limit_gain_rows @ q
+        x, _, exitflag, _ = daqp.solve(H, c, self._limit_rows, upper, self._no_lower, self._senses,
+                                       primal_start=None)
         if exitflag <= 0:
             raise mink.NoSolutionFound("daqp")
         return x / self.dt

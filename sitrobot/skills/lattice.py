@@ -13,6 +13,7 @@ match path for path (`LatticePlanner(search="reference")`). A lone robot with a 
 
 from __future__ import annotations
 
+import functools
 import heapq
 import math
 import time
@@ -285,14 +286,11 @@ class LatticePlanner:
     def _heuristic_table(self, heuristic: tuple[float, ...]) -> np.ndarray:
         """The reference's heuristic at every cell (i * ny + j). The distances to the goal are CPython's
         `math.hypot` (numpy's and numba's may round differently in the last bit), kept while the goal
-        stays (a carrier replans to the same goal); the rest is elementwise IEEE arithmetic in the
-        reference's order, so numpy computes it bit for bit the same."""
+        stays (a carrier replans to the same goal) and per goal by `_goal_distances`; the rest is
+        elementwise IEEE arithmetic in the reference's order, so numpy computes it bit for bit the same."""
         weight, gx0, gy0, carried_reach, tolerance_cells = heuristic
         if self._kept_distances is None or self._kept_distances[0] != (gx0, gy0):
-            nx, ny = self.grid.nx, self.grid.ny
-            dx = np.repeat(np.arange(nx) - gx0, ny).tolist()
-            dy = np.tile(np.arange(ny) - gy0, nx).tolist()
-            self._kept_distances = ((gx0, gy0), np.array(list(map(math.hypot, dx, dy))))
+            self._kept_distances = ((gx0, gy0), _goal_distances(self.grid.nx, self.grid.ny, gx0, gy0))
         return weight * np.maximum(0.0, self._kept_distances[1] - carried_reach - tolerance_cells)
 
     def _layers(self, rects: Sequence[Rect], discs: Sequence[Disc], parts: Sequence[Rect],
@@ -400,6 +398,17 @@ class LatticePlanner:
             poses.append((x, y, HEADINGS[k]))
         return poses
 
+
+
+@functools.lru_cache(maxsize=64)
+def _goal_distances(nx: int, ny: int, gx0: float, gy0: float) -> np.ndarray:
+    """`math.hypot` of every cell's (i - gx0, j - gy0) on an (nx, ny) grid, flat (i * ny + j), read-only:
+    ~1 ms of Python per goal, and a process's carriers head for a handful of drop points."""
+    dx = np.repeat(np.arange(nx) - gx0, ny).tolist()
+    dy = np.tile(np.arange(ny) - gy0, nx).tolist()
+    distances = np.array(list(map(math.hypot, dx, dy)))
+    distances.flags.writeable = False
+    return distances
 
 
 def _alike(a: Sequence[Rect], b: Sequence[Rect]) -> bool:

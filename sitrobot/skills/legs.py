@@ -16,7 +16,14 @@ import numpy as np
 from sitrobot.adapters.prop_io import PropIO
 from sitrobot.skills import traffic
 from sitrobot.skills.lattice import LatticeCosts, LatticeFollower, LatticePlanner
-from sitrobot.skills.navigation import NavParams, Obstacle, PathFollower, PointFollower, UnicycleController
+from sitrobot.skills.navigation import (
+    NavParams,
+    Obstacle,
+    PathFollower,
+    PointFollower,
+    UnicycleController,
+    clamp,
+)
 from sitrobot.skills.planner import Disc, Rect
 from sitrobot.skills.surroundings import Surroundings
 from sitrobot.world.timing import CONTROL_TIMESTEP_S
@@ -447,8 +454,8 @@ class ParkManeuver:
             along = (x - pose[0]) * math.cos(yaw) + (y - pose[1]) * math.sin(yaw)
             if along < self._approach_best[0] - params.progress_m:
                 self._approach_best = (along, now)
-            speed = float(np.clip(params.approach_gain * along, params.approach_min_speed_m_s,
-                                  params.approach_speed_m_s))
+            speed = clamp(params.approach_gain * along, params.approach_min_speed_m_s,
+                          params.approach_speed_m_s)
             v, omega = self.turner.straight(pose, (x, y), yaw, speed)
             io.drive(v, omega)
             if along < params.parked_m:

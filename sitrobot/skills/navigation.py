@@ -26,6 +26,12 @@ def wrap_angle(angle: float) -> float:
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
+def clamp(value: float, low: float, high: float) -> float:
+    """`value` limited to [low, high]: float(np.clip(value, low, high)) for one number, without the
+    array machinery (~4 us a call, and the drives call it every control step)."""
+    return float(min(max(value, low), high))
+
+
 @dataclass(frozen=True)
 class DriveGeometry:
     """The base's wheels: radius [m], track (distance between the wheel centres) [m], speed limit [rad/s]."""
@@ -165,7 +171,7 @@ class UnicycleController:
         """Twist (0, omega) that turns the base in place toward `heading` and the heading error [rad]."""
         p = self.params
         error = wrap_angle(heading - pose[2])
-        omega = float(np.clip(p.k_heading * error, -p.max_turn_rad_s, p.max_turn_rad_s))
+        omega = clamp(p.k_heading * error, -p.max_turn_rad_s, p.max_turn_rad_s)
         return 0.0, omega, error
 
     def straight(
@@ -179,7 +185,7 @@ class UnicycleController:
         lateral = -math.sin(heading) * (x - line_point[0]) + math.cos(heading) * (y - line_point[1])
         sign = 1.0 if speed >= 0 else -1.0
         error = wrap_angle(heading - yaw) - sign * math.atan2(2.0 * lateral, 0.3)
-        omega = float(np.clip(p.k_heading * wrap_angle(error), -p.max_turn_rad_s, p.max_turn_rad_s))
+        omega = clamp(p.k_heading * wrap_angle(error), -p.max_turn_rad_s, p.max_turn_rad_s)
         return speed * max(0.0, math.cos(wrap_angle(heading - yaw))), omega
 
 

@@ -15,6 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+RECT_BLOCKS_KEPT = 512  # `GridPlanner.occupancy`'s kept obstacle masks, before it starts afresh
+
 
 @dataclass(frozen=True)
 class Rect:
@@ -57,6 +59,9 @@ class GridPlanner:
         self._xs_list, self._ys_list = xs.tolist(), ys.tolist()
         self._wall_cache: dict[float, np.ndarray] = {}
         self._placed_cache: tuple[tuple, list] | None = None  # `_placed`'s last answer
+        # (rect, inflate) -> (window, cells it blocks there) of `occupancy`: a prop at rest comes back
+        # with the same floats at every replan, of every robot (one planner serves a scene)
+        self._rect_blocks: dict[tuple[Rect, float], tuple[tuple[slice, slice], np.ndarray] | None] = {}
 
     def cell(self, point: Sequence[float] | np.ndarray) -> tuple[int, int]:
         """The grid cell (i, j) holding `point`, clipped into the grid."""
@@ -78,17 +83,20 @@ class GridPlanner:
         Each obstacle is tested only on the cells of its bounding square (grown by `inflate` and a cell):
         a plan replans every couple of seconds among a dozen props, and testing all 12 000 cells for each
         of them cost more than the search itself. Cells outside the square cannot touch the obstacle, so
-        the grid is the same as testing every cell."""
+        the grid is the same as testing every cell. Each obstacle's cells are kept: a prop at rest is
+        the same rectangle at the next replan."""
         occupied = self._walls(inflate).copy()
         for r in rects:
-            window = self._window(r.x, r.y, math.hypot(r.half_x, r.half_y) + inflate)
-            if window is None:
-                continue
-            c, s = math.cos(r.yaw), math.sin(r.yaw)
-            dx, dy = self._cx[window] - r.x, self._cy[window] - r.y
-            lx = np.maximum(np.abs(c * dx + s * dy) - r.half_x, 0.0)
-            ly = np.maximum(np.abs(-s * dx + c * dy) - r.half_y, 0.0)
-            occupied[window] |= lx * lx + ly * ly < inflate * inflate
+            key = (r, inflate)
+            if key in self._rect_blocks:
+                found = self._rect_blocks[key]
+            else:
+                found = self._rect_block(r, inflate)
+                if len(self._rect_blocks) >= RECT_BLOCKS_KEPT:  # props that moved leave stale entries
+                    self._rect_blocks.clear()
+                self._rect_blocks[key] = found
+            if found is not None:
+                occupied[found[0]] |= found[1]
         for d in discs:
             reach = d.radius + inflate
             window = self._window(d.x, d.y, reach)
@@ -96,6 +104,20 @@ class GridPlanner:
                 continue
             occupied[window] |= (self._cx[window] - d.x) ** 2 + (self._cy[window] - d.y) ** 2 < reach * reach
         return occupied
+
+    def _rect_block(self, r: Rect, inflate: float) -> tuple[tuple[slice, slice], np.ndarray] | None:
+        """(window, mask): the cells of `occupancy`'s window around `r` that a disc of radius `inflate`
+        [m] there would touch it from; None when the window misses the grid. (Read-only: it is kept.)"""
+        window = self._window(r.x, r.y, math.hypot(r.half_x, r.half_y) + inflate)
+        if window is None:
+            return None
+        c, s = math.cos(r.yaw), math.sin(r.yaw)
+        dx, dy = self._cx[window] - r.x, self._cy[window] - r.y
+        lx = np.maximum(np.abs(c * dx + s * dy) - r.half_x, 0.0)
+        ly = np.maximum(np.abs(-s * dx + c * dy) - r.half_y, 0.0)
+        mask = lx * lx + ly * ly < inflate * inflate
+        mask.flags.writeable = False
+        return window, mask
 
     def footprint_occupancy(self, rects: Sequence[Rect], discs: Sequence[Disc], parts: Sequence[Rect],
                             heading: float, bounds: bool = True) -> np.ndarray:

@@ -3,7 +3,7 @@
 A top grasp approaches straight down with the fingers closing across the base's y axis (as the
 behaviours grasp a handle); a point (distance ahead of the base origin, height above the floor) counts as
 reached when mink's IK, solved to convergence on the robot's model as built
-(`sitrobot.adapters.robot_io.robot_only_model`: a variant's edits included), puts the grasp site there
+(`sitrobot.adapters.robot_io.arm_model`: a variant's edits included), puts the grasp site there
 within 1 mm and 0.01 rad. `handle_ceiling_m` is the highest handle a robot parked `distance_m` from it
 can take: the handle and the pre-grasp pose `above_m` over it both reached. A behaviour that checks it
 skips what its robot cannot take instead of trying (the unequal-robots variant, docs/symmetry.md).
@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sitrobot.adapters.robot_io import robot_only_model
+from sitrobot.adapters.robot_io import arm_model
 from sitrobot.skills.ik import ArmIK
 
 TOP_GRASP_IN_BASE = np.diag([-1.0, 1.0, -1.0])  # approach -z_base, fingers closing along y_base
@@ -26,7 +26,7 @@ _CEILINGS: dict[tuple[object, float, float], float] = {}
 def reach_ik(robot) -> ArmIK:
     """An IK solved to convergence on `robot`'s (a WheeledManipulator entity's) robot-only model."""
     spec = robot.spec
-    return ArmIK(robot_only_model(robot), spec.grasp_site, spec.arm_joints, spec.base_body,
+    return ArmIK(arm_model(robot), spec.grasp_site, spec.arm_joints, spec.base_body,
                  posture=spec.ik_posture, posture_cost=1e-8, max_iterations=300, tol_m=1e-5, tol_rad=1e-4,
                  warm_start=False)
 

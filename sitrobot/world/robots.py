@@ -12,7 +12,7 @@ robot per role by name (`TrialConfig.robots`, a spec's `robots`, `sitrobot trial
 
 `variant` edits the wheeled manipulator's MJCF as loaded (`upper_arm_m`: the shoulder-elbow link, the
 forearm moved out with it, the link's mass and inertia scaled with its length); the IK is then solved on
-that edited model (`sitrobot.adapters.robot_io.robot_only_model`), so a variant never needs a copied file.
+that edited model (`sitrobot.adapters.robot_io.arm_model`), so a variant never needs a copied file.
 """
 
 from __future__ import annotations

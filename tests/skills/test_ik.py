@@ -120,3 +120,58 @@ def test_se3_from_matrix_is_minks_bit_for_bit(axis, angle, position):
     mujoco.mju_quat2Mat(matrix, rotation)
     transform = pose_matrix(np.asarray(position), matrix)
     assert np.array_equal(se3_from_matrix(transform).wxyz_xyz, mink.SE3.from_matrix(transform).wxyz_xyz)
+
+
+_ARM_CASES = st.tuples(st.integers(0, 2**32 - 1), st.floats(-0.2, 0.7), st.floats(-0.5, 0.5),
+                       st.floats(0.0, 0.9))
+
+
+@settings(max_examples=60, deadline=None)
+@given(_ARM_CASES)
+def test_the_arm_qp_is_the_problem_mink_solves(case):
+    """The arm-only model's QP (`ArmIK._arm_velocity`) gives mink.solve_ik's velocity for the same frame
+    and posture tasks under the joint limits, at any arm values and target pose."""
+    import mink
+    from scipy.spatial.transform import Rotation
+
+    from sitrobot.adapters.robot_io import make_arm_ik
+    from sitrobot.world.robot import WheeledManipulator
+
+    seed, x, y, z = case
+    ik = make_arm_ik(WheeledManipulator())
+    assert ik._arm_qp and ik.model.nv == 5
+    rng = np.random.default_rng(seed)
+    ik.configuration.update(rng.uniform(ik.model.jnt_range[:, 0], ik.model.jnt_range[:, 1]))
+    target = np.eye(4)
+    target[:3, :3] = Rotation.random(random_state=seed).as_matrix()
+    target[:3, 3] = (x, y, z)
+    ik.frame_task.set_target(mink.SE3.from_matrix(target))
+    ours = ik._arm_velocity()
+    minks = mink.solve_ik(ik.configuration, ik.tasks, ik.dt, "daqp", ik.damping, limits=ik.limits)
+    assert np.allclose(ours, minks, rtol=1e-9, atol=1e-9)
+
+
+def test_the_arm_model_keeps_the_grasp_site_where_the_whole_robot_has_it():
+    """The same arm values put the grasp site at the same pose in the arm-only model (5 DoFs, base
+    fixed) as in the robot-only model with a free base at the origin; both IKs solve alike."""
+    from sitrobot.adapters.robot_io import arm_model, robot_only_model
+    from sitrobot.skills.ik import ArmIK
+    from sitrobot.world.robot import WheeledManipulator
+
+    robot = WheeledManipulator()
+    spec = robot.spec
+    arm, whole = arm_model(robot), robot_only_model(robot)
+    assert arm.nv == len(spec.arm_joints) and whole.nv > arm.nv
+    iks = [ArmIK(model, spec.grasp_site, spec.arm_joints, spec.base_body, posture=spec.ik_posture)
+           for model in (arm, whole)]
+    rng = np.random.default_rng(7)
+    base = np.eye(4)
+    base[:3, 3] = (1.0, -2.0, 0.0)
+    for _ in range(20):
+        q = rng.uniform(arm.jnt_range[:, 0], arm.jnt_range[:, 1])
+        poses = [ik.site_pose(q, base) for ik in iks]
+        assert np.allclose(poses[0], poses[1], atol=1e-12)
+    target = iks[1].site_pose(np.array(spec.ik_posture) + 0.2, base)
+    solved = [ik.solve(np.array(spec.ik_posture), target, base) for ik in iks]
+    assert np.allclose(solved[0].q, solved[1].q, atol=1e-9)
+    assert solved[0].iterations == solved[1].iterations

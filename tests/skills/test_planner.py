@@ -69,7 +69,8 @@ def test_windowed_occupancy_equals_testing_every_cell(rects, discs, inflate):
     discs = [Disc(*d) for d in discs]
     expected = _occupancy_every_cell(PLANNER, rects, discs, inflate)
     np.testing.assert_array_equal(PLANNER.occupancy(rects, discs, inflate), expected)
-    np.testing.assert_array_equal(PLANNER.occupancy(rects, discs, inflate), expected)  # cached walls
+    # again: from the walls and the rectangles' cells kept by the first call
+    np.testing.assert_array_equal(PLANNER.occupancy(rects, discs, inflate), expected)
 
 
 cells = st.tuples(st.integers(0, PLANNER.nx - 1), st.integers(0, PLANNER.ny - 1))
