@@ -184,6 +184,7 @@ class ArmIK:
         self._base_in_model = pose_matrix(
             self.configuration.data.xpos[self._base_id], self.configuration.data.xmat[self._base_id]
         )
+        self._base_is_identity = bool(np.array_equal(self._base_in_model, np.eye(4)))  # (an arm model's)
 
     def _id(self, kind: mujoco.mjtObj, name: str, label: str) -> int:
         index = mujoco.mj_name2id(self.model, kind, name)
@@ -193,7 +194,12 @@ class ArmIK:
 
     def to_model_frame(self, world_target: np.ndarray, world_base: np.ndarray) -> np.ndarray:
         """A world-frame 4x4 target expressed in the robot-only model's frame, given the base's world pose."""
-        return self._base_in_model @ invert(world_base) @ world_target
+        rotation = world_base[:3, :3]
+        local = np.empty((4, 4))  # invert(world_base) @ world_target, without building the inverse
+        local[:3, :3] = rotation.T @ world_target[:3, :3]
+        local[:3, 3] = rotation.T @ (world_target[:3, 3] - world_base[:3, 3])
+        local[3] = _BOTTOM_ROW
+        return local if self._base_is_identity else self._base_in_model @ local
 
     def site_pose(self, q_arm: np.ndarray, world_base: np.ndarray | None = None) -> np.ndarray:
         """Forward kinematics: the grasp site's 4x4 pose for arm values `q_arm` (world frame if
