@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from sitrobot.adapters.views import DataViews
+from sitrobot.adapters.views import DataViews, geom_ids
 from sitrobot.skills.ik import pose_matrix
 from sitrobot.skills.planner import Rect
 
@@ -29,7 +29,7 @@ class PropIO:
         self.body_id = int(bind(prop.body).element_id)
         self.handle_site_ids = [int(i) for i in np.ravel(bind(list(prop.handle_sites)).element_id)]
         self.handle_geom_ids = np.array(bind(list(prop.handle_geoms)).element_id, dtype=int).ravel()
-        self.geoms = np.array(bind(prop.mjcf_model.find_all("geom")).element_id, dtype=int).ravel()
+        self.geoms = geom_ids(physics, prop.mjcf_model)
         # only geoms that collide matter for contact checks
         model = physics.model
         self.geoms = np.array(

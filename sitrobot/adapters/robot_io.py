@@ -14,7 +14,7 @@ import mujoco
 import numpy as np
 
 from sitrobot.adapters.footprint import base_footprint_half_m
-from sitrobot.adapters.views import DataViews
+from sitrobot.adapters.views import DataViews, geom_ids
 from sitrobot.errors import SitrobotError
 from sitrobot.skills.ik import ArmIK, pose_matrix
 from sitrobot.skills.navigation import DriveGeometry
@@ -119,8 +119,8 @@ class RobotIO:
         self.gripper_ctrl = int(bind(robot.gripper_actuator).element_id)
         self.pad_geoms = np.array(bind(robot.finger_geoms).element_id, dtype=int).ravel()
         # every geom of this robot (for contact filtering), and those of its gripper (palm + pads)
-        self.geoms = np.array(bind(robot.mjcf_model.find_all("geom")).element_id, dtype=int).ravel()
-        self.gripper_geoms = np.array(bind(robot.gripper_body.find_all("geom")).element_id, dtype=int).ravel()
+        self.geoms = geom_ids(physics, robot.mjcf_model)
+        self.gripper_geoms = geom_ids(physics, robot.gripper_body)
         self.ik = make_arm_ik(robot)
         self.views = views if views is not None else DataViews(physics)  # one shared per scene is cheaper
         self.twist = (0.0, 0.0)  # the last commanded (v [m/s], omega [rad/s])

@@ -8,7 +8,28 @@ the buffer MuJoCo steps in place, valid for as long as that MjData lives: for a 
 
 from __future__ import annotations
 
+import weakref
+
+import mujoco
 import numpy as np
+
+# compiled model -> {MJCF element: the ids of the geoms under it}: an entity's MJCF does not change once
+# compiled, and a reused environment builds its RobotIO and PropIO objects again every episode (walking
+# the MJCF tree for them cost ~10 ms of a trial's reset)
+_GEOM_IDS: weakref.WeakKeyDictionary[mujoco.MjModel, dict[object, np.ndarray]] = weakref.WeakKeyDictionary()
+
+
+def geom_ids(physics, element) -> np.ndarray:
+    """The ids in `physics` of every geom of the MJCF `element` and its descendants (element order),
+    as a read-only int array: ``physics.bind(element.find_all("geom")).element_id``, kept per compiled
+    model."""
+    per_model = _GEOM_IDS.setdefault(physics.model.ptr, {})
+    ids = per_model.get(element)
+    if ids is None:
+        ids = np.array(physics.bind(element.find_all("geom")).element_id, dtype=int).ravel()
+        ids.flags.writeable = False
+        per_model[element] = ids
+    return ids
 
 
 class DataViews:

@@ -31,3 +31,18 @@ def test_views_follow_the_physics_and_the_contact_table_is_rebuilt_after_each_st
     assert physics.data.ncon > 0 and seen_changes > 0
     geoms = np.array([3, 1, 3])
     assert views.geom_set(geoms) == {1, 3} and views.geom_set(geoms) is views.geom_set(geoms.copy())
+
+
+def test_geom_ids_are_the_bound_geoms_kept_per_compiled_model():
+    from sitrobot.adapters.views import geom_ids
+
+    scene = build_scene(["hazard_light"], robots=("robot",))
+    robot, prop = scene.robots["robot"], scene.props[0]
+    first, second = scene.physics(), scene.physics()  # two compilations of the same MJCF
+    for element in (robot.mjcf_model, robot.gripper_body, prop.mjcf_model):
+        ids = geom_ids(first, element)
+        expected = np.array(first.bind(element.find_all("geom")).element_id, dtype=int).ravel()
+        np.testing.assert_array_equal(ids, expected)
+        assert geom_ids(first, element) is ids and not ids.flags.writeable  # kept for this model
+        assert geom_ids(second, element) is not ids  # a new model resolves them afresh
+        np.testing.assert_array_equal(geom_ids(second, element), expected)
