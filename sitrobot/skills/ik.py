@@ -77,7 +77,7 @@ class IKResult:
 
 
 class ArmIK:
-    """mink IK for one arm on a robot-only model.
+    """mink IK for one arm on the arm's own model (or a robot-only one, see the module doc).
 
     Args:
         model: the robot's arm (or the whole robot) compiled from its MJCF; the body `base_body`
@@ -169,7 +169,6 @@ class ArmIK:
             self._posture_scale = -float(self.posture_task.gain) * cost
             self._posture_cost = cost
             self._posture_lm = float(self.posture_task.lm_damping)
-            self._posture_target = np.asarray(self.posture_task.target_q, dtype=float).copy()
         self.damping = damping
         self.dt = dt
         self.max_iterations = max_iterations
@@ -193,7 +192,7 @@ class ArmIK:
         return index
 
     def to_model_frame(self, world_target: np.ndarray, world_base: np.ndarray) -> np.ndarray:
-        """A world-frame 4x4 target expressed in the robot-only model's frame, given the base's world pose."""
+        """A world-frame 4x4 target expressed in the IK model's frame, given the base's world pose."""
         rotation = world_base[:3, :3]
         local = np.empty((4, 4))  # invert(world_base) @ world_target, without building the inverse
         local[:3, :3] = rotation.T @ world_target[:3, :3]
@@ -285,7 +284,7 @@ class ArmIK:
         configuration = self.configuration
         weighted_jacobian, weighted_error, mu = self.frame_task.compute_qp_residual(configuration)
         q = configuration.data.qpos
-        posture_error = self._posture_scale * (q - self._posture_target)
+        posture_error = self._posture_scale * (q - self.posture_task.target_q)  # (as set now)
         if self._posture_lm:
             mu += self._posture_lm * float(posture_error @ posture_error)
         cost = self._posture_cost
