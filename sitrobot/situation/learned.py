@@ -102,7 +102,30 @@ class Deliveries:
                    tuple((i, c, i in done) for i, c in classes.items()))
 
 
-class DeliveryPosterior:
+class BetaCounts:
+    """Independent Beta posteriors, one per cell of two float arrays of counts `a` and `b` (`shape`),
+    each starting from `prior` (a, b): the part every learned model here shares."""
+
+    def __init__(self, shape: tuple[int, ...], prior: tuple[float, float]) -> None:
+        a, b = (float(x) for x in prior)
+        if not (a > 0 and b > 0 and math.isfinite(a) and math.isfinite(b)):
+            raise ValueError(f"a Beta prior needs two finite numbers > 0, got {prior!r}")
+        self.prior = (a, b)
+        self.a = np.full(shape, a)
+        self.b = np.full(shape, b)
+
+    def mean(self) -> np.ndarray:
+        """Posterior mean of every probability, shaped like `a`."""
+        return self.a / (self.a + self.b)
+
+    def sample(self, n: int, rng: Seed) -> np.ndarray:
+        """n posterior draws of every probability: (n, *a.shape); rng: a Generator or a seed."""
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+            raise ValueError(f"the number of samples must be an integer >= 1, got {n!r}")
+        return np.random.default_rng(rng).beta(self.a, self.b, size=(int(n), *self.a.shape))
+
+
+class DeliveryPosterior(BetaCounts):
     """Beta posteriors of P(delivered | condition, robot action, partner action, object class).
 
     `a` and `b` are float arrays (conditions, robot actions, partner actions, classes) in the orders of
@@ -111,13 +134,8 @@ class DeliveryPosterior:
     """
 
     def __init__(self, prior: tuple[float, float] = PRIORS[DEFAULT_PRIOR]) -> None:
-        a, b = (float(x) for x in prior)
-        if not (a > 0 and b > 0 and math.isfinite(a) and math.isfinite(b)):
-            raise ValueError(f"a Beta prior needs two finite numbers > 0, got {prior!r}")
         shape = (len(CONDITIONS), len(ACTIONS), len(ACTIONS), len(OBJECT_CLASSES))
-        self.prior = (a, b)
-        self.a = np.full(shape, a)
-        self.b = np.full(shape, b)
+        super().__init__(shape, prior)
         self.trials = np.zeros(shape[:3], dtype=np.int64)
 
     # -- learning ----------------------------------------------------------------------------------
@@ -138,17 +156,7 @@ class DeliveryPosterior:
         self.b[c, i, j] += counts[:, 1]
         self.trials[c, i, j] += 1
 
-    # -- what it believes --------------------------------------------------------------------------
-    def mean(self) -> np.ndarray:
-        """Posterior mean of every delivery probability, shaped like `a`."""
-        return self.a / (self.a + self.b)
-
-    def sample(self, n: int, rng: Seed) -> np.ndarray:
-        """n posterior draws of every delivery probability: (n, *a.shape); rng: a Generator or a seed."""
-        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-            raise ValueError(f"the number of samples must be an integer >= 1, got {n!r}")
-        return np.random.default_rng(rng).beta(self.a, self.b, size=(int(n), *self.a.shape))
-
+    # -- what it believes (`mean`, `sample`: BetaCounts') ---------------------------------------------
     def mean_matrix(self, condition: str, victims: float, hazards: float) -> OutcomeMatrix:
         """The expected outcome matrix (outcomes are linear in the probabilities: value x count x mean)."""
         c = _index(condition, CONDITIONS, "condition")

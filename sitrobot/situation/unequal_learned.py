@@ -34,7 +34,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from sitrobot.situation.figure1 import ACTIONS, OBJECT_CLASSES
-from sitrobot.situation.learned import DEFAULT_PRIOR, PRIORS, Seed
+from sitrobot.situation.learned import DEFAULT_PRIOR, PRIORS, BetaCounts, Seed
 from sitrobot.situation.matrix import OutcomeMatrix
 from sitrobot.situation.unequal import PERSONS, capability_outcomes
 
@@ -48,16 +48,11 @@ def _index(value: str, names: tuple[str, ...], what: str) -> int:
     return names.index(value)
 
 
-class CapabilityPosterior:
+class CapabilityPosterior(BetaCounts):
     """Beta posteriors of P(arrives | doer, weight); `a`, `b` are (doers, weights)."""
 
     def __init__(self, prior: tuple[float, float] = PRIORS[DEFAULT_PRIOR]) -> None:
-        a, b = (float(x) for x in prior)
-        if not (a > 0 and b > 0):
-            raise ValueError(f"a Beta prior needs two numbers > 0, got {prior!r}")
-        shape = (len(DOERS), len(WEIGHTS))
-        self.prior = (a, b)
-        self.a, self.b = np.full(shape, a), np.full(shape, b)
+        super().__init__((len(DOERS), len(WEIGHTS)), prior)
 
     def update(self, doer: str, weight: str, delivered: bool) -> None:
         """Count one object `doer` went for: a success or a failure of its (doer, weight)."""
@@ -70,15 +65,6 @@ class CapabilityPosterior:
     def observations(self) -> int:
         """Objects counted so far."""
         return int(round(float((self.a + self.b).sum() - self.a.size * sum(self.prior))))
-
-    def mean(self) -> np.ndarray:
-        return self.a / (self.a + self.b)
-
-    def sample(self, n: int, rng: Seed) -> np.ndarray:
-        """n posterior draws of every rate: (n, doers, weights)."""
-        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-            raise ValueError(f"the number of samples must be an integer >= 1, got {n!r}")
-        return np.random.default_rng(rng).beta(self.a, self.b, size=(int(n), *self.a.shape))
 
     @staticmethod
     def _outcomes(theta: np.ndarray, light: np.ndarray, heavy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
