@@ -31,9 +31,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from sitrobot.experiments.trials import check_seed
     from sitrobot.experiments.unequal import run_experiment
     from sitrobot.experiments.unequal_stats import format_summary
-    from sitrobot.tasks.cleanup_rescue.trial_config import check_seed
 
     check_seed(args.seed, "--seed")
     check_seed(args.learn_seed, "--learn-seed")

@@ -30,7 +30,7 @@ from typing import Any
 
 from sitrobot.errors import UsageError
 from sitrobot.experiments.partners_plot import plot_identification, plot_partners
-from sitrobot.experiments.partners_stats import paired_text, summarise
+from sitrobot.experiments.partners_stats import mean_text, paired_text, summarise
 from sitrobot.experiments.runner import KEY, plan, run_trials
 from sitrobot.experiments.trials import Trial
 from sitrobot.files import saved, write_text
@@ -153,13 +153,6 @@ def _cell(summary: dict[str, Any], condition: str, strategy: str, operator: str)
     return summary["cells"][cell_name(condition, strategy, operator)]
 
 
-def _mean(stat: dict[str, Any]) -> str:
-    if stat["mean"] is None:
-        return "-"
-    ci = "" if stat["ci95"] is None else f"±{stat['ci95']:.1f}"
-    return f"{stat['mean']:.1f}{ci}"
-
-
 def format_summary(summary: dict[str, Any]) -> str:
     """Tables for people: per cell the means with 95% half-widths, then the paired comparisons."""
     lines = [f"partners: {summary['trials_per_cell']} trials per cell, up to {summary['rounds']} rounds; "
@@ -173,9 +166,9 @@ def format_summary(summary: dict[str, Any]) -> str:
                 row = _cell(summary, condition, strategy, operator)
                 coordination = "-" if row["coordination"] is None else f"{row['coordination']:.2f}"
                 lines.append(
-                    f"{condition:<12}{operator:<28}{strategy:<21}{_mean(row['victims']):>10}"
-                    f"{_mean(row['hazards']):>10}{_mean(row['net_robot']):>11}{_mean(row['net_operator']):>11}"
-                    f"{_mean(row['net']):>11}{coordination:>8}{row['failed_trials']:>7}"
+                    f"{condition:<12}{operator:<28}{strategy:<21}{mean_text(row['victims']):>10}"
+                    f"{mean_text(row['hazards']):>10}{mean_text(row['net_robot']):>11}{mean_text(row['net_operator']):>11}"
+                    f"{mean_text(row['net']):>11}{coordination:>8}{row['failed_trials']:>7}"
                 )
     if summary["paired"]:
         lines.append("minus situation, paired by trial: mean ± 95% (paired t p, Wilcoxon p)")

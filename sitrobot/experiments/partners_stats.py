@@ -221,6 +221,15 @@ def summarise(records: Iterable[dict[str, Any]], cells: dict[str, Any], rounds: 
     return summary
 
 
+def mean_text(stat: dict[str, Any], digits: int = 1) -> str:
+    """A cell's statistic (`summarise_cell`'s {"mean", "ci95"}) as "mean±half-width" with `digits`
+    decimals; "-" where there was nothing to average."""
+    if stat["mean"] is None:
+        return "-"
+    ci = "" if stat["ci95"] is None else f"±{stat['ci95']:.{digits}f}"
+    return f"{stat['mean']:.{digits}f}{ci}"
+
+
 def paired_text(comparison: dict[str, Any], metrics: tuple[str, ...] = ("victims", "hazards", "net")) -> str:
     """One paired comparison (`paired`'s entry) as text: per metric the mean difference ± its 95 %
     half-width (paired t-test p, Wilcoxon p), "-" where there were no pairs."""

@@ -7,7 +7,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 from typing import Any
 
-from sitrobot.experiments.partners_stats import paired, paired_text, summarise_cell
+from sitrobot.experiments.partners_stats import mean_text, paired, paired_text, summarise_cell
 from sitrobot.experiments.runner import KEY
 
 AGAINST = "situation"  # the paper's f: every other strategy is compared with it
@@ -47,13 +47,6 @@ def promised(records: list[dict[str, Any]]) -> float | None:
     return float(np.mean(cells)) if cells else None
 
 
-def _mean(stat: dict[str, Any]) -> str:
-    if stat["mean"] is None:
-        return "-"
-    ci = "" if stat["ci95"] is None else f"±{stat['ci95']:.2f}"
-    return f"{stat['mean']:.2f}{ci}"
-
-
 def format_summary(summary: dict[str, Any]) -> str:
     """Tables for people: the design (delta's signs), the cells, the paired tests, the learned matrices."""
     robots = summary["robots"]
@@ -80,9 +73,10 @@ def format_summary(summary: dict[str, Any]) -> str:
             row = summary["cells"][f"{operator}-{strategy}"]
             coordination = "-" if row["coordination"] is None else f"{row['coordination']:.2f}"
             promise = "-" if row.get("promised_net") is None else f"{row['promised_net']:.2f}"
-            lines.append(f"{operator:<12}{strategy:<22}{_mean(row['victims']):>12}{_mean(row['hazards']):>12}"
-                         f"{_mean(row['net_robot']):>12}{_mean(row['net_operator']):>12}{_mean(row['net']):>12}"
-                         f"{promise:>10}{coordination:>8}{row['failed_trials']:>7}")
+            means = "".join(f"{mean_text(row[metric], 2):>12}"
+                            for metric in ("victims", "hazards", "net_robot", "net_operator", "net"))
+            lines.append(f"{operator:<12}{strategy:<22}{means}{promise:>10}{coordination:>8}"
+                         f"{row['failed_trials']:>7}")
     if summary["paired"]:
         lines.append(f"minus {AGAINST} (the paper's f), paired by trial: mean ± 95% (paired t p, Wilcoxon p)")
         for comparison in summary["paired"].values():
