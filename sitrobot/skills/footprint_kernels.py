@@ -12,6 +12,8 @@ Imported lazily by the planner (numba's import costs ~0.3 s); compiled once and 
 
 from __future__ import annotations
 
+import math
+
 import numba
 import numpy as np
 
@@ -84,13 +86,17 @@ def rect_block(xs, ys, ox, oy, ca, sa, phx, phy, rect, out):  # pragma: no cover
     off the cell's by (ox[a], oy[a]), its yaw's cosine and sine ca[a], sa[a]) overlaps the rectangle
     `rect` (6: as for `pose_hits`) with its centre on the cell centre (xs[i], ys[j]). The reaches
     per heading and the products dx * ux per row and dy * uy per column are the numbers
-    `_rect_overlaps` computes at each cell, computed once."""
+    `_rect_overlaps` computes at each cell, computed once. Rows and columns whose centre lies farther
+    along x or y than the two half diagonals (and a micrometre, far beyond any rounding) cannot
+    overlap, and are set False untested."""
     rx, ry, cb, sb, rhx, rhy = rect[0], rect[1], rect[2], rect[3], rect[4], rect[5]
     ux = np.empty(4)
     uy = np.empty(4)
     reach = np.empty(4)
     along_x = np.empty((out.shape[1], 4))
     along_y = np.empty((out.shape[2], 4))
+    near_y = np.empty(out.shape[2], dtype=np.bool_)
+    apart = math.sqrt(phx * phx + phy * phy) + math.sqrt(rhx * rhx + rhy * rhy) + 1e-6
     for a in range(out.shape[0]):
         c, s = ca[a], sa[a]
         ux[0], uy[0], ux[1], uy[1], ux[2], uy[2], ux[3], uy[3] = c, s, -s, c, cb, sb, -sb, cb
@@ -102,11 +108,15 @@ def rect_block(xs, ys, ox, oy, ca, sa, phx, phy, rect, out):  # pragma: no cover
                 along_x[i, e] = dx * ux[e]
         for j in range(out.shape[2]):
             dy = (ys[j] + oy[a]) - ry
+            near_y[j] = abs(dy) <= apart
             for e in range(4):
                 along_y[j, e] = dy * uy[e]
         for i in range(out.shape[1]):
+            if not abs((xs[i] + ox[a]) - rx) <= apart:
+                out[a, i, :] = False
+                continue
             for j in range(out.shape[2]):
-                out[a, i, j] = (abs(along_x[i, 0] + along_y[j, 0]) <= reach[0]
+                out[a, i, j] = near_y[j] and (abs(along_x[i, 0] + along_y[j, 0]) <= reach[0]
                                 and abs(along_x[i, 1] + along_y[j, 1]) <= reach[1]
                                 and abs(along_x[i, 2] + along_y[j, 2]) <= reach[2]
                                 and abs(along_x[i, 3] + along_y[j, 3]) <= reach[3])
@@ -125,8 +135,6 @@ def disc_block(xs, ys, ox, oy, ca, sa, phx, phy, disc, out):  # pragma: no cover
 
 def rects_array(rects) -> np.ndarray:
     """(R, 6) rows of x, y, the cosine and sine of the yaw (`math`'s, as the numpy path's), half extents."""
-    import math
-
     return np.array([(r.x, r.y, math.cos(r.yaw), math.sin(r.yaw), r.half_x, r.half_y) for r in rects],
                     dtype=float).reshape(-1, 6)
 
@@ -134,3 +142,56 @@ def rects_array(rects) -> np.ndarray:
 def discs_array(discs) -> np.ndarray:
     """(D, 3) rows of x, y and the radius squared (as the numpy path squares it)."""
     return np.array([(d.x, d.y, d.radius * d.radius) for d in discs], dtype=float).reshape(-1, 3)
+
+
+@_jit
+def obstacle_blocks(xs, ys, x_min, y_min, res, ox, oy, ca, sa, halves, reaches, obstacle,
+                    is_rect):  # pragma: no cover (compiled)
+    """Every part's window and block of `GridPlanner.obstacle_blocks` in one call: per part p (P of
+    them; ox, oy, ca, sa (P, A): its centre's offset from the cell centre and its yaw's cosine and sine
+    at each of A headings; halves (P, 2) its half extents; reaches (P,) how near [m] the obstacle's
+    centre may come to the part's) the window (i0, i1, j0, j1; i0 -1 when every heading misses the
+    grid), `_union_window`'s arithmetic, and the block (A, i1 - i0, j1 - j0) of `rect_block` for the
+    rectangle row `obstacle` (`is_rect`) or `disc_block` for the disc row. The blocks lie one after
+    the other in the flat array returned with the windows."""
+    nx, ny = xs.shape[0], ys.shape[0]
+    parts, headings = ox.shape
+    windows = np.full((parts, 4), -1, dtype=np.int64)
+    total = 0
+    for p in range(parts):
+        radius = reaches[p]
+        found = False
+        lo_i, hi_i, lo_j, hi_j = 0, 0, 0, 0
+        for a in range(headings):
+            px = obstacle[0] - ox[p, a]
+            py = obstacle[1] - oy[p, a]
+            i0 = max(int(np.floor((px - radius - x_min) / res)) - 1, 0)
+            i1 = min(int(np.ceil((px + radius - x_min) / res)) + 1, nx)
+            j0 = max(int(np.floor((py - radius - y_min) / res)) - 1, 0)
+            j1 = min(int(np.ceil((py + radius - y_min) / res)) + 1, ny)
+            if i0 < i1 and j0 < j1:
+                if not found:
+                    lo_i, hi_i, lo_j, hi_j = i0, i1, j0, j1
+                    found = True
+                else:
+                    lo_i, hi_i = min(lo_i, i0), max(hi_i, i1)
+                    lo_j, hi_j = min(lo_j, j0), max(hi_j, j1)
+        if found:
+            windows[p, 0], windows[p, 1], windows[p, 2], windows[p, 3] = lo_i, hi_i, lo_j, hi_j
+            total += headings * (hi_i - lo_i) * (hi_j - lo_j)
+    flat = np.empty(total, dtype=np.bool_)
+    start = 0
+    for p in range(parts):
+        if windows[p, 0] < 0:
+            continue
+        i0, i1, j0, j1 = windows[p, 0], windows[p, 1], windows[p, 2], windows[p, 3]
+        size = headings * (i1 - i0) * (j1 - j0)
+        out = flat[start:start + size].reshape((headings, i1 - i0, j1 - j0))
+        if is_rect:
+            rect_block(xs[i0:i1], ys[j0:j1], ox[p], oy[p], ca[p], sa[p], halves[p, 0], halves[p, 1],
+                       obstacle, out)
+        else:
+            disc_block(xs[i0:i1], ys[j0:j1], ox[p], oy[p], ca[p], sa[p], halves[p, 0], halves[p, 1],
+                       obstacle, out)
+        start += size
+    return windows, flat

@@ -3,7 +3,9 @@
 The disaster area is cluttered (objects 0.3 m apart), where a purely reactive controller stalls in
 local minima; so a behaviour plans a path on an occupancy grid whose obstacles are grown by the robot's
 half-width (configuration space of a disc robot), shortens it by line-of-sight, and follows it with the
-unicycle controller. Pure numpy + heapq; a plan on the 12 m x 10 m arena at 0.1 m takes a few ms.
+unicycle controller. The search and the shortening are compiled (`sitrobot.skills.grid_search`); the
+same in numpy and heapq is kept as the reference they match (`GridPlanner(search="reference")`). A plan
+on the 12 m x 10 m arena at 0.1 m takes well under a millisecond.
 """
 
 from __future__ import annotations
@@ -15,7 +17,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-RECT_BLOCKS_KEPT = 512  # `GridPlanner.occupancy`'s kept obstacle masks, before it starts afresh
+# "compiled": the A* and the shortcut in numba (`sitrobot.skills.grid_search`); "reference": the same
+# in Python and numpy, which the compiled one must match cell for cell
+GRID_SEARCHES = ("compiled", "reference")
+RECT_BLOCKS_KEPT = 512
+# weighted A* (x1.5): a few percent longer paths at most, far fewer expansions in clutter
+HEURISTIC_WEIGHT = 1.5
+# the compiled search's heuristic is exact up to this many cells a side (`grid_search`); past it the
+# reference searches
+MAX_COMPILED_CELLS = 400  # `GridPlanner.occupancy`'s kept obstacle masks, before it starts afresh
 
 
 @dataclass(frozen=True)
@@ -46,7 +56,11 @@ class GridPlanner:
         resolution: cell size [m].
     """
 
-    def __init__(self, bounds: tuple[float, float, float, float], resolution: float = 0.1):
+    def __init__(self, bounds: tuple[float, float, float, float], resolution: float = 0.1,
+                 search: str = "compiled"):
+        if search not in GRID_SEARCHES:
+            raise ValueError(f"grid search must be one of {', '.join(GRID_SEARCHES)}, got {search!r}")
+        self.search = search
         self.bounds = bounds
         self.resolution = resolution
         x_min, x_max, y_min, y_max = bounds
@@ -59,6 +73,7 @@ class GridPlanner:
         self._xs_list, self._ys_list = xs.tolist(), ys.tolist()
         self._wall_cache: dict[float, np.ndarray] = {}
         self._placed_cache: tuple[tuple, list] | None = None  # `_placed`'s last answer
+        self._stack_cache: tuple[tuple, tuple] | None = None  # `_placed_stack`'s last answer
         # (rect, inflate) -> (window, cells it blocks there) of `occupancy`: a prop at rest comes back
         # with the same floats at every replan, of every robot (one planner serves a scene)
         self._rect_blocks: dict[tuple[Rect, float], tuple[tuple[slice, slice], np.ndarray] | None] = {}
@@ -186,13 +201,9 @@ class GridPlanner:
 
         Compiled (`sitrobot.skills.footprint_kernels`: the numpy tests' arithmetic cell by cell, the
         same numbers); `compiled` False: the numpy tests (`_rects_overlap_cs`, `_disc_overlaps_cs`)."""
-        from sitrobot.skills import footprint_kernels as kernels
-
+        if compiled:
+            return self._obstacle_blocks_compiled(obstacle, parts, headings)
         blocks = []
-        if isinstance(obstacle, Rect):
-            row = kernels.rects_array([obstacle])[0]
-        else:
-            row = kernels.discs_array([obstacle])[0]
         for part, ox, oy, ca, sa in self._placed(parts, headings):
             part_radius = math.hypot(part.half_x, part.half_y)
             flat_x, flat_y = ox[:, 0, 0], oy[:, 0, 0]
@@ -203,18 +214,54 @@ class GridPlanner:
             window = self._union_window(obstacle.x - flat_x, obstacle.y - flat_y, reach)
             if window is None:
                 continue
-            if not compiled:
-                px, py = self._cx[window] + ox, self._cy[window] + oy
-                blocks.append((window, _rects_overlap_cs(px, py, ca, sa, part, obstacle) if isinstance(
-                    obstacle, Rect) else _disc_overlaps_cs(px, py, ca, sa, part, obstacle)))
-                continue
-            xs, ys = self._xs[window[0]], self._ys[window[1]]
-            block = np.empty((len(headings), len(xs), len(ys)), dtype=bool)
-            kernel = kernels.rect_block if isinstance(obstacle, Rect) else kernels.disc_block
-            kernel(xs, ys, np.ascontiguousarray(flat_x), np.ascontiguousarray(flat_y), ca.ravel(), sa.ravel(),
-                   part.half_x, part.half_y, row, block)
-            blocks.append((window, block))
+            px, py = self._cx[window] + ox, self._cy[window] + oy
+            blocks.append((window, _rects_overlap_cs(px, py, ca, sa, part, obstacle) if isinstance(
+                obstacle, Rect) else _disc_overlaps_cs(px, py, ca, sa, part, obstacle)))
         return blocks
+
+    def _obstacle_blocks_compiled(self, obstacle: Rect | Disc, parts: Sequence[Rect],
+                                  headings: Sequence[float]) -> list[tuple[tuple[slice, slice], np.ndarray]]:
+        """`obstacle_blocks` in one compiled call for all the parts (`footprint_kernels.obstacle_blocks`:
+        the windows' and the tests' arithmetic as numpy's, the same cells); the blocks are views of
+        one array."""
+        from sitrobot.skills import footprint_kernels as kernels
+
+        ox, oy, ca, sa, halves, radii = self._placed_stack(parts, headings)
+        if isinstance(obstacle, Rect):
+            row = kernels.rects_array([obstacle])[0]
+            own = math.hypot(obstacle.half_x, obstacle.half_y)
+        else:
+            row = kernels.discs_array([obstacle])[0]
+            own = obstacle.radius
+        reaches = np.array([own + radius for radius in radii])  # as the numpy path adds them
+        x_min, _, y_min, _ = self.bounds
+        windows, flat = kernels.obstacle_blocks(self._xs, self._ys, float(x_min), float(y_min),
+                                                float(self.resolution), ox, oy, ca, sa, halves, reaches,
+                                                row, isinstance(obstacle, Rect))
+        blocks = []
+        start, count = 0, len(headings)
+        for i0, i1, j0, j1 in windows.tolist():
+            if i0 < 0:
+                continue
+            size = count * (i1 - i0) * (j1 - j0)
+            blocks.append(((slice(i0, i1), slice(j0, j1)), flat[start:start + size].reshape(count, i1 - i0,
+                                                                                          j1 - j0)))
+            start += size
+        return blocks
+
+    def _placed_stack(self, parts: Sequence[Rect], headings: Sequence[float]):
+        """`_placed` as arrays over the parts: the offsets and the cosines and sines (P, len(headings)),
+        the half extents (P, 2) and each part's half diagonal (`math.hypot`) as a list. Kept like it."""
+        key = (tuple(parts), tuple(headings))
+        if self._stack_cache is not None and self._stack_cache[0] == key:
+            return self._stack_cache[1]
+        placed = self._placed(parts, headings)
+        stack = tuple(np.ascontiguousarray(np.stack([entry[k].ravel() for entry in placed]))
+                      for k in range(1, 5))
+        halves = np.array([(part.half_x, part.half_y) for part in parts], dtype=float).reshape(-1, 2)
+        radii = [math.hypot(part.half_x, part.half_y) for part in parts]
+        self._stack_cache = (key, (*stack, halves, radii))
+        return self._stack_cache[1]
 
     def _placed(self, parts: Sequence[Rect], headings: Sequence[float]):
         """Per part: the part, its centre's offset from the cell centre (x, y) and the cosine and sine of
@@ -366,8 +413,10 @@ class GridPlanner:
         """
         occupied = occupied.copy()
         si, sj = self.cell(start)
-        near = (self._cx - start[0]) ** 2 + (self._cy - start[1]) ** 2 <= start_clearance_m**2
-        occupied[near] = False
+        window = self._window(float(start[0]), float(start[1]), start_clearance_m)
+        if window is not None:  # (no cell outside it lies within the clearance)
+            dx, dy = self._cx[window] - start[0], self._cy[window] - start[1]
+            occupied[window][dx**2 + dy**2 <= start_clearance_m**2] = False
         occupied[max(si - 1, 0) : si + 2, max(sj - 1, 0) : sj + 2] = False
         goal_cell = self.cell(goal)
         exact_goal = not occupied[goal_cell]
@@ -377,10 +426,18 @@ class GridPlanner:
                 return None
             k = int(np.argmin(np.sum((free - np.array(goal_cell)) ** 2, axis=1)))
             goal_cell = (int(free[k][0]), int(free[k][1]))
-        cells = self._astar((si, sj), goal_cell, occupied)
-        if cells is None:
-            return None
-        cells = self._shortcut(cells, occupied)
+        if self.search == "compiled" and max(self.nx, self.ny) <= MAX_COMPILED_CELLS:
+            from sitrobot.skills import grid_search
+
+            cells = grid_search.astar(occupied, self.nx, self.ny, (si, sj), goal_cell, HEURISTIC_WEIGHT)
+            if cells is None:
+                return None
+            cells = grid_search.shortcut(cells, occupied)
+        else:
+            cells = self._astar((si, sj), goal_cell, occupied)
+            if cells is None:
+                return None
+            cells = self._shortcut(cells, occupied)
         points = [self.centre(c) for c in cells[1:]]
         if exact_goal:
             points[-1:] = [(float(goal[0]), float(goal[1]))]
@@ -390,8 +447,9 @@ class GridPlanner:
         """Cells from `start` to `goal` (both (i, j)) through free cells, or None.
 
         Weighted A* on flat cell indices k = i * ny + j (which order like the (i, j) pairs, so ties
-        break as they would on the pairs), with costs and parents in flat lists: the search is pure
-        Python, and tuples and dicts per cell cost it about half its time."""
+        break as they would on the pairs), with costs and parents in flat lists: the reference search
+        in pure Python (`grid_search` compiles it), where tuples and dicts per cell cost it about half
+        its time."""
         nx, ny = self.nx, self.ny
         diagonal = math.sqrt(2)
         steps = [(1, 0, 1.0), (-1, 0, 1.0), (0, 1, 1.0), (0, -1, 1.0),
@@ -402,8 +460,7 @@ class GridPlanner:
         hypot = math.hypot
 
         def h(i: int, j: int) -> float:
-            # weighted A* (x1.5): a few percent longer paths at most, far fewer expansions in clutter
-            return 1.5 * hypot(i - gi, j - gj)
+            return HEURISTIC_WEIGHT * hypot(i - gi, j - gj)
 
         inf = math.inf
         best = [inf] * (nx * ny)

@@ -172,11 +172,12 @@ class _Stepper:
         self.model, self.data = physics.model.ptr, physics.data.ptr
         self.rk4 = self.model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
         self.warnings = physics.data.warning.number  # a view: it follows the counters as MuJoCo steps
-        self.before = self.warnings.copy()
 
     def step(self, n: int) -> None:
-        model, data, warnings, before = self.model, self.data, self.warnings, self.before
-        before[:] = warnings
+        model, data, warnings = self.model, self.data, self.warnings
+        # the counters only grow: any change is a new warning (comparing bytes costs ~0.3 us, a numpy
+        # comparison of the strided view ~2 us)
+        before = warnings.tobytes()
         if self.rk4:
             mujoco.mj_step(model, data, n)
         else:
@@ -184,9 +185,9 @@ class _Stepper:
             if n > 1:
                 mujoco.mj_step(model, data, n - 1)
         mujoco.mj_step1(model, data)
-        if (warnings > before).any():
-            names = [name for name, new in zip(mujoco.mjtWarning.__members__, warnings > before,
-                                               strict=False) if new]
+        if warnings.tobytes() != before:
+            grown = warnings > np.frombuffer(before, dtype=warnings.dtype)
+            names = [name for name, new in zip(mujoco.mjtWarning.__members__, grown, strict=False) if new]
             message = f"Physics state is invalid. Warning(s) raised: {', '.join(names)}"
             if getattr(self.physics, "_warnings_cause_exception", True):
                 raise control.PhysicsError(message)
