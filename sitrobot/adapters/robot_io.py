@@ -123,14 +123,17 @@ class RobotIO:
         self.gripper_geoms = geom_ids(physics, robot.gripper_body)
         self.ik = make_arm_ik(robot)
         self.views = views if views is not None else DataViews(physics)  # one shared per scene is cheaper
+        # the base body's rows of xpos and xmat: views that follow the physics as it steps (base_pose is
+        # read several times a control step)
+        self._base_xpos, self._base_xmat = self.views.xpos[self.base_id], self.views.xmat[self.base_id]
         self.twist = (0.0, 0.0)  # the last commanded (v [m/s], omega [rad/s])
 
     # --- reading -------------------------------------------------------------------------------
     def base_pose(self) -> tuple[float, float, float]:
         """(x [m], y [m], yaw [rad]) of the base on the floor."""
-        xmat = self.views.xmat[self.base_id]
-        xpos = self.views.xpos[self.base_id]
-        return float(xpos[0]), float(xpos[1]), math.atan2(xmat[3], xmat[0])
+        xmat = self._base_xmat
+        x, y, _ = self._base_xpos.tolist()
+        return x, y, math.atan2(xmat[3], xmat[0])
 
     def base_matrix(self) -> np.ndarray:
         """4x4 world pose of the base body."""

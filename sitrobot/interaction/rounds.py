@@ -49,7 +49,12 @@ class RoundState:
     @property
     def done(self) -> bool:
         """Whether both robots' behaviours finished (both back at staging, or given up)."""
-        return bool(self.behaviours) and all(b.done for b in self.behaviours.values())
+        if not self.behaviours:
+            return False
+        for behaviour in self.behaviours.values():  # (a loop: asked every control step)
+            if not behaviour.done:
+                return False
+        return True
 
     @property
     def joint_carry(self) -> bool:
@@ -59,8 +64,10 @@ class RoundState:
     def unique_behaviours(self) -> list[Any]:
         """The behaviour objects, each once (a joint carry drives both robots), autonomous first."""
         unique: list[Any] = []
+        seen: set[int] = set()
         for behaviour in self.behaviours.values():
-            if all(behaviour is not other for other in unique):
+            if id(behaviour) not in seen:
+                seen.add(id(behaviour))
                 unique.append(behaviour)
         return unique
 

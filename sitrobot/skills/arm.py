@@ -23,7 +23,12 @@ def track_arm(io: RobotIO, target: np.ndarray, q_command: np.ndarray, max_step: 
 def move_joints(io: RobotIO, goal: np.ndarray, q_command: np.ndarray, max_step: float):
     """One control step of joint-space motion toward `goal` [rad]; returns (new command, remaining max
     joint error of the command [rad])."""
-    step = np.minimum(np.maximum(goal - q_command, -max_step), max_step)  # np.clip, without its overhead
-    command = q_command + step
+    # on Python floats: five joints cost numpy's per-call overhead many times over (the same arithmetic)
+    goal_list, q_list = goal.tolist(), q_command.tolist()
+    if goal_list == q_list:  # there already (the arm stowed while driving: most calls)
+        io.command_arm(q_command)
+        return q_command, 0.0
+    command_list = [q + min(max(g - q, -max_step), max_step) for g, q in zip(goal_list, q_list, strict=True)]
+    command = np.array(command_list)
     io.command_arm(command)
-    return command, float(np.abs(goal - command).max())
+    return command, max(abs(g - c) for g, c in zip(goal_list, command_list, strict=True))

@@ -500,14 +500,14 @@ class LatticeFollower:
         """How far [m] the base's (x, y) is from the run it follows now (0 when done)."""
         if self.done:
             return 0.0
-        a, b = np.array(self.corners[self.index][:2]), np.array(self.corners[self.index + 1][:2])
-        p = np.array(pose[:2], dtype=float)
-        seg = b - a
-        length = float(np.hypot(*seg))
+        (ax, ay), (bx, by) = self.corners[self.index][:2], self.corners[self.index + 1][:2]
+        px, py = float(pose[0]), float(pose[1])
+        sx, sy = bx - ax, by - ay
+        length = math.hypot(sx, sy)
         if length < 1e-9:
-            return float(np.hypot(*(p - a)))
-        t = min(max(float(np.dot(p - a, seg)) / length**2, 0.0), 1.0)
-        return float(np.hypot(*(p - (a + t * seg))))
+            return math.hypot(px - ax, py - ay)
+        t = min(max(((px - ax) * sx + (py - ay) * sy) / length**2, 0.0), 1.0)
+        return math.hypot(px - (ax + t * sx), py - (ay + t * sy))
 
     def turn_left_rad(self, pose: Sequence[float]) -> float | None:
         """What is left [rad] of the turn in place the base is making now at a corner of the path

@@ -232,6 +232,9 @@ class LazyObservation(Mapping):
 
 def _check_action(spec, action) -> None:
     """Refuse an action that does not match `spec` (composer passes any value on unchecked)."""
+    if (type(action) is np.ndarray and not action.size and action.shape == spec.shape
+            and action.dtype == spec.dtype):
+        return  # the task with no action (the cleanup-and-rescue trials): nothing to bound
     value = np.asarray(action)
     problem = None
     if value.shape != spec.shape or value.dtype != spec.dtype:
