@@ -35,6 +35,8 @@ class PropIO:
         self.geoms = np.array(
             [g for g in self.geoms if model.geom_contype[g] or model.geom_conaffinity[g]], dtype=int
         )
+        # fixed for the physics' life: read-only, so the contact checks may keep their sets by array
+        self.geoms.flags.writeable = self.handle_geom_ids.flags.writeable = False
         geometry = prop.geometry
         self.half_x, self.half_y = geometry.half_x_m, geometry.half_y_m
         self.mass_kg = geometry.mass_kg
@@ -56,6 +58,11 @@ class PropIO:
         """4x4 world pose of handle site `handle` (0 or 1)."""
         site = self.handle_site_ids[handle]
         return pose_matrix(self.views.site_xpos[site], self.views.site_xmat[site])
+
+    def handle_position(self, handle: int) -> np.ndarray:
+        """World position [m] of handle site `handle` (0 or 1): a view of MjData, valid until the
+        physics steps."""
+        return self.views.site_xpos[self.handle_site_ids[handle]]
 
     def supported(self, holders: np.ndarray) -> bool:
         """Whether any geom of the prop touches a geom not in `holders` (the grippers holding it):

@@ -146,6 +146,11 @@ class RobotIO:
         """4x4 world pose of the grasp site."""
         return pose_matrix(self.views.site_xpos[self.site_id], self.views.site_xmat[self.site_id])
 
+    def site_frame(self) -> tuple[np.ndarray, np.ndarray]:
+        """The grasp site's world rotation (3, 3) and position (3,) [m]: views of MjData, valid until
+        the physics steps (copy them to keep them)."""
+        return self.views.site_xmat[self.site_id].reshape(3, 3), self.views.site_xpos[self.site_id]
+
     def gripper_gap(self) -> float:
         """[m] gap between the finger pads."""
         return float(np.sum(self.views.qpos[self.finger_qpos]))

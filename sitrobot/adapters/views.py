@@ -39,8 +39,8 @@ class DataViews:
         physics: a dm_control Physics; the views follow its MjData as it steps.
     """
 
-    __slots__ = ("data", "xpos", "xmat", "site_xpos", "site_xmat", "qpos", "ctrl", "_sets", "_touching",
-                 "_touching_at")
+    __slots__ = ("data", "xpos", "xmat", "site_xpos", "site_xmat", "qpos", "ctrl", "_sets", "_by_array",
+                 "_touching", "_touching_at")
 
     def __init__(self, physics):
         data = physics.data.ptr
@@ -49,15 +49,21 @@ class DataViews:
         self.site_xpos, self.site_xmat = data.site_xpos, data.site_xmat
         self.qpos, self.ctrl = data.qpos, data.ctrl
         self._sets: dict[bytes, frozenset[int]] = {}
+        self._by_array: dict[int, tuple[np.ndarray, frozenset[int]]] = {}  # read-only arrays asked for
         self._touching: dict[int, list[int]] = {}
         self._touching_at: tuple[float, int] | None = None
 
     def geom_set(self, geoms: np.ndarray) -> frozenset[int]:
         """`geoms` (ids) as a set; cached, since callers ask for a few fixed sets."""
+        kept = self._by_array.get(id(geoms))
+        if kept is not None and kept[0] is geoms:  # the same array object as before (callers keep theirs)
+            return kept[1]
         key = np.asarray(geoms, dtype=np.int64).tobytes()
         found = self._sets.get(key)
         if found is None:
             found = self._sets[key] = frozenset(int(g) for g in np.ravel(geoms))
+        if isinstance(geoms, np.ndarray) and not geoms.flags.writeable:
+            self._by_array[id(geoms)] = (geoms, found)  # (it holds the array: its id stays its own)
         return found
 
     def touching(self) -> dict[int, list[int]]:

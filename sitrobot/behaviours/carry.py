@@ -123,7 +123,7 @@ class CarryBehaviour(BehaviourBase):
         if self.holding and self.prop is not None and self.state in ("lift", "transport"):
             # carry slip: from the confirmed grasp until the prop is lowered (placing it shifts it on purpose)
             for c in self.carriers:
-                c.slip.update(c.io.site_matrix(), self.prop.handle_matrix(c.handle))
+                c.slip.update_at(*c.io.site_frame(), self.prop.handle_position(c.handle))
 
     @property
     def _max_step(self) -> float:

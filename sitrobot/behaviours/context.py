@@ -71,6 +71,7 @@ class BehaviourContext:
         self.floor_geom = int(physics.model.name2id("floor", "geom"))
         all_gripper_geoms = [io.gripper_geoms for io in self.robots.values()]
         self.gripper_geoms = np.concatenate(all_gripper_geoms) if all_gripper_geoms else np.zeros(0, int)
+        self.gripper_geoms.flags.writeable = False  # (fixed: the contact checks keep its set by array)
 
     def robot(self, name: str) -> RobotIO:
         if name not in self.robots:

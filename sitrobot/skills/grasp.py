@@ -53,9 +53,16 @@ class SlipMonitor:
         self.last_slip_m = 0.0
 
     def update(self, site: np.ndarray, handle: np.ndarray) -> float:
+        """The slip now [m], from the 4x4 world poses of the grasp site and the handle."""
+        return self.update_at(site[:3, :3], site[:3, 3], handle[:3, 3])
+
+    def update_at(self, site_rotation: np.ndarray, site_position: np.ndarray,
+                  handle_position: np.ndarray) -> float:
+        """`update` from the site's rotation (3, 3) and position [m] and the handle's position [m] as
+        they lie in MjData (no 4x4 poses built: a carry asks at every control step)."""
         if self.reference is None:
             return 0.0
-        offset = self._in_site_frame(site, handle) - self.reference
+        offset = site_rotation.T @ (handle_position - site_position) - self.reference
         self.last_slip_m = math.sqrt(float(offset @ offset))
         self.max_slip_m = max(self.max_slip_m, self.last_slip_m)
         return self.last_slip_m

@@ -36,18 +36,23 @@ def traffic_rules(context: Surroundings) -> traffic.TrafficRules:
                                 p.sweep_clearance_m, p.back_off_s)
 
 
+_NO_PARTNERS: frozenset[str] = frozenset()
+
+
 def mover(context: Surroundings, robot: str) -> traffic.Mover:
     """The robot `robot` as the traffic rules see it: pose, forward speed, the discs of its base and of
     the prop it carries, its partners."""
     io = context.robots[robot]
-    x, y, yaw = io.base_pose()
-    discs: list[traffic.Disc] = [(float(x), float(y), io.radius_m)]
+    x, y, yaw = io.base_pose()  # (floats)
     prop = context.carried.get(robot)
-    if prop is not None:
-        px, py, _ = prop.views.xpos[prop.body_id]
-        discs.append((float(px), float(py), math.hypot(prop.half_x, prop.half_y)))
-    return traffic.Mover(robot, (float(x), float(y), float(yaw)), float(io.twist[0]), tuple(discs),
-                         prop is not None, context.partners.get(robot, frozenset()), float(io.twist[1]))
+    if prop is None:
+        discs: tuple[traffic.Disc, ...] = ((x, y, io.radius_m),)
+    else:
+        px, py, _ = prop.views.xpos[prop.body_id].tolist()
+        discs = ((x, y, io.radius_m), (px, py, math.hypot(prop.half_x, prop.half_y)))
+    v, omega = io.twist
+    return traffic.Mover(robot, (x, y, yaw), float(v), discs, prop is not None,
+                         context.partners.get(robot, _NO_PARTNERS), float(omega))
 
 
 def keep_out_discs(context: Surroundings, robot: str, exclude=(), gap: bool = True) -> list[Disc]:

@@ -191,7 +191,7 @@ def _arc(span_rad: float) -> tuple[tuple[float, float], ...]:
 def right_of_way(movers: Sequence[Mover]) -> list[Mover]:
     """The movers in order of right of way: carriers first (a robot with a prop aloft is the slower and
     the wider one to steer), then in the given order (the scene's)."""
-    return [m for _, m in sorted(enumerate(movers), key=lambda im: (not im[1].carrying, im[0]))]
+    return [m for m in movers if m.carrying] + [m for m in movers if not m.carrying]  # (a stable sort)
 
 
 def must_give_way(me: Mover, ranked: Sequence[Mover], rules: TrafficRules = TrafficRules()) -> bool:

@@ -37,3 +37,20 @@ def test_slip_is_the_handle_displacement_in_the_site_frame(site_angles, site_at,
     assert monitor.max_slip_m >= monitor.last_slip_m
     monitor.stop()
     assert monitor.update(site, slid) == 0.0
+
+
+@settings(max_examples=50, deadline=None)
+@given(site_angles=angles, site_at=points, grip=points, move_angles=angles, move_to=points)
+def test_the_slip_from_mjdata_rows_is_the_slip_from_4x4_poses(site_angles, site_at, grip, move_angles,
+                                                               move_to):
+    # as MjData holds them: a site's xmat row of 9 and its xpos, a handle's xpos
+    site = pose_matrix(site_at, _rotation(site_angles))
+    handle = site @ pose_matrix(grip * 0.05, np.eye(3))
+    from_poses, from_rows = SlipMonitor(), SlipMonitor()
+    from_poses.start(site, handle)
+    from_rows.start(site, handle)
+    moved = pose_matrix(move_to, _rotation(move_angles))
+    xmat, xpos = moved[:3, :3].ravel().copy(), moved[:3, 3].copy()
+    slip = from_poses.update(moved, handle)
+    assert from_rows.update_at(xmat.reshape(3, 3), xpos, handle[:3, 3].copy()) == slip
+    assert from_rows.max_slip_m == from_poses.max_slip_m
