@@ -104,7 +104,8 @@ class UnicycleController:
         self.robot_radius_m = robot_radius_m
 
     def avoidance(self, position: Sequence[float], obstacles: Sequence[Obstacle], goal_dir: Sequence[float]):
-        """(push vector, [(unit vector obstacle->robot, clearance [m])]) for the robot disc at `position`.
+        """(push vector (x, y), [(unit vector (x, y) obstacle->robot, clearance [m])]) for the robot disc
+        at `position`.
 
         The push is away from each near obstacle plus a tangential part that turns the robot around it
         on the side of the goal, so a robot does not stall in front of an obstacle on its straight line.
@@ -113,7 +114,7 @@ class UnicycleController:
         p = self.params
         push_x = push_y = 0.0
         gx, gy = float(goal_dir[0]), float(goal_dir[1])
-        near: list[tuple[np.ndarray, float]] = []
+        near: list[tuple[tuple[float, float], float]] = []
         for obstacle in obstacles:
             ox, oy = float(position[0]) - obstacle.x, float(position[1]) - obstacle.y
             distance = math.hypot(ox, oy)
@@ -121,7 +122,7 @@ class UnicycleController:
             if gap >= p.influence_m or distance < 1e-9:
                 continue
             ax, ay = ox / distance, oy / distance
-            near.append((np.array([ax, ay]), gap))
+            near.append(((ax, ay), gap))
             if ax * gx + ay * gy > 0.3:
                 continue  # the obstacle is behind the robot relative to the goal
             weight = p.avoid_gain * (p.influence_m - gap) / p.influence_m
@@ -132,7 +133,7 @@ class UnicycleController:
             radial = p.avoid_gain * 0.15 * (p.influence_m / max(gap, 0.01) - 1.0)
             push_x += weight * 1.5 * tx + (weight + radial) * ax
             push_y += weight * 1.5 * ty + (weight + radial) * ay
-        return np.array([push_x, push_y]), near
+        return (push_x, push_y), near
 
     def drive_to(
         self,
@@ -150,14 +151,14 @@ class UnicycleController:
             return 0.0, 0.0, 0.0
         goal_dir = (dx / distance, dy / distance)
         push, near = self.avoidance((x, y), obstacles, goal_dir)
-        heading = math.atan2(goal_dir[1] + float(push[1]), goal_dir[0] + float(push[0]))
+        heading = math.atan2(goal_dir[1] + push[1], goal_dir[0] + push[0])
         error = wrap_angle(heading - yaw)
         omega = min(max(p.k_heading * error, -p.max_turn_rad_s), p.max_turn_rad_s)
         top = p.max_speed_m_s if max_speed_m_s is None else max_speed_m_s
         speed = top * min(1.0, max(distance / p.slow_radius_m, p.min_speed_m_s / top))
         cos, sin = math.cos(yaw), math.sin(yaw)
         for away, gap in near:  # slow down when closing in on an obstacle, stop before touching it
-            closing = -(cos * float(away[0]) + sin * float(away[1]))
+            closing = -(cos * away[0] + sin * away[1])
             if closing > 0:
                 room = min(max((gap - p.min_clearance_m) / (p.influence_m - p.min_clearance_m), 0.0), 1.0)
                 speed *= 1.0 - closing * (1.0 - room)

@@ -176,22 +176,27 @@ class GridPlanner:
 
     def bounds_layers(self, parts: Sequence[Rect], headings: Sequence[float]) -> np.ndarray:
         """Where the footprint `parts` crosses the bounds at each of `headings`: (len(headings), nx, ny)."""
-        occupied = np.zeros((len(headings), self.nx, self.ny), dtype=bool)
+        # a part crosses them by a cell's row (x) or its column (y): OR the rows of all the parts and
+        # their columns, then the two into the grid once (the same cells as part by part)
+        rows = np.zeros((len(headings), self.nx, 1), dtype=bool)
+        columns = np.zeros((len(headings), 1, self.ny), dtype=bool)
         for part, ox, oy, ca, sa in self._placed(parts, headings):
-            occupied |= self._off_bounds_grid(ox, oy, ca, sa, part)
-        return occupied
+            off_rows, off_columns = self._off_bounds_lines(ox, oy, ca, sa, part)
+            rows |= off_rows
+            columns |= off_columns
+        return rows | columns
 
-    def _off_bounds_grid(self, ox, oy, cos_yaw, sin_yaw, part: Rect) -> np.ndarray:
+    def _off_bounds_lines(self, ox, oy, cos_yaw, sin_yaw, part: Rect) -> tuple[np.ndarray, np.ndarray]:
         """`_off_bounds_cs` on every cell centre offset by (ox, oy) (arrays (headings, 1, 1)): a cell's
         x decides the x bounds and its y the y bounds, so they are tested per row (headings, nx, 1)
-        and per column (headings, 1, ny), the same numbers as cell by cell, and OR-ed."""
+        and per column (headings, 1, ny), the same numbers as cell by cell; OR-ed they are the grid."""
         ca, sa = np.abs(cos_yaw), np.abs(sin_yaw)
         reach_x = part.half_x * ca + part.half_y * sa
         reach_y = part.half_x * sa + part.half_y * ca
         x_min, x_max, y_min, y_max = self.bounds
         px, py = self._xs[:, None] + ox, self._ys[None, :] + oy
-        return (((px - reach_x < x_min) | (px + reach_x > x_max))
-                | ((py - reach_y < y_min) | (py + reach_y > y_max)))
+        off_rows = (px - reach_x < x_min) | (px + reach_x > x_max)
+        return off_rows, (py - reach_y < y_min) | (py + reach_y > y_max)
 
     def obstacle_blocks(self, obstacle: Rect | Disc, parts: Sequence[Rect], headings: Sequence[float],
                         compiled: bool = True) -> list[tuple[tuple[slice, slice], np.ndarray]]:
