@@ -70,7 +70,9 @@ class PropIO:
         touching = self.views.touching()
         mine, held_by = self.views.geom_set(self.geoms), self.views.geom_set(holders)
         # the few geoms in contact now, not each of the prop's (asked every control step of a carry)
-        return any(
-            other not in mine and other not in held_by
-            for geom, others in touching.items() if geom in mine for other in others
-        )
+        for geom, others in touching.items():
+            if geom in mine:
+                for other in others:
+                    if other not in mine and other not in held_by:
+                        return True
+        return False

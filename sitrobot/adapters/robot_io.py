@@ -118,6 +118,7 @@ class RobotIO:
         self.arm_ctrl = np.array(bind(robot.arm_actuators).element_id, dtype=int).ravel()
         self.gripper_ctrl = int(bind(robot.gripper_actuator).element_id)
         self.pad_geoms = np.array(bind(robot.finger_geoms).element_id, dtype=int).ravel()
+        self._pad_list = self.pad_geoms.tolist()  # (left, right) as ints, for the contact table
         # every geom of this robot (for contact filtering), and those of its gripper (palm + pads)
         self.geoms = geom_ids(physics, robot.mjcf_model)
         self.gripper_geoms = geom_ids(physics, robot.gripper_body)
@@ -159,8 +160,9 @@ class RobotIO:
         """Whether the left and right pads each touch one of `geoms` (ids) now."""
         touching = self.views.touching()
         wanted = self.views.geom_set(geoms)
-        left, right = (any(g in wanted for g in touching.get(int(pad), ())) for pad in self.pad_geoms)
-        return left, right
+        left_pad, right_pad = self._pad_list
+        return (not wanted.isdisjoint(touching.get(left_pad, ())),
+                not wanted.isdisjoint(touching.get(right_pad, ())))
 
     # --- writing -------------------------------------------------------------------------------
     def drive(self, v: float, omega: float, dt: float | None = None,

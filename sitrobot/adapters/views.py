@@ -78,8 +78,7 @@ class DataViews:
         if key != self._touching_at:
             table: dict[int, list[int]] = {}
             if data.ncon:
-                contact = data.contact
-                for a, b in zip(contact.geom1.tolist(), contact.geom2.tolist(), strict=True):
+                for a, b in data.contact.geom.tolist():
                     table.setdefault(a, []).append(b)
                     table.setdefault(b, []).append(a)
             self._touching, self._touching_at = table, key
