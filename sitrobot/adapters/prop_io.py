@@ -67,12 +67,15 @@ class PropIO:
     def supported(self, holders: np.ndarray) -> bool:
         """Whether any geom of the prop touches a geom not in `holders` (the grippers holding it):
         the floor, a wall, another prop or a robot's body. False means the prop is lifted."""
-        touching = self.views.touching()
         mine, held_by = self.views.geom_set(self.geoms), self.views.geom_set(holders)
-        # the few geoms in contact now, not each of the prop's (asked every control step of a carry)
-        for geom, others in touching.items():
-            if geom in mine:
-                for other in others:
-                    if other not in mine and other not in held_by:
-                        return True
+        # the few pairs in contact now, not each of the prop's geoms (asked every control step of a carry)
+        for a, b in self.views.contact_pairs():
+            if a in mine:
+                other = b
+            elif b in mine:
+                other = a
+            else:
+                continue
+            if other not in mine and other not in held_by:
+                return True
         return False

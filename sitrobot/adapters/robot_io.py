@@ -158,11 +158,15 @@ class RobotIO:
 
     def pad_contacts(self, geoms: np.ndarray) -> tuple[bool, bool]:
         """Whether the left and right pads each touch one of `geoms` (ids) now."""
-        touching = self.views.touching()
         wanted = self.views.geom_set(geoms)
         left_pad, right_pad = self._pad_list
-        return (not wanted.isdisjoint(touching.get(left_pad, ())),
-                not wanted.isdisjoint(touching.get(right_pad, ())))
+        left = right = False
+        for a, b in self.views.contact_pairs():  # (a scan of the few pairs: cheaper than a table)
+            if a == left_pad or b == left_pad:
+                left = left or (b if a == left_pad else a) in wanted
+            if a == right_pad or b == right_pad:
+                right = right or (b if a == right_pad else a) in wanted
+        return left, right
 
     # --- writing -------------------------------------------------------------------------------
     def drive(self, v: float, omega: float, dt: float | None = None,

@@ -40,7 +40,7 @@ class DataViews:
     """
 
     __slots__ = ("data", "xpos", "xmat", "site_xpos", "site_xmat", "qpos", "ctrl", "_sets", "_by_array",
-                 "_touching", "_touching_at")
+                 "_pairs", "_pairs_at", "_touching", "_touching_from")
 
     def __init__(self, physics):
         data = physics.data.ptr
@@ -50,8 +50,10 @@ class DataViews:
         self.qpos, self.ctrl = data.qpos, data.ctrl
         self._sets: dict[bytes, frozenset[int]] = {}
         self._by_array: dict[int, tuple[np.ndarray, frozenset[int]]] = {}  # read-only arrays asked for
+        self._pairs: list[list[int]] = []
+        self._pairs_at: tuple[float, int] | None = None
         self._touching: dict[int, list[int]] = {}
-        self._touching_at: tuple[float, int] | None = None
+        self._touching_from: list[list[int]] | None = None
 
     def geom_set(self, geoms: np.ndarray) -> frozenset[int]:
         """`geoms` (ids) as a set; cached, since callers ask for a few fixed sets."""
@@ -66,21 +68,28 @@ class DataViews:
             self._by_array[id(geoms)] = (geoms, found)  # (it holds the array: its id stays its own)
         return found
 
-    def touching(self) -> dict[int, list[int]]:
-        """geom id -> the geoms it is in contact with now (only geoms with a contact are keys).
+    def contact_pairs(self) -> list[list[int]]:
+        """The geom pairs (geom1, geom2) in contact now, as lists of ints (read-only by convention).
 
-        Built once per physics time: contacts change only when the physics steps, and every check of
-        one control step (pads on a handle, a prop lifted, for each robot) then reads the same table.
+        Read once per physics time: contacts change only when the physics steps, and every check of
+        one control step (pads on a handle, a prop lifted, for each robot) then scans the same list.
         (After changing the state by hand without stepping, call `physics.forward()` and step, or
         build a new DataViews.)"""
         data = self.data
         key = (float(data.time), int(data.ncon))
-        if key != self._touching_at:
-            table: dict[int, list[int]] = {}
-            if data.ncon:
-                for a, b in data.contact.geom.tolist():
-                    table.setdefault(a, []).append(b)
-                    table.setdefault(b, []).append(a)
-            self._touching, self._touching_at = table, key
-        return self._touching
+        if key != self._pairs_at:
+            self._pairs = data.contact.geom.tolist() if data.ncon else []
+            self._pairs_at = key
+        return self._pairs
 
+    def touching(self) -> dict[int, list[int]]:
+        """geom id -> the geoms it is in contact with now (only geoms with a contact are keys), built
+        from `contact_pairs` once per physics time."""
+        pairs = self.contact_pairs()
+        if self._touching_from is not pairs:
+            table: dict[int, list[int]] = {}
+            for a, b in pairs:
+                table.setdefault(a, []).append(b)
+                table.setdefault(b, []).append(a)
+            self._touching, self._touching_from = table, pairs
+        return self._touching

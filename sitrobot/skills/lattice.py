@@ -259,18 +259,21 @@ class LatticePlanner:
         grid = self.grid
         nx, ny = grid.nx, grid.ny
         n = nx * ny
-        # near the start the escape occupancy replaces the usual one (as the reference reads its dicts)
-        occupied = layers.copy()
+        # near the start the escape occupancy replaces the usual one (as the reference reads its dicts);
+        # (`layers` is `_layers`' new array, read no more: it is written in place)
+        occupied = layers
         occupied[:, near_cells] = near_hits[:2 * K]
         turn_quarters = np.zeros_like(layers)
         turn_quarters[:, near_cells] = near_hits[2 * K:]
         near = np.zeros(n, dtype=bool)
         near[near_cells] = True
         goal = np.zeros((K, n), dtype=bool)
-        for k, cells in enumerate(goal_cells):
-            goal[k, list(cells)] = True
+        goal_lists = [sorted(cells) for cells in goal_cells]
+        for k, cells_k in enumerate(goal_lists):
+            goal[k, cells_k] = True
         start_cell = si * ny + sj
-        if not goal[sk, start_cell] and bool(occupied[:K][goal].all()):
+        if not goal[sk, start_cell] and all(bool(occupied[k, cells_k].all())
+                                            for k, cells_k in enumerate(goal_lists)):
             return None  # every goal state is blocked (see `_search_reference`)
         found, parent = lattice_search.search(
             occupied, turn_quarters, near, goal, self._heuristic_table(heuristic), _STEPS_ARRAY,
