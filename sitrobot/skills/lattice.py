@@ -485,6 +485,10 @@ class LatticeFollower:
         self._moves = [_move(a, b) for a, b in runs]
         self._turns = [abs(math.remainder(b[2] - a[2], math.tau)) for a, b in runs]
         self._lengths = [math.hypot(b[0] - a[0], b[1] - a[1]) for a, b in runs]
+        # the pursuit's numbers per run: its start, length (numpy's hypot) and unit direction, as `step`
+        # computed them at every control step before (the same floats)
+        self._pursuit: list[tuple[np.ndarray, float, np.ndarray, float, float] | None] = [
+            None for _ in runs]
         self.speed_m_s = speed_m_s
         self.lookahead_m = lookahead_m
         self.max_turn_rad_s = max_turn_rad_s
@@ -563,6 +567,19 @@ class LatticeFollower:
         before = self._moves[k - 1] if k > 0 else move
         return move[0] == "step" and before[0] == "step" and move[2] != before[2]
 
+    def _run_pursuit(self, k: int) -> tuple[np.ndarray, float, np.ndarray, float, float]:
+        """Run k's start (x, y) as an array, its length [m] (numpy's hypot) and its unit direction, as an
+        array and as two floats; computed when first asked."""
+        kept = self._pursuit[k]
+        if kept is None:
+            a, b = self.corners[k], self.corners[k + 1]
+            start = np.array(a[:2], dtype=float)
+            seg = np.array(b[:2], dtype=float) - start
+            length = float(np.hypot(*seg))
+            u = seg / length
+            kept = self._pursuit[k] = (start, length, u, float(u[0]), float(u[1]))
+        return kept
+
     def _turn(self, error: float) -> float:
         return min(max(self.turn_gain * error, -self.max_turn_rad_s), self.max_turn_rad_s)
 
@@ -582,16 +599,15 @@ class LatticeFollower:
                     self.index += 1
                     continue
                 return 0.0, self._turn(error)
-            seg = np.array(b[:2]) - np.array(a[:2])
-            length = float(np.hypot(*seg))
-            u = seg / length
-            along = float(np.dot(np.array([x, y]) - np.array(a[:2]), u))
+            start, length, u, ux, uy = self._run_pursuit(self.index)
+            along = float(np.dot(np.array([x, y]) - start, u))  # (numpy's dot: its rounding)
             if along >= length - self.reach_m:
                 self.index += 1
                 continue
             forward = bool(move[2])
-            target = np.array(a[:2]) + u * min(length, max(along, 0.0) + self.lookahead_m)
-            bearing = math.atan2(target[1] - y, target[0] - x) + (0.0 if forward else math.pi)
+            ahead = min(length, max(along, 0.0) + self.lookahead_m)
+            target_x, target_y = a[0] + ux * ahead, a[1] + uy * ahead  # (numpy's elementwise arithmetic)
+            bearing = math.atan2(target_y - y, target_x - x) + (0.0 if forward else math.pi)
             alpha = math.remainder(bearing - heading, math.tau)
             if abs(alpha) > 0.6:  # far off the run's direction: face it first
                 return 0.0, self._turn(alpha)

@@ -176,8 +176,9 @@ def sweep_blocked(me: Mover, prop: Disc, v: float, omega: float, others: Sequenc
             continue
         for x, y, radius in other.footprint:
             reach = radius + prop[2] + rules.sweep_clearance_m
-            if any(math.hypot(sx - x, sy - y) < reach for sx, sy in swung):
-                return True
+            for sx, sy in swung:
+                if math.hypot(sx - x, sy - y) < reach:
+                    return True
     return False
 
 
