@@ -112,7 +112,7 @@ class Environment(composer.Environment):
         self._observe_held()
         if self._reset_next_step or not getattr(self, "_batched", False):
             return super().step(action)
-        physics, proxy, updater = self._physics, self._physics_proxy, self._observation_updater
+        proxy, updater = self._physics_proxy, self._observation_updater
         n = self._n_sub_steps
         self._hooks.before_step(proxy, action, self._random_state)
         try:
@@ -135,7 +135,9 @@ class Environment(composer.Environment):
         else:
             reward = self._task.get_reward(proxy)
             discount = self._task.get_discount(proxy)
-            terminating = self._task.should_terminate_episode(proxy) or physics.time() >= self._time_limit
+            # (the raw MjData's time: `physics.time()` through dm_control's wrapper costs ~1 us)
+            terminating = (self._task.should_terminate_episode(proxy)
+                           or self._stepper.data.time >= self._time_limit)
         if not terminating:
             return dm_env.TimeStep(dm_env.StepType.MID, reward, discount, observation)
         self._reset_next_step = True
