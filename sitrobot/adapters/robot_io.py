@@ -118,7 +118,7 @@ class RobotIO:
         self.arm_ctrl = np.array(bind(robot.arm_actuators).element_id, dtype=int).ravel()
         self.gripper_ctrl = int(bind(robot.gripper_actuator).element_id)
         self.pad_geoms = np.array(bind(robot.finger_geoms).element_id, dtype=int).ravel()
-        self._pad_list = self.pad_geoms.tolist()  # (left, right) as ints, for the contact table
+        self._pad_list = self.pad_geoms.tolist()  # (left, right) as ints, for the contact pairs
         # every geom of this robot (for contact filtering), and those of its gripper (palm + pads)
         self.geoms = geom_ids(physics, robot.mjcf_model)
         self.gripper_geoms = geom_ids(physics, robot.gripper_body)

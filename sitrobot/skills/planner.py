@@ -20,12 +20,12 @@ import numpy as np
 # "compiled": the A* and the shortcut in numba (`sitrobot.skills.grid_search`); "reference": the same
 # in Python and numpy, which the compiled one must match cell for cell
 GRID_SEARCHES = ("compiled", "reference")
-RECT_BLOCKS_KEPT = 512
+RECT_BLOCKS_KEPT = 512  # `GridPlanner.occupancy`'s kept obstacle masks, before it starts afresh
 # weighted A* (x1.5): a few percent longer paths at most, far fewer expansions in clutter
 HEURISTIC_WEIGHT = 1.5
 # the compiled search's heuristic is exact up to this many cells a side (`grid_search`); past it the
 # reference searches
-MAX_COMPILED_CELLS = 400  # `GridPlanner.occupancy`'s kept obstacle masks, before it starts afresh
+MAX_COMPILED_CELLS = 400
 
 
 @dataclass(frozen=True)
