@@ -95,7 +95,6 @@ def rect_block(xs, ys, ox, oy, ca, sa, phx, phy, rect, out):  # pragma: no cover
     reach = np.empty(4)
     along_x = np.empty((out.shape[1], 4))
     along_y = np.empty((out.shape[2], 4))
-    near_y = np.empty(out.shape[2], dtype=np.bool_)
     apart = math.sqrt(phx * phx + phy * phy) + math.sqrt(rhx * rhx + rhy * rhy) + 1e-6
     for a in range(out.shape[0]):
         c, s = ca[a], sa[a]
@@ -106,17 +105,20 @@ def rect_block(xs, ys, ox, oy, ca, sa, phx, phy, rect, out):  # pragma: no cover
             dx = (xs[i] + ox[a]) - rx
             for e in range(4):
                 along_x[i, e] = dx * ux[e]
+        # the columns near enough (ys ascend: they are one run, j0 to j1)
+        j0, j1 = out.shape[2], 0
         for j in range(out.shape[2]):
             dy = (ys[j] + oy[a]) - ry
-            near_y[j] = abs(dy) <= apart
+            if abs(dy) <= apart:
+                j0, j1 = min(j0, j), j + 1
             for e in range(4):
                 along_y[j, e] = dy * uy[e]
         for i in range(out.shape[1]):
+            out[a, i, :] = False
             if not abs((xs[i] + ox[a]) - rx) <= apart:
-                out[a, i, :] = False
                 continue
-            for j in range(out.shape[2]):
-                out[a, i, j] = near_y[j] and (abs(along_x[i, 0] + along_y[j, 0]) <= reach[0]
+            for j in range(j0, j1):
+                out[a, i, j] = (abs(along_x[i, 0] + along_y[j, 0]) <= reach[0]
                                 and abs(along_x[i, 1] + along_y[j, 1]) <= reach[1]
                                 and abs(along_x[i, 2] + along_y[j, 2]) <= reach[2]
                                 and abs(along_x[i, 3] + along_y[j, 3]) <= reach[3])
