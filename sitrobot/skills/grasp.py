@@ -62,8 +62,17 @@ class SlipMonitor:
         they lie in MjData (no 4x4 poses built: a carry asks at every control step)."""
         if self.reference is None:
             return 0.0
-        offset = site_rotation.T @ (handle_position - site_position) - self.reference
-        self.last_slip_m = math.sqrt(float(offset @ offset))
+        # numpy's arithmetic on floats (three elements: its per-call overhead was most of the cost):
+        # R.T @ d sums R[k, i] d[k] over k in order, and o @ o sums o[i] o[i] in order, as numpy does
+        r = site_rotation.ravel().tolist()
+        hx, hy, hz = handle_position.tolist()
+        sx, sy, sz = site_position.tolist()
+        dx, dy, dz = hx - sx, hy - sy, hz - sz
+        rx, ry, rz = self.reference.tolist()
+        ox = r[0] * dx + r[3] * dy + r[6] * dz - rx
+        oy = r[1] * dx + r[4] * dy + r[7] * dz - ry
+        oz = r[2] * dx + r[5] * dy + r[8] * dz - rz
+        self.last_slip_m = math.sqrt(ox * ox + oy * oy + oz * oz)
         self.max_slip_m = max(self.max_slip_m, self.last_slip_m)
         return self.last_slip_m
 

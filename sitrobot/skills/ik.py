@@ -66,6 +66,17 @@ def rotation_error(a: np.ndarray, b: np.ndarray) -> float:
     return math.acos(min(max(cos, -1.0), 1.0))
 
 
+def _rotation_error_rows(a: Sequence[float], b: Sequence[float]) -> float:
+    """`rotation_error` of a rotation given as its 9 floats row by row (`a`, an MjData xmat row) and one
+    given as the 16 floats of a 4x4 transform row by row (`b`): the same products summed in the same
+    order as numpy's `vdot` of the two 3x3 matrices, so the same angle bit for bit (without numpy's
+    per-call cost, which an IK solve pays several times)."""
+    dot = (a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[4] + a[4] * b[5] + a[5] * b[6]
+           + a[6] * b[8] + a[7] * b[9] + a[8] * b[10])
+    cos = (dot - 1.0) / 2.0
+    return math.acos(min(max(cos, -1.0), 1.0))
+
+
 @dataclass(frozen=True)
 class IKResult:
     """A solve's arm joint values [rad or m], remaining errors [m], [rad] and iterations used."""
@@ -176,7 +187,8 @@ class ArmIK:
         self.tol_rad = tol_rad
         self.warm_start = warm_start
         self.warm_start_m = warm_start_m
-        self._last_target: np.ndarray | None = None  # of the previous solve, in the model frame
+        # the previous solve's target in the model frame, its 4x4 transform as 16 floats row by row
+        self._last_rows: list[float] | None = None
         self._orientation_free = orientation_cost == 0
         self.configuration.update(self._q)
         # the base body's pose inside the robot-only model (usually identity, or a fixed height)
@@ -223,20 +235,22 @@ class ArmIK:
         forward kinematics), where a solve from the lagging arm values takes several."""
         target = self.to_model_frame(world_target, world_base)
         self.frame_task.set_target(se3_from_matrix(target))
-        near = self._last_target is not None and self.warm_start and (
-            math.dist(target[:3, 3], self._last_target[:3, 3]) < self.warm_start_m
-            and rotation_error(target[:3, :3], self._last_target[:3, :3]) < 10 * self.tol_rad
+        rows = target.ravel().tolist()  # the target's 16 numbers, for the error checks on floats
+        last = self._last_rows
+        near = last is not None and self.warm_start and (
+            math.dist((rows[3], rows[7], rows[11]), (last[3], last[7], last[11])) < self.warm_start_m
+            and _rotation_error_rows([*rows[0:3], *rows[4:7], *rows[8:11]], last) < 10 * self.tol_rad
         )
         if not near:
             self._q[self.arm_qpos] = q_arm
-        self._last_target = target
+        self._last_rows = rows
         self.configuration.update(self._q)
         iterations = 0
-        position_error, rot_error = self._errors(target)
+        position_error, rot_error = self._errors(rows)
         while not self._converged(position_error, rot_error) and iterations < self.max_iterations:
             iterations += 1
             self.configuration.integrate_inplace(self._velocity(), self.dt)
-            position_error, rot_error = self._errors(target)
+            position_error, rot_error = self._errors(rows)
         q = self.configuration.q[self.arm_qpos].copy()
         self._q[:] = self.configuration.q
         return IKResult(q, position_error, rot_error, iterations)
@@ -298,12 +312,15 @@ class ArmIK:
             raise mink.NoSolutionFound("daqp")
         return x / self.dt
 
-    def _errors(self, target: np.ndarray) -> tuple[float, float]:
-        """(position [m], rotation [rad]) error of the grasp site in the configuration now."""
+    def _errors(self, target_rows: list[float]) -> tuple[float, float]:
+        """(position [m], rotation [rad]) error of the grasp site in the configuration now, from the
+        target's 4x4 transform as 16 floats row by row: on floats, the arithmetic of
+        ``norm(site_xpos - target[:3, 3])`` (its squares summed in order) and `rotation_error`."""
         data = self.configuration.data
-        offset = data.site_xpos[self._site_id] - target[:3, 3]
-        position_error = math.sqrt(float(offset @ offset))
-        return position_error, rotation_error(data.site_xmat[self._site_id].reshape(3, 3), target[:3, :3])
+        x, y, z = data.site_xpos[self._site_id].tolist()
+        dx, dy, dz = x - target_rows[3], y - target_rows[7], z - target_rows[11]
+        position_error = math.sqrt(dx * dx + dy * dy + dz * dz)
+        return position_error, _rotation_error_rows(data.site_xmat[self._site_id].tolist(), target_rows)
 
     def _converged(self, position_error: float, rot_error: float) -> bool:
         return position_error < self.tol_m and (self._orientation_free or rot_error < self.tol_rad)

@@ -261,7 +261,9 @@ class NavLeg:
         me = mover(self.context, self.robot)
         if v <= 0 and not me.carrying:
             return v, omega
-        movers = [me if name == self.robot else mover(self.context, name) for name in self.context.robots]
+        # a robot too far away for any rule to mind (`traffic.beyond_reach`) is left out: the same answers
+        movers = [me if name == self.robot else mover(self.context, name) for name in self.context.robots
+                  if name == self.robot or not self._beyond_reach(me, name)]
         if v > 0:
             ranked = traffic.right_of_way(movers)
             if traffic.must_wait(me, ranked, self.rules):
@@ -276,6 +278,18 @@ class NavLeg:
                 return 0.0, 0.0
         return v, omega
 
+    def _beyond_reach(self, me: traffic.Mover, name: str) -> bool:
+        """Whether robot `name` (and what it carries) is too far from `me` for the traffic rules to mind,
+        read without building its mover: its base and the reach of its discs as `mover` makes them."""
+        io = self.context.robots[name]
+        x, y, _ = io.base_pose()
+        reach = io.radius_m
+        prop = self.context.carried.get(name)
+        if prop is not None:
+            px, py, _ = prop.views.xpos[prop.body_id].tolist()
+            reach = max(reach, math.hypot(px - x, py - y) + math.hypot(prop.half_x, prop.half_y))
+        return traffic.beyond_reach(me, (x, y), reach, self.rules)
+
     def _swing_rad(self, pose) -> float:
         """How far [rad] a carried prop swings in the turn the base makes now: a quarter turn, unless
         the leg knows better."""
@@ -286,23 +300,24 @@ class NavLeg:
         within `rear_reach_m` [m] behind the base: backing off blind would push it across the floor (a
         prop set down for a regrasp, or the one the other robot is about to grasp)."""
         reach_m = self.context.params.rear_reach_m
-        base = np.asarray(pose[:2], dtype=float)
         own_radius = self.context.robots[self.robot].radius_m
-        rear = base - own_radius * np.array([math.cos(pose[2]), math.sin(pose[2])])
+        rear_x = float(pose[0]) - own_radius * math.cos(pose[2])  # (floats: asked every step of a back-off)
+        rear_y = float(pose[1]) - own_radius * math.sin(pose[2])
         carried = self.context.carried.get(self.robot)
         for prop in self.context.props if props else ():
             if carried is not None and prop.name == carried.name:
                 continue
-            r = prop.rect(0.0)
-            dx, dy = rear[0] - r.x, rear[1] - r.y
-            c, s = math.cos(r.yaw), math.sin(r.yaw)
-            lx, ly = abs(c * dx + s * dy) - r.half_x, abs(-s * dx + c * dy) - r.half_y
+            x, y, _ = prop.views.xpos[prop.body_id].tolist()  # `prop.rect()`, without building it
+            yaw = prop.yaw()
+            dx, dy = rear_x - x, rear_y - y
+            c, s = math.cos(yaw), math.sin(yaw)
+            lx, ly = abs(c * dx + s * dy) - prop.half_x, abs(-s * dx + c * dy) - prop.half_y
             if math.hypot(max(lx, 0.0), max(ly, 0.0)) < reach_m:
                 return True
         for other, io in self.context.robots.items():
             if other != self.robot:
                 x, y, _ = io.base_pose()
-                if math.hypot(rear[0] - x, rear[1] - y) < io.radius_m + reach_m:
+                if math.hypot(rear_x - x, rear_y - y) < io.radius_m + reach_m:
                     return True
         return False
 

@@ -57,6 +57,29 @@ class TrafficRules:
     back_off_s: float = 1.5  # a stuck robot backs off this long, once more for each robot ranked above it
 
 
+def reach_m(pose: Sequence[float], footprint: Sequence[Disc]) -> float:
+    """[m] how far from the base position `pose` (x, y) the discs `footprint` reach (0 for none)."""
+    x, y = pose[0], pose[1]
+    return max((math.hypot(dx - x, dy - y) + radius for dx, dy, radius in footprint), default=0.0)
+
+
+def interaction_range_m(rules: TrafficRules) -> float:
+    """[m] the largest gap between two robots' discs at which any rule here still asks about the pair:
+    the widest of the gaps and the sweep clearance (a little more, for the rounding of the distances
+    it is compared with)."""
+    return max(rules.safety_gap_m, rules.yield_gap_m, rules.yield_carry_gap_m, rules.sweep_clearance_m) + 1e-6
+
+
+def beyond_reach(me: Mover, other_xy: Sequence[float], other_reach_m: float, rules: TrafficRules) -> bool:
+    """Whether a robot whose base stands at `other_xy` (x, y) [m], its discs within `other_reach_m` [m]
+    of it (`reach_m`), is too far from `me` for any rule to mind it: the distance between the bases
+    less both reaches bounds every gap the rules measure between the two (`gap_ahead`, the swing's
+    and the sweep's distances), and it exceeds `interaction_range_m`. `must_wait`, `must_give_way`
+    and `sweep_blocked` answer the same with or without such a robot among the movers."""
+    distance = math.hypot(other_xy[0] - me.pose[0], other_xy[1] - me.pose[1])
+    return distance - reach_m(me.pose, me.footprint) - other_reach_m > interaction_range_m(rules)
+
+
 def required_gap(me: Mover, other: Mover, rules: TrafficRules) -> float:
     """[m] the gap `me` keeps to `other`: the safety gap, or 0 between partners."""
     return 0.0 if other.name in me.partners or me.name in other.partners else rules.safety_gap_m

@@ -104,6 +104,34 @@ def test_rotation_error_is_the_angle_between_two_rotations(axis, angle, start):
     assert rotation_error(a, a) < 1e-6
 
 
+@settings(max_examples=200, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), scale=st.sampled_from([1e-6, 1e-3, 1.0, 10.0]))
+def test_the_solvers_float_error_checks_are_numpys_bit_for_bit(seed, scale):
+    # ArmIK checks its errors on floats; they must be the numbers of the numpy expressions they replaced
+    from sitrobot.adapters.robot_io import make_arm_ik
+    from sitrobot.skills.ik import _rotation_error_rows
+    from sitrobot.world.robot import WheeledManipulator
+
+    ik = _ARM_IK.get("ik") or _ARM_IK.setdefault("ik", make_arm_ik(WheeledManipulator()))
+    rng = np.random.default_rng(seed)
+    q = ik.configuration.q.copy()
+    q[ik.arm_qpos] = rng.uniform(-1.0, 1.0, size=len(ik.arm_qpos))
+    ik.configuration.update(q)
+    data = ik.configuration.data
+    target = rng.normal(size=(4, 4))
+    target[:3, 3] = data.site_xpos[ik._site_id] + rng.normal(size=3) * scale
+    position_error, rot_error = ik._errors(target.ravel().tolist())
+    offset = data.site_xpos[ik._site_id] - target[:3, 3]
+    assert position_error == math.sqrt(float(offset @ offset))
+    assert rot_error == rotation_error(data.site_xmat[ik._site_id].reshape(3, 3), target[:3, :3])
+    other = rng.normal(size=(4, 4))
+    assert (_rotation_error_rows(other[:3, :3].ravel().tolist(), target.ravel().tolist())
+            == rotation_error(other[:3, :3], target[:3, :3]))
+
+
+_ARM_IK: dict = {}
+
+
 @settings(max_examples=50, deadline=None)
 @given(axis=st.tuples(st.floats(-1, 1), st.floats(-1, 1), st.floats(-1, 1)).filter(
            lambda a: np.linalg.norm(a) > 1e-3),

@@ -54,3 +54,16 @@ def test_the_slip_from_mjdata_rows_is_the_slip_from_4x4_poses(site_angles, site_
     slip = from_poses.update(moved, handle)
     assert from_rows.update_at(xmat.reshape(3, 3), xpos, handle[:3, 3].copy()) == slip
     assert from_rows.max_slip_m == from_poses.max_slip_m
+
+
+@settings(max_examples=200, deadline=None)
+@given(site_angles=angles, site_at=points, grip=points, move_angles=angles, move_to=points)
+def test_the_slip_is_numpys_arithmetic_bit_for_bit(site_angles, site_at, grip, move_angles, move_to):
+    # the monitor works on floats; the numbers must be those of the numpy expression it replaced
+    site = pose_matrix(site_at, _rotation(site_angles))
+    handle = site @ pose_matrix(grip * 0.05, np.eye(3))
+    monitor = SlipMonitor()
+    monitor.start(site, handle)
+    moved = pose_matrix(move_to, _rotation(move_angles))
+    offset = moved[:3, :3].T @ (handle[:3, 3] - moved[:3, 3]) - monitor.reference
+    assert monitor.update(moved, handle) == float(np.sqrt(float(offset @ offset)))
