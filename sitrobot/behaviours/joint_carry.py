@@ -192,7 +192,7 @@ class JointCarry(CarryBehaviour):
         handles = [prop.handle_matrix(k) for k in (0, 1)]
         side = handles[0][:2, 1] / max(float(np.hypot(*handles[0][:2, 1])), 1e-9)  # the prop's y axis
         rects, _ = self.context.obstacles(exclude_props=(prop.name,))
-        occupied = self.context.planner.occupancy(rects, [], max(c.io.radius_m for c in self.carriers))
+        radius = max(c.io.radius_m for c in self.carriers)
         options: list[tuple[int, float, float]] = []
         for sign in (1.0, -1.0):
             n = sign * side  # robots stand on this side, facing -n
@@ -200,7 +200,8 @@ class JointCarry(CarryBehaviour):
             backs = [np.array(p[:2]) + self.params.approach_back_m * n for p in parks]
             cell = self.context.planner.cell
             cells = [cell(p[:2]) for p in parks] + [cell(b[:2]) for b in backs]
-            blocked = sum(bool(occupied[c]) for c in cells)
+            # the planner's occupancy for the larger base's disc, at those cells (not the whole grid)
+            blocked = sum(self.context.planner.occupied_cells(cells, rects, [], radius))
             options.append((blocked, float(np.dot(n, to_zone)), sign))
         options.sort()
         return options

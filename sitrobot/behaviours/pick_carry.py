@@ -85,8 +85,8 @@ class PickCarry(CarryBehaviour):
         assert self.prop is not None
         params = self.params
         rects, _ = self.context.obstacles(exclude_props=(self.prop.name,))
-        occupied = self.context.planner.occupancy(rects, [], self.io.radius_m)
-        options = []
+        planner = self.context.planner
+        ways = []
         reach_m = self.io.spec.reach_m  # this robot's: a long arm parks farther out
         for closer, reach in enumerate((reach_m, reach_m - params.repark_closer_m)):
             for handle in (0, 1):
@@ -94,10 +94,15 @@ class PickCarry(CarryBehaviour):
                 outward = h[:2, 0] / max(float(np.hypot(*h[:2, 0])), 1e-9)
                 park = park_pose(h[:2, 3], outward, reach)
                 back = np.array(park[:2]) + params.approach_back_m * outward
-                blocked = bool(occupied[self.context.planner.cell(park[:2])]) + bool(
-                    occupied[self.context.planner.cell(back)])
-                distance = float(np.hypot(*(back - np.array(pose[:2]))))
-                options.append((blocked, closer, distance, handle, park))
+                ways.append((closer, handle, park, back))
+        # the planner's occupancy for the base's disc, at the two cells each way asks about
+        cells = [cell for _, _, park, back in ways for cell in (planner.cell(park[:2]), planner.cell(back))]
+        occupied = planner.occupied_cells(cells, rects, [], self.io.radius_m)
+        options = []
+        for k, (closer, handle, park, back) in enumerate(ways):
+            blocked = int(occupied[2 * k]) + int(occupied[2 * k + 1])
+            distance = float(np.hypot(*(back - np.array(pose[:2]))))
+            options.append((blocked, closer, distance, handle, park))
         return sorted(options)
 
     def _choose_handle(self, pose) -> tuple[int, tuple[float, float, float]]:
@@ -299,11 +304,15 @@ class PickCarry(CarryBehaviour):
         point = self.prop.position()[:2]
         sweep = float(np.hypot(*(point - pose[:2]))) + 0.5 * math.hypot(self.prop.half_x, self.prop.half_y)
         rects, discs = self.context.obstacles((self.prop.name,), (self.robot,), grow=0.0)
-        occupied = self.context.planner.occupancy(rects, discs, sweep)
+        planner = self.context.planner
         back = -np.array([math.cos(pose[2]), math.sin(pose[2])])
         limit = params.back_out_max_m + 0.1 * params.back_out_step_m  # arange's end, past the last spot
-        for distance in np.arange(0.0, limit, params.back_out_step_m):
-            if not occupied[self.context.planner.cell(np.array(pose[:2]) + distance * back)]:
+        distances = np.arange(0.0, limit, params.back_out_step_m)
+        # the planner's occupancy for the swept disc, at the spots behind (not the whole grid)
+        cells = [planner.cell(np.array(pose[:2]) + distance * back) for distance in distances]
+        occupied = planner.occupied_cells(cells, rects, discs, sweep)
+        for distance, taken in zip(distances, occupied, strict=True):
+            if not taken:
                 return float(distance)
         return 0.0
 

@@ -120,6 +120,47 @@ class GridPlanner:
             occupied[window] |= (self._cx[window] - d.x) ** 2 + (self._cy[window] - d.y) ** 2 < reach * reach
         return occupied
 
+    def occupied_cells(self, cells: Sequence[tuple[int, int]], rects: Sequence[Rect], discs: Sequence[Disc],
+                       inflate: float) -> list[bool]:
+        """``occupancy(rects, discs, inflate)[cell]`` for each cell (i, j) of `cells`, without building the
+        grid: each obstacle's window and test, and the walls', on that cell's centre, on floats (the
+        same numbers as the grid's arithmetic). For a few cells (is a park pose free? how far back is
+        there room to turn?) the grid's ~12 000 cells cost ~0.5 ms; these cost microseconds."""
+        x_min, x_max, y_min, y_max = self.bounds
+        xs, ys = self._xs_list, self._ys_list
+        inflate_sq = inflate * inflate
+        near_rects = []
+        for r in rects:
+            window = self._window(r.x, r.y, math.hypot(r.half_x, r.half_y) + inflate)
+            if window is not None:
+                near_rects.append((window, r, math.cos(r.yaw), math.sin(r.yaw)))
+        near_discs = []
+        for d in discs:
+            reach = d.radius + inflate
+            window = self._window(d.x, d.y, reach)
+            if window is not None:
+                near_discs.append((window, d, reach * reach))
+        out = []
+        for i, j in cells:
+            cx, cy = xs[i], ys[j]
+            hit = cx < x_min + inflate or cx > x_max - inflate or cy < y_min + inflate or cy > y_max - inflate
+            for (rows, columns), r, c, s in near_rects:
+                if hit:
+                    break
+                if rows.start <= i < rows.stop and columns.start <= j < columns.stop:
+                    dx, dy = cx - r.x, cy - r.y
+                    lx = max(abs(c * dx + s * dy) - r.half_x, 0.0)
+                    ly = max(abs(-s * dx + c * dy) - r.half_y, 0.0)
+                    hit = lx * lx + ly * ly < inflate_sq
+            for (rows, columns), d, reach_sq in near_discs:
+                if hit:
+                    break
+                if rows.start <= i < rows.stop and columns.start <= j < columns.stop:
+                    dx, dy = cx - d.x, cy - d.y
+                    hit = dx * dx + dy * dy < reach_sq
+            out.append(hit)
+        return out
+
     def _rect_block(self, r: Rect, inflate: float) -> tuple[tuple[slice, slice], np.ndarray] | None:
         """(window, mask): the cells of `occupancy`'s window around `r` that a disc of radius `inflate`
         [m] there would touch it from; None when the window misses the grid. (Read-only: it is kept.)"""

@@ -73,6 +73,21 @@ def test_windowed_occupancy_equals_testing_every_cell(rects, discs, inflate):
     np.testing.assert_array_equal(PLANNER.occupancy(rects, discs, inflate), expected)
 
 
+@settings(max_examples=80, deadline=None)
+@given(
+    rects=st.lists(st.tuples(st.floats(-7, 7), st.floats(-6, 6), st.floats(-4, 4), st.floats(0.01, 1.0),
+                             st.floats(0.01, 1.0)), max_size=6),
+    discs=st.lists(st.tuples(st.floats(-7, 7), st.floats(-6, 6), st.floats(0.0, 0.6)), max_size=3),
+    inflate=st.floats(0.0, 0.8),
+)
+def test_occupied_cells_are_the_occupancy_grid_at_those_cells(rects, discs, inflate):
+    rects = [Rect(*r) for r in rects]
+    discs = [Disc(*d) for d in discs]
+    grid = PLANNER.occupancy(rects, discs, inflate)
+    every = [(i, j) for i in range(PLANNER.nx) for j in range(PLANNER.ny)]
+    assert PLANNER.occupied_cells(every, rects, discs, inflate) == grid.ravel().tolist()
+
+
 cells = st.tuples(st.integers(0, PLANNER.nx - 1), st.integers(0, PLANNER.ny - 1))
 
 
