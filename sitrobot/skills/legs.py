@@ -262,8 +262,9 @@ class NavLeg:
         if v <= 0 and not me.carrying:
             return v, omega
         # a robot too far away for any rule to mind (`traffic.beyond_reach`) is left out: the same answers
+        own_reach = traffic.reach_m(me.pose, me.footprint)
         movers = [me if name == self.robot else mover(self.context, name) for name in self.context.robots
-                  if name == self.robot or not self._beyond_reach(me, name)]
+                  if name == self.robot or not self._beyond_reach(me, own_reach, name)]
         if v > 0:
             ranked = traffic.right_of_way(movers)
             if traffic.must_wait(me, ranked, self.rules):
@@ -278,9 +279,10 @@ class NavLeg:
                 return 0.0, 0.0
         return v, omega
 
-    def _beyond_reach(self, me: traffic.Mover, name: str) -> bool:
-        """Whether robot `name` (and what it carries) is too far from `me` for the traffic rules to mind,
-        read without building its mover: its base and the reach of its discs as `mover` makes them."""
+    def _beyond_reach(self, me: traffic.Mover, own_reach_m: float, name: str) -> bool:
+        """Whether robot `name` (and what it carries) is too far from `me` (its discs within
+        `own_reach_m` of its base) for the traffic rules to mind, read without building its mover: its
+        base and the reach of its discs as `mover` makes them."""
         io = self.context.robots[name]
         x, y, _ = io.base_pose()
         reach = io.radius_m
@@ -288,7 +290,7 @@ class NavLeg:
         if prop is not None:
             px, py, _ = prop.views.xpos[prop.body_id].tolist()
             reach = max(reach, math.hypot(px - x, py - y) + math.hypot(prop.half_x, prop.half_y))
-        return traffic.beyond_reach(me, (x, y), reach, self.rules)
+        return traffic.beyond_reach(me, (x, y), reach, self.rules, own_reach_m)
 
     def _swing_rad(self, pose) -> float:
         """How far [rad] a carried prop swings in the turn the base makes now: a quarter turn, unless

@@ -70,14 +70,17 @@ def interaction_range_m(rules: TrafficRules) -> float:
     return max(rules.safety_gap_m, rules.yield_gap_m, rules.yield_carry_gap_m, rules.sweep_clearance_m) + 1e-6
 
 
-def beyond_reach(me: Mover, other_xy: Sequence[float], other_reach_m: float, rules: TrafficRules) -> bool:
+def beyond_reach(me: Mover, other_xy: Sequence[float], other_reach_m: float, rules: TrafficRules,
+                 me_reach_m: float | None = None) -> bool:
     """Whether a robot whose base stands at `other_xy` (x, y) [m], its discs within `other_reach_m` [m]
     of it (`reach_m`), is too far from `me` for any rule to mind it: the distance between the bases
     less both reaches bounds every gap the rules measure between the two (`gap_ahead`, the swing's
     and the sweep's distances), and it exceeds `interaction_range_m`. `must_wait`, `must_give_way`
-    and `sweep_blocked` answer the same with or without such a robot among the movers."""
+    and `sweep_blocked` answer the same with or without such a robot among the movers. `me_reach_m`:
+    `reach_m` of `me`, where the caller has it (it asks about several robots)."""
     distance = math.hypot(other_xy[0] - me.pose[0], other_xy[1] - me.pose[1])
-    return distance - reach_m(me.pose, me.footprint) - other_reach_m > interaction_range_m(rules)
+    own = reach_m(me.pose, me.footprint) if me_reach_m is None else me_reach_m
+    return distance - own - other_reach_m > interaction_range_m(rules)
 
 
 def required_gap(me: Mover, other: Mover, rules: TrafficRules) -> float:
