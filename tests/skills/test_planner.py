@@ -57,13 +57,17 @@ def _occupancy_every_cell(planner, rects, discs, inflate):
     return occupied
 
 
-@settings(max_examples=60, deadline=None)
-@given(
+# obstacles in and around the grid, some reaching past its walls, some wholly outside it
+OBSTACLES = dict(
     rects=st.lists(st.tuples(st.floats(-7, 7), st.floats(-6, 6), st.floats(-4, 4), st.floats(0.01, 1.0),
                              st.floats(0.01, 1.0)), max_size=6),
     discs=st.lists(st.tuples(st.floats(-7, 7), st.floats(-6, 6), st.floats(0.0, 0.6)), max_size=3),
     inflate=st.floats(0.0, 0.8),
 )
+
+
+@settings(max_examples=60, deadline=None)
+@given(**OBSTACLES)
 def test_windowed_occupancy_equals_testing_every_cell(rects, discs, inflate):
     rects = [Rect(*r) for r in rects]  # some reach past the walls, some lie wholly outside the grid
     discs = [Disc(*d) for d in discs]
@@ -74,12 +78,7 @@ def test_windowed_occupancy_equals_testing_every_cell(rects, discs, inflate):
 
 
 @settings(max_examples=80, deadline=None)
-@given(
-    rects=st.lists(st.tuples(st.floats(-7, 7), st.floats(-6, 6), st.floats(-4, 4), st.floats(0.01, 1.0),
-                             st.floats(0.01, 1.0)), max_size=6),
-    discs=st.lists(st.tuples(st.floats(-7, 7), st.floats(-6, 6), st.floats(0.0, 0.6)), max_size=3),
-    inflate=st.floats(0.0, 0.8),
-)
+@given(**OBSTACLES)
 def test_occupied_cells_are_the_occupancy_grid_at_those_cells(rects, discs, inflate):
     rects = [Rect(*r) for r in rects]
     discs = [Disc(*d) for d in discs]
