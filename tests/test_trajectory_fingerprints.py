@@ -11,7 +11,9 @@ parks the rest (sitrobot.world.parking), and their joints are left out, so a tri
 a scene compiled with exactly its props (where that is every joint) and in one with parked slots:
 the stored fingerprints also prove that parking changes nothing of the physics in play. The trials
 run on one environment per condition reused from trial to trial, as a worker of an experiment runs
-them; `test_a_new_environment_gives_the_same_trajectory` runs one on a new environment.
+them; `test_a_new_environment_gives_the_same_trajectory` runs one on a new environment. They run, as
+an experiment's trials do, on a scene compiled without its draw-only geoms; two run on the full scene
+too, which is what a video or the console renders, and must hash the same.
 
 Bit-exact hashes belong to the numerics that produced them: the MuJoCo and numpy versions and the CPU
 kernels that MuJoCo's SIMD paths and OpenBLAS pick (`OPENBLAS_CORETYPE` changes the kernel, and so the
@@ -88,6 +90,8 @@ def stored() -> dict[str, Any] | None:
 class _Recorder:
     """A trial recorder (`capture(physics, overlay)` once per control step) keeping the state."""
 
+    renders = False  # the trial then runs, as an experiment's do, on a scene without draw-only geoms
+
     def __init__(self) -> None:
         self.model = None
         self.states: list[tuple[float, np.ndarray, np.ndarray, np.ndarray]] = []
@@ -118,9 +122,10 @@ def in_play(model, result: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
     return np.array(qpos, dtype=int), np.array(qvel, dtype=int)
 
 
-def fingerprint(name: str, reuse: bool = True) -> dict[str, Any]:
+def fingerprint(name: str, reuse: bool = True, visuals: bool | None = None) -> dict[str, Any]:
     """The fingerprint of trial `name`: steps, checkpoints, final hash and the JSON result.
-    reuse: run on this process's environment for the condition (False: on a new one)."""
+    reuse: run on this process's environment for the condition (False: on a new one).
+    visuals: True runs it on the scene with its draw-only geoms (default: without, as experiments)."""
     from sitrobot.tasks.cleanup_rescue import trial
     from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig
 
@@ -129,7 +134,7 @@ def fingerprint(name: str, reuse: bool = True) -> dict[str, Any]:
     stdin = io.StringIO(answer) if answer is not None else None
     seed = np.random.SeedSequence(entropy, spawn_key=spawn_key)
     result = trial.run_trial(TrialConfig(**keywords), seed, recorder, stdin=stdin, stdout=io.StringIO(),
-                             reuse=reuse)
+                             reuse=reuse, visuals=visuals)
     result.pop("wall_time_s")
     qpos, qvel = in_play(recorder.model, result)
     sha = hashlib.sha256()
@@ -182,6 +187,13 @@ def test_a_new_environment_gives_the_same_trajectory():
     name = "independent-max_own-v3-h2"
     reference = stored()[name] if stored() is not None else fingerprint(name)  # reused, as below is not
     _assert_matches(fingerprint(name, reuse=False), reference)
+
+
+@pytest.mark.parametrize("name", ["independent-max_own-v3-h2", "dependent-situation-v2-h4"])
+def test_the_scene_with_its_draw_only_geoms_gives_the_same_trajectory(name):
+    # what renders (a video, the console) runs on the full scene; the experiments on one without the
+    # geoms that only draw (sitrobot.world.physics_only): the same trial, bit for bit
+    _assert_matches(fingerprint(name, visuals=True), _reference(name))
 
 
 def test_the_store_names_the_numerics_of_each_set():

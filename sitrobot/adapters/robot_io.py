@@ -44,6 +44,34 @@ def robot_only_model(robot) -> mujoco.MjModel:
     return model
 
 
+# RobotSpec -> the base's footprint (half length, half width [m]), from `robot_only_model`
+_FOOTPRINTS: dict[RobotSpec, tuple[float, float]] = {}
+
+
+def robot_footprint_half_m(robot) -> tuple[float, float]:
+    """The robot's base footprint (`sitrobot.adapters.footprint`: chassis and tyres, about the base
+    origin), from its model compiled alone (`robot_only_model`), where the tyres are there to measure
+    even when the scene was compiled without its draw-only geoms (`sitrobot.world.physics_only`).
+    The same numbers as the whole scene's model gives (tests/adapters/test_robot_io.py)."""
+    spec: RobotSpec = robot.spec
+    footprint = _FOOTPRINTS.get(spec)
+    if footprint is None:
+        model = robot_only_model(robot)
+
+        def named(kind: mujoco.mjtObj, name: str, label: str) -> int:
+            index = mujoco.mj_name2id(model, kind, name)
+            if index < 0:
+                raise SitrobotError(f"robot {spec.name!r} has no {label} {name!r}")
+            return index
+
+        chassis = named(mujoco.mjtObj.mjOBJ_GEOM, spec.chassis_geom, "chassis geom")
+        wheels = [named(mujoco.mjtObj.mjOBJ_BODY, joint.parent.name, "wheel body")
+                  for joint in robot.wheel_joints]
+        footprint = _FOOTPRINTS[spec] = base_footprint_half_m(
+            model, named(mujoco.mjtObj.mjOBJ_BODY, spec.base_body, "base body"), chassis, wheels)
+    return footprint
+
+
 def _entity_xml(robot) -> tuple[str, dict[str, bytes]]:
     root = robot.mjcf_model
     return root.to_xml_string(), {str(k): bytes(v) for k, v in root.get_assets().items()}
@@ -104,13 +132,7 @@ class RobotIO:
         self.stow_pose = np.array(spec.stow_pose, dtype=float)  # [rad] the arm folded, while driving empty
         bind = physics.bind
         self.base_id = int(bind(robot.base).element_id)
-        # [m] the base's half length and half width (chassis and tyres), as compiled into this physics
-        chassis = robot.mjcf_model.find("geom", spec.chassis_geom)
-        if chassis is None:
-            raise SitrobotError(f"robot {spec.name!r} has no chassis geom {spec.chassis_geom!r}")
-        self.footprint_half_m = base_footprint_half_m(
-            physics.model.ptr, self.base_id, int(bind(chassis).element_id),
-            [int(bind(joint.parent).element_id) for joint in robot.wheel_joints])
+        self.footprint_half_m = robot_footprint_half_m(robot)  # [m] half length, half width of the base
         self.site_id = int(bind(robot.grasp_site).element_id)
         self.arm_qpos = np.array(bind(robot.arm_joints).qposadr, dtype=int).ravel()
         self.finger_qpos = np.array(bind(robot.finger_joints).qposadr, dtype=int).ravel()

@@ -20,13 +20,17 @@ _GEOM_IDS: weakref.WeakKeyDictionary[mujoco.MjModel, dict[object, np.ndarray]] =
 
 
 def geom_ids(physics, element) -> np.ndarray:
-    """The ids in `physics` of every geom of the MJCF `element` and its descendants (element order),
-    as a read-only int array: ``physics.bind(element.find_all("geom")).element_id``, kept per compiled
-    model."""
-    per_model = _GEOM_IDS.setdefault(physics.model.ptr, {})
+    """The ids in `physics` of every geom of the MJCF `element` and its descendants (element order)
+    that its model has, as a read-only int array: ``physics.bind(element.find_all("geom")).element_id``,
+    less the draw-only geoms a physics-only model leaves out (`sitrobot.world.physics_only`); kept per
+    compiled model."""
+    model = physics.model.ptr
+    per_model = _GEOM_IDS.setdefault(model, {})
     ids = per_model.get(element)
     if ids is None:
-        ids = np.array(physics.bind(element.find_all("geom")).element_id, dtype=int).ravel()
+        geoms = [geom for geom in element.find_all("geom")
+                 if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, geom.full_identifier) >= 0]
+        ids = np.array(physics.bind(geoms).element_id, dtype=int).ravel() if geoms else np.zeros(0, dtype=int)
         ids.flags.writeable = False
         per_model[element] = ids
     return ids

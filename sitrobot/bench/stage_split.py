@@ -30,6 +30,8 @@ _TIMERS = (*_STAGES, "POS_COLLISION", "COL_BROAD", "COL_NARROW")
 class _Sampler:
     """A trial recorder keeping a copy of MjData at the first control step and every `every`-th after."""
 
+    renders = False  # the trial runs on the physics-only scene, as an experiment's trials do
+
     def __init__(self, every: int) -> None:
         self.every = every
         self.count = 0

@@ -26,7 +26,9 @@ from sitrobot.tasks.cleanup_rescue.trial_config import TrialConfig
 
 
 def _one_run(config: TrialConfig, seed: int, sim_seconds: float) -> dict[str, float]:
-    env, task = make_environment(config, np.random.SeedSequence(seed), reuse=True, lazy_observations=True)
+    # the scene an experiment's trial runs on: compiled without its draw-only geoms
+    env, task = make_environment(config, np.random.SeedSequence(seed), reuse=True, lazy_observations=True,
+                                 visuals=False)
     last = env.reset().last()
     physics = env.physics
     model, data = physics.model.ptr, physics.data.ptr

@@ -39,6 +39,8 @@ INPUTS = ("ctrl", "qfrc_applied", "xfrc_applied", "mocap_pos", "mocap_quat", "eq
 class RawReplay:
     """A trial recorder that replays each control step in raw mj_step on a copy of MjData and times it."""
 
+    renders = False  # the trial runs on the physics-only scene, as an experiment's trials do
+
     def __init__(self) -> None:
         self.raw_cpu_s = 0.0
         self.raw_wall_s = 0.0
@@ -91,7 +93,7 @@ def trial_over_raw(k: int = 8, seed: int = 2008, time_limit_s: float | None = No
     for condition in ("independent", "dependent"):  # the environments a worker builds once
         trial = next(t for t in trials if t.config.condition == condition)
         cpu = time.process_time()
-        make_environment(trial.config, trial.seed, reuse=True)
+        make_environment(trial.config, trial.seed, reuse=True, visuals=False)  # as `run_trial` builds it
         first_builds.append(time.process_time() - cpu)
     for trial in trials[:4]:  # and what a worker's first trials import and allocate once
         run_trial(trial.config, trial.seed)

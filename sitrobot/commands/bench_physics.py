@@ -7,7 +7,9 @@ Figures, each from one function in FIGURES (a new figure is one more function ap
   dm_control's Physics, one thread; `steps_per_cpu_s` counts this process's CPU time only, steadier on
   a shared machine), `realtime_factor`, `warnings` (MuJoCo warnings over the run) and
   `rest_drift_m` (largest displacement of an object over the run, after 0.5 s of settling). The same
-  run without MuJoCo 4's sleeping gives `steps_per_s_no_sleep`, so `sleep_speedup` says what sleeping buys.
+  run without MuJoCo 4's sleeping gives `steps_per_s_no_sleep`, so `sleep_speedup` says what sleeping buys,
+  and on the scene compiled without its draw-only geoms (`sitrobot.world.physics_only`, what an
+  experiment's trials step) `steps_per_cpu_s_physics_only` and `physics_only_speedup`.
 - drive_figures: a straight drive at 0.4 m/s for 3 s (`drive_speed_rel_error` over the last second,
   `drive_heading_change_rad`) and a turn in place at 1 rad/s (`turn_rate_rel_error`, `turn_displacement_m`).
 - lift_figures: one robot's lift capacity `lift_capacity_kg` (bisection, sitrobot.bench.lift) against the
@@ -41,14 +43,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
 
 
-def _scene_run(seconds: float, seed: int, sleep: bool) -> dict:
+def _scene_run(seconds: float, seed: int, sleep: bool, visuals: bool = True) -> dict:
     import numpy as np
 
+    from sitrobot.world.physics_only import compile_physics
     from sitrobot.world.scene import build_scene, warning_count
 
     start = time.perf_counter()
     scene = build_scene(sleep=sleep)
-    physics = scene.physics()
+    physics = scene.physics() if visuals else compile_physics(scene.mjcf_model, visuals=False)
     compile_s = time.perf_counter() - start
     seed_bits = np.random.SeedSequence(seed).generate_state(1)[0]
     scene.reset(physics, np.random.RandomState(seed_bits))
@@ -76,17 +79,25 @@ def _scene_run(seconds: float, seed: int, sleep: bool) -> dict:
 
 
 def scene_figures(args: argparse.Namespace) -> dict:
-    """Full-scene speed, warnings and resting drift, with and without sleeping."""
-    with_sleep = _scene_run(args.seconds, args.seed, sleep=True)
+    """Full-scene speed, warnings and resting drift, with and without sleeping, and with sleeping on
+    the scene compiled without its draw-only geoms (what experiments step; the better of two runs of
+    each, alternating, for their ratio `physics_only_speedup`)."""
+    runs = [_scene_run(args.seconds, args.seed, sleep=True, visuals=visuals)
+            for _ in range(2) for visuals in (True, False)]
+    with_sleep = max(runs[0::2], key=lambda run: run["steps_per_cpu_s"])
+    physics_only = max(runs[1::2], key=lambda run: run["steps_per_cpu_s"])
     without = _scene_run(args.seconds, args.seed, sleep=False)
     timestep = 0.002
     return {
         **with_sleep,
+        "steps_per_cpu_s_physics_only": physics_only["steps_per_cpu_s"],
+        "physics_only_speedup": physics_only["steps_per_cpu_s"] / with_sleep["steps_per_cpu_s"],
+        "rest_drift_m_physics_only": physics_only["rest_drift_m"],
         "realtime_factor": with_sleep["steps_per_s"] * timestep,
         "steps_per_s_no_sleep": without["steps_per_s"],
         "steps_per_cpu_s_no_sleep": without["steps_per_cpu_s"],
         "sleep_speedup": with_sleep["steps_per_cpu_s"] / without["steps_per_cpu_s"],
-        "warnings": with_sleep["warnings"] + without["warnings"],
+        "warnings": with_sleep["warnings"] + without["warnings"] + physics_only["warnings"],
         "rest_drift_m": max(with_sleep["rest_drift_m"], without["rest_drift_m"]),
         "rest_drift_m_no_sleep": without["rest_drift_m"],
     }

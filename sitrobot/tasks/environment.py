@@ -19,7 +19,8 @@ the physics) then never pays for them.
 This relies on composer.Environment's internals (dm_control 1.0.x): `_hooks`, `_observation_updater`,
 `_physics`, `_physics_proxy`, `_n_sub_steps`, `_reset_next_step`, `_time_limit`, and the updater's
 `_step_counter`; `batched` is False
-whenever one of them is missing, and composer's step runs.
+whenever one of them is missing, and composer's step runs. With ``visuals=False`` its compilation
+(`_recompile_physics`) goes through `sitrobot.world.physics_only`, and needs `_task` and `_legacy_step`.
 """
 
 from __future__ import annotations
@@ -36,6 +37,7 @@ from dm_control import composer
 from dm_control.rl import control
 
 from sitrobot.errors import UsageError
+from sitrobot.world.physics_only import compile_physics
 
 _INTERNALS = ("_hooks", "_observation_updater", "_physics", "_physics_proxy", "_n_sub_steps",
               "_reset_next_step", "_time_limit", "_raise_exception_on_physics_error")
@@ -53,11 +55,14 @@ class Environment(composer.Environment):
     lazy_observations: batched steps return observations computed when read (`LazyObservation`);
         the observables must then be pure functions of the physics. An attribute: may be changed
         between steps.
+    visuals: False compiles the task's model without the geoms that only draw
+        (`sitrobot.world.physics_only`): the same trajectories, cheaper steps, nothing to render.
     """
 
-    def __init__(self, task, *args, lazy_observations: bool = False, **kwargs):
+    def __init__(self, task, *args, lazy_observations: bool = False, visuals: bool = True, **kwargs):
         self.closed = False
         self.lazy_observations = lazy_observations
+        self.visuals = bool(visuals)  # read by `_recompile_physics`, which composer's constructor calls
         self._held: weakref.ref | None = None
         super().__init__(task, *args, **kwargs)
         static = type(task).initialize_episode_mjcf is composer.Task.initialize_episode_mjcf and all(
@@ -66,6 +71,17 @@ class Environment(composer.Environment):
         )
         if static and not getattr(self, "_recompile_mjcf_every_episode", True):
             self._mjcf_never_compiled = False  # composer's constructor compiled this very model
+
+    def _recompile_physics(self):
+        """composer's `_recompile_physics`; without `visuals`, the same from a model without its
+        draw-only geoms (`compile_physics`)."""
+        if self.visuals:
+            return super()._recompile_physics()
+        physics = getattr(self, "_physics", None)
+        if physics:
+            physics.free()
+        self._physics = compile_physics(self._task.root_entity.mjcf_model, visuals=False)
+        self._physics.legacy_step = self._legacy_step
 
     @property
     def batched(self) -> bool:

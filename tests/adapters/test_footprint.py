@@ -1,4 +1,5 @@
-"""The base's footprint is read from the model compiled into the scene, for each robot."""
+"""The base's footprint is read from the robot's model compiled alone, for each robot: the same
+numbers as the scene's compiled model gives, also where the scene leaves out its draw-only geoms."""
 
 from __future__ import annotations
 
@@ -11,7 +12,9 @@ from dm_control import mjcf
 from sitrobot.adapters.footprint import base_footprint_half_m
 from sitrobot.adapters.robot_io import RobotIO
 from sitrobot.errors import SitrobotError
+from sitrobot.world.physics_only import compile_physics
 from sitrobot.world.robot import WHEELED_MANIPULATOR, WheeledManipulator
+from sitrobot.world.robots import known_robots
 from sitrobot.world.scene import build_scene
 
 
@@ -22,6 +25,25 @@ def test_the_wheeled_manipulators_footprint_is_its_chassis_and_tyres():
     physics = scene.physics()
     for robot in scene.robots.values():
         assert RobotIO(physics, robot).footprint_half_m == (0.25, 0.25)
+
+
+def _from_scene(physics, robot) -> tuple[float, float]:
+    """The footprint as read from the scene's compiled model (chassis and each wheel's tyre there)."""
+    bind = physics.bind
+    return base_footprint_half_m(
+        physics.model.ptr, int(bind(robot.base).element_id),
+        int(bind(robot.mjcf_model.find("geom", robot.spec.chassis_geom)).element_id),
+        [int(bind(joint.parent).element_id) for joint in robot.wheel_joints])
+
+
+@pytest.mark.parametrize("model", known_robots())
+def test_the_footprint_from_the_robot_alone_is_the_scenes(model):
+    scene = build_scene({"hazard_light": 1}, models=(model, model))
+    full = scene.physics()
+    physics_only = compile_physics(scene.mjcf_model, visuals=False)
+    assert physics_only.model.ngeom < full.model.ngeom  # the tyres among what it leaves out
+    for robot in scene.robots.values():
+        assert RobotIO(physics_only, robot).footprint_half_m == _from_scene(full, robot)
 
 
 def _wide(root) -> None:

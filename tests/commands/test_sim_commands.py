@@ -18,6 +18,10 @@ def test_bench_physics_prints_its_figures(capsys):
     assert figures["n_robots"] == 2 and figures["n_objects"] == 12
     assert figures["warnings"] == 0 and figures["rest_drift_m"] < 0.002
     assert figures["drive_speed_rel_error"] < 0.05 and figures["steps_per_s"] > 0
+    # the scene without its draw-only geoms, as experiments step it: it rests as still
+    assert figures["steps_per_cpu_s_physics_only"] > 0 and figures["rest_drift_m_physics_only"] < 0.002
+    assert figures["physics_only_speedup"] == pytest.approx(
+        figures["steps_per_cpu_s_physics_only"] / figures["steps_per_cpu_s"])
     # the task's cost over raw stepping, in both conditions (a ratio of CPU times: > 1, finite)
     ratios = [figures[f"task_over_raw_{c}"] for c in ("independent", "dependent")]
     assert figures["task_over_raw"] == max(ratios) and all(1.0 < r < 10.0 for r in ratios)

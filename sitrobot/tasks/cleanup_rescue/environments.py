@@ -53,6 +53,7 @@ def trial_environment(
     reuse: bool = True,
     lazy_observations: bool = False,
     raised: tuple[int, int] | None = None,
+    visuals: bool = True,
 ) -> tuple[Any, Any]:
     """(environment, task) set up for one trial with `victims` and `hazards` in play, its random state
     a copy of `random_state`'s; chooser, operator_seed, operator, learned as for `CleanupRescue`.
@@ -61,12 +62,16 @@ def trial_environment(
         its first use); False builds a new one (and keeps none).
     lazy_observations: the environment's steps return observations computed only when read
         (`Environment`).
-    raised: the platform layout's (victims, hazards) on the platform (`CleanupRescue`)."""
+    raised: the platform layout's (victims, hazards) on the platform (`CleanupRescue`).
+    visuals: False compiles the scene without its draw-only geoms (`sitrobot.world.physics_only`: the
+        same trajectories, cheaper steps, nothing to render); kept True for the camera perception,
+        which renders."""
     from sitrobot.tasks.cleanup_rescue.task import CleanupRescue, _weight
     from sitrobot.tasks.environment import Environment
 
+    visuals = bool(visuals) or config.perception == "camera"
     key = (_weight(config), float(config.trial_time_limit_s), tuple(config.robots),
-           config.layout)  # all that is compiled
+           config.layout, visuals)  # all that is compiled
     kept = _kept()
     found = kept.get(key) if reuse else None
     if found is not None and found[0].closed:  # closed by whoever used it last: build anew
@@ -78,7 +83,7 @@ def trial_environment(
         env = Environment(
             task, time_limit=config.trial_time_limit_s, random_state=np.random.RandomState(),
             strip_singleton_obs_buffer_dim=True, raise_exception_on_physics_error=True,
-            recompile_mjcf_every_episode=False,
+            recompile_mjcf_every_episode=False, visuals=visuals,
         )
         if reuse:
             kept[key] = (env, task)

@@ -63,6 +63,7 @@ def make_environment(
     operator=None,
     reuse: bool = False,
     lazy_observations: bool = False,
+    visuals: bool = True,
 ):
     """The composer Environment of one trial (and its task): counts and placements from `seed`.
 
@@ -73,6 +74,7 @@ def make_environment(
         once per process, shared by every later call, so use it before asking for the next) rather
         than a new one; both give the same trial.
     lazy_observations: its steps' observations are computed only when read.
+    visuals: False: a scene without its draw-only geoms, for runs that render nothing (`trial_environment`).
     """
     from sitrobot.tasks.cleanup_rescue.environments import trial_environment
     from sitrobot.tasks.cleanup_rescue.learned_choice import learned_situation
@@ -84,6 +86,7 @@ def make_environment(
     return trial_environment(config, victims, hazards, random_state, stdin=stdin, stdout=stdout,
                              chooser=chooser, operator_seed=child_seed(seed, _OPERATOR), operator=operator,
                              learned=learned, reuse=reuse, lazy_observations=lazy_observations,
+                             visuals=visuals,
                              **({} if raised is None else {"raised": raised}))
 
 
@@ -97,11 +100,12 @@ def run_trial(
     operator=None,
     reuse: bool = True,
     timings: dict[str, float] | None = None,
+    visuals: bool | None = None,
 ) -> dict[str, Any]:
     """Run one interaction and return the result of `sitrobot trial` (JSON-serialisable).
 
     recorder: a `sitrobot.render.video.VideoRecorder` (or anything with ``capture(physics, overlay)``),
-        called once per control step.
+        called once per control step; one that only reads the state sets ``renders = False``.
     stdin, stdout: the prompt operator's input and output (default standard input / error).
     operator: for the "web" operators, the person at the console (`sitrobot.console.operator.WebOperator`):
         it answers at the decision point, sees every control step (``capture(physics, task)``) and adds
@@ -110,6 +114,9 @@ def run_trial(
         of an experiment in one worker does; False builds a new one. Both give the same result.
     timings: when given, receives ``build_cpu_s``, the CPU time [s] of getting the environment ready
         (`make_environment`), and ``cpu_s``, that of the whole trial (benchmarks: `sitrobot.bench`).
+    visuals: whether the scene keeps its draw-only geoms (`make_environment`); default: only when
+        something may render it, an operator at the console or a recorder that does not say
+        ``renders = False``. Either gives the same trajectory.
     A physically failed trial (an unstable simulation) returns ``status = "failed"`` and its reason.
     """
     from dm_control.rl.control import PhysicsError
@@ -118,8 +125,10 @@ def run_trial(
         seed = np.random.SeedSequence(int(seed))
     start, cpu_start = time.perf_counter(), time.process_time()
     # Nothing here reads the observations (the behaviours read the physics): lazy ones cost nothing.
+    if visuals is None:
+        visuals = operator is not None or (recorder is not None and getattr(recorder, "renders", True))
     env, task = make_environment(config, seed, stdin=stdin, stdout=stdout, operator=operator, reuse=reuse,
-                                 lazy_observations=True)
+                                 lazy_observations=True, visuals=visuals)
     build_cpu_s = time.process_time() - cpu_start
     status, reason = "ok", ""
     action = np.zeros(0)

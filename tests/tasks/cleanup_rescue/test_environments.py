@@ -58,3 +58,34 @@ def test_each_thread_keeps_its_own_environment():
     thread.join()
     assert theirs[0] is not mine and theirs[1] is theirs[0]
     assert make_environment(LIGHT, np.random.SeedSequence(3), reuse=True)[0] is mine
+
+
+def test_a_physics_only_environment_is_kept_apart_and_camera_perception_keeps_the_paint():
+    environments.forget()
+    drawn, _ = make_environment(LIGHT, np.random.SeedSequence(1), reuse=True)
+    physics_only, _ = make_environment(LIGHT, np.random.SeedSequence(1), reuse=True, visuals=False)
+    assert physics_only is not drawn and physics_only.physics.model.ngeom < drawn.physics.model.ngeom
+    assert make_environment(LIGHT, np.random.SeedSequence(2), reuse=True, visuals=False)[0] is physics_only
+    camera = TrialConfig(condition="independent", strategy="max_own", time_limit_s=1.0, perception="camera")
+    seen, _ = make_environment(camera, np.random.SeedSequence(1), reuse=True, visuals=False)
+    assert seen.physics.model.ngeom == drawn.physics.model.ngeom  # its segmentation render needs them
+
+
+def test_a_trial_keeps_the_paint_only_for_what_may_render_it():
+    from sitrobot.tasks.cleanup_rescue.trial import run_trial
+
+    class Reader:  # reads the state only
+        renders = False
+
+        def capture(self, physics, overlay) -> None:
+            self.ngeom = physics.model.ngeom
+
+    class Camera:  # may render (no `renders` said)
+        def capture(self, physics, overlay) -> None:
+            self.ngeom = physics.model.ngeom
+
+    reader, camera = Reader(), Camera()
+    a = run_trial(LIGHT, 1, reader)
+    b = run_trial(LIGHT, 1, camera)
+    assert reader.ngeom < camera.ngeom
+    assert {**a, "wall_time_s": 0} == {**b, "wall_time_s": 0}
