@@ -52,7 +52,7 @@ def robot_footprint_half_m(robot) -> tuple[float, float]:
     """The robot's base footprint (`sitrobot.adapters.footprint`: chassis and tyres, about the base
     origin), from its model compiled alone (`robot_only_model`), where the tyres are there to measure
     even when the scene was compiled without its draw-only geoms (`sitrobot.world.physics_only`).
-    The same numbers as the whole scene's model gives (tests/adapters/test_robot_io.py)."""
+    The same numbers as the whole scene's model gives (tests/adapters/test_footprint.py)."""
     spec: RobotSpec = robot.spec
     footprint = _FOOTPRINTS.get(spec)
     if footprint is None:
