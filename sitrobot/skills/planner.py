@@ -21,6 +21,7 @@ import numpy as np
 # in Python and numpy, which the compiled one must match cell for cell
 GRID_SEARCHES = ("compiled", "reference")
 RECT_BLOCKS_KEPT = 512  # `GridPlanner.occupancy`'s kept obstacle masks, before it starts afresh
+WALL_RADII_KEPT = 16  # inflate radii whose wall cells a planner keeps (a carry asks for one per prop)
 # weighted A* (x1.5): a few percent longer paths at most, far fewer expansions in clutter
 HEURISTIC_WEIGHT = 1.5
 # the compiled search's heuristic is exact up to this many cells a side (`grid_search`); past it the
@@ -420,9 +421,12 @@ class GridPlanner:
                 | (py - reach_y < y_min) | (py + reach_y > y_max))
 
     def _walls(self, inflate: float) -> np.ndarray:
-        """The cells within `inflate` [m] of the bounds (cached per radius: the walls never move)."""
+        """The cells within `inflate` [m] of the bounds (cached per radius, since the walls never move:
+        the last `WALL_RADII_KEPT` radii computed)."""
         walls = self._wall_cache.get(inflate)
         if walls is None:
+            if len(self._wall_cache) >= WALL_RADII_KEPT:
+                del self._wall_cache[next(iter(self._wall_cache))]  # the oldest radius
             x_min, x_max, y_min, y_max = self.bounds
             walls = (
                 (self._cx < x_min + inflate)

@@ -21,6 +21,19 @@ def test_occupancy_grows_rectangles_by_the_radius_and_marks_walls():
     assert turned[PLANNER.cell((0.0, 0.75))] and not turned[PLANNER.cell((0.75, 0.0))]
 
 
+def test_the_wall_band_is_kept_for_a_bounded_number_of_radii():
+    from sitrobot.skills.planner import WALL_RADII_KEPT
+
+    planner = GridPlanner((-3.0, 3.0, -2.0, 2.0), resolution=0.1)
+    radii = [0.1 + 0.01 * k for k in range(WALL_RADII_KEPT + 5)]
+    bands = [planner.occupancy([], [], inflate=r) for r in radii]
+    assert len(planner._wall_cache) == WALL_RADII_KEPT
+    again = planner.occupancy([], [], inflate=radii[0])  # computed afresh: the same cells
+    assert np.array_equal(again, bands[0])
+    near_wall = planner.cell((-2.75, 0.0))  # 0.25 m from the wall: within the widest band only
+    assert bands[-1][near_wall] and not bands[0][near_wall]
+
+
 def test_path_goes_around_a_wall_of_obstacles_and_keeps_clear():
     wall = Rect(0.0, -0.5, 0.0, 0.1, 1.5)  # from y=-2 to y=1: the gap is at the top
     occupied = PLANNER.occupancy([wall], [Disc(1.5, 1.0, 0.2)], inflate=0.3)
