@@ -53,6 +53,7 @@ class BehaviourParams:
     park_redos: int = 2  # ... at most this many times
     park_back_up_speed_m_s: float = 0.15  # backing out along the park line for another approach ...
     park_back_up_s: float = 4.0  # ... for at most this long
+    park_leave_max_m: float = 0.8  # a park that starts inside grown footprints backs out at most this far
     park_settle_s: float = 0.3  # parked: the base stands still this long before the arm reaches
     repark_attempts: int = 4  # a robot that cannot park, or whose arm cannot reach the pre-grasp pose,
     # re-parks at most this often (both handles, each closer, then the next-nearest prop)

@@ -407,8 +407,13 @@ def _base_and_arm(context: Surroundings, robot: str, pose) -> list[Rect]:
 
 
 class ParkManeuver:
-    """Drive to a park pose (x, y, yaw) from which the arm reaches a handle: plan and follow a path to a
-    point `back_m` behind it, turn to `yaw`, creep straight in along the line, settle.
+    """Drive to a park pose (x, y, yaw) from which the arm reaches a handle: back straight out of the
+    props' grown footprints if it starts inside one, plan and follow a path to a point `back_m` behind
+    the park pose, turn to `yaw`, creep straight in along the line, settle.
+
+    A re-park starts where the last approach ended, often inside the grown footprint of the very prop it
+    parks at (the planner's disc finds no way out of there, and heading straight for the goal would
+    push the prop aside): it first backs out along its heading, the way it came in.
 
     Args:
         context: the scene as the drive sees it; robot: the robot's name; park: (x [m], y [m], yaw [rad]).
@@ -425,10 +430,48 @@ class ParkManeuver:
         radius = context.robots[robot].radius_m
         self.leg = NavLeg(context, robot, back, radius, speed_m_s=params.drive_speed_m_s)
         self.turner = UnicycleController(NavParams(max_turn_rad_s=params.park_turn_rate_rad_s))
-        self.phase = "path"
+        self.phase = "leave"
         self.phase_s = -math.inf
+        self._leave: tuple[float, float, float, float] | None = None  # (x, y, yaw [rad], distance [m])
         self.redos = 0  # approaches done again because the base ended askew
         self._approach_best = (math.inf, -math.inf)  # (least distance still to go [m], when reached [s])
+
+    def leave_distance_m(self, pose) -> float:
+        """How far [m] the robot at `pose` must back straight out for its disc to stand clear of the
+        props' grown footprints as the planner sees them (spots a grid cell apart); 0 where it already
+        does, or where no spot within `park_leave_max_m` behind it is clear (it then plans from where it
+        stands)."""
+        params = self.context.params
+        radius = self.context.robots[self.robot].radius_m
+        rects, _ = self.context.obstacles(self.leg.exclude_props, tuple(self.context.robots))
+        planner = self.context.planner
+        back = -np.array([math.cos(pose[2]), math.sin(pose[2])])
+        step = planner.resolution  # a spot per cell
+        distances = np.arange(0.0, params.park_leave_max_m + 0.1 * step, step)  # (past the last spot)
+        cells = [planner.cell(np.asarray(pose[:2]) + distance * back) for distance in distances]
+        occupied = planner.occupied_cells(cells, rects, [], radius)
+        if not occupied[0]:
+            return 0.0
+        return next((float(d) for d, taken in zip(distances, occupied, strict=True) if not taken), 0.0)
+
+    def _left_footprints(self, now: float, pose) -> bool:
+        """Back out of the grown footprints (`leave_distance_m`) for one control step; True once out,
+        once something lies right behind, or after `park_back_up_s`."""
+        params = self.context.params
+        io = self.context.robots[self.robot]
+        if self._leave is None:
+            self._leave = (float(pose[0]), float(pose[1]), float(pose[2]), self.leave_distance_m(pose))
+            self.phase_s = now
+        x0, y0, yaw0, distance = self._leave
+        backed = (x0 - pose[0]) * math.cos(yaw0) + (y0 - pose[1]) * math.sin(yaw0)
+        if (backed >= distance or now - self.phase_s > params.park_back_up_s
+                or self.leg.rear_blocked(pose)):
+            io.stop()
+            self.phase_s = -math.inf  # the path phase's clock starts with it
+            return True
+        v, omega = self.turner.straight(pose, (x0, y0), yaw0, -params.park_back_up_speed_m_s)
+        io.drive(v, omega)
+        return False
 
     def blocked(self, now: float) -> str:
         """Why this park pose looks out of reach ('' while it does not): the planner found no way to the
@@ -454,6 +497,10 @@ class ParkManeuver:
         io = self.context.robots[self.robot]
         pose = io.base_pose()
         x, y, yaw = self.park
+        if self.phase == "leave":
+            if not self._left_footprints(now, pose):
+                return False
+            self.phase = "path"
         if self.phase == "path":
             if self.phase_s == -math.inf:
                 self.phase_s = now

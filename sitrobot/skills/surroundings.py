@@ -84,6 +84,9 @@ class LegParams(Protocol):
     def pair_lattice_expansions(self) -> int: ...
 
     @property
+    def park_leave_max_m(self) -> float: ...
+
+    @property
     def park_align_rad(self) -> float: ...
 
     @property
