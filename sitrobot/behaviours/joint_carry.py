@@ -498,7 +498,8 @@ class JointCarry(CarryBehaviour):
         carried = parts[-1]  # the prop, in the pair's frame
         if self._lattice_planner is None:  # one planner: it keeps the props' occupancy between plans
             self._lattice_planner = LatticePlanner(self.context.planner, LatticeCosts(
-                turn=params.pair_lattice_turn_cost, max_expansions=params.pair_lattice_expansions))
+                turn=params.pair_lattice_turn_cost, max_expansions=params.pair_lattice_expansions),
+                wall_clearance_m=params.pair_lattice_clearance_m)
         planner = self._lattice_planner
         # near its start the pair may graze the margin (it parked within it), not the props themselves
         bare, _ = self.context.obstacles((prop.name,), tuple(self.context.robots), grow=0.0)

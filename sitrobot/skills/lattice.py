@@ -85,14 +85,19 @@ class LatticePlanner:
     Args:
         planner: the grid (bounds, resolution) and its footprint occupancy.
         costs: move costs and search limits.
+        wall_clearance_m: how far [m] the footprint keeps from the bounds (the arena's walls): as much
+            as the props are grown by, since a carrier strays from its path by that much whichever it
+            passes.
     """
 
-    def __init__(self, planner: GridPlanner, costs: LatticeCosts = LatticeCosts(), search: str = "compiled"):
+    def __init__(self, planner: GridPlanner, costs: LatticeCosts = LatticeCosts(), search: str = "compiled",
+                 wall_clearance_m: float = 0.0):
         if search not in SEARCHES:
             raise SitrobotError(f"lattice search must be one of {', '.join(SEARCHES)}, got {search!r}")
         self.grid = planner
         self.costs = costs
         self.search = search
+        self.wall_clearance_m = float(wall_clearance_m)
         # the occupancy per angle of the last plan, kept while the footprint stays put (a carrier
         # replans every few seconds with the same prop in hand): the bounds', and each prop's, kept for
         # as long as that prop stays put (another robot's carried prop moves; the rest lie still)
@@ -344,7 +349,8 @@ class LatticePlanner:
                         near_d.append(smaller_disc)
                         break
         near = (near_r, near_d)
-        off_bounds_at_start = bool(grid.footprint_hits([], [], parts, pose).any())
+        walls = self.wall_clearance_m
+        off_bounds_at_start = bool(grid.footprint_hits([], [], parts, pose, bounds_margin_m=walls).any())
         angles = list(HEADINGS) + [HEADINGS[k] + 0.5 * _turn(k) for k in range(K)]
         layers = self._props_layers(rects, parts, angles)
         if discs:
@@ -362,7 +368,8 @@ class LatticePlanner:
         n_angles = len(near_angles)
         poses = np.column_stack([np.tile(centres[:, 0], n_angles), np.tile(centres[:, 1], n_angles),
                                  np.repeat(np.array(near_angles), len(centres))])
-        hits = grid.footprint_hits(*near, parts, poses, bounds=not off_bounds_at_start, compiled=compiled)
+        hits = grid.footprint_hits(*near, parts, poses, bounds=not off_bounds_at_start, compiled=compiled,
+                                   bounds_margin_m=walls)
         hits = hits.reshape(len(near_angles), -1)
         flat = [i * grid.ny + j for i, j in cells]
         return layers, flat, hits
@@ -374,7 +381,7 @@ class LatticePlanner:
         grid = self.grid
         if self._kept_parts is None or not _alike(self._kept_parts, parts):
             self._kept_parts = tuple(parts)
-            self._kept_bounds = grid.bounds_layers(parts, angles)
+            self._kept_bounds = grid.bounds_layers(parts, angles, self.wall_clearance_m)
             self._kept_rects = []
         assert self._kept_bounds is not None
         kept, used = self._kept_rects, []

@@ -47,7 +47,9 @@ def replay(queries: Sequence[dict[str, Any]], search: str) -> tuple[list[Path], 
         planner = planners.get(q["planner"])
         if planner is None:
             grid = GridPlanner(tuple(q["bounds"]), q["resolution"])  # type: ignore[arg-type]
-            planner = planners[q["planner"]] = LatticePlanner(grid, LatticeCosts(**q["costs"]), search=search)
+            planner = planners[q["planner"]] = LatticePlanner(
+                grid, LatticeCosts(**q["costs"]), search=search,
+                wall_clearance_m=q.get("wall_clearance_m", 0.0))  # (recorded before it was: none)
         near = q["near_start_rects"]
         cpu = time.process_time()
         path = planner.plan([Rect(*r) for r in q["rects"]], [Disc(*d) for d in q["discs"]],

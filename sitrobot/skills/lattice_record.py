@@ -28,6 +28,7 @@ def query_record(planner: Any, rects: Sequence[Rect], discs: Sequence[Disc], par
         "planner": id(planner), "bounds": [float(b) for b in grid.bounds], "resolution": grid.resolution,
         "costs": {"turn": costs.turn, "reverse": costs.reverse, "weight": costs.weight,
                   "max_expansions": costs.max_expansions},
+        "wall_clearance_m": planner.wall_clearance_m,
         "rects": _rects(rects), "discs": [[float(d.x), float(d.y), float(d.radius)] for d in discs],
         "parts": _rects(parts), "start": [float(v) for v in start], "goal": [float(v) for v in goal[:2]],
         "carried": [float(v) for v in carried[:2]], "tolerance_m": float(tolerance_m),

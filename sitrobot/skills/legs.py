@@ -174,8 +174,10 @@ class NavLeg:
         x, y, yaw = (float(v) for v in pose)
         parts, carried = self._lattice_parts((x, y, yaw))
         if self.lattice_planner is None:  # one planner: it keeps the props' occupancy between plans
+            # the walls kept clear of by the props' margin (a free robot's: none beyond its footprint)
             self.lattice_planner = LatticePlanner(self.context.planner, LatticeCosts(
-                turn=params.carry_lattice_turn_cost, max_expansions=params.pair_lattice_expansions))
+                turn=params.carry_lattice_turn_cost, max_expansions=params.pair_lattice_expansions),
+                wall_clearance_m=grow or 0.0)
         planner = self.lattice_planner
         goal = (float(self.goal[0]), float(self.goal[1]))
         # near its start the robot may graze the margin (it parked within it), not the props themselves

@@ -216,26 +216,29 @@ class GridPlanner:
                 occupied[(slice(None), *window)] |= block
         return occupied
 
-    def bounds_layers(self, parts: Sequence[Rect], headings: Sequence[float]) -> np.ndarray:
-        """Where the footprint `parts` crosses the bounds at each of `headings`: (len(headings), nx, ny)."""
+    def bounds_layers(self, parts: Sequence[Rect], headings: Sequence[float],
+                      margin_m: float = 0.0) -> np.ndarray:
+        """Where the footprint `parts` crosses the bounds at each of `headings`, or comes within
+        `margin_m` [m] of them: (len(headings), nx, ny)."""
         # a part crosses them by a cell's row (x) or its column (y): OR the rows of all the parts and
         # their columns, then the two into the grid once (the same cells as part by part)
         rows = np.zeros((len(headings), self.nx, 1), dtype=bool)
         columns = np.zeros((len(headings), 1, self.ny), dtype=bool)
         for part, ox, oy, ca, sa in self._placed(parts, headings):
-            off_rows, off_columns = self._off_bounds_lines(ox, oy, ca, sa, part)
+            off_rows, off_columns = self._off_bounds_lines(ox, oy, ca, sa, part, margin_m)
             rows |= off_rows
             columns |= off_columns
         return rows | columns
 
-    def _off_bounds_lines(self, ox, oy, cos_yaw, sin_yaw, part: Rect) -> tuple[np.ndarray, np.ndarray]:
+    def _off_bounds_lines(self, ox, oy, cos_yaw, sin_yaw, part: Rect,
+                          margin_m: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
         """`_off_bounds_cs` on every cell centre offset by (ox, oy) (arrays (headings, 1, 1)): a cell's
         x decides the x bounds and its y the y bounds, so they are tested per row (headings, nx, 1)
         and per column (headings, 1, ny), the same numbers as cell by cell; OR-ed they are the grid."""
         ca, sa = np.abs(cos_yaw), np.abs(sin_yaw)
         reach_x = part.half_x * ca + part.half_y * sa
         reach_y = part.half_x * sa + part.half_y * ca
-        x_min, x_max, y_min, y_max = self.bounds
+        x_min, x_max, y_min, y_max = self.inner_bounds(margin_m)
         px, py = self._xs[:, None] + ox, self._ys[None, :] + oy
         off_rows = (px - reach_x < x_min) | (px + reach_x > x_max)
         return off_rows, (py - reach_y < y_min) | (py + reach_y > y_max)
@@ -349,11 +352,13 @@ class GridPlanner:
         return (slice(int(i0[hit].min()), int(i1[hit].max())), slice(int(j0[hit].min()), int(j1[hit].max())))
 
     def footprint_hits(self, rects: Sequence[Rect], discs: Sequence[Disc], parts: Sequence[Rect],
-                       poses: np.ndarray, bounds: bool = True, compiled: bool = True) -> np.ndarray:
+                       poses: np.ndarray, bounds: bool = True, compiled: bool = True,
+                       bounds_margin_m: float = 0.0) -> np.ndarray:
         """For each pose (x [m], y [m], heading [rad]) of `poses` (shape (n, 3)), whether the footprint
         `parts` (as for `footprint_occupancy`) placed there overlaps an obstacle or (with `bounds`)
-        crosses the bounds. The overlaps compiled (`sitrobot.skills.footprint_kernels`, the same
-        numbers), or with `compiled` False by the numpy tests."""
+        crosses the bounds or comes within `bounds_margin_m` [m] of them. The overlaps compiled
+        (`sitrobot.skills.footprint_kernels`, the same numbers), or with `compiled` False by the numpy
+        tests."""
         poses = np.asarray(poses, dtype=float).reshape(-1, 3)
         x, y, heading = poses[:, 0], poses[:, 1], poses[:, 2]
         ch, sh = np.cos(heading), np.sin(heading)
@@ -362,7 +367,7 @@ class GridPlanner:
             from sitrobot.skills import footprint_kernels as kernels
 
             rect_rows, disc_rows = kernels.rects_array(rects), kernels.discs_array(discs)
-            box = np.array(self.bounds if bounds else (), dtype=float)
+            box = np.array(self.inner_bounds(bounds_margin_m) if bounds else (), dtype=float)
         for part in parts:
             px, py = x + ch * part.x - sh * part.y, y + sh * part.x + ch * part.y
             a = heading + part.yaw
@@ -371,7 +376,7 @@ class GridPlanner:
                                   disc_rows, box, hits)
                 continue
             if bounds:
-                hits |= self._off_bounds(px, py, a, part)
+                hits |= self._off_bounds(px, py, a, part, bounds_margin_m)
             for r in rects:
                 hits |= _rects_overlap(px, py, a, part, r)
             for d in discs:
@@ -407,16 +412,25 @@ class GridPlanner:
             kernels.pose_hits(px, py, ca, sa, half_x, half_y, rect_rows, disc_rows, box, hits)
         return bool(hits.any())
 
-    def _off_bounds(self, px, py, yaw, part: Rect) -> np.ndarray:
-        """Whether the rectangle `part`'s half extents, centred at (px, py) at `yaw`, cross the bounds."""
-        return self._off_bounds_cs(px, py, np.cos(yaw), np.sin(yaw), part)
+    def inner_bounds(self, margin_m: float = 0.0) -> tuple[float, float, float, float]:
+        """The bounds (x_min, x_max, y_min, y_max) [m] moved `margin_m` [m] inward (the walls, kept clear
+        of by that much)."""
+        x_min, x_max, y_min, y_max = self.bounds
+        if margin_m == 0.0:
+            return x_min, x_max, y_min, y_max
+        return x_min + margin_m, x_max - margin_m, y_min + margin_m, y_max - margin_m
 
-    def _off_bounds_cs(self, px, py, cos_yaw, sin_yaw, part: Rect) -> np.ndarray:
+    def _off_bounds(self, px, py, yaw, part: Rect, margin_m: float = 0.0) -> np.ndarray:
+        """Whether the rectangle `part`'s half extents, centred at (px, py) at `yaw`, cross the bounds
+        (moved `margin_m` [m] inward)."""
+        return self._off_bounds_cs(px, py, np.cos(yaw), np.sin(yaw), part, margin_m)
+
+    def _off_bounds_cs(self, px, py, cos_yaw, sin_yaw, part: Rect, margin_m: float = 0.0) -> np.ndarray:
         """`_off_bounds` given the cosine and sine of the part's yaw."""
         ca, sa = np.abs(cos_yaw), np.abs(sin_yaw)
         reach_x = part.half_x * ca + part.half_y * sa
         reach_y = part.half_x * sa + part.half_y * ca
-        x_min, x_max, y_min, y_max = self.bounds
+        x_min, x_max, y_min, y_max = self.inner_bounds(margin_m)
         return ((px - reach_x < x_min) | (px + reach_x > x_max)
                 | (py - reach_y < y_min) | (py + reach_y > y_max))
 

@@ -37,14 +37,16 @@ def test_compiled_obstacle_blocks_are_numpys_cell_for_cell(rects, discs, parts):
 
 
 @settings(max_examples=60, deadline=None)
-@given(rects=rects, discs=discs, parts=parts, seed=st.integers(0, 2**32 - 1), bounds=st.booleans())
-def test_compiled_footprint_hits_are_numpys_pose_for_pose(rects, discs, parts, seed, bounds):
+@given(rects=rects, discs=discs, parts=parts, seed=st.integers(0, 2**32 - 1), bounds=st.booleans(),
+       margin=st.sampled_from([0.0, 0.1, 0.35]))
+def test_compiled_footprint_hits_are_numpys_pose_for_pose(rects, discs, parts, seed, bounds, margin):
     rng = np.random.default_rng(seed)
     poses = np.column_stack([rng.uniform(-2.2, 2.2, 3000), rng.uniform(-1.7, 1.7, 3000),
                              rng.choice(np.array(ANGLES), 3000)])
     poses[:1000, :2] = np.round(poses[:1000, :2] / 0.05) * 0.05  # on the half cells
-    compiled = GRID.footprint_hits(rects, discs, parts, poses, bounds=bounds)
-    reference = GRID.footprint_hits(rects, discs, parts, poses, bounds=bounds, compiled=False)
+    compiled = GRID.footprint_hits(rects, discs, parts, poses, bounds=bounds, bounds_margin_m=margin)
+    reference = GRID.footprint_hits(rects, discs, parts, poses, bounds=bounds, compiled=False,
+                                    bounds_margin_m=margin)
     assert np.array_equal(compiled, reference)
     if bounds:  # poses beyond the bounds are blocked, and the props leave room: the test decides
         assert 0 < compiled.sum() < len(poses)

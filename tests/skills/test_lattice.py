@@ -52,6 +52,24 @@ def free_along(rects, parts, path, start, start_escape=0.15) -> bool:
                 or GRID.footprint_hits(untouched, [], parts, samples[~far]).any())
 
 
+def test_a_lattice_path_keeps_the_clearance_from_the_walls_it_is_given():
+    # a bar from the bottom wall to y = 1.3 leaves a 0.7 m passage along the top wall for a 0.5 m base
+    bar = Rect(0.0, -0.35, 0.0, 0.1, 1.65)
+    base = [Rect(0.0, 0.0, 0.0, 0.25, 0.25)]
+
+    def plan(clearance_m: float):
+        planner = LatticePlanner(GRID, wall_clearance_m=clearance_m)
+        return planner.plan([bar], [], base, (-2.0, 0.0, 0.0), (2.0, 0.0), (0.0, 0.0), tolerance_m=0.15)
+
+    hugging, kept = plan(0.0), plan(0.1)
+    assert hugging is not None and kept is not None
+    # without a clearance the path grazes the wall (a carrier straying 5 cm would hit it); with one,
+    # no pose comes nearer than it
+    assert GRID.footprint_hits([], [], base, np.array(hugging), bounds_margin_m=0.1).any()
+    assert not GRID.footprint_hits([], [], base, np.array(kept), bounds_margin_m=0.1).any()
+    assert plan(0.2) is None  # 0.5 m of base and 0.2 m from the wall do not fit the 0.7 m passage
+
+
 def test_a_long_footprint_turns_to_pass_a_gap_no_disc_corridor_passes():
     rects = wall_with_gap(0.9)
     # its bounding disc (0.82 m) finds no way through the 0.9 m gap

@@ -210,6 +210,18 @@ def test_footprint_occupancy_is_footprint_hits_on_every_cell(rects, discs, parts
     np.testing.assert_array_equal(PLANNER.footprint_occupancy(rects, discs, parts, heading), expected)
 
 
+@settings(max_examples=30, deadline=None)
+@given(parts=footprints, heading=st.floats(-4, 4), margin=st.floats(0.0, 0.5))
+def test_bounds_layers_with_a_margin_are_footprint_hits_on_every_cell(parts, heading, margin):
+    parts = [Rect(*p) for p in parts]
+    poses = np.column_stack([PLANNER._cx.ravel(), PLANNER._cy.ravel(), np.full(PLANNER._cx.size, heading)])
+    expected = PLANNER.footprint_hits([], [], parts, poses, bounds_margin_m=margin).reshape(PLANNER._cx.shape)
+    layers = PLANNER.bounds_layers(parts, [heading], margin)
+    np.testing.assert_array_equal(layers[0], expected)
+    # a margin keeps the footprint out of every cell it kept out of without one, and of more
+    assert (layers[0] >= PLANNER.bounds_layers(parts, [heading])[0]).all()
+
+
 @settings(max_examples=60, deadline=None)
 @given(
     rects=scene_rects, discs=scene_discs, parts=footprints,
