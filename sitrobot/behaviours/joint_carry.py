@@ -75,6 +75,41 @@ class JointCarry(CarryBehaviour):
         self._side: tuple[str, float] = ("", 1.0)  # (prop, side) the pair parks at now
         self._tried: set[tuple[str, float]] = set()  # (prop, side) where the pair could not park
 
+    def _set_down_to_regrasp(self, now: float, slip: float) -> None:
+        """Put the prop down where the pair stands to grasp it afresh: a handle has crept `slip` [m]
+        in its pads (a heavy victim, its centre of mass above the handles, rolls in the grips as the
+        pair turns and reverses in a tight spot; at `drop_slip_m` it slips out)."""
+        assert self.prop is not None
+        for c in self.carriers:
+            c.io.stop()
+            c.lower_from = c.io.site_matrix()
+        self._z = 0.0
+        for robot in self.robots:
+            self.context.carried.pop(robot, None)
+        self._regrasp = True
+        self._go("place", now, f"{self.prop.name} slipped {1000 * slip:.0f} mm in a grip: setting it down "
+                 "to grasp it again", "lower")
+
+    def _after_retreat(self, now: float) -> None:
+        """Clear of the put-down prop: go home; or, after setting a slipping prop down, park at its
+        handles again (the same side) to grasp it afresh."""
+        if not self._regrasp:
+            super()._after_retreat(now)
+            return
+        assert self.prop is not None
+        self._regrasp = False
+        for c in self.carriers:
+            c.leg = None
+        self._park_at(self.prop, self._side[1])
+        self._go("go_to", now, f"back to {self.prop.name} to grasp it again: "
+                 + ", ".join(f"{c.name} at handle_{c.handle}" for c in self.carriers))
+
+    def _on_timeout(self, now: float) -> None:
+        if self.state == "retreat" and self._regrasp:  # backed what it could: grasp the prop again anyway
+            self._after_retreat(now)
+            return
+        super()._on_timeout(now)
+
     def _home_anyway(self, now: float, reason: str) -> None:
         for c in self.carriers:
             c.io.stop()
@@ -385,6 +420,9 @@ class JointCarry(CarryBehaviour):
             self.holding = False
             self._fail(now,
                        f"transport: {self.prop.name} slipped out of a gripper (slip {slip:.3f} m)")
+            return
+        if slip > params.pair_regrasp_slip_m and self.attempts < params.grasp_attempts:
+            self._set_down_to_regrasp(now, slip)
             return
         frame = self._pair_frame()
         control, radius, offset = self._ensemble(frame)

@@ -89,6 +89,7 @@ class BehaviourParams:
     drag_s: float = 1.0  # a carried prop touching the floor this long drags: set it down, grasp again
     drop_contact_s: float = 0.3  # both pads off the handle this long: the prop was dropped ...
     drop_slip_m: float = 0.05  # ... or the handle slid this far in the grasp
+    pair_regrasp_slip_m: float = 0.03  # a pair whose handle slid this far sets its prop down, grasps again
     drop_tolerance_m: float = 0.05  # a carry leg brings the prop's centre this close to its drop point
     arrive_margin_m: float = 0.1  # a prop counts as inside its zone half its radius plus this inside
     zone_margin_m: float = 0.35  # a dropped prop's footprint stays this far inside the zone
