@@ -7,7 +7,10 @@
 
   <!-- An elliptic friction cone with impratio 10 is what holds friction grasps: under the default
        pyramidal cone (impratio 1) a parallel-jaw gripper dropped a 1 kg box during a 0.5 m/s carry. -->
-  <option timestep="0.002" integrator="implicitfast" cone="elliptic" impratio="10"/>
+  <!-- Dense constraint Jacobians: with 102 dofs MuJoCo's "auto" picks sparse ones, but with a median of
+       8 contacts (21 rows) and most trees asleep the sparse bookkeeping costs more than it saves: dense
+       steps a Figure 8 trial ~11 % faster, on the same model (docs/benchmarks.md, issue 28). -->
+  <option timestep="0.002" integrator="implicitfast" cone="elliptic" impratio="10" jacobian="dense"/>
 
   <visual>
     <!-- Rendering quality lives here and on the lights (castshadow): shadows and multisampling are

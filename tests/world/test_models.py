@@ -70,6 +70,8 @@ def test_full_scene_steps_under_random_controls_without_warnings():
     scene.reset(physics, np.random.RandomState(3))
     assert physics.model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
     assert physics.model.opt.impratio == pytest.approx(10.0)
+    # "auto" would pick sparse Jacobians for 102 dofs; every stored figure is dense's (arena.xml)
+    assert physics.model.opt.jacobian == mujoco.mjtJacobian.mjJAC_DENSE
     _random_controls(physics.model.ptr, physics.data.ptr, 1.0, seed=3)
     assert np.all(np.isfinite(physics.data.qpos))
     assert warning_count(physics) == 0
