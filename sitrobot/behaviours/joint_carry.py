@@ -80,15 +80,19 @@ class JointCarry(CarryBehaviour):
         in its pads (a heavy victim, its centre of mass above the handles, rolls in the grips as the
         pair turns and reverses in a tight spot; at `drop_slip_m` it slips out)."""
         assert self.prop is not None
+        self._regrasp = True
+        self._put_down(now, f"{self.prop.name} slipped {1000 * slip:.0f} mm in a grip: setting it down "
+                       "to grasp it again")
+
+    def _put_down(self, now: float, reason: str) -> None:
+        """Stop both robots and start lowering the prop from where the hands are (`place`)."""
         for c in self.carriers:
             c.io.stop()
             c.lower_from = c.io.site_matrix()
         self._z = 0.0
         for robot in self.robots:
             self.context.carried.pop(robot, None)
-        self._regrasp = True
-        self._go("place", now, f"{self.prop.name} slipped {1000 * slip:.0f} mm in a grip: setting it down "
-                 "to grasp it again", "lower")
+        self._go("place", now, reason, "lower")
 
     def _after_retreat(self, now: float) -> None:
         """Clear of the put-down prop: go home; or, after setting a slipping prop down, park at its
@@ -404,13 +408,7 @@ class JointCarry(CarryBehaviour):
             near = float(np.hypot(*(self._drop - point))) < params.pair_goal_tolerance_m
             inside = self._lattice.done or stuck or (near and aligned)
         if inside:
-            for c in self.carriers:
-                c.io.stop()
-                c.lower_from = c.io.site_matrix()
-            self._z = 0.0
-            for robot in self.robots:
-                self.context.carried.pop(robot, None)
-            self._go("place", now, f"{self.prop.name} inside {self.zone.name}", "lower")
+            self._put_down(now, f"{self.prop.name} inside {self.zone.name}")
             return
         holding = [any(c.io.pad_contacts(self.prop.handle_geom_ids)) for c in self.carriers]
         if all(holding):
