@@ -77,8 +77,8 @@ class JointCarry(CarryBehaviour):
 
     def _set_down_to_regrasp(self, now: float, slip: float) -> None:
         """Put the prop down where the pair stands to grasp it afresh: a handle has crept `slip` [m]
-        in its pads (a heavy victim, its centre of mass above the handles, rolls in the grips as the
-        pair turns and reverses in a tight spot; at `drop_slip_m` it slips out)."""
+        in its pads (a heavy victim can roll in the grips as the pair turns and reverses in a tight
+        spot; at `drop_slip_m` it slips out)."""
         assert self.prop is not None
         self._regrasp = True
         self._put_down(now, f"{self.prop.name} slipped {1000 * slip:.0f} mm in a grip: setting it down "
