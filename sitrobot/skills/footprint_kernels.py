@@ -81,58 +81,73 @@ def pose_hits(px, py, ca, sa, phx, phy, rects, discs, bounds, hits):  # pragma: 
 
 
 @_jit
-def rect_block(xs, ys, ox, oy, ca, sa, phx, phy, rect, out):  # pragma: no cover (compiled)
-    """out (A, len(xs), len(ys)): whether the part (half extents phx, phy; at heading a its centre
-    off the cell's by (ox[a], oy[a]), its yaw's cosine and sine ca[a], sa[a]) overlaps the rectangle
-    `rect` (6: as for `pose_hits`) with its centre on the cell centre (xs[i], ys[j]). The reaches
-    per heading and the products dx * ux per row and dy * uy per column are the numbers
+def rect_cells(xs, ys, ox, oy, ca, sa, phx, phy, rect, out, i_off, j_off):  # pragma: no cover (compiled)
+    """OR into out[a, i_off + i, j_off + j] whether the part (half extents phx, phy; at heading a its
+    centre off the cell's by (ox[a], oy[a]), its yaw's cosine and sine ca[a], sa[a]) overlaps the
+    rectangle `rect` (6: as for `pose_hits`) with its centre on the cell centre (xs[i], ys[j]). The
+    reaches per heading and the products dx * ux per row and dy * uy per column are the numbers
     `_rect_overlaps` computes at each cell, computed once. Rows and columns whose centre lies farther
     along x or y than the two half diagonals (and a micrometre, far beyond any rounding) cannot
-    overlap, and are set False untested."""
+    overlap, and are left untested."""
     rx, ry, cb, sb, rhx, rhy = rect[0], rect[1], rect[2], rect[3], rect[4], rect[5]
     ux = np.empty(4)
     uy = np.empty(4)
     reach = np.empty(4)
-    along_x = np.empty((out.shape[1], 4))
-    along_y = np.empty((out.shape[2], 4))
+    along_x = np.empty((xs.shape[0], 4))
+    along_y = np.empty((ys.shape[0], 4))
     apart = math.sqrt(phx * phx + phy * phy) + math.sqrt(rhx * rhx + rhy * rhy) + 1e-6
-    for a in range(out.shape[0]):
+    for a in range(ox.shape[0]):
         c, s = ca[a], sa[a]
         ux[0], uy[0], ux[1], uy[1], ux[2], uy[2], ux[3], uy[3] = c, s, -s, c, cb, sb, -sb, cb
         for e in range(4):
             reach[e] = _reach(c, s, cb, sb, phx, phy, rhx, rhy, ux[e], uy[e])
-        for i in range(out.shape[1]):
+        for i in range(xs.shape[0]):
             dx = (xs[i] + ox[a]) - rx
             for e in range(4):
                 along_x[i, e] = dx * ux[e]
         # the columns near enough (ys ascend: they are one run, j0 to j1)
-        j0, j1 = out.shape[2], 0
-        for j in range(out.shape[2]):
+        j0, j1 = ys.shape[0], 0
+        for j in range(ys.shape[0]):
             dy = (ys[j] + oy[a]) - ry
             if abs(dy) <= apart:
                 j0, j1 = min(j0, j), j + 1
             for e in range(4):
                 along_y[j, e] = dy * uy[e]
-        for i in range(out.shape[1]):
-            out[a, i, :] = False
+        for i in range(xs.shape[0]):
             if not abs((xs[i] + ox[a]) - rx) <= apart:
                 continue
             for j in range(j0, j1):
-                out[a, i, j] = (abs(along_x[i, 0] + along_y[j, 0]) <= reach[0]
-                                and abs(along_x[i, 1] + along_y[j, 1]) <= reach[1]
-                                and abs(along_x[i, 2] + along_y[j, 2]) <= reach[2]
-                                and abs(along_x[i, 3] + along_y[j, 3]) <= reach[3])
+                if (abs(along_x[i, 0] + along_y[j, 0]) <= reach[0]
+                        and abs(along_x[i, 1] + along_y[j, 1]) <= reach[1]
+                        and abs(along_x[i, 2] + along_y[j, 2]) <= reach[2]
+                        and abs(along_x[i, 3] + along_y[j, 3]) <= reach[3]):
+                    out[a, i_off + i, j_off + j] = True
+
+
+@_jit
+def disc_cells(xs, ys, ox, oy, ca, sa, phx, phy, disc, out, i_off, j_off):  # pragma: no cover (compiled)
+    """`rect_cells` for the disc `disc` (3: x, y, radius squared)."""
+    for a in range(ox.shape[0]):
+        for i in range(xs.shape[0]):
+            dx = disc[0] - (xs[i] + ox[a])
+            for j in range(ys.shape[0]):
+                dy = disc[1] - (ys[j] + oy[a])
+                if _disc_overlaps(dx, dy, ca[a], sa[a], phx, phy, disc[2]):
+                    out[a, i_off + i, j_off + j] = True
+
+
+@_jit
+def rect_block(xs, ys, ox, oy, ca, sa, phx, phy, rect, out):  # pragma: no cover (compiled)
+    """out (A, len(xs), len(ys)): `rect_cells` on a block of its own (False where it does not overlap)."""
+    out[:] = False
+    rect_cells(xs, ys, ox, oy, ca, sa, phx, phy, rect, out, 0, 0)
 
 
 @_jit
 def disc_block(xs, ys, ox, oy, ca, sa, phx, phy, disc, out):  # pragma: no cover (compiled)
     """`rect_block` for the disc `disc` (3: x, y, radius squared)."""
-    for a in range(out.shape[0]):
-        for i in range(out.shape[1]):
-            dx = disc[0] - (xs[i] + ox[a])
-            for j in range(out.shape[2]):
-                dy = disc[1] - (ys[j] + oy[a])
-                out[a, i, j] = _disc_overlaps(dx, dy, ca[a], sa[a], phx, phy, disc[2])
+    out[:] = False
+    disc_cells(xs, ys, ox, oy, ca, sa, phx, phy, disc, out, 0, 0)
 
 
 def rects_array(rects) -> np.ndarray:
@@ -147,26 +162,19 @@ def discs_array(discs) -> np.ndarray:
 
 
 @_jit
-def obstacle_blocks(xs, ys, x_min, y_min, res, ox, oy, ca, sa, halves, reaches, obstacle,
-                    is_rect):  # pragma: no cover (compiled)
-    """Every part's window and block of `GridPlanner.obstacle_blocks` in one call: per part p (P of
-    them; ox, oy, ca, sa (P, A): its centre's offset from the cell centre and its yaw's cosine and sine
-    at each of A headings; halves (P, 2) its half extents; reaches (P,) how near [m] the obstacle's
-    centre may come to the part's) the window (i0, i1, j0, j1; i0 -1 when every heading misses the
-    grid), `_union_window`'s arithmetic, and the block (A, i1 - i0, j1 - j0) of `rect_block` for the
-    rectangle row `obstacle` (`is_rect`) or `disc_block` for the disc row. The blocks lie one after
-    the other in the flat array returned with the windows."""
-    nx, ny = xs.shape[0], ys.shape[0]
-    parts, headings = ox.shape
-    windows = np.full((parts, 4), -1, dtype=np.int64)
-    total = 0
-    for p in range(parts):
+def union_windows(nx, ny, x_min, y_min, res, ox, oy, reaches, x, y):  # pragma: no cover (compiled)
+    """(P, 4) per part p the window (i0, i1, j0, j1; i0 -1 where every heading misses the grid) of the
+    cells whose centre the obstacle at (x, y) may come within reaches[p] [m] of the part's centre
+    at any of its A headings (ox, oy (P, A): the part's centre's offset from the cell centre):
+    `GridPlanner._union_window`'s arithmetic, a cell of margin on every side."""
+    windows = np.full((ox.shape[0], 4), -1, dtype=np.int64)
+    for p in range(ox.shape[0]):
         radius = reaches[p]
         found = False
         lo_i, hi_i, lo_j, hi_j = 0, 0, 0, 0
-        for a in range(headings):
-            px = obstacle[0] - ox[p, a]
-            py = obstacle[1] - oy[p, a]
+        for a in range(ox.shape[1]):
+            px = x - ox[p, a]
+            py = y - oy[p, a]
             i0 = max(int(np.floor((px - radius - x_min) / res)) - 1, 0)
             i1 = min(int(np.ceil((px + radius - x_min) / res)) + 1, nx)
             j0 = max(int(np.floor((py - radius - y_min) / res)) - 1, 0)
@@ -180,10 +188,29 @@ def obstacle_blocks(xs, ys, x_min, y_min, res, ox, oy, ca, sa, halves, reaches, 
                     lo_j, hi_j = min(lo_j, j0), max(hi_j, j1)
         if found:
             windows[p, 0], windows[p, 1], windows[p, 2], windows[p, 3] = lo_i, hi_i, lo_j, hi_j
-            total += headings * (hi_i - lo_i) * (hi_j - lo_j)
+    return windows
+
+
+@_jit
+def obstacle_blocks(xs, ys, x_min, y_min, res, ox, oy, ca, sa, halves, reaches, obstacle,
+                    is_rect):  # pragma: no cover (compiled)
+    """Every part's window and block of `GridPlanner.obstacle_blocks` in one call: per part p (P of
+    them; ox, oy, ca, sa (P, A): its centre's offset from the cell centre and its yaw's cosine and sine
+    at each of A headings; halves (P, 2) its half extents; reaches (P,) how near [m] the obstacle's
+    centre may come to the part's) the window (i0, i1, j0, j1; i0 -1 when every heading misses the
+    grid), `_union_window`'s arithmetic, and the block (A, i1 - i0, j1 - j0) of `rect_block` for the
+    rectangle row `obstacle` (`is_rect`) or `disc_block` for the disc row. The blocks lie one after
+    the other in the flat array returned with the windows."""
+    headings = ox.shape[1]
+    windows = union_windows(xs.shape[0], ys.shape[0], x_min, y_min, res, ox, oy, reaches, obstacle[0],
+                            obstacle[1])
+    total = 0
+    for p in range(ox.shape[0]):
+        if windows[p, 0] >= 0:
+            total += headings * (windows[p, 1] - windows[p, 0]) * (windows[p, 3] - windows[p, 2])
     flat = np.empty(total, dtype=np.bool_)
     start = 0
-    for p in range(parts):
+    for p in range(ox.shape[0]):
         if windows[p, 0] < 0:
             continue
         i0, i1, j0, j1 = windows[p, 0], windows[p, 1], windows[p, 2], windows[p, 3]
@@ -197,3 +224,65 @@ def obstacle_blocks(xs, ys, x_min, y_min, res, ox, oy, ca, sa, halves, reaches, 
                        obstacle, out)
         start += size
     return windows, flat
+
+
+@_jit
+def _fill_obstacles(grid, xs, ys, i_lo, i_hi, j_lo, j_hi, rows, ox, oy, ca, sa, halves, windows,
+                    is_rect):  # pragma: no cover (compiled)
+    """OR into `grid` (A, nx, ny), within rows i_lo..i_hi and columns j_lo..j_hi, where the footprint
+    placed for each obstacle (`fill_tile`'s arrays) overlaps it: `rect_cells` for rectangles (`is_rect`),
+    `disc_cells` for discs, each part within its window."""
+    for g in range(rows.shape[0]):
+        for p in range(windows.shape[1]):
+            i0, i1 = max(windows[g, p, 0], i_lo), min(windows[g, p, 1], i_hi)
+            j0, j1 = max(windows[g, p, 2], j_lo), min(windows[g, p, 3], j_hi)
+            if windows[g, p, 0] < 0 or i0 >= i1 or j0 >= j1:
+                continue
+            if is_rect:
+                rect_cells(xs[i0:i1], ys[j0:j1], ox[g, p], oy[g, p], ca[g, p], sa[g, p], halves[g, p, 0],
+                           halves[g, p, 1], rows[g], grid, i0, j0)
+            else:
+                disc_cells(xs[i0:i1], ys[j0:j1], ox[g, p], oy[g, p], ca[g, p], sa[g, p], halves[g, p, 0],
+                           halves[g, p, 1], rows[g], grid, i0, j0)
+
+
+@_jit
+def fill_tile(t, occupied, done, scene, tile, tiles_y, nx, ny):  # pragma: no cover (compiled)
+    """Fill tile `t` (tile x tile cells, tiles_y of them per column of tiles) of the lattice's
+    occupancy `occupied` (A, nx * ny) and mark it in `done`: what `LatticePlanner`'s dense layers hold
+    there (the bounds' rows and columns OR-ed, every rectangle's `rect_cells` and every disc's
+    `disc_cells` within its window), the same cells. `scene` as `sitrobot.skills.lattice_layers`
+    builds it: the cell centres xs, ys; the bounds' rows (A, nx) and columns (A, ny); the rectangles
+    (R, 6) and discs (D, 3), each with the footprint placed for it (offsets and cosines, sines (G, P,
+    A); half extents (G, P, 2)) and its window per part (G, P, 4; i0 -1: none)."""
+    (xs, ys, rows, columns, rects, r_ox, r_oy, r_ca, r_sa, r_halves, r_windows,
+     discs, d_ox, d_oy, d_ca, d_sa, d_halves, d_windows) = scene
+    grid = occupied.reshape((occupied.shape[0], nx, ny))
+    i_lo = (t // tiles_y) * tile
+    j_lo = (t % tiles_y) * tile
+    i_hi, j_hi = min(i_lo + tile, nx), min(j_lo + tile, ny)
+    for a in range(grid.shape[0]):
+        for i in range(i_lo, i_hi):
+            for j in range(j_lo, j_hi):
+                grid[a, i, j] = rows[a, i] or columns[a, j]
+    _fill_obstacles(grid, xs, ys, i_lo, i_hi, j_lo, j_hi, rects, r_ox, r_oy, r_ca, r_sa, r_halves, r_windows,
+                    True)
+    _fill_obstacles(grid, xs, ys, i_lo, i_hi, j_lo, j_hi, discs, d_ox, d_oy, d_ca, d_sa, d_halves, d_windows,
+                    False)
+    done[t] = True
+
+
+@_jit
+def tile_of(cell, tile, tiles_y, ny):  # pragma: no cover (compiled)
+    """The tile (`fill_tile`'s numbering) that holds the flat cell `cell` (i * ny + j)."""
+    i = cell // ny
+    return (i // tile) * tiles_y + (cell - i * ny) // tile
+
+
+@_jit
+def fill_cells(cells, occupied, done, scene, tile, tiles_y, nx, ny):  # pragma: no cover (compiled)
+    """`fill_tile` every tile that holds one of the flat cells `cells` (i * ny + j) and is not done."""
+    for m in range(cells.shape[0]):
+        t = tile_of(cells[m], tile, tiles_y, ny)
+        if not done[t]:
+            fill_tile(t, occupied, done, scene, tile, tiles_y, nx, ny)

@@ -17,13 +17,14 @@ import functools
 import heapq
 import math
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from sitrobot.errors import SitrobotError
+from sitrobot.skills.lattice_layers import LazyLayers, PlacedFootprint
 from sitrobot.skills.planner import Disc, GridPlanner, Rect
 
 # one step of each of the 16 headings, in cells: every move ends on a cell centre
@@ -101,9 +102,12 @@ class LatticePlanner:
         # the occupancy per angle of the last plan, kept while the footprint stays put (a carrier
         # replans every few seconds with the same prop in hand): the bounds', and each prop's, kept for
         # as long as that prop stays put (another robot's carried prop moves; the rest lie still)
+        # (a prop's occupancy: the reference's blocks, the compiled search's footprint placed for it)
         self._kept_parts: tuple[Rect, ...] | None = None
-        self._kept_bounds: np.ndarray | None = None
-        self._kept_rects: list[tuple[Rect, list[tuple[tuple[slice, slice], np.ndarray]]]] = []
+        self._kept_bounds: tuple[np.ndarray, np.ndarray] | None = None  # `GridPlanner.bounds_lines`
+        self._kept_rects: list[tuple[Rect, Any]] = []
+        # the compiled search's last layers: (bounds, discs and parts, props kept, layers)
+        self._kept_layers: tuple[Any, tuple, list[tuple[Rect, Any]], LazyLayers] | None = None
         # the distance of every cell to the last goal, in cells (a carrier replans to the same goal)
         self._kept_distances: tuple[tuple[float, float], np.ndarray] | None = None
 
@@ -172,7 +176,7 @@ class LatticePlanner:
         carried_reach = math.hypot(*carried[:2]) / res
         gx0, gy0 = (goal[0] - grid.bounds[0]) / res - 0.5, (goal[1] - grid.bounds[2]) / res - 0.5
         heuristic = (self.costs.weight, gx0, gy0, carried_reach, tolerance_m / res)
-        if self.search == "reference":
+        if isinstance(layers, np.ndarray):  # the reference search's dense layers
             found, parent = self._search_reference(layers, near_cells, near_hits, goal_cells, heuristic,
                                                    si, sj, sk)
             return None if found is None else self._poses(found, parent, nx * ny, ny)
@@ -255,35 +259,36 @@ class LatticePlanner:
                     push(frontier, (new + h(*divmod(c2, ny)), new, s2))
         return None, parent
 
-    def _search_compiled(self, layers: np.ndarray, near_cells: list[int], near_hits: np.ndarray,
+    def _search_compiled(self, layers: LazyLayers, near_cells: list[int], near_hits: np.ndarray,
                          goal_cells: list[set[int]], heuristic: tuple[float, ...], si: int, sj: int,
                          sk: int) -> list[tuple[float, float, float]] | None:
-        """`_search_reference` compiled (`sitrobot.skills.lattice_search`), on arrays: the same path."""
+        """`_search_reference` compiled (`sitrobot.skills.lattice_search`), on arrays filled a tile at
+        a time (`LazyLayers`): the same path."""
         from sitrobot.skills import lattice_search
 
         grid = self.grid
         nx, ny = grid.nx, grid.ny
         n = nx * ny
-        # near the start the escape occupancy replaces the usual one (as the reference reads its dicts);
-        # (`layers` is `_layers`' new array, read no more: it is written in place)
-        occupied = layers
-        occupied[:, near_cells] = near_hits[:2 * K]
-        turn_quarters = np.zeros_like(layers)
-        turn_quarters[:, near_cells] = near_hits[2 * K:]
-        near = np.zeros(n, dtype=bool)
-        near[near_cells] = True
         goal = np.zeros((K, n), dtype=bool)
         goal_lists = [sorted(cells) for cells in goal_cells]
         for k, cells_k in enumerate(goal_lists):
             goal[k, cells_k] = True
+        # the cells near the start read the escape occupancy (as the reference reads its dicts)
+        near = np.full(n, -1, dtype=np.int64)
+        near[near_cells] = np.arange(len(near_cells))
+        escape = np.ascontiguousarray(near_hits)
+        goal_flat = np.array([c for cells_k in goal_lists for c in cells_k], dtype=np.int64)
+        goal_k = np.repeat(np.arange(K), [len(cells_k) for cells_k in goal_lists])
+        layers.fill(goal_flat)
         start_cell = si * ny + sj
-        if not goal[sk, start_cell] and all(bool(occupied[k, cells_k].all())
-                                            for k, cells_k in enumerate(goal_lists)):
+        column = near[goal_flat]
+        if not goal[sk, start_cell] and np.where(column >= 0, escape[goal_k, np.maximum(column, 0)],
+                                                 layers.occupied[goal_k, goal_flat]).all():
             return None  # every goal state is blocked (see `_search_reference`)
         found, parent = lattice_search.search(
-            occupied, turn_quarters, near, goal, self._heuristic_table(heuristic), _STEPS_ARRAY,
+            layers.occupied, near, escape, goal, self._heuristic_table(heuristic), _STEPS_ARRAY,
             _MIDDLES_ARRAY, _LENGTHS_ARRAY, nx, ny, sk * n + start_cell, self.costs.turn, self.costs.reverse,
-            self.costs.max_expansions, lattice_search.workspace())
+            self.costs.max_expansions, layers.kernel_args, lattice_search.workspace())
         if found < 0:
             return None
         states = [found]
@@ -303,10 +308,11 @@ class LatticePlanner:
 
     def _layers(self, rects: Sequence[Rect], discs: Sequence[Disc], parts: Sequence[Rect],
                 start: Sequence[float], near_rects: Sequence[Rect], escape_m: float,
-                ) -> tuple[np.ndarray, list[int], np.ndarray]:
-        """Occupancy per lattice heading, then per turn's halfway heading (from heading k to k + 1), as
-        a (2K, nx * ny) array over the flat cells i * ny + j: what blocks the footprint (`rects`,
-        `discs`, the bounds); then the flat cells near the start and (4K, those cells) what blocks it
+                ) -> tuple[np.ndarray | LazyLayers, list[int], np.ndarray]:
+        """Occupancy per lattice heading, then per turn's halfway heading (from heading k to k + 1), over
+        the flat cells i * ny + j: what blocks the footprint (`rects`, `discs`, the bounds), a dense
+        (2K, nx * ny) array for the reference search, `LazyLayers` (the same cells, filled a tile at
+        a time) for the compiled one; then the flat cells near the start and (4K, those cells) what blocks it
         there (with the turns at a quarter, then three quarters of the way, too): `near_rects` and
         `discs`, those it touches at the start pose or on its way onto the lattice shrunk about their
         centres until it does not (`SHRINK_SCALES`), and the bounds unless it crosses them there.
@@ -352,11 +358,17 @@ class LatticePlanner:
         walls = self.wall_clearance_m
         off_bounds_at_start = bool(grid.footprint_hits([], [], parts, pose, bounds_margin_m=walls).any())
         angles = list(HEADINGS) + [HEADINGS[k] + 0.5 * _turn(k) for k in range(K)]
-        layers = self._props_layers(rects, parts, angles)
-        if discs:
-            robots = grid.footprint_layers([], discs, parts, angles, bounds=False, compiled=compiled)
-            layers |= robots.reshape(
-                len(angles), -1)
+        layers: np.ndarray | LazyLayers
+        if compiled:  # filled a tile at a time as the search reaches it
+            # the footprint placed at every angle, once, if a new prop or a disc needs it
+            footprint = functools.cache(lambda: PlacedFootprint.of(grid, parts, angles))
+            kept = self._kept_props(rects, parts, angles, footprint)
+            layers = self._lazy_layers(kept, discs, parts, footprint, len(angles))
+        else:
+            layers = self._props_layers(rects, parts, angles)
+            if discs:
+                robots = grid.footprint_layers([], discs, parts, angles, bounds=False, compiled=False)
+                layers |= robots.reshape(len(angles), -1)
         # near the start, the few cells within `escape_m` at every angle at once (not the whole grid)
         si, sj = grid.cell((x, y))
         span = int(math.ceil(escape_m / grid.resolution))
@@ -374,25 +386,49 @@ class LatticePlanner:
         flat = [i * grid.ny + j for i, j in cells]
         return layers, flat, hits
 
-    def _props_layers(self, rects: Sequence[Rect], parts: Sequence[Rect], angles: list[float]) -> np.ndarray:
-        """(angles, cells) occupancy of the footprint `parts` among `rects` and the bounds (a new
-        array). What was computed for a prop last time is used again while it lies within `KEEP_M` and
-        `KEEP_RAD` of where it was then and the footprint's parts within the same of theirs."""
-        grid = self.grid
+    def _lazy_layers(self, kept: list[tuple[Rect, Any]], discs: Sequence[Disc], parts: Sequence[Rect],
+                     placed: Callable[[], PlacedFootprint], angles: int) -> LazyLayers:
+        """The compiled search's layers among the props `kept` (`_kept_props`) and `discs` (with the
+        footprint `parts`, placed as `placed()` gives it): the last plan's, with the tiles it filled,
+        where they are the same (a pair replans among props lying still, with no other robot about)."""
+        assert self._kept_bounds is not None
+        last = self._kept_layers
+        discs_key = (tuple(discs), tuple(parts) if discs else ())
+        if (last is not None and last[0] is self._kept_bounds and last[1] == discs_key
+                and len(last[2]) == len(kept) and all(a is b for a, b in zip(last[2], kept, strict=True))):
+            return last[3]
+        layers = LazyLayers(self.grid, angles, self._kept_bounds, kept, [(d, placed()) for d in discs])
+        self._kept_layers = (self._kept_bounds, discs_key, list(kept), layers)
+        return layers
+
+    def _kept_props(self, rects: Sequence[Rect], parts: Sequence[Rect], angles: list[float],
+                    compute: Callable[[], Any]) -> list[tuple[Rect, Any]]:
+        """Each of `rects` with its occupancy: the one computed last time (and the prop as it was then)
+        while it lies within `KEEP_M` and `KEEP_RAD` of where it was then and the footprint's parts
+        within the same of theirs, else `compute()`'s; the bounds' lines kept likewise."""
         if self._kept_parts is None or not _alike(self._kept_parts, parts):
             self._kept_parts = tuple(parts)
-            self._kept_bounds = grid.bounds_layers(parts, angles, self.wall_clearance_m)
+            self._kept_bounds = self.grid.bounds_lines(parts, angles, self.wall_clearance_m)
             self._kept_rects = []
-        assert self._kept_bounds is not None
         kept, used = self._kept_rects, []
         for rect in rects:
             entry = next((e for e in kept if _alike((e[0],), (rect,))), None)
-            if entry is None:
-                entry = (rect, grid.obstacle_blocks(rect, parts, angles, compiled=self.search == "compiled"))
-            used.append(entry)
+            used.append(entry if entry is not None else (rect, compute()))
         self._kept_rects = used
-        layers = self._kept_bounds.copy()
-        for _, blocks in used:
+        return used
+
+    def _props_layers(self, rects: Sequence[Rect], parts: Sequence[Rect], angles: list[float]) -> np.ndarray:
+        """(angles, cells) occupancy of the footprint `parts` among `rects` and the bounds (a new
+        array), dense: the reference search's (`_kept_props`)."""
+        grid = self.grid
+        used = self._kept_props(rects, parts, angles, lambda: None)
+        assert self._kept_bounds is not None
+        rows, columns = self._kept_bounds
+        layers = rows[:, :, None] | columns[:, None, :]
+        for index, (rect, blocks) in enumerate(used):
+            if blocks is None:
+                blocks = grid.obstacle_blocks(rect, parts, angles, compiled=False)
+                used[index] = (rect, blocks)
             for window, block in blocks:
                 layers[(slice(None), *window)] |= block
         return layers.reshape(len(angles), -1)

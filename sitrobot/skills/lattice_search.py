@@ -19,6 +19,8 @@ import threading
 import numba
 import numpy as np
 
+from sitrobot.skills.footprint_kernels import fill_tile, tile_of
+
 _jit = numba.njit(cache=True, error_model="numpy", nogil=True)
 
 
@@ -68,8 +70,9 @@ def _pop(hf, hg, hs, size):  # pragma: no cover (compiled)
 
 
 @_jit
-def _search(occupied, turn_quarters, near, goal, h, steps, middles, lengths, nx, ny, start_s,
-            turn_cost, reverse, max_expansions, best, parent, f, g, s, reached):  # pragma: no cover
+def _search(occupied, near, escape, goal, h, steps, middles, lengths, nx, ny, start_s,
+            turn_cost, reverse, max_expansions, best, parent, f, g, s, reached, done, scene, tile,
+            tiles_y):  # pragma: no cover
     """The goal state reached, or -1 (none, or more than `max_expansions` states expanded); `parent`
     (K * nx * ny,) is filled with each reached state's predecessor (-1: none). best and parent
     (K * nx * ny,) come filled with inf and -1; f, g, s (at least 4 * max_expansions + 1) are the
@@ -77,8 +80,11 @@ def _search(occupied, turn_quarters, near, goal, h, steps, middles, lengths, nx,
     the next search resets only those).
 
     occupied (2K, n): per heading, then per turn's halfway heading, whether the footprint is blocked
-    in each cell (near the start: the escape occupancy); turn_quarters (2K, n): near the start, the
-    turns at a quarter, then three quarters of the way; near (n,): the cells near the start; goal
+    in each cell, filled a tile at a time as the search reads it (`done` per tile, `scene`, `tile`
+    and `tiles_y` as `footprint_kernels.fill_tile` takes them); near (n,): each cell's column in
+    `escape`, -1 for the cells not near the start; escape (4K, cells near the start): what blocks the
+    footprint there instead, per heading, per turn's halfway heading, then the turns at a quarter and
+    at three quarters of the way; goal
     (K, n): the goal states; h (n,): the heuristic per cell; steps, middles (K, 2): a step's end and
     middle offsets in cells; lengths (K,): a step's length in cells."""
     k_count = steps.shape[0]
@@ -103,6 +109,9 @@ def _search(occupied, turn_quarters, near, goal, h, steps, middles, lengths, nx,
         if goal[k, cell]:
             return state
         expansions += 1
+        held = tile_of(cell, tile, tiles_y, ny)
+        if not done[held]:  # (the scene is passed only to fill: passing it costs more than the test)
+            fill_tile(held, occupied, done, scene, tile, tiles_y, nx, ny)
         if expansions > max_expansions:
             return -1
         count = 0
@@ -113,7 +122,14 @@ def _search(occupied, turn_quarters, near, goal, h, steps, middles, lengths, nx,
             if not (0 <= a < nx and 0 <= b < ny):
                 continue
             end, middle = a * ny + b, (i + sign * mi) * ny + (j + sign * mj)
-            if occupied[k, end] or occupied[k, middle]:
+            for c in (end, middle):
+                held = tile_of(c, tile, tiles_y, ny)
+                if not done[held]:
+                    fill_tile(held, occupied, done, scene, tile, tiles_y, nx, ny)
+            # (near the start the escape occupancy; written out: a call passing the arrays costs more)
+            m, m2 = near[end], near[middle]
+            if (escape[k, m] if m >= 0 else occupied[k, end]) or (
+                    escape[k, m2] if m2 >= 0 else occupied[k, middle]):
                 continue
             moves[count] = k * n + end
             costs[count] = (1.0 if sign == 1 else reverse) * lengths[k]
@@ -121,9 +137,12 @@ def _search(occupied, turn_quarters, near, goal, h, steps, middles, lengths, nx,
         for turn in (1, -1):
             k2 = (k + turn) % k_count
             t = k if turn == 1 else k2  # the turn from heading t to t + 1, either way
-            if occupied[k2, cell] or occupied[k_count + t, cell]:
-                continue
-            if near[cell] and (turn_quarters[t, cell] or turn_quarters[k_count + t, cell]):
+            m = near[cell]
+            if m >= 0:
+                if (escape[k2, m] or escape[k_count + t, m] or escape[2 * k_count + t, m]
+                        or escape[3 * k_count + t, m]):
+                    continue
+            elif occupied[k2, cell] or occupied[k_count + t, cell]:
                 continue
             moves[count] = k2 * n + cell
             costs[count] = turn_cost
@@ -178,16 +197,16 @@ def workspace() -> Workspace:
     return work
 
 
-def search(occupied: np.ndarray, turn_quarters: np.ndarray, near: np.ndarray, goal: np.ndarray,
+def search(occupied: np.ndarray, near: np.ndarray, escape: np.ndarray, goal: np.ndarray,
            h: np.ndarray, steps: np.ndarray, middles: np.ndarray, lengths: np.ndarray, nx: int, ny: int,
-           start_s: int, turn_cost: float, reverse: float, max_expansions: int,
+           start_s: int, turn_cost: float, reverse: float, max_expansions: int, lazy: tuple,
            workspace: Workspace | None = None) -> tuple[int, np.ndarray]:
     """Run the compiled search (see `_search`; arrays as it takes them: bool occupancy, float64
-    costs, int64 offsets): (the goal state or -1, the parent of every state, -1: none; the
-    workspace's array, valid until its next search)."""
+    costs, int64 offsets; `lazy`: `LazyLayers.kernel_args` of the occupancy): (the goal state or
+    -1, the parent of every state, -1: none; the workspace's array, valid until its next search)."""
     work = workspace if workspace is not None else Workspace()
     work.ready(steps.shape[0] * nx * ny, 4 * max_expansions + 8)
-    found = _search(occupied, turn_quarters, near, goal, h, steps, middles, lengths, int(nx), int(ny),
+    found = _search(occupied, near, escape, goal, h, steps, middles, lengths, int(nx), int(ny),
                     int(start_s), float(turn_cost), float(reverse), int(max_expansions), work.best,
-                    work.parent, *work.frontier, work.reached)
+                    work.parent, *work.frontier, work.reached, *lazy)
     return int(found), work.parent

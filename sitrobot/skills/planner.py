@@ -74,7 +74,7 @@ class GridPlanner:
         self._xs_list, self._ys_list = xs.tolist(), ys.tolist()
         self._wall_cache: dict[float, np.ndarray] = {}
         self._placed_cache: tuple[tuple, list] | None = None  # `_placed`'s last answer
-        self._stack_cache: tuple[tuple, tuple] | None = None  # `_placed_stack`'s last answer
+        self._stack_cache: tuple[tuple, tuple] | None = None  # `placed_stack`'s last answer
         # (rect, inflate) -> (window, cells it blocks there) of `occupancy`: a prop at rest comes back
         # with the same floats at every replan, of every robot (one planner serves a scene)
         self._rect_blocks: dict[tuple[Rect, float], tuple[tuple[slice, slice], np.ndarray] | None] = {}
@@ -87,6 +87,11 @@ class GridPlanner:
 
     def centre(self, cell: tuple[int, int]) -> tuple[float, float]:
         return float(self._cx[cell]), float(self._cy[cell])
+
+    def centre_arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """The cells' centres per row (x [m], by i) and per column (y [m], by j) as arrays (not to be
+        written)."""
+        return self._xs, self._ys
 
     def centre_lists(self) -> tuple[list[float], list[float]]:
         """The cells' centres per row (x [m], by i) and per column (y [m], by j) as Python floats:
@@ -220,6 +225,13 @@ class GridPlanner:
                       margin_m: float = 0.0) -> np.ndarray:
         """Where the footprint `parts` crosses the bounds at each of `headings`, or comes within
         `margin_m` [m] of them: (len(headings), nx, ny)."""
+        rows, columns = self.bounds_lines(parts, headings, margin_m)
+        return rows[:, :, None] | columns[:, None, :]
+
+    def bounds_lines(self, parts: Sequence[Rect], headings: Sequence[float],
+                     margin_m: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+        """`bounds_layers` as the rows (len(headings), nx) and columns (len(headings), ny) it ORs: a
+        cell is blocked where its row or its column is."""
         # a part crosses them by a cell's row (x) or its column (y): OR the rows of all the parts and
         # their columns, then the two into the grid once (the same cells as part by part)
         rows = np.zeros((len(headings), self.nx, 1), dtype=bool)
@@ -228,7 +240,7 @@ class GridPlanner:
             off_rows, off_columns = self._off_bounds_lines(ox, oy, ca, sa, part, margin_m)
             rows |= off_rows
             columns |= off_columns
-        return rows | columns
+        return rows[:, :, 0], columns[:, 0, :]
 
     def _off_bounds_lines(self, ox, oy, cos_yaw, sin_yaw, part: Rect,
                           margin_m: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
@@ -276,7 +288,7 @@ class GridPlanner:
         one array."""
         from sitrobot.skills import footprint_kernels as kernels
 
-        ox, oy, ca, sa, halves, radii = self._placed_stack(parts, headings)
+        ox, oy, ca, sa, halves, radii = self.placed_stack(parts, headings)
         if isinstance(obstacle, Rect):
             row = kernels.rects_array([obstacle])[0]
             own = math.hypot(obstacle.half_x, obstacle.half_y)
@@ -299,7 +311,7 @@ class GridPlanner:
             start += size
         return blocks
 
-    def _placed_stack(self, parts: Sequence[Rect], headings: Sequence[float]):
+    def placed_stack(self, parts: Sequence[Rect], headings: Sequence[float]):
         """`_placed` as arrays over the parts: the offsets and the cosines and sines (P, len(headings)),
         the half extents (P, 2) and each part's half diagonal (`math.hypot`) as a list. Kept like it."""
         key = (tuple(parts), tuple(headings))
