@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -59,9 +60,9 @@ class DriveGeometry:
         return left, right
 
 
-@dataclass(frozen=True)
-class Obstacle:
-    """A disc to keep clear of: centre (x, y) [m] and radius [m]."""
+class Obstacle(NamedTuple):
+    """A disc to keep clear of: centre (x, y) [m] and radius [m] (a named tuple: built for every other
+    robot every control step)."""
 
     x: float
     y: float

@@ -18,7 +18,8 @@ from __future__ import annotations
 import functools
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -26,14 +27,15 @@ SAFETY_GAP_M = 0.2  # [m] no robot drives closer than this to another one ahead 
 
 Disc = tuple[float, float, float]  # (x [m], y [m], radius [m])
 
-@dataclass(frozen=True)
-class Mover:
+class Mover(NamedTuple):
     """One robot (or a pair carrying together) as the traffic rules see it.
 
     name: the robot's name; pose: its base pose; speed_m_s: its forward speed now [m/s];
     footprint: discs covering it and what it carries (base first); carrying: whether it holds a prop
     aloft; partners: robots it carries with (they keep clear of touching, not of the gap);
     turn_rad_s: its turn rate now [rad/s] (a carrier turning in place swings its prop round its base).
+    (A named tuple: every robot builds one for each robot every control step, and a frozen
+    dataclass's constructor costs several times a tuple's.)
     """
 
     name: str
@@ -41,7 +43,7 @@ class Mover:
     speed_m_s: float = 0.0
     footprint: tuple[Disc, ...] = ()
     carrying: bool = False
-    partners: frozenset[str] = field(default_factory=frozenset)
+    partners: frozenset[str] = frozenset()
     turn_rad_s: float = 0.0
 
 

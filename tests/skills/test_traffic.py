@@ -43,7 +43,7 @@ def test_the_lower_ranked_robot_yields_to_a_moving_one_and_more_when_carrying():
     assert not traffic.must_wait(b, [a_moving, b], RULES)  # beyond the free yield gap
     b_carrying = robot("b", 0.0, 0.0, speed=0.3, carry_m=0.2)  # its prop ahead closes the gap further
     assert traffic.must_wait(b_carrying, [a_moving, b_carrying], RULES)
-    a_standing = dataclasses.replace(a_moving, speed_m_s=0.0)
+    a_standing = a_moving._replace(speed_m_s=0.0)
     assert not traffic.must_wait(b, [a_standing, b], RULES)
     assert not traffic.must_wait(a_moving, [a_moving, b], RULES)  # a has the right of way
 
@@ -53,8 +53,8 @@ def test_partners_keep_clear_of_touching_not_of_the_gap():
     b = robot("b", 2 * BASE_M + 0.05, 0.0, partners=("a",))
     assert not traffic.must_wait(a, [a, b], RULES)
     assert traffic.keep_out(a, [b], 0.07, RULES) == [b.footprint[0]]
-    stranger = dataclasses.replace(b, name="c", partners=frozenset())
-    assert traffic.must_wait(dataclasses.replace(a, partners=frozenset()), [a, stranger], RULES)
+    stranger = b._replace(name="c", partners=frozenset())
+    assert traffic.must_wait(a._replace(partners=frozenset()), [a, stranger], RULES)
     (x, y, r), = traffic.keep_out(a, [stranger], 0.07, RULES)
     assert r == pytest.approx(BASE_M + SAFETY_GAP_M + 0.07)
 
@@ -78,22 +78,22 @@ def test_no_one_drives_into_the_swing_of_a_carrier_turning_in_place():
     # Figure 8 seed 13, independent trial 26: the carrier with the right of way drove its drum toward
     # a lower-ranked carrier turning in place beside its path; the turner's prop swung into it and
     # both drums toppled. Whoever drives on into a turning carrier's swing waits, whatever its rank.
-    turner = dataclasses.replace(robot("b", 0.0, 0.0, yaw=math.pi / 2, carry_m=0.3), turn_rad_s=0.6)
+    turner = robot("b", 0.0, 0.0, yaw=math.pi / 2, carry_m=0.3)._replace(turn_rad_s=0.6)
     reach = traffic.swing_radius(turner)
     assert reach == pytest.approx(0.9)
     ahead = robot("a", -(reach + 0.3 + 0.6 + 0.4), 0.0, speed=0.6, carry_m=0.3)  # its prop 0.4 m short
     ranked = traffic.right_of_way([ahead, turner])
     assert ranked[0] is ahead  # the driver has the right of way ...
     assert traffic.must_wait(ahead, ranked, RULES)  # ... and still waits
-    assert not traffic.must_wait(dataclasses.replace(ahead, pose=(ahead.pose[0], ahead.pose[1], math.pi)),
+    assert not traffic.must_wait(ahead._replace(pose=(ahead.pose[0], ahead.pose[1], math.pi)),
                                  ranked, RULES)  # driving away from the swing
-    still = dataclasses.replace(turner, turn_rad_s=0.0)
+    still = turner._replace(turn_rad_s=0.0)
     assert not traffic.must_wait(ahead, traffic.right_of_way([ahead, still]), RULES)  # not turning
-    driving = dataclasses.replace(turner, speed_m_s=0.6, turn_rad_s=0.1)  # a gentle curve, not a swing
+    driving = turner._replace(speed_m_s=0.6, turn_rad_s=0.1)  # a gentle curve, not a swing
     assert not traffic.must_wait(ahead, traffic.right_of_way([ahead, driving]), RULES)
     far = robot("a", -(reach + 0.3 + 0.6 + RULES.yield_carry_gap_m + 0.05), 0.0, speed=0.6, carry_m=0.3)
     assert not traffic.must_wait(far, traffic.right_of_way([far, turner]), RULES)
-    partner = dataclasses.replace(ahead, partners=frozenset({"b"}))
+    partner = ahead._replace(partners=frozenset({"b"}))
     assert not traffic.must_wait(partner, traffic.right_of_way([partner, turner]), RULES)
 
 
