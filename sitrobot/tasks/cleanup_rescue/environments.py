@@ -13,10 +13,18 @@ and that the slots out of play change nothing).
 The environments are kept per thread: a Dask worker running trials in several threads gives each
 thread its own (a MuJoCo scene stepped by two threads at once would mix their trials), and each
 thread pays the build once, as a loky worker process does.
+
+A kept environment and what its first trial set up (PyMJCF's element trees, composer's observables,
+dm_control's bindings: some 3 x 10^5 objects) live as long as the process. CPython's full garbage
+collection walks every one of them each time it runs (0.1-0.2 s of CPU here, every few trials, and up
+to 0.5 s in a process holding more). So at an environment's first reuse the process collects its
+garbage once and freezes what is left (`gc.freeze`): later full collections walk only what was made
+since. `forget` unfreezes it.
 """
 
 from __future__ import annotations
 
+import gc
 import threading
 from collections import OrderedDict
 from typing import Any, TextIO
@@ -92,6 +100,7 @@ def trial_environment(
     else:
         env, task = found
         kept.move_to_end(key)
+        _settle(env)
         task.prepare(config, victims, hazards, stdin=stdin, stdout=stdout, chooser=chooser,
                      operator_seed=operator_seed, operator=operator, learned=learned, raised=raised)
     env.random_state.set_state(random_state.get_state())
@@ -99,9 +108,21 @@ def trial_environment(
     return env, task
 
 
+def _settle(env: Any) -> None:
+    """At a kept environment's first reuse: collect the garbage once, then freeze every object left
+    (see the module doc), so later full collections skip the long-lived ones."""
+    if getattr(env, "_sitrobot_settled", False):
+        return
+    env._sitrobot_settled = True
+    gc.collect()
+    gc.freeze()
+
+
 def forget() -> None:
-    """Drop the environments this thread keeps (its next trial builds anew)."""
+    """Drop the environments this thread keeps (its next trial builds anew); what was frozen is
+    unfrozen, so that the garbage collector can free them."""
     _kept().clear()
+    gc.unfreeze()
 
 
 __all__ = ["trial_environment", "forget", "MAX_KEPT"]

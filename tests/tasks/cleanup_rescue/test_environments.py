@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import threading
 
 import numpy as np
@@ -89,3 +90,20 @@ def test_a_trial_keeps_the_paint_only_for_what_may_render_it():
     b = run_trial(LIGHT, 1, camera)
     assert reader.ngeom < camera.ngeom
     assert {**a, "wall_time_s": 0} == {**b, "wall_time_s": 0}
+
+
+def test_a_kept_environment_is_frozen_once_at_its_first_reuse_and_forget_unfreezes_it():
+    """What a kept environment holds is left out of later full garbage collections (`gc.freeze`)."""
+    environments.forget()
+    assert gc.get_freeze_count() == 0
+    env, _ = make_environment(LIGHT, np.random.SeedSequence(1), reuse=True)
+    assert gc.get_freeze_count() == 0  # built; its first trial has not run
+    again, _ = make_environment(LIGHT, np.random.SeedSequence(2), reuse=True)
+    assert again is env and gc.get_freeze_count() > 10_000
+    assert not any(o is env for o in gc.get_objects())  # frozen objects are out of the collector's lists
+    made_since: list = []
+    make_environment(LIGHT, np.random.SeedSequence(3), reuse=True)
+    assert any(o is made_since for o in gc.get_objects())  # once per environment, not at every trial
+    environments.forget()
+    assert gc.get_freeze_count() == 0
+    assert any(o is env for o in gc.get_objects())
